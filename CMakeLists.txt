@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(teleop VERSION 0.1.0 LANGUAGES C CXX)
+
+# 6-DoF bilateral teleoperation of an omnidirectional aerial vehicle over DDS.
+# Layers (common/<module> -> teleop::<module>) are described in README.md.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(TELEOP_BUILD_TESTS "Build unit and integration tests" ON)
+option(TELEOP_BUILD_BENCHMARKS "Build benchmark programs" ON)
+option(TELEOP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
+include(TeleopHelpers)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(CycloneDDS REQUIRED)
+
+if(TELEOP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+if(TELEOP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(services)
+if(TELEOP_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

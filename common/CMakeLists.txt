@@ -1,0 +1,10 @@
+# Bottom-up: each module may only use the ones added before it.
+add_subdirectory(msgs)
+add_subdirectory(math)
+add_subdirectory(config)
+add_subdirectory(transport)
+foreach(module log control sim station vehicle link runtime)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

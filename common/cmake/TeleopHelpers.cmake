@@ -1,0 +1,58 @@
+# Small helpers shared by every module. One line registers a library, a test or a benchmark.
+
+set(TELEOP_WARNINGS -Wall -Wextra -Wpedantic)
+
+# teleop_add_library(<module> [INTERFACE] SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Builds teleop_<module> with alias teleop::<module>; headers are included as
+# "<module>/<header>.hpp" relative to common/.
+function(teleop_add_library module)
+  cmake_parse_arguments(ARG "INTERFACE" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target teleop_${module})
+  if(ARG_INTERFACE)
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common>)
+    target_link_libraries(${target} INTERFACE ${ARG_PUBLIC_DEPS})
+  else()
+    add_library(${target} ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common>)
+    target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    target_compile_options(${target} PRIVATE ${TELEOP_WARNINGS})
+  endif()
+  add_library(teleop::${module} ALIAS ${target})
+endfunction()
+
+# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL])
+function(teleop_add_gtest name)
+  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_options(${name} PRIVATE ${TELEOP_WARNINGS})
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "TELEOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};TELEOP_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  if(ARG_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_RUN_SERIAL)
+    set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endfunction()
+
+# teleop_add_benchmark(<name> SOURCES ... [LIBS ...]): a program, never a test.
+function(teleop_add_benchmark name)
+  cmake_parse_arguments(ARG "GOOGLE" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT TELEOP_BUILD_BENCHMARKS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} Threads::Threads)
+  if(ARG_GOOGLE)
+    target_link_libraries(${name} PRIVATE benchmark::benchmark)
+  endif()
+  target_compile_options(${name} PRIVATE ${TELEOP_WARNINGS})
+endfunction()

@@ -1,0 +1,2 @@
+target_sources(teleop_transport PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fastdds_participant.cpp)
+target_link_libraries(teleop_transport PRIVATE teleop_idl_fastdds)

@@ -1,0 +1,47 @@
+#pragma once
+// What a service says about its DDS participant. Plain data, loaded from the `dds:` section
+// of a service config (common/config) or filled in by tests.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace teleop::transport {
+
+enum class Vendor { kFastDds, kCycloneDds, kInProc };
+
+// "fastdds" | "cyclonedds" | "inproc"
+std::string to_string(Vendor);
+// Throws std::invalid_argument naming the accepted values.
+Vendor vendor_from_string(const std::string&);
+
+struct ParticipantConfig {
+  Vendor vendor = Vendor::kFastDds;
+  std::uint32_t domain_id = 0;         // 0..232 (RTPS port mapping)
+  std::string name = "teleop";         // participant name, shown by DDS tools
+
+  // Restrict to 127.0.0.1 with unicast discovery to `peers` (or 127.0.0.1 itself). This is
+  // the test profile: with a dedicated domain id per test, parallel runs never cross.
+  bool loopback_only = false;
+  // Unicast discovery peers (addresses). Empty = the vendor's multicast discovery.
+  std::vector<std::string> peers;
+  // Network interfaces to use (addresses or names). Empty = the vendor's default.
+  std::vector<std::string> interfaces;
+
+  // Vendor XML passthrough. Fast DDS: an XML profiles file and the participant profile name
+  // in it to use. Cyclone: a <CycloneDDS> XML string, or "file://..." URI(s), appended after
+  // the settings above so it can override them.
+  std::string fastdds_profiles_file;
+  std::string fastdds_participant_profile;
+  std::string cyclonedds_config;
+
+  // Fast DDS only: shared memory transport and intra-process delivery. Off in the loopback
+  // profile so the wire (and any loss injected on it) is really used.
+  bool shared_memory = false;
+
+  // Network-level loss injected by the vendor's own test hooks (Fast DDS
+  // test_UDPv4TransportDescriptor; Cyclone Internal/Test/XmitLossiness). 0 = off.
+  double wire_drop_probability = 0.0;
+};
+
+}  // namespace teleop::transport

@@ -1,0 +1,62 @@
+#pragma once
+// Vendor-neutral QoS. Every policy here is applied explicitly by every backend, because the
+// vendors' defaults differ (e.g. Fast DDS writers default to TRANSIENT_LOCAL, Cyclone's to
+// VOLATILE). Durations are std::chrono; "infinite" is std::nullopt.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace teleop::transport {
+
+using Nanos = std::chrono::nanoseconds;
+
+enum class Reliability { kBestEffort, kReliable };
+enum class Durability { kVolatile, kTransientLocal };
+enum class HistoryKind { kKeepLast, kKeepAll };
+enum class LivelinessKind { kAutomatic, kManualByParticipant, kManualByTopic };
+
+struct Qos {
+  Reliability reliability = Reliability::kBestEffort;
+  Nanos max_blocking_time = std::chrono::milliseconds(1);  // reliable writers only
+  Durability durability = Durability::kVolatile;
+  HistoryKind history = HistoryKind::kKeepLast;
+  std::int32_t depth = 1;                                  // KEEP_LAST only, >= 1
+  std::optional<Nanos> deadline;                           // nullopt = infinite
+  std::optional<Nanos> lifespan;                           // nullopt = infinite
+  LivelinessKind liveliness = LivelinessKind::kAutomatic;
+  std::optional<Nanos> liveliness_lease;                   // nullopt = infinite
+  Nanos heartbeat_period = std::chrono::milliseconds(20);  // reliable writers only
+};
+
+// 1 kHz streams (Reference, Feedback): the newest sample is all that matters.
+inline Qos high_rate_qos() {
+  Qos q;
+  q.reliability = Reliability::kBestEffort;
+  q.durability = Durability::kVolatile;
+  q.history = HistoryKind::kKeepLast;
+  q.depth = 1;
+  q.deadline = std::chrono::milliseconds(5);
+  return q;
+}
+
+// Low-rate state and mode: reliable, short heartbeat so a lost sample is repaired within
+// a few periods (Fast DDS's default 3 s heartbeat stalls a lossy reliable stream).
+inline Qos state_qos() {
+  Qos q;
+  q.reliability = Reliability::kReliable;
+  q.max_blocking_time = std::chrono::milliseconds(1);
+  q.durability = Durability::kVolatile;
+  q.history = HistoryKind::kKeepLast;
+  q.depth = 4;
+  q.heartbeat_period = std::chrono::milliseconds(20);
+  return q;
+}
+
+std::string to_string(Reliability);
+std::string to_string(Durability);
+std::string to_string(HistoryKind);
+std::string to_string(LivelinessKind);
+
+}  // namespace teleop::transport

@@ -1,0 +1,122 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "transport/transport.hpp"
+
+namespace teleop::transport {
+namespace {
+
+ParticipantConfig inproc(std::uint32_t domain) {
+  ParticipantConfig c;
+  c.vendor = Vendor::kInProc;
+  c.domain_id = domain;
+  return c;
+}
+
+msgs::Reference sample_reference(std::uint64_t seq) {
+  msgs::Reference r;
+  r.header = {7, seq, 123456789};
+  r.p_ref_W = {1.0, -2.0, 3.5};
+  r.q_W_Sref = {0.5, 0.5, 0.5, 0.5};
+  r.v_ref_S = {0.1, 0.2, 0.3};
+  r.w_ref_S = {-0.1, -0.2, -0.3};
+  r.mode = msgs::Mode::kTrack;
+  r.anchor_id = 42;
+  return r;
+}
+
+TEST(InProc, DeliversSampleFieldByField) {
+  auto a = make_participant(inproc(1));
+  auto b = make_participant(inproc(1));
+  auto sub = b->create_subscriber<msgs::Reference>("t", high_rate_qos());
+  auto pub = a->create_publisher<msgs::Reference>("t", high_rate_qos());
+  EXPECT_EQ(pub->matched_count(), 1);
+  EXPECT_EQ(sub->matched_count(), 1);
+  const auto sent = sample_reference(3);
+  ASSERT_TRUE(pub->publish(sent));
+  ASSERT_TRUE(sub->wait(std::chrono::milliseconds(10)));
+  msgs::Reference got;
+  SampleInfo info;
+  ASSERT_TRUE(sub->take(got, &info));
+  EXPECT_EQ(got, sent);
+  EXPECT_NE(info.writer_id, 0u);
+  EXPECT_FALSE(sub->take(got));
+}
+
+TEST(InProc, DomainsAndTopicsDoNotCross) {
+  auto a = make_participant(inproc(2));
+  auto b = make_participant(inproc(3));
+  auto sub_other_domain = b->create_subscriber<msgs::Reference>("t", high_rate_qos());
+  auto sub_other_topic = a->create_subscriber<msgs::Reference>("u", high_rate_qos());
+  auto pub = a->create_publisher<msgs::Reference>("t", high_rate_qos());
+  pub->publish(sample_reference(1));
+  msgs::Reference got;
+  EXPECT_FALSE(sub_other_domain->take(got));
+  EXPECT_FALSE(sub_other_topic->take(got));
+}
+
+TEST(InProc, KeepLastDepthHonoured) {
+  auto p = make_participant(inproc(4));
+  Qos q = state_qos();
+  q.depth = 3;
+  auto sub = p->create_subscriber<msgs::Reference>("t", q);
+  auto pub = p->create_publisher<msgs::Reference>("t", q);
+  for (std::uint64_t i = 1; i <= 10; ++i) pub->publish(sample_reference(i));
+  msgs::Reference got;
+  std::vector<std::uint64_t> seqs;
+  while (sub->take(got)) seqs.push_back(got.header.sequence_number);
+  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{8, 9, 10}));
+}
+
+TEST(InProc, ReliableReaderRefusesBestEffortWriter) {
+  auto p = make_participant(inproc(5));
+  std::atomic<int> incompatible{0};
+  auto on_event = [&](const Event& e) {
+    if (e.kind == EventKind::kIncompatibleQos) ++incompatible;
+  };
+  auto sub = p->create_subscriber<msgs::Reference>("t", state_qos(), on_event);
+  auto pub = p->create_publisher<msgs::Reference>("t", high_rate_qos(), on_event);
+  EXPECT_EQ(incompatible.load(), 2);
+  EXPECT_EQ(sub->matched_count(), 0);
+  pub->publish(sample_reference(1));
+  msgs::Reference got;
+  EXPECT_FALSE(sub->take(got));
+}
+
+TEST(InProc, TransientLocalReachesLateJoiner) {
+  auto p = make_participant(inproc(6));
+  Qos q = state_qos();
+  q.durability = Durability::kTransientLocal;
+  q.depth = 2;
+  auto pub = p->create_publisher<msgs::Reference>("t", q);
+  for (std::uint64_t i = 1; i <= 5; ++i) pub->publish(sample_reference(i));
+  auto sub = p->create_subscriber<msgs::Reference>("t", q);
+  msgs::Reference got;
+  ASSERT_TRUE(sub->take(got));
+  EXPECT_EQ(got.header.sequence_number, 4u);
+}
+
+TEST(Qos, ValidationNamesThePolicy) {
+  Qos q;
+  q.depth = 0;
+  try {
+    validate(q);
+    FAIL() << "depth 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "qos: history depth 0 must be >= 1 for keep_last");
+  }
+}
+
+TEST(Vendor, ParsesAndRejects) {
+  EXPECT_EQ(vendor_from_string("cyclonedds"), Vendor::kCycloneDds);
+  try {
+    vendor_from_string("opendds");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "unknown DDS vendor 'opendds' (expected fastdds | cyclonedds | inproc)");
+  }
+}
+
+}  // namespace
+}  // namespace teleop::transport
