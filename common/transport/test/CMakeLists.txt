@@ -1,1 +1,7 @@
 teleop_add_gtest(transport_inproc_test SOURCES inproc_test.cpp LIBS teleop::transport)
+# Vendor-specific tests (they may use the vendor API directly, e.g. a rogue writer).
+foreach(v fastdds cyclonedds)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${v}/CMakeLists.txt)
+    add_subdirectory(${v})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+teleop_add_library(control INTERFACE PUBLIC_DEPS teleop::math)
