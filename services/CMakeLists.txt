@@ -1,1 +1,5 @@
-
+foreach(service station vehicle log identify linkcheck)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${service}/CMakeLists.txt)
+    add_subdirectory(${service})
+  endif()
+endforeach()

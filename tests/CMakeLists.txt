@@ -1,1 +1,6 @@
-
+# Multi-process suites: real vendors over real sockets, one process per participant.
+foreach(suite transport integration latency stability fault)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
