@@ -3,6 +3,7 @@
 // of a service config (common/config) or filled in by tests.
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -11,9 +12,23 @@ namespace teleop::transport {
 enum class Vendor { kFastDds, kCycloneDds, kInProc };
 
 // "fastdds" | "cyclonedds" | "inproc"
-std::string to_string(Vendor);
+inline std::string to_string(Vendor v) {
+  switch (v) {
+    case Vendor::kFastDds: return "fastdds";
+    case Vendor::kCycloneDds: return "cyclonedds";
+    case Vendor::kInProc: return "inproc";
+  }
+  return "unknown";
+}
+
 // Throws std::invalid_argument naming the accepted values.
-Vendor vendor_from_string(const std::string&);
+inline Vendor vendor_from_string(const std::string& s) {
+  if (s == "fastdds") return Vendor::kFastDds;
+  if (s == "cyclonedds") return Vendor::kCycloneDds;
+  if (s == "inproc") return Vendor::kInProc;
+  throw std::invalid_argument("unknown DDS vendor '" + s +
+                              "' (expected fastdds | cyclonedds | inproc)");
+}
 
 struct ParticipantConfig {
   Vendor vendor = Vendor::kFastDds;

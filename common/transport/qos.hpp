@@ -54,9 +54,23 @@ inline Qos state_qos() {
   return q;
 }
 
-std::string to_string(Reliability);
-std::string to_string(Durability);
-std::string to_string(HistoryKind);
-std::string to_string(LivelinessKind);
+// The config spellings: best_effort, reliable, volatile, transient_local, keep_last, ...
+inline std::string to_string(Reliability r) {
+  return r == Reliability::kReliable ? "reliable" : "best_effort";
+}
+inline std::string to_string(Durability d) {
+  return d == Durability::kTransientLocal ? "transient_local" : "volatile";
+}
+inline std::string to_string(HistoryKind h) {
+  return h == HistoryKind::kKeepAll ? "keep_all" : "keep_last";
+}
+inline std::string to_string(LivelinessKind l) {
+  switch (l) {
+    case LivelinessKind::kAutomatic: return "automatic";
+    case LivelinessKind::kManualByParticipant: return "manual_by_participant";
+    case LivelinessKind::kManualByTopic: return "manual_by_topic";
+  }
+  return "unknown";
+}
 
 }  // namespace teleop::transport

@@ -8,39 +8,6 @@
 
 namespace teleop::transport {
 
-std::string to_string(Vendor v) {
-  switch (v) {
-    case Vendor::kFastDds: return "fastdds";
-    case Vendor::kCycloneDds: return "cyclonedds";
-    case Vendor::kInProc: return "inproc";
-  }
-  return "unknown";
-}
-
-Vendor vendor_from_string(const std::string& s) {
-  if (s == "fastdds") return Vendor::kFastDds;
-  if (s == "cyclonedds") return Vendor::kCycloneDds;
-  if (s == "inproc") return Vendor::kInProc;
-  throw std::invalid_argument("unknown DDS vendor '" + s +
-                              "' (expected fastdds | cyclonedds | inproc)");
-}
-
-std::string to_string(Reliability r) {
-  return r == Reliability::kReliable ? "reliable" : "best_effort";
-}
-std::string to_string(Durability d) {
-  return d == Durability::kTransientLocal ? "transient_local" : "volatile";
-}
-std::string to_string(HistoryKind h) { return h == HistoryKind::kKeepAll ? "keep_all" : "keep_last"; }
-std::string to_string(LivelinessKind l) {
-  switch (l) {
-    case LivelinessKind::kAutomatic: return "automatic";
-    case LivelinessKind::kManualByParticipant: return "manual_by_participant";
-    case LivelinessKind::kManualByTopic: return "manual_by_topic";
-  }
-  return "unknown";
-}
-
 std::string to_string(EventKind k) {
   switch (k) {
     case EventKind::kDataAvailable: return "data_available";

@@ -1,0 +1,75 @@
+#include "config/dds_config.hpp"
+
+#include <chrono>
+
+namespace teleop::config {
+namespace {
+
+using std::chrono::duration_cast;
+using std::chrono::milliseconds;
+using transport::Nanos;
+
+Nanos from_ms(double ms) {
+  return duration_cast<Nanos>(std::chrono::duration<double, std::milli>(ms));
+}
+double to_ms(Nanos d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+std::optional<Nanos> optional_duration(const Map& m, const std::string& key,
+                                       const std::optional<Nanos>& def) {
+  const double ms = non_negative(m, key, m.get<double>(key, def ? to_ms(*def) : 0.0));
+  if (ms == 0.0) return std::nullopt;
+  return from_ms(ms);
+}
+
+}  // namespace
+
+transport::Qos load_qos(const Map& m, const transport::Qos& d) {
+  using namespace transport;
+  Qos q = d;
+  const auto rel = one_of(m, "reliability", m.get<std::string>("reliability", to_string(d.reliability)),
+                          {"best_effort", "reliable"});
+  q.reliability = rel == "reliable" ? Reliability::kReliable : Reliability::kBestEffort;
+  q.max_blocking_time =
+      from_ms(non_negative(m, "max_blocking_ms", m.get<double>("max_blocking_ms", to_ms(d.max_blocking_time))));
+  const auto dur = one_of(m, "durability", m.get<std::string>("durability", to_string(d.durability)),
+                          {"volatile", "transient_local"});
+  q.durability = dur == "transient_local" ? Durability::kTransientLocal : Durability::kVolatile;
+  const auto hist = one_of(m, "history", m.get<std::string>("history", to_string(d.history)),
+                           {"keep_last", "keep_all"});
+  q.history = hist == "keep_all" ? HistoryKind::kKeepAll : HistoryKind::kKeepLast;
+  q.depth = m.get<int>("depth", d.depth);
+  m.check("depth", q.depth >= 1 && q.depth <= 10000, q.depth, "must be in [1, 10000]");
+  q.deadline = optional_duration(m, "deadline_ms", d.deadline);
+  q.lifespan = optional_duration(m, "lifespan_ms", d.lifespan);
+  const auto live = one_of(m, "liveliness", m.get<std::string>("liveliness", to_string(d.liveliness)),
+                           {"automatic", "manual_by_participant", "manual_by_topic"});
+  q.liveliness = live == "automatic"               ? LivelinessKind::kAutomatic
+                 : live == "manual_by_participant" ? LivelinessKind::kManualByParticipant
+                                                   : LivelinessKind::kManualByTopic;
+  q.liveliness_lease = optional_duration(m, "liveliness_lease_ms", d.liveliness_lease);
+  q.heartbeat_period =
+      from_ms(positive(m, "heartbeat_ms", m.get<double>("heartbeat_ms", to_ms(d.heartbeat_period))));
+  return q;
+}
+
+transport::ParticipantConfig load_participant(const Map& m) {
+  transport::ParticipantConfig c;
+  const auto vendor =
+      one_of(m, "vendor", m.required<std::string>("vendor"), {"fastdds", "cyclonedds", "inproc"});
+  c.vendor = transport::vendor_from_string(vendor);
+  c.domain_id = m.required<std::uint32_t>("domain_id");
+  m.check("domain_id", c.domain_id <= 232, c.domain_id, "must be <= 232");
+  c.name = m.get<std::string>("participant_name", c.name);
+  c.loopback_only = m.get<bool>("loopback_only", c.loopback_only);
+  c.peers = m.get<std::vector<std::string>>("peers", {});
+  c.interfaces = m.get<std::vector<std::string>>("interfaces", {});
+  c.fastdds_profiles_file = m.get<std::string>("fastdds_profiles_file", "");
+  c.fastdds_participant_profile = m.get<std::string>("fastdds_participant_profile", "");
+  c.cyclonedds_config = m.get<std::string>("cyclonedds_config", "");
+  c.shared_memory = m.get<bool>("shared_memory", false);
+  c.wire_drop_probability =
+      in_range(m, "wire_drop_probability", m.get<double>("wire_drop_probability", 0.0), 0.0, 1.0);
+  return c;
+}
+
+}  // namespace teleop::config

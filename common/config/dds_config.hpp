@@ -1,0 +1,33 @@
+#pragma once
+// The `dds:` section shared by every service config, and QoS blocks.
+//
+//   dds:
+//     vendor: fastdds            # fastdds | cyclonedds | inproc  (required)
+//     domain_id: 0               # 0..232 (required)
+//     participant_name: station
+//     loopback_only: false
+//     peers: [192.168.1.20]      # unicast discovery peers
+//     interfaces: []
+//     fastdds_profiles_file: ""  # vendor XML passthrough
+//     fastdds_participant_profile: ""
+//     cyclonedds_config: ""      # <CycloneDDS> XML text or file:// URI
+//     shared_memory: false
+//     wire_drop_probability: 0   # vendor test hook, 0..1
+//     qos:                       # per stream, every policy optional
+//       reference: {reliability: best_effort, depth: 1, deadline_ms: 5}
+//
+// QoS keys: reliability (best_effort|reliable), max_blocking_ms, durability
+// (volatile|transient_local), history (keep_last|keep_all), depth, deadline_ms,
+// lifespan_ms, liveliness (automatic|manual_by_participant|manual_by_topic),
+// liveliness_lease_ms, heartbeat_ms. A duration of 0 means infinite.
+
+#include "config/yaml_map.hpp"
+#include "transport/participant_config.hpp"
+#include "transport/qos.hpp"
+
+namespace teleop::config {
+
+transport::ParticipantConfig load_participant(const Map& dds);
+transport::Qos load_qos(const Map& qos, const transport::Qos& defaults);
+
+}  // namespace teleop::config

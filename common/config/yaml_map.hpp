@@ -1,0 +1,101 @@
+#pragma once
+// Strict YAML loading into plain structs.
+//
+// A Map is a view of one YAML mapping that remembers which keys were read. After a config
+// struct is filled, `finish()` on the root rejects every key nobody read, recursively, so a
+// typo is an error instead of a silently ignored setting. Every message names the file, the
+// full key path, the value and the rule:
+//
+//   station.yaml: unknown key 'loop.rat_hz'
+//   station.yaml: missing required key 'dds.vendor'
+//   station.yaml: 'loop.rate_hz' = 'fast' must be a number
+//   station.yaml: 'loop.rate_hz' = 0 must be > 0
+//
+// yaml-cpp stays private to this module.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace teleop::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Map {
+ public:
+  // `display_name` prefixes every message (usually the file's base name).
+  static Map load_file(const std::string& path);
+  static Map from_string(const std::string& yaml, const std::string& display_name);
+
+  // Supported T: bool, int, std::int64_t, std::uint32_t, std::uint64_t, double, std::string,
+  // std::vector<double>, std::vector<std::string>.
+  template <class T>
+  T required(const std::string& key) const;
+  template <class T>
+  T get(const std::string& key, const T& default_value) const;
+  // A list of exactly `size` numbers (e.g. a 6-vector diagonal).
+  std::vector<double> required_vector(const std::string& key, std::size_t size) const;
+  std::vector<double> get_vector(const std::string& key, const std::vector<double>& default_value) const;
+
+  bool has(const std::string& key) const;
+  // Nested mappings; child().finish() is covered by the root's finish().
+  Map child(const std::string& key) const;
+  std::optional<Map> optional_child(const std::string& key) const;
+  // A list of mappings, e.g. scenario segments; elements are named 'key[i]'.
+  std::vector<Map> list(const std::string& key) const;
+  // Fails unless the key is absent or a list; with it, the same as list().
+  std::vector<Map> optional_list(const std::string& key) const;
+
+  // Throws ConfigError for the first key that was never read (depth first, file order).
+  void finish() const;
+
+  // Rule helpers: fail with "<file>: '<path>' = <value> <rule>" when !ok.
+  void check(const std::string& key, bool ok, double value, const std::string& rule) const;
+  void check(const std::string& key, bool ok, const std::string& value,
+             const std::string& rule) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& value_text,
+                         const std::string& rule) const;
+
+  // "station.yaml", and the dotted path of this map ("" for the root, "dds." for a child).
+  const std::string& display_name() const;
+  std::string path(const std::string& key) const;
+
+  struct Impl;
+  explicit Map(std::shared_ptr<Impl> impl);
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+// Shortest text that reads back as the same double: 0, 2.5, 1e-06.
+std::string format_number(double v);
+
+// Common rules, so messages read the same everywhere.
+template <class T>
+T positive(const Map& m, const std::string& key, T value) {
+  m.check(key, value > T(0), static_cast<double>(value), "must be > 0");
+  return value;
+}
+template <class T>
+T non_negative(const Map& m, const std::string& key, T value) {
+  m.check(key, value >= T(0), static_cast<double>(value), "must be >= 0");
+  return value;
+}
+template <class T>
+T in_range(const Map& m, const std::string& key, T value, T lo, T hi) {
+  m.check(key, value >= lo && value <= hi, static_cast<double>(value),
+          "must be in [" + format_number(static_cast<double>(lo)) + ", " +
+              format_number(static_cast<double>(hi)) + "]");
+  return value;
+}
+// Picks one of `choices` (a string key); the rule lists them: "must be one of a | b | c".
+std::string one_of(const Map& m, const std::string& key, const std::string& value,
+                   const std::vector<std::string>& choices);
+
+}  // namespace teleop::config
