@@ -1,5 +1,6 @@
 # Bottom-up: each module may only use the ones added before it.
 add_subdirectory(msgs)
+add_subdirectory(stats)
 add_subdirectory(math)
 add_subdirectory(config)
 add_subdirectory(transport)

@@ -1,0 +1,1 @@
+teleop_add_library(stats INTERFACE)
