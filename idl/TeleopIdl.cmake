@@ -23,7 +23,9 @@ function(teleop_generate_idl prefix)
                  ${fast_dir}/${stem}PubSubTypes.cxx ${fast_dir}/${stem}PubSubTypes.h)
     add_custom_command(
       OUTPUT ${fast_out}
-      COMMAND ${FASTDDSGEN} -replace -d ${fast_dir} ${abs}
+      # A private temp folder: concurrent fastddsgen runs sharing one clobber each other.
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${fast_dir}/tmp
+      COMMAND ${FASTDDSGEN} -replace -t ${fast_dir}/tmp -d ${fast_dir} ${abs}
       DEPENDS ${abs}
       COMMENT "fastddsgen ${stem}.idl"
       VERBATIM)
