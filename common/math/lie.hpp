@@ -91,8 +91,10 @@ Vec3T<S> log_so3(const Mat3T<S>& R) {
     return v * (S(1) + sin_theta * sin_theta / S(6));
   }
   if (cos_theta < S(-1) + S(1e-6) || sin_theta < S(1e-6)) {
-    // Near pi: R ~ 2 a a^T - I. Take the largest diagonal for the axis.
-    const Mat3T<S> B = (R + Mat3T<S>::Identity()) * S(0.5);
+    // Near pi: the symmetric part is cos(t) I + (1 - cos t) a a^T, so B below is exactly
+    // (1 - cos t) a a^T. (R + I)/2 would also carry the skew part, of size sin(t), which
+    // biases the axis by O(pi - t). Take the column of the largest diagonal for the axis.
+    const Mat3T<S> B = (R + R.transpose()) * S(0.5) - cos_theta * Mat3T<S>::Identity();
     int i = 0;
     if (B(1, 1) > B(i, i)) i = 1;
     if (B(2, 2) > B(i, i)) i = 2;
