@@ -1,0 +1,111 @@
+#pragma once
+// Validation of every received sample before it may reach a controller or a device.
+//
+// A sample is accepted only if it is for our vehicle id, every number is finite, it is
+// within the configured limits, and its sequence number is newer than the last accepted one
+// from the same writer. A rejected sample is counted by reason and dropped: nothing of it is
+// applied. Stamps are the sender's clock and are never compared with ours here; freshness is
+// the receiver's watchdog business (its own steady clock), so a sender whose clock jumps can
+// neither fake freshness nor cause a false timeout.
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "msgs/messages.hpp"
+
+namespace teleop::safety {
+
+enum class Verdict : std::uint8_t {
+  kAccepted = 0,
+  kWrongVehicle,
+  kNonFinite,
+  kOutOfRange,
+  kBadQuaternion,
+  kBadMode,
+  kStaleSequence,  // sequence <= last accepted from this writer (duplicate or old)
+  kCount
+};
+
+const char* to_string(Verdict);
+
+struct ReferenceLimits {
+  double position_abs_max_m = 1000.0;     // |p_ref_W| per axis
+  double linear_speed_max_mps = 2.0;      // |v_ref_S| per axis
+  double angular_speed_max_radps = 2.0;   // |w_ref_S| per axis
+  double quaternion_norm_tolerance = 1e-3;
+};
+
+struct FeedbackLimits {
+  double force_abs_max_N = 200.0;    // |f| per axis
+  double torque_abs_max_Nm = 100.0;  // |tau| per axis
+};
+
+struct StateLimits {
+  double position_abs_max_m = 1000.0;
+  double linear_speed_max_mps = 20.0;
+  double angular_speed_max_radps = 20.0;
+  double quaternion_norm_tolerance = 1e-3;
+};
+
+// Counts per verdict. Plain data so it can be copied into telemetry.
+struct RejectCounters {
+  std::array<std::uint64_t, static_cast<std::size_t>(Verdict::kCount)> by_verdict{};
+  std::uint64_t accepted() const { return by_verdict[0]; }
+  std::uint64_t rejected() const;
+  void count(Verdict v) { ++by_verdict[static_cast<std::size_t>(v)]; }
+  std::string summary() const;  // "accepted=10 wrong_vehicle=0 non_finite=2 ..."
+};
+
+Verdict check(const msgs::Reference&, std::uint32_t vehicle_id, const ReferenceLimits&);
+Verdict check(const msgs::Feedback&, std::uint32_t vehicle_id, const FeedbackLimits&);
+Verdict check(const msgs::VehicleState&, std::uint32_t vehicle_id, const StateLimits&);
+
+// Sequence numbers per writer. A small fixed table: no allocation after construction. A new
+// writer (e.g. a restarted peer) starts its own sequence; when the table is full the oldest
+// entry is recycled.
+class SequenceTracker {
+ public:
+  // True (and remembered) if `sequence` is newer than the last accepted from `writer_id`.
+  bool accept(std::uint64_t writer_id, std::uint64_t sequence);
+  void reset();
+
+ private:
+  struct Entry {
+    std::uint64_t writer_id = 0;
+    std::uint64_t last_sequence = 0;
+    std::uint64_t last_use = 0;
+    bool used = false;
+  };
+  std::array<Entry, 8> entries_{};
+  std::uint64_t clock_ = 0;
+};
+
+// Content check, then sequence check; counts the verdict. The sequence is only recorded
+// for samples whose content passed.
+template <class T, class Limits>
+class Validator {
+ public:
+  Validator(std::uint32_t vehicle_id, const Limits& limits)
+      : vehicle_id_(vehicle_id), limits_(limits) {}
+  Verdict validate(const T& sample, std::uint64_t writer_id) {
+    Verdict v = check(sample, vehicle_id_, limits_);
+    if (v == Verdict::kAccepted && !sequences_.accept(writer_id, sample.header.sequence_number))
+      v = Verdict::kStaleSequence;
+    counters_.count(v);
+    return v;
+  }
+  const RejectCounters& counters() const { return counters_; }
+
+ private:
+  std::uint32_t vehicle_id_;
+  Limits limits_;
+  SequenceTracker sequences_;
+  RejectCounters counters_;
+};
+
+using ReferenceValidator = Validator<msgs::Reference, ReferenceLimits>;
+using FeedbackValidator = Validator<msgs::Feedback, FeedbackLimits>;
+using StateValidator = Validator<msgs::VehicleState, StateLimits>;
+
+}  // namespace teleop::safety
