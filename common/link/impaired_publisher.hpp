@@ -1,0 +1,182 @@
+#pragma once
+// ImpairedPublisher<T>: a transport::Publisher<T> decorator that passes every sample through
+// an ImpairmentModel before it reaches the wrapped publisher (any backend: fastdds,
+// cyclonedds, inproc). This is the recommended way to impair a link: each service impairs
+// what it SENDS, so the per-direction config lives with the sender (the station impairs its
+// outgoing references, the vehicle its outgoing feedback and state) and one wrap at the
+// place the publisher is created is all a service changes:
+//
+//   auto pub = link::impair(participant->create_publisher<msgs::Reference>(topic, qos),
+//                           config.link.impair.reference);
+//
+// publish() never blocks on the link: it hands the sample to the model under a short lock and
+// returns true (the link accepted it, even if the model will drop it). A release thread
+// sleeps until the earliest release time, an absolute CLOCK_MONOTONIC deadline
+// (condition_variable::wait_until on steady_clock, i.e. pthread_cond_clockwait, so an earlier
+// sample offered meanwhile wakes it), then publishes what is due. The thread asks for 1 ns
+// timer slack, because the default 50 us slack of a normal thread would dominate the
+// lateness. Disabled config: no thread, publish() forwards directly (zero added latency).
+//
+// The lockstep runner does not use this class: it drives ImpairmentModel on its virtual clock.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+
+#include "link/impairment_model.hpp"
+#include "transport/transport.hpp"
+
+namespace teleop::link {
+
+// CLOCK_MONOTONIC [ns]; libstdc++'s steady_clock is CLOCK_MONOTONIC on Linux.
+inline TimeNs monotonic_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// How late the release thread published, relative to each sample's intended release time.
+struct ReleaseStats {
+  std::uint64_t released = 0;
+  std::uint64_t publish_failed = 0;  // the wrapped publisher returned false
+  double lateness_sum_s = 0.0;
+  double lateness_max_s = 0.0;
+  double mean_lateness_s() const { return released ? lateness_sum_s / released : 0.0; }
+};
+
+template <class T>
+class ImpairedPublisher final : public transport::Publisher<T> {
+ public:
+  // Called on the release thread after each publish with the intended release time and the
+  // time [ns, CLOCK_MONOTONIC] just before the wrapped publish() call. Keep it short.
+  using ReleaseObserver = std::function<void(const ReleaseInfo&, TimeNs published_ns)>;
+
+  // Throws std::invalid_argument for a bad config (naming the key), like every setup call.
+  ImpairedPublisher(std::unique_ptr<transport::Publisher<T>> inner,
+                    const ImpairmentConfig& config, ReleaseObserver observer = {})
+      : inner_(std::move(inner)),
+        model_(config, monotonic_now_ns()),
+        observer_(std::move(observer)),
+        enabled_(config.enabled) {
+    if (enabled_) release_thread_ = std::thread([this] { run(); });
+  }
+
+  ~ImpairedPublisher() override {
+    if (!enabled_) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    release_thread_.join();  // samples still in flight are discarded, like a link torn down
+  }
+
+  ImpairedPublisher(const ImpairedPublisher&) = delete;
+  ImpairedPublisher& operator=(const ImpairedPublisher&) = delete;
+
+  bool publish(const T& sample) override {
+    if (!enabled_) {
+      passed_.fetch_add(1, std::memory_order_relaxed);
+      const bool ok = inner_->publish(sample);
+      if (!ok) failed_.fetch_add(1, std::memory_order_relaxed);
+      return ok;
+    }
+    bool earlier;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto before = model_.next_release_ns();
+      model_.offer(sample, monotonic_now_ns());
+      const auto after = model_.next_release_ns();
+      // Wake the release thread only if its deadline moved earlier: fewer wakes, less jitter.
+      earlier = after && (!before || *after < *before);
+    }
+    if (earlier) wake_.notify_one();
+    return true;
+  }
+
+  std::int32_t matched_count() const override { return inner_->matched_count(); }
+  const std::string& topic() const override { return inner_->topic(); }
+
+  ImpairmentCounters counters() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ImpairmentCounters c = model_.counters();
+    if (!enabled_) c.offered = c.delivered = c.scheduled = passed_.load();
+    return c;
+  }
+  ReleaseStats release_stats() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ReleaseStats s = stats_;
+    if (!enabled_) s.publish_failed = failed_.load();
+    return s;
+  }
+  std::size_t in_flight() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return model_.in_flight();
+  }
+
+ private:
+  void run() {
+#ifdef __linux__
+    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // best effort; lateness is measured anyway
+#endif
+    using Clock = std::chrono::steady_clock;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_) {
+      const auto next = model_.next_release_ns();
+      if (!next) {
+        wake_.wait(lock);
+        continue;
+      }
+      const TimeNs now = monotonic_now_ns();
+      if (*next > now) {
+        // Spurious, early (earlier sample) or stop wakes all re-evaluate from the top.
+        wake_.wait_until(lock, Clock::time_point(std::chrono::nanoseconds(*next)));
+        continue;
+      }
+      T sample;
+      ReleaseInfo info;
+      while (!stop_ && model_.pop_due(now, sample, &info)) {
+        lock.unlock();  // the wrapped publish may take a while; never hold the link lock
+        const TimeNs published_ns = monotonic_now_ns();
+        const bool ok = inner_->publish(sample);
+        if (observer_) observer_(info, published_ns);
+        lock.lock();
+        const double late_s = (published_ns - info.release_ns) * 1e-9;
+        ++stats_.released;
+        if (!ok) ++stats_.publish_failed;
+        stats_.lateness_sum_s += late_s;
+        if (late_s > stats_.lateness_max_s) stats_.lateness_max_s = late_s;
+      }
+    }
+  }
+
+  std::unique_ptr<transport::Publisher<T>> inner_;
+  mutable std::mutex mutex_;  // guards model_, stats_, stop_
+  std::condition_variable wake_;
+  ImpairmentModel<T> model_;
+  ReleaseStats stats_;
+  ReleaseObserver observer_;
+  const bool enabled_;
+  bool stop_ = false;
+  std::atomic<std::uint64_t> passed_{0};  // disabled pass-through counters
+  std::atomic<std::uint64_t> failed_{0};
+  std::thread release_thread_;
+};
+
+// Wraps `inner` (shorthand that deduces T).
+template <class T>
+std::unique_ptr<ImpairedPublisher<T>> impair(std::unique_ptr<transport::Publisher<T>> inner,
+                                             const ImpairmentConfig& config) {
+  return std::make_unique<ImpairedPublisher<T>>(std::move(inner), config);
+}
+
+}  // namespace teleop::link
