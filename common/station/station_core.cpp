@@ -1,0 +1,133 @@
+#include "station/station_core.hpp"
+
+#include <cmath>
+
+namespace teleop::station {
+namespace {
+
+bool finite_pose(const SE3& X) { return X.R.allFinite() && X.p.allFinite(); }
+
+SE3 pose_of(const msgs::VehicleState& vs) {
+  SE3 X;
+  X.p = math::Vec3(vs.p_W_S[0], vs.p_W_S[1], vs.p_W_S[2]);
+  X.R = math::quat_from_wxyz(vs.q_W_S).normalized().toRotationMatrix();
+  return X;
+}
+
+std::int64_t to_ns(double t) { return static_cast<std::int64_t>(std::llround(t * 1e9)); }
+
+}  // namespace
+
+StationCore::StationCore(const StationParams& params) : params_(params) {}
+
+void StationCore::arm(const msgs::VehicleState& vs) {
+  state_.armed = true;
+  state_.arm_pending = false;
+  state_.vehicle_confirmed = false;
+  state_.anchor_id = (vs.anchor_id > state_.anchor_id ? vs.anchor_id : state_.anchor_id) + 1;
+  state_.ref = control::ReferenceState{};
+  state_.ref.X_WSref = pose_of(vs);
+}
+
+double StationCore::watchdog_gain(double age) const {
+  if (age <= params_.feedback_ramp_start) return 1.0;
+  if (age >= params_.feedback_timeout) return 0.0;
+  return (params_.feedback_timeout - age) /
+         (params_.feedback_timeout - params_.feedback_ramp_start);
+}
+
+const StationOutput& StationCore::step(const StationInput& in) {
+  StationOutput& out = state_.out;
+  out.status = StationStatus::kOk;
+  const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
+  const bool input_ok = std::isfinite(in.t) && finite_pose(in.X_MH) &&
+                        (!state_.has_last_t || dt > 0.0);
+
+  // Operator commands and the vehicle's view of the session.
+  if (in.command == OperatorCommand::kDisarm) {
+    state_.armed = false;
+    state_.arm_pending = false;
+  } else if (in.command == OperatorCommand::kArm && !state_.armed) {
+    state_.arm_pending = true;
+  }
+  if (state_.arm_pending) {
+    if (in.vehicle_state != nullptr) {
+      arm(*in.vehicle_state);
+    } else {
+      out.status = StationStatus::kWaitingForVehicleState;
+    }
+  }
+  if (state_.armed && in.vehicle_state != nullptr) {
+    const msgs::VehicleState& vs = *in.vehicle_state;
+    if (vs.mode == msgs::Mode::kTrack && vs.anchor_id == state_.anchor_id) {
+      state_.vehicle_confirmed = true;
+    } else if (state_.vehicle_confirmed && vs.mode == msgs::Mode::kHold) {
+      state_.armed = false;
+      out.status = StationStatus::kVehicleHeld;
+    }
+  }
+
+  // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
+  if (state_.armed && input_ok && dt > 0.0) {
+    const Twist command = control::rate_control_command(params_.rate, in.X_MH);
+    state_.ref = control::step_reference(params_.rate, state_.ref, command, dt);
+  } else if (!state_.armed) {
+    state_.ref.v_ref_S.setZero();
+    state_.ref.w_ref_S.setZero();
+  }
+  if (input_ok) {
+    state_.last_t = in.t;
+    state_.has_last_t = true;
+  }
+
+  msgs::Reference& r = out.reference;
+  r.header.vehicle_id = params_.vehicle_id;
+  r.header.sequence_number = ++state_.sequence;
+  r.header.stamp_ns = to_ns(in.t);
+  for (int i = 0; i < 3; ++i) {
+    r.p_ref_W[i] = state_.ref.X_WSref.p[i];
+    r.v_ref_S[i] = state_.ref.v_ref_S[i];
+    r.w_ref_S[i] = state_.ref.w_ref_S[i];
+  }
+  math::quat_to_wxyz(math::Quat(state_.ref.X_WSref.R).normalized(), r.q_W_Sref);
+  r.mode = state_.armed ? msgs::Mode::kTrack : msgs::Mode::kHold;
+  r.anchor_id = state_.anchor_id;
+  out.mode = r.mode;
+
+  // Feedback with its watchdog.
+  Wrench wrench_ext = Wrench::Zero();
+  out.feedback_age = -1.0;
+  out.round_trip = -1.0;
+  out.feedback_gain = 0.0;
+  if (in.feedback != nullptr) {
+    out.feedback_age = in.t - in.feedback_received_t;
+    out.feedback_gain = watchdog_gain(out.feedback_age);
+    for (int i = 0; i < 6; ++i) wrench_ext[i] = in.feedback->wrench_ext_S[i];
+    if (in.feedback->echo_sequence != 0) {
+      out.round_trip = in.feedback_received_t - 1e-9 * static_cast<double>(
+                                                        in.feedback->echo_stamp_ns +
+                                                        in.feedback->echo_held_ns);
+    }
+  }
+  if (!wrench_ext.allFinite()) {
+    wrench_ext.setZero();
+    out.feedback_gain = 0.0;
+  }
+  if (out.status == StationStatus::kOk) {
+    if (out.feedback_gain <= 0.0) {
+      out.status = StationStatus::kFeedbackLost;
+    } else if (out.feedback_gain < 1.0) {
+      out.status = StationStatus::kFeedbackStale;
+    }
+  }
+  if (input_ok) {
+    out.fb = control::feedback_wrench(params_.feedback, in.X_MH, wrench_ext, out.feedback_gain);
+  } else {
+    out.fb = control::FeedbackWrenches{};
+    out.status = StationStatus::kInvalidInput;
+  }
+  out.tau_fb_M = out.fb.total_M;
+  return out;
+}
+
+}  // namespace teleop::station

@@ -1,0 +1,106 @@
+#pragma once
+// The station's teleoperation logic as one pure, allocation-free step: handle pose -> SE(3)
+// rate-control reference (eq. 8-9), and vehicle feedback -> wrench rendered on the handle
+// (eq. 10-12), with arming/anchoring and a feedback watchdog. No I/O, threads or heap: the
+// same object runs under the real-time runner (DDS) and the lockstep runner (virtual time).
+//
+// Arming: an arm request is latched until a VehicleState is available; arming anchors
+// X_WSref at the vehicle's reported pose (no jump) with a fresh anchor_id (greater than any
+// the vehicle reported, so a restarted station never reuses an anchor the vehicle holds as
+// stale). Once the vehicle has confirmed tracking our anchor, a VehicleState in hold means
+// it stopped on its own (e.g. its reference watchdog): the station disarms and must be
+// re-armed, which re-anchors at the then current vehicle pose.
+//
+// Feedback watchdog (station clock, age = t - time the last valid Feedback was received):
+//   age <= feedback_ramp_start           gain 1
+//   ramp_start < age < feedback_timeout  gain falls linearly
+//   age >= feedback_timeout              gain 0 (status kFeedbackLost)
+// Defaults: the ramp starts once feedback is older than one period (1 ms) plus 1 ms of
+// jitter allowance, and the interaction wrench is zero 100 ms after the last feedback.
+
+#include <cstdint>
+
+#include "control/feedback.hpp"
+#include "control/reference.hpp"
+#include "msgs/messages.hpp"
+
+namespace teleop::station {
+
+using math::SE3;
+using math::Twist;
+using math::Wrench;
+
+struct StationParams {
+  std::uint32_t vehicle_id = 1;
+  control::RateControlParams rate;
+  control::FeedbackParams feedback;
+  double feedback_ramp_start = 0.002;  // [s] age at which the interaction part starts fading
+  double feedback_timeout = 0.1;       // [s] age at which it is zero
+};
+
+enum class OperatorCommand : std::uint8_t { kNone = 0, kArm, kDisarm };
+
+enum class StationStatus : std::uint8_t {
+  kOk = 0,
+  kWaitingForVehicleState,  // armed requested, no VehicleState yet
+  kFeedbackStale,           // interaction wrench being ramped down
+  kFeedbackLost,            // interaction wrench zero (or never received)
+  kVehicleHeld,             // vehicle dropped to hold while armed: disarmed, re-arm needed
+  kInvalidInput,            // non-finite handle pose or dt <= 0: reference frozen, feedback zero
+};
+
+struct StationInput {
+  double t = 0.0;         // station steady clock [s]
+  SE3 X_MH;               // handle pose in its idle frame M [m]
+  Twist V_H = Twist::Zero();    // handle twist in H [m/s; rad/s]
+  Wrench tau_H = Wrench::Zero();  // human wrench on the handle in H [N; N m], telemetry only
+  const msgs::Feedback* feedback = nullptr;  // latest valid Feedback, or none
+  double feedback_received_t = 0.0;          // station clock when it was received [s]
+  const msgs::VehicleState* vehicle_state = nullptr;  // latest valid VehicleState, or none
+  OperatorCommand command = OperatorCommand::kNone;
+};
+
+struct StationOutput {
+  msgs::Reference reference;       // to publish this cycle
+  control::FeedbackWrenches fb;    // parts and clamped total, in M [N; N m]
+  Wrench tau_fb_M = Wrench::Zero();  // = fb.total_M, what the handle must render [N; N m]
+  double feedback_gain = 0.0;      // watchdog gain applied to the interaction part [-]
+  double feedback_age = -1.0;      // [s], -1 when no feedback yet
+  double round_trip = -1.0;        // reference stamp -> feedback receipt minus vehicle hold [s]
+  msgs::Mode mode = msgs::Mode::kHold;
+  StationStatus status = StationStatus::kOk;
+};
+
+class StationCore {
+ public:
+  explicit StationCore(const StationParams& params = StationParams{});
+
+  // One cycle. Never throws, never allocates.
+  const StationOutput& step(const StationInput& in);
+
+  const StationParams& params() const { return params_; }
+  bool armed() const { return state_.armed; }
+  std::uint32_t anchor_id() const { return state_.anchor_id; }
+  const control::ReferenceState& reference_state() const { return state_.ref; }
+
+ private:
+  struct State {
+    bool armed = false;
+    bool arm_pending = false;
+    bool vehicle_confirmed = false;  // vehicle reported track with our anchor
+    std::uint32_t anchor_id = 0;
+    std::uint64_t sequence = 0;
+    double last_t = 0.0;
+    bool has_last_t = false;
+    control::ReferenceState ref;
+    StationOutput out;
+  };
+
+  void arm(const msgs::VehicleState& vs);
+  double watchdog_gain(double age) const;
+
+  StationParams params_;
+  State state_;
+};
+
+}  // namespace teleop::station

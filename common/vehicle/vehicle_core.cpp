@@ -1,0 +1,125 @@
+#include "vehicle/vehicle_core.hpp"
+
+#include <cmath>
+
+namespace teleop::vehicle {
+namespace {
+
+std::int64_t to_ns(double t) { return static_cast<std::int64_t>(std::llround(t * 1e9)); }
+
+bool finite_state(const MeasuredState& s) {
+  return s.X_WS.R.allFinite() && s.X_WS.p.allFinite() && s.v_W.allFinite() && s.w_S.allFinite();
+}
+
+}  // namespace
+
+VehicleCore::VehicleCore(const VehicleParams& params) : params_(params) {}
+
+void VehicleCore::enter_hold(const SE3& X_WS) {
+  state_.mode = msgs::Mode::kHold;
+  state_.X_WS_hold = X_WS;
+  state_.hold_pose_valid = true;
+}
+
+const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
+  VehicleOutput& out = state_.out;
+  out.status = VehicleStatus::kOk;
+
+  const bool measurement_ok = finite_state(in.state) && std::isfinite(in.t);
+  if (measurement_ok) state_.last_good = in.state;
+  const MeasuredState& x = state_.last_good;
+  Wrench wrench_ext = in.wrench_ext_S;
+  if (!wrench_ext.allFinite()) wrench_ext.setZero();
+  if (!state_.hold_pose_valid) enter_hold(x.X_WS);
+
+  // Mode transitions from the reference and the watchdog.
+  const msgs::Reference* ref = in.reference;
+  const double ref_age = ref != nullptr ? in.t - in.reference_received_t : 0.0;
+  if (state_.mode == msgs::Mode::kTrack) {
+    if (ref == nullptr || ref_age > params_.reference_timeout) {
+      ++state_.reference_timeouts;
+      enter_hold(x.X_WS);
+      out.status = VehicleStatus::kReferenceTimeout;
+    } else if (ref->mode == msgs::Mode::kHold) {
+      enter_hold(x.X_WS);
+    } else if (ref->anchor_id != state_.anchor_id) {
+      state_.anchor_id = ref->anchor_id;  // re-armed while tracking: follow the new anchor
+    }
+  } else if (ref != nullptr && ref->mode == msgs::Mode::kTrack &&
+             ref_age <= params_.reference_timeout) {
+    if (ref->anchor_id != state_.anchor_id && ref->anchor_id != 0) {
+      state_.mode = msgs::Mode::kTrack;
+      state_.anchor_id = ref->anchor_id;
+    } else {
+      out.status = VehicleStatus::kStaleAnchorIgnored;
+    }
+  }
+
+  // Reference for this step.
+  if (state_.mode == msgs::Mode::kTrack) {
+    SE3 X_ref;
+    X_ref.p = Vec3(ref->p_ref_W[0], ref->p_ref_W[1], ref->p_ref_W[2]);
+    X_ref.R = math::quat_from_wxyz(ref->q_W_Sref).normalized().toRotationMatrix();
+    const Vec3 v_ref_S(ref->v_ref_S[0], ref->v_ref_S[1], ref->v_ref_S[2]);
+    const Vec3 w_ref_S(ref->w_ref_S[0], ref->w_ref_S[1], ref->w_ref_S[2]);
+    if (params_.extrapolate_reference && ref_age > 0.0) {
+      math::Twist xi;
+      xi << v_ref_S, w_ref_S;
+      X_ref = math::integrate_body(X_ref, xi, ref_age);
+    }
+    out.X_WSref = X_ref;
+    out.v_ref_W = X_ref.R * v_ref_S;
+    out.w_ref_S = w_ref_S;
+  } else {
+    out.X_WSref = state_.X_WS_hold;
+    out.v_ref_W.setZero();
+    out.w_ref_S.setZero();
+  }
+
+  out.error = control::tracking_error<double>(x.X_WS.R, x.X_WS.p, x.v_W, x.w_S, out.X_WSref.R,
+                                              out.X_WSref.p, out.v_ref_W, out.w_ref_S);
+  const control::ImpedanceOutput u =
+      control::impedance_control(params_.impedance, out.error, x.X_WS.R, x.w_S, wrench_ext);
+  out.u_S = u.u_S;
+  if (u.saturated && out.status == VehicleStatus::kOk) out.status = VehicleStatus::kSaturated;
+  if (!measurement_ok) out.status = VehicleStatus::kInvalidInput;
+  out.mode = state_.mode;
+
+  const std::int64_t stamp = to_ns(in.t);
+  msgs::Feedback& fb = out.feedback;
+  fb.header.vehicle_id = params_.vehicle_id;
+  fb.header.sequence_number = ++state_.feedback_sequence;
+  fb.header.stamp_ns = stamp;
+  for (int i = 0; i < 6; ++i) fb.wrench_ext_S[i] = wrench_ext[i];
+  fb.in_contact = in.in_contact;
+  if (ref != nullptr) {
+    fb.echo_sequence = ref->header.sequence_number;
+    fb.echo_stamp_ns = ref->header.stamp_ns;
+    fb.echo_held_ns = stamp - to_ns(in.reference_received_t);
+  } else {
+    fb.echo_sequence = 0;
+    fb.echo_stamp_ns = 0;
+    fb.echo_held_ns = 0;
+  }
+
+  msgs::VehicleState& vs = out.vehicle_state;
+  vs.header.vehicle_id = params_.vehicle_id;
+  vs.header.sequence_number = ++state_.state_sequence;
+  vs.header.stamp_ns = stamp;
+  for (int i = 0; i < 3; ++i) {
+    vs.p_W_S[i] = x.X_WS.p[i];
+    vs.v_W[i] = x.v_W[i];
+    vs.w_S[i] = x.w_S[i];
+  }
+  math::quat_to_wxyz(math::Quat(x.X_WS.R).normalized(), vs.q_W_S);
+  for (int i = 0; i < 6; ++i) vs.wrench_ext_S[i] = wrench_ext[i];
+  vs.mode = state_.mode;
+  vs.anchor_id = state_.anchor_id;
+  vs.references_valid = state_.references_valid;
+  vs.references_rejected = state_.references_rejected;
+  vs.reference_timeouts = state_.reference_timeouts;
+  vs.deadline_missed = state_.deadline_missed;
+  return out;
+}
+
+}  // namespace teleop::vehicle
