@@ -25,12 +25,18 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <utility>
 
 #ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #endif
+#include <cstdio>
+#include <cstring>
 
 #include "link/impairment_model.hpp"
 #include "transport/transport.hpp"
@@ -53,6 +59,14 @@ struct ReleaseStats {
   double mean_lateness_s() const { return released ? lateness_sum_s / released : 0.0; }
 };
 
+// How the release thread runs. The lateness floor is the machine's wake-up latency; under
+// load only a real-time priority keeps the tail short (measured in the benchmark).
+struct ReleaseThreadOptions {
+  // > 0: SCHED_FIFO at this priority (1..99). If not permitted, a warning is printed to stderr
+  // and the thread keeps the normal policy (services treat priorities the same way).
+  int sched_fifo_priority = 0;
+};
+
 template <class T>
 class ImpairedPublisher final : public transport::Publisher<T> {
  public:
@@ -62,11 +76,17 @@ class ImpairedPublisher final : public transport::Publisher<T> {
 
   // Throws std::invalid_argument for a bad config (naming the key), like every setup call.
   ImpairedPublisher(std::unique_ptr<transport::Publisher<T>> inner,
-                    const ImpairmentConfig& config, ReleaseObserver observer = {})
+                    const ImpairmentConfig& config, ReleaseThreadOptions options = {},
+                    ReleaseObserver observer = {})
       : inner_(std::move(inner)),
         model_(config, monotonic_now_ns()),
+        options_(options),
         observer_(std::move(observer)),
         enabled_(config.enabled) {
+    if (options_.sched_fifo_priority < 0 || options_.sched_fifo_priority > 99)
+      throw std::invalid_argument("link release thread: sched_fifo_priority = " +
+                                  std::to_string(options_.sched_fifo_priority) +
+                                  " must be in [0, 99]");
     if (enabled_) release_thread_ = std::thread([this] { run(); });
   }
 
@@ -127,6 +147,14 @@ class ImpairedPublisher final : public transport::Publisher<T> {
   void run() {
 #ifdef __linux__
     prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // best effort; lateness is measured anyway
+    if (options_.sched_fifo_priority > 0) {
+      sched_param param{};
+      param.sched_priority = options_.sched_fifo_priority;
+      const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+      if (err != 0)
+        std::fprintf(stderr, "link: release thread of '%s' keeps normal priority (SCHED_FIFO %d: %s)\n",
+                     inner_->topic().c_str(), options_.sched_fifo_priority, std::strerror(err));
+    }
 #endif
     using Clock = std::chrono::steady_clock;
     std::unique_lock<std::mutex> lock(mutex_);
@@ -164,6 +192,7 @@ class ImpairedPublisher final : public transport::Publisher<T> {
   std::condition_variable wake_;
   ImpairmentModel<T> model_;
   ReleaseStats stats_;
+  const ReleaseThreadOptions options_;
   ReleaseObserver observer_;
   const bool enabled_;
   bool stop_ = false;
@@ -175,8 +204,9 @@ class ImpairedPublisher final : public transport::Publisher<T> {
 // Wraps `inner` (shorthand that deduces T).
 template <class T>
 std::unique_ptr<ImpairedPublisher<T>> impair(std::unique_ptr<transport::Publisher<T>> inner,
-                                             const ImpairmentConfig& config) {
-  return std::make_unique<ImpairedPublisher<T>>(std::move(inner), config);
+                                             const ImpairmentConfig& config,
+                                             ReleaseThreadOptions options = {}) {
+  return std::make_unique<ImpairedPublisher<T>>(std::move(inner), config, options);
 }
 
 }  // namespace teleop::link

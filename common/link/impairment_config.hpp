@@ -43,8 +43,10 @@ struct LossConfig {
   double loss_in_bad = 1.0;
 };
 
-// The link is down in [start_s, start_s + duration_s) after the layer's start: every sample
-// offered in that window is dropped (counted as dropped_outage, not as loss).
+// The link is down in [start_s, start_s + duration_s) after the layer's start (the t_start_ns
+// given to ImpairmentModel; the decorators' construction time): every sample offered in that
+// window is dropped (counted as dropped_outage, not as loss; the Gilbert-Elliott chain is not
+// stepped for them).
 struct Outage {
   double start_s = 0.0;     // [s] from the layer's start
   double duration_s = 0.0;  // [s], > 0
@@ -65,6 +67,8 @@ struct ImpairmentConfig {
   // Samples held at once; beyond it a sample is dropped (dropped_overflow) rather than grow
   // without bound when the consumer stops popping.
   std::uint32_t max_in_flight = 100000;
+  // Same seed, same decisions for the same offer sequence. Give each direction its own seed:
+  // two directions with equal seeds and equal settings drop exactly the same sample indices.
   std::uint64_t seed = 1;
 };
 

@@ -4,6 +4,10 @@
 // sample reached the subscriber's data handler. Also times the pure model per sample.
 //
 //   link_release_lateness_bench [--seconds 10] [--delay-ms 20] [--jitter-ms 0] [--rate-hz 1000]
+//                               [--fifo 0]   (SCHED_FIFO priority of producer and release thread)
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -76,6 +80,7 @@ int main(int argc, char** argv) {
   const double delay_ms = arg(argc, argv, "--delay-ms", 20.0);
   const double jitter_ms = arg(argc, argv, "--jitter-ms", 0.0);
   const double rate_hz = arg(argc, argv, "--rate-hz", 1000.0);
+  const int fifo = static_cast<int>(arg(argc, argv, "--fifo", 0));
   const auto n = static_cast<std::size_t>(seconds * rate_hz);
   const TimeNs period_ns = static_cast<TimeNs>(1e9 / rate_hz);
 
@@ -118,9 +123,18 @@ int main(int argc, char** argv) {
   {
     link::ImpairedPublisher<msgs::Reference> pub(
         participant->create_publisher<msgs::Reference>("bench", transport::high_rate_qos()), c,
-        observer);
-    std::printf("1 kHz-style run: %zu samples at %.0f Hz, delay %.1f ms, uniform jitter %.1f ms\n",
-                n, rate_hz, delay_ms, jitter_ms);
+        link::ReleaseThreadOptions{fifo}, observer);
+    std::printf("run: %zu samples at %.0f Hz, delay %.1f ms, uniform jitter %.1f ms, "
+                "SCHED_FIFO %d\n", n, rate_hz, delay_ms, jitter_ms, fifo);
+    // Same 1 ns slack as the release thread, so the producer's own tick lateness is the
+    // machine's clock_nanosleep floor to compare the release lateness with.
+    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+    if (fifo > 0) {
+      sched_param param{};
+      param.sched_priority = fifo;
+      if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0)
+        std::fprintf(stderr, "producer: SCHED_FIFO not permitted\n");
+    }
     timespec next;
     clock_gettime(CLOCK_MONOTONIC, &next);
     TimeNs next_ns = next.tv_sec * 1000000000LL + next.tv_nsec;
@@ -151,7 +165,7 @@ int main(int argc, char** argv) {
     release_late_us.push_back((published_ns[k] - release_ns[k]) * 1e-3);
     if (arrived_ns[k] != 0) e2e_late_us.push_back((arrived_ns[k] - release_ns[k]) * 1e-3);
   }
-  print_percentiles("producer tick lateness (context)", tick_late_us);
+  print_percentiles("producer clock_nanosleep lateness", tick_late_us);
   print_percentiles("release lateness (publish call)", release_late_us);
   print_percentiles("end-to-end lateness (sub handler)", e2e_late_us);
   return 0;

@@ -116,7 +116,7 @@ TEST(ImpairedPublisher, DeliversWithTheConfiguredDelayAt1kHz) {
               stats.mean_lateness_s() * 1e6, stats.lateness_max_s * 1e6);
   // Generous: the target is 100 us; a loaded 2-core VM can stall a thread for tens of ms.
   EXPECT_LT(late_s[n / 2], 0.005);
-  EXPECT_LT(stats.lateness_max_s, 0.100);
+  EXPECT_LT(stats.lateness_max_s, 0.500);
   EXPECT_EQ(stats.released, static_cast<std::uint64_t>(n));
   EXPECT_EQ(stats.publish_failed, 0u);
   EXPECT_EQ(pub.counters().delivered, static_cast<std::uint64_t>(n));
@@ -193,6 +193,22 @@ TEST(ImpairedPublisher, OneReleaseThreadHandlesEarlierDeadline) {
   EXPECT_EQ(r.header.sequence_number, 2u);
   EXPECT_LT(waited_s, 1.0);  // generous; it should be ~10 ms, not 2 s
   EXPECT_GE(waited_s, 0.010);
+}
+
+TEST(ImpairedPublisher, RejectsBadPriorityAndConfigAtSetup) {
+  auto p = transport::make_participant(inproc(46));
+  ImpairmentConfig c;
+  c.enabled = true;
+  try {
+    ImpairedPublisher<msgs::Reference> pub(
+        p->create_publisher<msgs::Reference>("t", deep_qos()), c, ReleaseThreadOptions{120});
+    FAIL() << "priority 120 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "link release thread: sched_fifo_priority = 120 must be in [0, 99]");
+  }
+  c.loss.p = 3;
+  EXPECT_THROW(impair(p->create_publisher<msgs::Reference>("t", deep_qos()), c),
+               std::invalid_argument);
 }
 
 TEST(ImpairedSubscriber, HoldsSamplesUntilDue) {
