@@ -1,3 +1,4 @@
+add_subdirectory(common)
 foreach(service station vehicle log identify linkcheck)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${service}/CMakeLists.txt)
     add_subdirectory(${service})

@@ -1,0 +1,67 @@
+#include "devices/simulated_haptic_device.hpp"
+
+#include <algorithm>
+
+namespace teleop::devices {
+
+SimulatedHapticDevice::SimulatedHapticDevice(SimulatedHapticConfig config, sim::Scenario scenario)
+    : config_(config),
+      operator_(config.human, std::move(scenario)),
+      arm_(config.admittance, config.human) {}
+
+double SimulatedHapticDevice::scenario_time(double t) const {
+  return scenario_start_t_ ? t - *scenario_start_t_ : -1.0;
+}
+
+bool SimulatedHapticDevice::scenario_done(double t) const {
+  return scenario_start_t_ && scenario_time(t) >= sim::total_duration_s(operator_.scenario());
+}
+
+HandleReading SimulatedHapticDevice::read(double t) {
+  const double ts = scenario_time(t);
+  // Before the scenario starts the operator rests a hand on the handle without intent.
+  if (ts >= 0) {
+    arm_.set_grasped(operator_.grasping(ts));
+    tau_act_ = operator_.active_wrench_H(ts, arm_.state());
+  } else {
+    tau_act_.setZero();
+  }
+  HandleReading r;
+  r.X_MH = arm_.state().X_MH;
+  r.V_H = arm_.state().V_H;
+  r.tau_H = arm_.state().tau_H;
+  r.tau_H_act = tau_act_;
+  return r;
+}
+
+void SimulatedHapticDevice::write(double t, const Wrench& tau_fb_M) {
+  const double dt = has_last_write_ ? t - last_write_t_ : 0.0;
+  last_write_t_ = t;
+  has_last_write_ = true;
+  // A late cycle integrates over the real elapsed time, in 1 ms sub-steps for stability.
+  double left = std::min(dt, 0.1);
+  while (left > 1e-9) {
+    const double h = std::min(left, 0.001);
+    arm_.step(h, tau_act_, tau_fb_M);
+    left -= h;
+  }
+}
+
+DeviceButton SimulatedHapticDevice::button(double t) {
+  if (!config_.auto_arm || armed_ || scenario_done(t)) return DeviceButton::kNone;
+  if (t - last_arm_press_t_ < config_.arm_retry_s) return DeviceButton::kNone;
+  last_arm_press_t_ = t;
+  return DeviceButton::kArm;
+}
+
+int SimulatedHapticDevice::intended_axis(double t) const {
+  const double ts = scenario_time(t);
+  return ts >= 0 ? sim::intended_axis(operator_.scenario(), ts) : -1;
+}
+
+void SimulatedHapticDevice::notify_armed(double t, bool armed) {
+  armed_ = armed;
+  if (armed && !scenario_start_t_) scenario_start_t_ = t;
+}
+
+}  // namespace teleop::devices

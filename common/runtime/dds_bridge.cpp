@@ -1,0 +1,56 @@
+#include "runtime/dds_bridge.hpp"
+
+#include <time.h>
+
+#include <cerrno>
+
+namespace teleop::runtime {
+
+void EventCounters::count(const transport::Event& e) {
+  using transport::EventKind;
+  switch (e.kind) {
+    case EventKind::kDeadlineMissed: deadline_missed.fetch_add(1, std::memory_order_relaxed); break;
+    case EventKind::kLivelinessChanged:
+    case EventKind::kLivelinessLost: liveliness_changed.fetch_add(1, std::memory_order_relaxed); break;
+    case EventKind::kIncompatibleQos: incompatible_qos.fetch_add(1, std::memory_order_relaxed); break;
+    case EventKind::kSampleLost:
+      sample_lost.fetch_add(static_cast<std::uint64_t>(std::max(1, e.total_count_change)),
+                            std::memory_order_relaxed);
+      break;
+    case EventKind::kSampleRejected: sample_rejected.fetch_add(1, std::memory_order_relaxed); break;
+    case EventKind::kPublicationMatched:
+    case EventKind::kSubscriptionMatched: matched.store(e.current_count, std::memory_order_relaxed); break;
+    case EventKind::kDataAvailable: break;
+  }
+}
+
+bool Doorbell::wait(std::int64_t timeout_ns) {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);  // sem_timedwait takes CLOCK_REALTIME
+  const std::int64_t t = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec + timeout_ns;
+  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000LL);
+  ts.tv_nsec = static_cast<long>(t % 1'000'000'000LL);
+  while (sem_timedwait(&sem_, &ts) != 0) {
+    if (errno != EINTR) return false;
+  }
+  return true;
+}
+
+void PublisherThread::start() {
+  stop_ = false;
+  thread_ = std::thread([this] {
+    while (!stop_.load(std::memory_order_relaxed)) {
+      bell_.wait(10'000'000);
+      for (auto* box : boxes_) box->flush();
+    }
+    for (auto* box : boxes_) box->flush();  // last values out before the entities go
+  });
+}
+
+void PublisherThread::stop() {
+  stop_ = true;
+  bell_.ring();
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace teleop::runtime

@@ -1,0 +1,200 @@
+#pragma once
+// The boundary between DDS threads and the 1 kHz thread of a service.
+//
+//   Inbox<T>:  subscriber whose listener (vendor thread) takes every sample, validates it
+//              (safety::Validator) and queues the accepted ones with their receive time on
+//              this process's steady clock. Rejected samples never leave the listener: they
+//              are counted by verdict. The 1 kHz thread drains the queue each cycle.
+//   Outbox<T>: single-slot mailbox the 1 kHz thread fills (never blocks); the
+//              PublisherThread publishes the newest value. The 1 kHz thread never calls DDS.
+
+#include <semaphore.h>
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/realtime_loop.hpp"
+#include "runtime/spsc_queue.hpp"
+#include "runtime/triple_buffer.hpp"
+#include "safety/validation.hpp"
+#include "transport/transport.hpp"
+
+namespace teleop::runtime {
+
+template <class T>
+struct Received {
+  T sample;
+  std::int64_t received_ns = 0;  // steady clock of this process [ns]
+  std::uint64_t writer_id = 0;
+};
+
+// DDS events of one entity, readable from any thread.
+struct EventCounters {
+  std::atomic<std::uint64_t> deadline_missed{0};
+  std::atomic<std::uint64_t> liveliness_changed{0};
+  std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint64_t> sample_lost{0};
+  std::atomic<std::uint64_t> sample_rejected{0};  // by the vendor (e.g. malformed payload)
+  std::atomic<std::int32_t> matched{0};
+  void count(const transport::Event& e);
+};
+
+template <class T, class Limits>
+class Inbox {
+ public:
+  using Validator = safety::Validator<T, Limits>;
+
+  Inbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
+        std::uint32_t vehicle_id, const Limits& limits, std::size_t queue_capacity = 256)
+      : validator_(vehicle_id, limits), queue_(queue_capacity) {
+    subscriber_ = participant.create_subscriber<T>(topic, qos, [this](const transport::Event& e) {
+      events_.count(e);
+      if (e.kind == transport::EventKind::kDataAvailable) on_data();
+    });
+    ready_.store(true, std::memory_order_release);
+    on_data();  // anything that arrived before ready_
+  }
+  ~Inbox() {
+    ready_.store(false);
+    std::lock_guard<std::mutex> lock(take_mutex_);
+    subscriber_.reset();
+  }
+
+  // 1 kHz thread: calls f(const Received<T>&) for each accepted sample in arrival order.
+  template <class F>
+  std::size_t drain(F&& f) {
+    std::size_t n = 0;
+    Received<T> r;
+    while (queue_.pop(r)) {
+      f(r);
+      ++n;
+    }
+    return n;
+  }
+
+  // Any thread.
+  std::uint64_t accepted() const { return by_verdict_[0].load(std::memory_order_relaxed); }
+  std::uint64_t rejected() const {
+    std::uint64_t n = 0;
+    for (std::size_t i = 1; i < by_verdict_.size(); ++i) n += by_verdict_[i].load(std::memory_order_relaxed);
+    return n;
+  }
+  std::uint64_t rejected(safety::Verdict v) const {
+    return by_verdict_[static_cast<std::size_t>(v)].load(std::memory_order_relaxed);
+  }
+  std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }
+  const EventCounters& events() const { return events_; }
+  std::string summary() const {
+    std::string s;
+    for (std::size_t i = 0; i < by_verdict_.size(); ++i) {
+      s += (i ? " " : "") + std::string(safety::to_string(static_cast<safety::Verdict>(i))) + "=" +
+           std::to_string(by_verdict_[i].load());
+    }
+    return s + " queue_overflow=" + std::to_string(overflow());
+  }
+
+ private:
+  void on_data() {
+    if (!ready_.load(std::memory_order_acquire)) return;
+    std::lock_guard<std::mutex> lock(take_mutex_);  // one taker, even if two vendor threads call
+    if (!subscriber_) return;
+    Received<T> r;
+    transport::SampleInfo info;
+    while (subscriber_->take(r.sample, &info)) {
+      const safety::Verdict v = validator_.validate(r.sample, info.writer_id);
+      by_verdict_[static_cast<std::size_t>(v)].fetch_add(1, std::memory_order_relaxed);
+      if (v != safety::Verdict::kAccepted) continue;
+      r.received_ns = monotonic_ns();
+      r.writer_id = info.writer_id;
+      if (!queue_.push(r)) overflow_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+
+  Validator validator_;  // listener thread only
+  SpscQueue<Received<T>> queue_;
+  std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(safety::Verdict::kCount)> by_verdict_{};
+  std::atomic<std::uint64_t> overflow_{0};
+  EventCounters events_;
+  std::atomic<bool> ready_{false};
+  std::mutex take_mutex_;
+  std::unique_ptr<transport::Subscriber<T>> subscriber_;
+};
+
+// Wakes the publisher thread; sem_post never blocks.
+class Doorbell {
+ public:
+  Doorbell() { sem_init(&sem_, 0, 0); }
+  ~Doorbell() { sem_destroy(&sem_); }
+  void ring() { sem_post(&sem_); }
+  // Waits up to timeout_ns; true if rung.
+  bool wait(std::int64_t timeout_ns);
+
+ private:
+  sem_t sem_;
+};
+
+class OutboxBase {
+ public:
+  virtual ~OutboxBase() = default;
+  virtual void flush() = 0;  // publisher thread
+};
+
+template <class T>
+class Outbox final : public OutboxBase {
+ public:
+  Outbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
+         Doorbell& bell)
+      : bell_(bell) {
+    publisher_ = participant.create_publisher<T>(topic, qos,
+                                                 [this](const transport::Event& e) { events_.count(e); });
+  }
+  // 1 kHz thread.
+  void offer(const T& sample) {
+    slot_.write(sample);
+    bell_.ring();
+  }
+  void flush() override {
+    T sample;
+    if (slot_.read(sample)) {
+      if (publisher_->publish(sample)) published_.fetch_add(1, std::memory_order_relaxed);
+      else failed_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
+  std::uint64_t offered() const { return slot_.writes(); }
+  std::uint64_t failed() const { return failed_.load(std::memory_order_relaxed); }
+  const EventCounters& events() const { return events_; }
+  std::int32_t matched() const { return publisher_->matched_count(); }
+
+ private:
+  Doorbell& bell_;
+  TripleBuffer<T> slot_;
+  std::unique_ptr<transport::Publisher<T>> publisher_;
+  EventCounters events_;
+  std::atomic<std::uint64_t> published_{0};
+  std::atomic<std::uint64_t> failed_{0};
+};
+
+// Drains every outbox when rung (and at least every 10 ms).
+class PublisherThread {
+ public:
+  explicit PublisherThread(Doorbell& bell) : bell_(bell) {}
+  ~PublisherThread() { stop(); }
+  void add(OutboxBase& box) { boxes_.push_back(&box); }
+  void start();
+  void stop();
+
+ private:
+  Doorbell& bell_;
+  std::vector<OutboxBase*> boxes_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace teleop::runtime

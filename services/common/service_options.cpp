@@ -1,0 +1,124 @@
+#include "service_options.hpp"
+
+#include <signal.h>
+
+#include <stdexcept>
+
+namespace teleop::service {
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+void install_stop_handler() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool stop_requested() { return g_stop.load(); }
+
+CommandLine parse_command_line(int argc, char** argv) {
+  CommandLine c;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument("option " + k + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&](const std::string& v) -> double {
+      std::size_t used = 0;
+      double d = 0;
+      try {
+        d = std::stod(v, &used);
+      } catch (...) {
+        used = 0;
+      }
+      if (used != v.size() || v.empty()) throw std::invalid_argument(k + " '" + v + "' is not a number");
+      return d;
+    };
+    auto id = [&](const std::string& v) -> std::uint32_t {
+      const double d = number(v);
+      if (d < 0 || d > 4294967295.0 || d != static_cast<double>(static_cast<std::uint64_t>(d)))
+        throw std::invalid_argument(k + " '" + v + "' must be a non-negative integer");
+      return static_cast<std::uint32_t>(d);
+    };
+    if (k == "--help" || k == "-h") c.help = true;
+    else if (k == "--config") c.config_path = value();
+    else if (k == "--vendor") c.vendor = value();
+    else if (k == "--domain") c.domain = id(value());
+    else if (k == "--vehicle-id") c.vehicle_id = id(value());
+    else if (k == "--scenario") c.scenario = value();
+    else if (k == "--duration") {
+      const std::string v = value();
+      c.duration_s = number(v);
+      if (*c.duration_s < 0) throw std::invalid_argument("--duration '" + v + "' must be >= 0");
+    } else if (k == "--log") c.log = value();
+    else throw std::invalid_argument("unknown option '" + k + "' (see --help)");
+  }
+  if (!c.help && c.config_path.empty()) throw std::invalid_argument("--config FILE is required");
+  return c;
+}
+
+std::string usage(const std::string& program, const std::string& what) {
+  return "usage: " + program + " --config FILE [options]\n" + what +
+         "\n"
+         "options (override the config file):\n"
+         "  --config FILE      YAML config of this machine, e.g. deploy/config/" + program.substr(program.find('-') + 1) + ".yaml\n"
+         "  --vendor V         DDS vendor: fastdds | cyclonedds\n"
+         "  --domain N         DDS domain id (0..232)\n"
+         "  --vehicle-id N     which station/vehicle pair (topics teleop/v<N>/...)\n"
+         "  --scenario FILE    scenario script (deploy/scenarios/*.yaml)\n"
+         "  --duration S       stop after S seconds (0: when the scenario ends)\n"
+         "  --log FILE         record the session to this MCAP file\n"
+         "  --help             this text\n"
+         "exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure\n";
+}
+
+transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
+                               const transport::Qos& defaults) {
+  const auto qos = dds.optional_child("qos");
+  if (!qos) return defaults;
+  const auto s = qos->optional_child(stream);
+  return s ? config::load_qos(*s, defaults) : defaults;
+}
+
+CommonConfig load_common(const config::Map& root, const std::string& section,
+                         const CommandLine& cli) {
+  CommonConfig c;
+  const config::Map run = root.child(section);
+  c.run.vehicle_id = run.required<std::uint32_t>("vehicle_id");
+  c.run.duration_s = config::non_negative(run, "duration_s", run.get<double>("duration_s", 0.0));
+  c.run.scenario = run.get<std::string>("scenario", "");
+  c.run.log = run.get<std::string>("log", "");
+
+  const config::Map dds = root.child("dds");
+  if (cli.vendor) {
+    // Validate the override with the same rule and message as the file.
+    const auto m = config::Map::from_string("vendor: " + *cli.vendor, "--vendor");
+    config::one_of(m, "vendor", m.required<std::string>("vendor"), {"fastdds", "cyclonedds", "inproc"});
+  }
+  c.dds = config::load_participant(dds);
+  if (cli.vendor) c.dds.vendor = transport::vendor_from_string(*cli.vendor);
+  if (cli.domain) {
+    if (*cli.domain > 232) throw config::ConfigError("--domain " + std::to_string(*cli.domain) + " must be <= 232");
+    c.dds.domain_id = *cli.domain;
+  }
+  if (const auto rt = root.optional_child("realtime")) {
+    c.realtime.rate_hz = config::positive(*rt, "rate_hz", rt->get<double>("rate_hz", c.realtime.rate_hz));
+    c.realtime.fifo_priority =
+        config::in_range(*rt, "fifo_priority", rt->get<int>("fifo_priority", 0), 0, 99);
+    c.realtime.lock_memory = rt->get<bool>("lock_memory", false);
+    c.realtime.cpu = rt->get<int>("cpu", -1);
+    rt->check("cpu", c.realtime.cpu >= -1, c.realtime.cpu, "must be >= -1");
+  }
+  if (cli.vehicle_id) c.run.vehicle_id = *cli.vehicle_id;
+  if (cli.scenario) c.run.scenario = *cli.scenario;
+  if (cli.duration_s) c.run.duration_s = *cli.duration_s;
+  if (cli.log) c.run.log = *cli.log;
+  return c;
+}
+
+}  // namespace teleop::service

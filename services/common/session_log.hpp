@@ -1,0 +1,64 @@
+#pragma once
+// A service's recording: an optional log::Recorder (no path, or a path that cannot be
+// opened, means no recording -- control goes on and the status says so) and conversions
+// from Eigen poses/twists/wrenches to the recorded signal types. record* calls are
+// real-time safe (they only copy into the recorder's ring).
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "log/recorder.hpp"
+#include "log/signals.hpp"
+#include "math/lie.hpp"
+
+namespace teleop::service {
+
+class SessionLog {
+ public:
+  // Never throws: a recorder that cannot open is reported on stderr and in status().
+  explicit SessionLog(const std::string& path);
+  bool active() const { return recorder_ != nullptr; }
+  log::Recorder* recorder() { return recorder_.get(); }
+
+  template <class T>
+  log::ChannelId<T> channel(const std::string& topic, const log::mcap::Metadata& meta = {}) {
+    return recorder_ ? recorder_->add_channel<T>(topic, meta) : log::ChannelId<T>{};
+  }
+  template <class T>
+  void record(log::ChannelId<T> ch, const T& sample, std::int64_t log_ns, std::int64_t publish_ns) {
+    if (recorder_) recorder_->record(ch, sample, log_ns, publish_ns);
+  }
+  void pose(log::ChannelId<log::signals::Pose> ch, std::int64_t t_ns, const math::SE3& X) {
+    if (!recorder_) return;
+    log::signals::Pose p;
+    p.stamp_ns = t_ns;
+    for (int i = 0; i < 3; ++i) p.p[i] = X.p[i];
+    math::quat_to_wxyz(math::Quat(X.R).normalized(), p.q);
+    recorder_->record(ch, p, t_ns, t_ns);
+  }
+  void twist(log::ChannelId<log::signals::Twist> ch, std::int64_t t_ns, const math::Vec6& v) {
+    if (!recorder_) return;
+    log::signals::Twist s;
+    s.stamp_ns = t_ns;
+    for (int i = 0; i < 6; ++i) s.twist[i] = v[i];
+    recorder_->record(ch, s, t_ns, t_ns);
+  }
+  void wrench(log::ChannelId<log::signals::Wrench> ch, std::int64_t t_ns, const math::Vec6& w) {
+    if (!recorder_) return;
+    log::signals::Wrench s;
+    s.stamp_ns = t_ns;
+    for (int i = 0; i < 6; ++i) s.wrench[i] = w[i];
+    recorder_->record(ch, s, t_ns, t_ns);
+  }
+  // "recording to x.mcap: 123 samples, 0 dropped" / "not recording (...)"
+  std::string status() const;
+  void close();
+
+ private:
+  std::unique_ptr<log::Recorder> recorder_;
+  std::string path_;
+  std::string open_error_;
+};
+
+}  // namespace teleop::service

@@ -1,0 +1,37 @@
+#pragma once
+// deploy/config/station.yaml -> plain structs. Keys (all strict, see README):
+//   station:    vehicle_id, duration_s, scenario, log
+//   realtime:   rate_hz, fifo_priority, lock_memory, cpu
+//   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
+//   rate_control: v_max, w_max, v_ref_limit[3], w_ref_limit[3], a_ref_limit[3], alpha_ref_limit[3]
+//   feedback:   K_rec[6], r_ST[3], force_limit[3], torque_limit[3], recentering, interaction,
+//               ramp_start_s, timeout_s
+//   haptic:     backend (simulated), admittance.M[6], admittance.D[6],
+//               operator.model (paper_like | perfect), operator.seed, auto_arm
+//   validation: feedback.{force_abs_max_N, torque_abs_max_Nm},
+//               state.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
+
+#include "devices/simulated_haptic_device.hpp"
+#include "safety/validation.hpp"
+#include "service_options.hpp"
+#include "sim/scenario.hpp"
+#include "station/station_core.hpp"
+
+namespace teleop::service {
+
+struct StationConfig {
+  CommonConfig common;
+  transport::Qos reference_qos = transport::high_rate_qos();
+  transport::Qos feedback_qos = transport::high_rate_qos();
+  transport::Qos state_qos = transport::state_qos();
+  station::StationParams core;
+  devices::SimulatedHapticConfig haptic;
+  safety::FeedbackLimits feedback_limits;
+  safety::StateLimits state_limits;
+  sim::Scenario scenario;  // what the simulated operator does
+};
+
+// Throws config::ConfigError with the file, key, value and rule.
+StationConfig load_station_config(const CommandLine& cli);
+
+}  // namespace teleop::service
