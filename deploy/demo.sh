@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The main job: installs, builds, then runs the vehicle and the station as two separate
+# processes talking over DDS on loopback, through the paper's two scenarios (five trials of
+# the omnidirectional test; push-and-slide), stops both cleanly, prints a summary and writes
+# figures into one folder.
+#
+#   deploy/demo.sh [--vendor fastdds|cyclonedds] [--vehicle-vendor V] [--out DIR]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${TELEOP_BUILD_DIR:-$here/build}"
+out="$here/out/demo"
+station_vendor=fastdds
+vehicle_vendor=""
+domain=42
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --vendor) station_vendor="$2"; shift 2 ;;
+    --vehicle-vendor) vehicle_vendor="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+vehicle_vendor="${vehicle_vendor:-$station_vendor}"
+
+bash "$here/deploy/setup.sh"
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j "$(nproc)" --target teleop-station teleop-vehicle teleop-log
+command -v fastdds >/dev/null 2>&1 && fastdds shm clean >/dev/null 2>&1 || true
+
+rm -rf "$out"
+mkdir -p "$out"
+cd "$here"
+vehicle_pid=""
+cleanup() { [ -n "$vehicle_pid" ] && kill -TERM "$vehicle_pid" 2>/dev/null || true; }
+trap cleanup EXIT
+
+export_channels() {  # log dir channel...
+  local log="$1" dir="$2"; shift 2
+  mkdir -p "$dir"
+  for ch in "$@"; do
+    "$build/services/log/teleop-log" export "$log" --channel "$ch" --csv --out "$dir/${ch//\//_}.csv"
+  done
+}
+
+run_pair() {  # name scenario
+  local name="$1" scenario="$2" dir="$out/$1"
+  mkdir -p "$dir"
+  echo "demo: $name -- vehicle ($vehicle_vendor) and station ($station_vendor), domain $domain"
+  "$build/services/vehicle/teleop-vehicle" --config deploy/config/vehicle.yaml --vendor "$vehicle_vendor" \
+      --domain "$domain" --scenario "$scenario" --log "$dir/vehicle.mcap" >"$dir/vehicle.txt" 2>&1 &
+  vehicle_pid=$!
+  "$build/services/station/teleop-station" --config deploy/config/station.yaml --vendor "$station_vendor" \
+      --domain "$domain" --scenario "$scenario" --log "$dir/station.mcap" >"$dir/station.txt" 2>&1 \
+      || { echo "demo: station failed:"; cat "$dir/station.txt"; exit 1; }
+  kill -TERM "$vehicle_pid"
+  wait "$vehicle_pid" || { echo "demo: vehicle failed:"; cat "$dir/vehicle.txt"; exit 1; }
+  vehicle_pid=""
+  export_channels "$dir/station.mcap" "$dir/station" teleop/v1/reference/sent station/feedback_total_M station/mode
+  export_channels "$dir/vehicle.mcap" "$dir/vehicle" teleop/v1/feedback/sent vehicle/pose_W
+}
+
+start=$(date +%s)
+run_pair omnidirectional deploy/scenarios/omnidirectional.yaml
+run_pair push_and_slide deploy/scenarios/push_and_slide.yaml
+
+python3 deploy/plot/figures.py omni --station-dir "$out/omnidirectional/station" \
+    --scenario deploy/scenarios/omnidirectional.yaml --out "$out/fig4_omnidirectional.png"
+python3 deploy/plot/figures.py slide --station-dir "$out/push_and_slide/station" \
+    --vehicle-dir "$out/push_and_slide/vehicle" --scenario deploy/scenarios/push_and_slide.yaml \
+    --out "$out/fig6_push_and_slide.png"
+
+echo
+echo "==== demo summary ($(( $(date +%s) - start )) s of runs) ===="
+for name in omnidirectional push_and_slide; do
+  echo "-- $name"
+  grep -E "^station: (off-axis|rtt_us|loop|feedback|references)" "$out/$name/station.txt" || true
+  grep -E "^vehicle: (loop|reference|mode)" "$out/$name/vehicle.txt" || true
+done
+echo "figures: $out/fig4_omnidirectional.png $out/fig6_push_and_slide.png"
