@@ -59,8 +59,9 @@ struct ReleaseStats {
   double mean_lateness_s() const { return released ? lateness_sum_s / released : 0.0; }
 };
 
-// How the release thread runs. The lateness floor is the machine's wake-up latency; under
-// load only a real-time priority keeps the tail short (measured in the benchmark).
+// How the release thread runs. Release lateness is bounded below by the machine's wake-up
+// latency (the benchmark prints both); a real-time priority can shorten the tail under load,
+// but on the shared VMs here it did not do so reliably, so it is off by default.
 struct ReleaseThreadOptions {
   // > 0: SCHED_FIFO at this priority (1..99). If not permitted, a warning is printed to stderr
   // and the thread keeps the normal policy (services treat priorities the same way).

@@ -11,6 +11,10 @@
 #include <vector>
 
 #include "link/impairment_model.hpp"
+#include "msgs/messages.hpp"
+
+// Heap allocations so far in this process (alloc_counter.cpp replaces operator new).
+std::size_t link_test_allocations();
 
 namespace teleop::link {
 namespace {
@@ -394,6 +398,24 @@ TEST(ImpairmentModel, OverflowDropsInsteadOfGrowing) {
   for (int i = 0; i < 25; ++i) model.offer(i, i * kMs);
   EXPECT_EQ(model.in_flight(), 10u);
   EXPECT_EQ(model.counters().dropped_overflow, 15u);
+}
+
+TEST(ImpairmentModel, SteadyStateDoesNotAllocate) {
+  ImpairmentConfig c = everything(3);
+  ImpairmentModel<msgs::Reference> model(c, 0);
+  msgs::Reference r, out;
+  auto step = [&](int k) {
+    const TimeNs t = static_cast<TimeNs>(k) * kMs;
+    r.header.sequence_number = static_cast<std::uint64_t>(k);
+    model.offer(r, t);
+    while (model.pop_due(t, out)) {
+    }
+  };
+  for (int k = 0; k < 100; ++k) step(k);
+  const std::size_t before = link_test_allocations();
+  for (int k = 100; k < 20000; ++k) step(k);
+  EXPECT_EQ(link_test_allocations() - before, 0u);
+  EXPECT_GT(model.counters().delivered, 15000u);
 }
 
 TEST(ImpairmentModel, ConstructorValidates) {
