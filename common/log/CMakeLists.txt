@@ -1,0 +1,35 @@
+# teleop_log: crash-safe MCAP recorder, reader and recovery (see recorder.hpp, reader.hpp).
+
+# The IDL texts become the omgidl schemas of the recorded channels. They are embedded in the
+# library at configure time (re-run automatically when an IDL file changes), so a deployed
+# binary does not need the source tree.
+if(DEFINED TELEOP_IDL_FILE)
+  set(_log_msgs_idl ${TELEOP_IDL_FILE})
+else()
+  set(_log_msgs_idl ${PROJECT_SOURCE_DIR}/idl/teleop_msgs.idl)
+endif()
+set(_log_signals_idl ${PROJECT_SOURCE_DIR}/idl/teleop_signals.idl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_log_msgs_idl} ${_log_signals_idl})
+
+function(_teleop_log_embed out_var file)
+  file(READ ${file} hex HEX)
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
+  set(${out_var} "${bytes}" PARENT_SCOPE)
+endfunction()
+_teleop_log_embed(TELEOP_LOG_MSGS_IDL_BYTES ${_log_msgs_idl})
+_teleop_log_embed(TELEOP_LOG_SIGNALS_IDL_BYTES ${_log_signals_idl})
+configure_file(idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp @ONLY)
+
+teleop_add_library(log
+  SOURCES
+    cdr.cpp
+    mcap_format.cpp
+    recorder.cpp
+    reader.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
+  PUBLIC_DEPS teleop::msgs Threads::Threads)
+
+if(TELEOP_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
+teleop_add_benchmark(log_recorder_bench SOURCES bench/recorder_bench.cpp LIBS teleop::log)

@@ -1,0 +1,119 @@
+// Sustained write rate of the Recorder: N channels at 1 kHz each (small samples) for T s.
+// Reports the CPU of producer + writer thread as % of one core, the time the producer
+// spends inside record() (p50, p99, p99.9, max), drops, and file size per minute.
+//   usage: log_recorder_bench [seconds=10] [channels=20] [file=/tmp/teleop_log_bench.mcap]
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include "log/recorder.hpp"
+
+namespace {
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace teleop;
+  const int seconds = argc > 1 ? std::atoi(argv[1]) : 10;
+  const int channels = argc > 2 ? std::atoi(argv[2]) : 20;
+  const std::string path = argc > 3 ? argv[3] : "/tmp/teleop_log_bench.mcap";
+  if (seconds <= 0 || channels <= 0) {
+    std::fprintf(stderr, "usage: log_recorder_bench [seconds>0] [channels>0] [file]\n");
+    return 2;
+  }
+
+  auto rec = log::Recorder::open(path);
+  // A realistic mix: a third each of Reference (140 B), Feedback (108 B), Wrench (60 B).
+  std::vector<log::ChannelId<msgs::Reference>> refs;
+  std::vector<log::ChannelId<msgs::Feedback>> fbs;
+  std::vector<log::ChannelId<log::signals::Wrench>> wrenches;
+  for (int c = 0; c < channels; ++c) {
+    const std::string topic = "bench/" + std::to_string(c);
+    if (c % 3 == 0) refs.push_back(rec->add_channel<msgs::Reference>(topic));
+    else if (c % 3 == 1) fbs.push_back(rec->add_channel<msgs::Feedback>(topic));
+    else wrenches.push_back(rec->add_channel<log::signals::Wrench>(topic));
+  }
+
+  const std::size_t ticks = static_cast<std::size_t>(seconds) * 1000;
+  std::vector<std::uint32_t> durations_ns;
+  durations_ns.reserve(ticks * static_cast<std::size_t>(channels));
+  double producer_cpu = 0;
+  const double process_cpu0 = process_cpu_s();
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  std::thread producer([&] {
+    const double cpu0 = thread_cpu_s();
+    msgs::Reference r;
+    msgs::Feedback f;
+    log::signals::Wrench w;
+    auto next = std::chrono::steady_clock::now();
+    auto timed = [&](auto channel, const auto& sample, std::int64_t t) {
+      const std::int64_t a = now_ns();
+      rec->record(channel, sample, t, t);
+      durations_ns.push_back(static_cast<std::uint32_t>(now_ns() - a));
+    };
+    for (std::size_t k = 0; k < ticks; ++k) {
+      const std::int64_t t = now_ns();
+      r.header.sequence_number = f.header.sequence_number = k;
+      r.p_ref_W[0] = f.wrench_ext_S[0] = w.wrench[0] = static_cast<double>(k);
+      w.stamp_ns = t;
+      for (auto c : refs) timed(c, r, t);
+      for (auto c : fbs) timed(c, f, t);
+      for (auto c : wrenches) timed(c, w, t);
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+    producer_cpu = thread_cpu_s() - cpu0;
+  });
+  producer.join();
+  rec->close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double total_cpu = process_cpu_s() - process_cpu0;
+  const auto stats = rec->stats();
+  const double size = static_cast<double>(std::filesystem::file_size(path));
+
+  std::sort(durations_ns.begin(), durations_ns.end());
+  auto pct = [&](double p) {
+    const auto i = static_cast<std::size_t>(p * static_cast<double>(durations_ns.size() - 1));
+    return durations_ns[i] / 1000.0;
+  };
+  std::printf("log_recorder_bench: %d channels x 1 kHz for %.1f s (%llu samples)\n", channels,
+              wall, static_cast<unsigned long long>(stats.recorded));
+  std::printf("  dropped             %llu\n", static_cast<unsigned long long>(stats.dropped));
+  std::printf("  failed              %s\n", stats.failed ? stats.failure.c_str() : "no");
+  std::printf("  CPU producer+writer %.2f %% of one core (producer thread %.2f %%, rest %.2f %%)\n",
+              100 * total_cpu / wall, 100 * producer_cpu / wall,
+              100 * (total_cpu - producer_cpu) / wall);
+  std::printf("  record() time       p50 %.2f us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
+              pct(0.5), pct(0.99), pct(0.999), durations_ns.back() / 1000.0);
+  std::printf("  file                %.1f MB, %.1f MB per minute\n", size / 1e6,
+              size / 1e6 / wall * 60.0);
+  std::filesystem::remove(path);
+  return stats.dropped == 0 && !stats.failed ? 0 : 1;
+}

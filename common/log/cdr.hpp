@@ -1,0 +1,155 @@
+#pragma once
+// A small CDR (XCDR1, little endian) encoder/decoder for the plain structs of
+// msgs/messages.hpp and log/signals.hpp, written for the recorder: the transport does not
+// expose the vendors' serialisation. Layout is what a CDR decoder of the IDL expects:
+//   * a 4-byte encapsulation header 00 01 00 00 (CDR_LE, no options);
+//   * every primitive aligned to its own size (1, 4 or 8), counted from the first byte
+//     after the encapsulation header; @final structs add no headers and no padding of
+//     their own; fixed arrays are inline; boolean is one byte 0/1.
+// Encoding writes into a caller buffer and never allocates (it runs in the 1 kHz thread).
+// Decoding checks every bound and reports the first problem with its byte offset.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+#include "log/fields.hpp"
+
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "teleop_log writes little-endian CDR by copying host values: port put()/get() first"
+#endif
+
+namespace teleop::log::cdr {
+
+inline constexpr std::size_t kEncapsulationSize = 4;
+
+class Writer {
+ public:
+  // Writes the encapsulation header; `capacity` is the buffer size in bytes.
+  Writer(std::uint8_t* buffer, std::size_t capacity) noexcept : buffer_(buffer), capacity_(capacity) {
+    const std::uint8_t header[kEncapsulationSize] = {0x00, 0x01, 0x00, 0x00};
+    if (capacity_ < kEncapsulationSize) {
+      ok_ = false;
+      return;
+    }
+    std::memcpy(buffer_, header, kEncapsulationSize);
+    size_ = kEncapsulationSize;
+  }
+
+  template <class T>
+  void operator()(const char* /*name*/, const T& value) noexcept {
+    if constexpr (std::is_same_v<T, bool>) {
+      const std::uint8_t byte = value ? 1 : 0;
+      put(&byte, 1);
+    } else if constexpr (std::is_enum_v<T>) {
+      const auto raw = static_cast<std::underlying_type_t<T>>(value);
+      put(&raw, sizeof(raw));
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      put(&value, sizeof(T));
+    } else {
+      for (const auto& element : value) (*this)(nullptr, element);
+    }
+  }
+
+  template <class S>
+  void nested(const char* /*name*/, const S& s) noexcept {
+    visit_fields(s, *this);
+  }
+
+  bool ok() const noexcept { return ok_; }
+  std::size_t size() const noexcept { return size_; }
+
+ private:
+  void put(const void* data, std::size_t n) noexcept {
+    const std::size_t body = size_ - kEncapsulationSize;
+    const std::size_t pad = (n - body % n) % n;
+    if (!ok_ || size_ + pad + n > capacity_) {
+      ok_ = false;
+      return;
+    }
+    std::memset(buffer_ + size_, 0, pad);
+    std::memcpy(buffer_ + size_ + pad, data, n);
+    size_ += pad + n;
+  }
+
+  std::uint8_t* buffer_;
+  std::size_t capacity_;
+  std::size_t size_ = 0;
+  bool ok_ = true;
+};
+
+class Reader {
+ public:
+  // Checks the encapsulation header; a bad one is reported by ok()/error().
+  Reader(const std::uint8_t* data, std::size_t size) noexcept;
+
+  template <class T>
+  void operator()(const char* name, T& value) noexcept {
+    if constexpr (std::is_same_v<T, bool>) {
+      std::uint8_t byte = 0;
+      get(&byte, 1, name);
+      if (ok_ && byte > 1) fail("boolean is neither 0 nor 1", name, offset_ - 1);
+      value = byte == 1;
+    } else if constexpr (std::is_enum_v<T>) {
+      std::underlying_type_t<T> raw{};
+      get(&raw, sizeof(raw), name);
+      value = static_cast<T>(raw);
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      get(&value, sizeof(T), name);
+    } else {
+      for (auto& element : value) (*this)(name, element);
+    }
+  }
+
+  template <class S>
+  void nested(const char* /*name*/, S& s) noexcept {
+    visit_fields(s, *this);
+  }
+
+  // After the last field: at most 7 bytes of trailing alignment padding are allowed.
+  void finish() noexcept;
+
+  bool ok() const noexcept { return ok_; }
+  // "<what> (field 'name') at payload byte N"; empty when ok().
+  const std::string& error() const noexcept { return error_; }
+
+ private:
+  void get(void* out, std::size_t n, const char* name) noexcept;
+  void fail(const char* what, const char* name, std::size_t at) noexcept;
+
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t offset_ = kEncapsulationSize;
+  bool ok_ = true;
+  std::string error_;
+};
+
+// Encodes `sample` into `buffer`; returns the encoded size, or 0 if it does not fit.
+template <class T>
+std::size_t encode(const T& sample, std::uint8_t* buffer, std::size_t capacity) noexcept {
+  Writer writer(buffer, capacity);
+  visit_fields(sample, writer);
+  return writer.ok() ? writer.size() : 0;
+}
+
+// The encoded size of T (fixed: every recordable type has only fixed-size fields).
+template <class T>
+std::size_t encoded_size() noexcept {
+  std::array<std::uint8_t, 4096> scratch{};
+  return encode(T{}, scratch.data(), scratch.size());
+}
+
+// Decodes `data` into `out`; returns false and sets `error` on any problem.
+template <class T>
+bool decode(const std::uint8_t* data, std::size_t size, T& out, std::string& error) {
+  Reader reader(data, size);
+  if (reader.ok()) visit_fields(out, reader);
+  if (reader.ok()) reader.finish();
+  if (!reader.ok()) error = reader.error();
+  return reader.ok();
+}
+
+}  // namespace teleop::log::cdr

@@ -1,0 +1,162 @@
+#pragma once
+// One field list per recordable type, in IDL declaration order. The CDR encoder, the CDR
+// decoder and the CSV export all walk these lists, so a type's wire layout, its decoding and
+// its export columns cannot drift apart. LogType<T> names the MCAP schema of each type.
+//
+// A visitor V provides `v(name, field)` for primitives and std::array fields and
+// `v.nested(name, struct)` for nested structs. S may be const (encoding) or not (decoding).
+
+#include <string_view>
+#include <type_traits>
+
+#include "log/signals.hpp"
+#include "msgs/messages.hpp"
+
+namespace teleop::log {
+
+template <class S, class Plain>
+using IfStruct = std::enable_if_t<std::is_same_v<std::remove_const_t<S>, Plain>, int>;
+
+template <class S, class V, IfStruct<S, msgs::SampleHeader> = 0>
+void visit_fields(S& s, V& v) {
+  v("vehicle_id", s.vehicle_id);
+  v("sequence_number", s.sequence_number);
+  v("stamp_ns", s.stamp_ns);
+}
+
+template <class S, class V, IfStruct<S, msgs::Reference> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("header", s.header);
+  v("p_ref_W", s.p_ref_W);
+  v("q_W_Sref", s.q_W_Sref);
+  v("v_ref_S", s.v_ref_S);
+  v("w_ref_S", s.w_ref_S);
+  v("mode", s.mode);
+  v("anchor_id", s.anchor_id);
+}
+
+template <class S, class V, IfStruct<S, msgs::Feedback> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("header", s.header);
+  v("wrench_ext_S", s.wrench_ext_S);
+  v("in_contact", s.in_contact);
+  v("echo_sequence", s.echo_sequence);
+  v("echo_stamp_ns", s.echo_stamp_ns);
+  v("echo_held_ns", s.echo_held_ns);
+}
+
+template <class S, class V, IfStruct<S, msgs::VehicleState> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("header", s.header);
+  v("p_W_S", s.p_W_S);
+  v("q_W_S", s.q_W_S);
+  v("v_W", s.v_W);
+  v("w_S", s.w_S);
+  v("wrench_ext_S", s.wrench_ext_S);
+  v("mode", s.mode);
+  v("anchor_id", s.anchor_id);
+  v("references_valid", s.references_valid);
+  v("references_rejected", s.references_rejected);
+  v("reference_timeouts", s.reference_timeouts);
+  v("deadline_missed", s.deadline_missed);
+}
+
+template <class S, class V, IfStruct<S, msgs::Ping> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("header", s.header);
+  v("echo_sequence", s.echo_sequence);
+  v("echo_stamp_ns", s.echo_stamp_ns);
+}
+
+template <class S, class V, IfStruct<S, signals::Pose> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("p", s.p);
+  v("q", s.q);
+}
+
+template <class S, class V, IfStruct<S, signals::Twist> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("twist", s.twist);
+}
+
+template <class S, class V, IfStruct<S, signals::Wrench> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("wrench", s.wrench);
+}
+
+template <class S, class V, IfStruct<S, signals::ModeSignal> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("mode", s.mode);
+  v("anchor_id", s.anchor_id);
+}
+
+template <class S, class V, IfStruct<S, signals::Counters> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("values", s.values);
+}
+
+template <class S, class V, IfStruct<S, signals::LinkCounters> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("offered", s.offered);
+  v("delivered", s.delivered);
+  v("dropped", s.dropped);
+  v("duplicated", s.duplicated);
+  v("reordered", s.reordered);
+  v("delayed", s.delayed);
+}
+
+// Which IDL file holds a type's definition (both are embedded in the library).
+enum class IdlSource { kMessages, kSignals };
+
+// The IDL texts, embedded at build time (the binary does not need the source tree).
+std::string_view idl_text(IdlSource source);
+
+template <class T>
+struct LogType;
+
+#define TELEOP_LOG_TYPE(Type, name, source)                 \
+  template <>                                               \
+  struct LogType<Type> {                                    \
+    static constexpr std::string_view kSchemaName = name;   \
+    static constexpr IdlSource kIdl = source;               \
+  }
+
+TELEOP_LOG_TYPE(msgs::Reference, msgs::MessageTraits<msgs::Reference>::kTypeName,
+                IdlSource::kMessages);
+TELEOP_LOG_TYPE(msgs::Feedback, msgs::MessageTraits<msgs::Feedback>::kTypeName,
+                IdlSource::kMessages);
+TELEOP_LOG_TYPE(msgs::VehicleState, msgs::MessageTraits<msgs::VehicleState>::kTypeName,
+                IdlSource::kMessages);
+TELEOP_LOG_TYPE(msgs::Ping, msgs::MessageTraits<msgs::Ping>::kTypeName, IdlSource::kMessages);
+TELEOP_LOG_TYPE(signals::Pose, "teleop_signals::Pose", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::Twist, "teleop_signals::Twist", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::Wrench, "teleop_signals::Wrench", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::ModeSignal, "teleop_signals::ModeSignal", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::Counters, "teleop_signals::Counters", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::LinkCounters, "teleop_signals::LinkCounters", IdlSource::kSignals);
+
+#undef TELEOP_LOG_TYPE
+
+// Calls f(T{}) style: f.template operator()<T>() is awkward in C++17, so f receives a
+// default-constructed sample of each recordable type, for dispatch by schema name.
+template <class F>
+void for_each_log_type(F&& f) {
+  f(msgs::Reference{});
+  f(msgs::Feedback{});
+  f(msgs::VehicleState{});
+  f(msgs::Ping{});
+  f(signals::Pose{});
+  f(signals::Twist{});
+  f(signals::Wrench{});
+  f(signals::ModeSignal{});
+  f(signals::Counters{});
+  f(signals::LinkCounters{});
+}
+
+}  // namespace teleop::log

@@ -1,0 +1,440 @@
+#include "log/reader.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace teleop::log {
+
+namespace {
+
+// We never write records this large; a bigger length is corruption, not data, and is refused
+// before anything is allocated for it.
+constexpr std::uint64_t kMaxRecordLength = std::uint64_t{256} << 20;
+
+struct FormatError {
+  std::string what;
+  std::uint64_t offset;
+};
+
+// Bounded little-endian parser over one record's content.
+class Cursor {
+ public:
+  Cursor(const std::uint8_t* data, std::size_t size, std::uint64_t file_offset)
+      : data_(data), size_(size), base_(file_offset) {}
+
+  std::uint8_t u8(const char* what) { return static_cast<std::uint8_t>(uint(1, what)); }
+  std::uint16_t u16(const char* what) { return static_cast<std::uint16_t>(uint(2, what)); }
+  std::uint32_t u32(const char* what) { return static_cast<std::uint32_t>(uint(4, what)); }
+  std::uint64_t u64(const char* what) { return uint(8, what); }
+  std::string string(const char* what) {
+    const std::uint32_t n = u32(what);
+    need(n, what);
+    std::string s(reinterpret_cast<const char*>(data_ + pos_), n);
+    pos_ += n;
+    return s;
+  }
+  mcap::Metadata metadata(const char* what) {
+    const std::uint32_t n = u32(what);
+    need(n, what);
+    Cursor inner(data_ + pos_, n, base_ + pos_);
+    pos_ += n;
+    mcap::Metadata out;
+    while (inner.remaining() > 0) {
+      std::string key = inner.string("metadata key");
+      out[key] = inner.string("metadata value");
+    }
+    return out;
+  }
+  std::size_t remaining() const { return size_ - pos_; }
+  std::size_t position() const { return pos_; }
+  const std::uint8_t* here() const { return data_ + pos_; }
+  std::uint64_t file_offset() const { return base_ + pos_; }
+
+ private:
+  void need(std::uint64_t n, const char* what) {
+    if (n > remaining()) {
+      throw FormatError{std::string(what) + " needs " + std::to_string(n) + " bytes but the record has " +
+                            std::to_string(remaining()) + " left",
+                        file_offset()};
+    }
+  }
+  std::uint64_t uint(std::size_t n, const char* what) {
+    need(n, what);
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i) v |= std::uint64_t{data_[pos_ + i]} << (8 * i);
+    pos_ += n;
+    return v;
+  }
+
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::uint64_t base_;
+  std::size_t pos_ = 0;
+};
+
+std::string hex2(unsigned v) {
+  char s[8];
+  std::snprintf(s, sizeof(s), "0x%02x", v & 0xFFu);
+  return s;
+}
+
+}  // namespace
+
+Reader::Reader(std::string path) : path_(std::move(path)) {
+  file_ = std::fopen(path_.c_str(), "rb");
+  if (!file_) {
+    const int err = errno;
+    throw std::runtime_error(path_ + ": cannot open: " + std::strerror(err));
+  }
+  if (fseeko(file_, 0, SEEK_END) != 0) {
+    std::fclose(file_);
+    throw std::runtime_error(path_ + ": cannot seek: " + std::strerror(errno));
+  }
+  summary_.file_size = static_cast<std::uint64_t>(ftello(file_));
+  std::uint8_t magic[8];
+  if (summary_.file_size < sizeof(magic) || !read_at(0, magic, sizeof(magic))) {
+    std::fclose(file_);
+    throw std::runtime_error(path_ + ": file too short for the MCAP magic (" +
+                             std::to_string(summary_.file_size) + " bytes) at byte offset 0");
+  }
+  if (std::memcmp(magic, mcap::kMagic, sizeof(magic)) != 0) {
+    std::fclose(file_);
+    throw std::runtime_error(path_ + ": not an MCAP file (bad magic) at byte offset 0");
+  }
+  data_start_ = sizeof(magic);
+  std::uint8_t prefix[mcap::kRecordPrefix];
+  if (summary_.file_size - data_start_ < sizeof(prefix)) return;  // torn inside the header
+  read_at(data_start_, prefix, sizeof(prefix));
+  std::uint64_t length = 0;
+  for (int i = 0; i < 8; ++i) length |= std::uint64_t{prefix[1 + i]} << (8 * i);
+  try {
+    if (prefix[0] != mcap::kHeader) {
+      throw FormatError{"first record is opcode " + hex2(prefix[0]) + ", not Header", data_start_};
+    }
+    if (length > summary_.file_size - data_start_ - sizeof(prefix)) return;  // torn header
+    if (length > kMaxRecordLength) throw FormatError{"Header record too long", data_start_};
+    buffer_.resize(length);
+    read_at(data_start_ + sizeof(prefix), buffer_.data(), length);
+    Cursor c(buffer_.data(), length, data_start_ + sizeof(prefix));
+    summary_.profile = c.string("header profile");
+    summary_.library = c.string("header library");
+    data_start_ += sizeof(prefix) + length;
+  } catch (const FormatError& e) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw std::runtime_error(path_ + ": " + e.what + " at byte offset " + std::to_string(e.offset));
+  }
+}
+
+Reader::~Reader() {
+  if (file_) std::fclose(file_);
+}
+
+void Reader::garbage(const std::string& what, std::uint64_t offset) const {
+  throw std::runtime_error(path_ + ": " + what + " at byte offset " + std::to_string(offset));
+}
+
+bool Reader::read_at(std::uint64_t offset, void* out, std::size_t size) {
+  if (fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) return false;
+  return std::fread(out, 1, size, file_) == size;
+}
+
+bool Reader::zeros_from(std::uint64_t offset) {
+  std::uint8_t block[65536];
+  while (offset < summary_.file_size) {
+    const auto n = static_cast<std::size_t>(
+        std::min<std::uint64_t>(sizeof(block), summary_.file_size - offset));
+    if (!read_at(offset, block, n)) return false;
+    if (std::any_of(block, block + n, [](std::uint8_t b) { return b != 0; })) return false;
+    offset += n;
+  }
+  return true;
+}
+
+void Reader::require_channel(std::string_view topic) const {
+  for (const auto& c : summary_.channels) {
+    if (c.topic == topic) return;
+  }
+  throw std::runtime_error(path_ + ": no channel '" + std::string(topic) + "'");
+}
+
+const FileSummary& Reader::summary() {
+  if (!scanned_) for_each_message([](const MessageView&) {});
+  return summary_;
+}
+
+void Reader::for_each_message(const MessageCallback& callback) {
+  FileSummary& s = summary_;
+  s.schemas.clear();
+  s.channels.clear();
+  s.message_count = 0;
+  s.start_time_ns = s.end_time_ns = 0;
+  s.complete = s.has_summary = s.torn_tail = false;
+  s.statistics_present = s.statistics_match = false;
+  s.skipped_chunks = 0;
+  std::map<std::uint16_t, std::size_t> channel_index;
+  std::map<std::uint16_t, std::size_t> schema_index;
+
+  // The data section CRC covers every byte before DataEnd, magic and header included.
+  std::uint32_t data_crc = 0;
+  {
+    std::vector<std::uint8_t> head(static_cast<std::size_t>(data_start_));
+    read_at(0, head.data(), head.size());
+    data_crc = mcap::crc32_update(0, head.data(), head.size());
+  }
+
+  enum class Section { kData, kSummary } section = Section::kData;
+  std::uint64_t summary_begin = 0;
+  std::uint32_t summary_crc = 0;
+  bool stats_seen = false;
+  std::uint64_t stats_count = 0;
+  std::map<std::uint16_t, std::uint64_t> stats_channels;
+
+  std::uint64_t offset = data_start_;
+  s.valid_end = offset;
+  try {
+    for (;;) {
+      const std::uint64_t remaining = s.file_size - offset;
+      std::uint8_t prefix[mcap::kRecordPrefix];
+      if (remaining < sizeof(prefix)) break;  // torn (or simply unfinished)
+      read_at(offset, prefix, sizeof(prefix));
+      const std::uint8_t opcode = prefix[0];
+      std::uint64_t length = 0;
+      for (int i = 0; i < 8; ++i) length |= std::uint64_t{prefix[1 + i]} << (8 * i);
+      // A crash after the file grew but before its pages were written leaves zeros.
+      if (opcode == 0 && zeros_from(offset)) break;
+      if (length > remaining - sizeof(prefix)) break;  // torn record
+      if (opcode == 0) throw FormatError{"invalid opcode 0x00", offset};
+      if (length > kMaxRecordLength) {
+        throw FormatError{"record length " + std::to_string(length) + " exceeds the 256 MiB limit",
+                          offset};
+      }
+      buffer_.resize(static_cast<std::size_t>(length));
+      if (!read_at(offset + sizeof(prefix), buffer_.data(), buffer_.size())) {
+        throw FormatError{"read error", offset};
+      }
+      Cursor c(buffer_.data(), buffer_.size(), offset + sizeof(prefix));
+      const std::uint64_t next = offset + sizeof(prefix) + length;
+
+      if (opcode == mcap::kFooter) {
+        if (length != 20) throw FormatError{"Footer length " + std::to_string(length) + " is not 20", offset};
+        const std::uint64_t summary_start = c.u64("footer summary_start");
+        c.u64("footer summary_offset_start");
+        const std::uint32_t crc = c.u32("footer summary_crc");
+        if (section == Section::kSummary) {
+          if (summary_start != 0 && summary_start != summary_begin) {
+            throw FormatError{"footer summary_start " + std::to_string(summary_start) +
+                                  " is not where the summary begins (" +
+                                  std::to_string(summary_begin) + ")",
+                              offset};
+          }
+          summary_crc = mcap::crc32_update(summary_crc, prefix, sizeof(prefix));
+          summary_crc = mcap::crc32_update(summary_crc, buffer_.data(), 16);
+          if (summary_start != 0 && crc != 0 && crc != summary_crc) {
+            throw FormatError{"summary CRC mismatch", offset};
+          }
+          s.has_summary = summary_start != 0;
+        }
+        std::uint8_t magic[8];
+        if (s.file_size - next < sizeof(magic)) break;  // torn inside the trailing magic
+        read_at(next, magic, sizeof(magic));
+        if (std::memcmp(magic, mcap::kMagic, sizeof(magic)) != 0) {
+          throw FormatError{"bad trailing magic", next};
+        }
+        if (s.file_size != next + sizeof(magic)) {
+          throw FormatError{std::to_string(s.file_size - next - sizeof(magic)) +
+                                " bytes after the trailing magic",
+                            next + sizeof(magic)};
+        }
+        s.complete = true;
+        s.valid_end = s.file_size;
+        break;
+      }
+
+      if (section == Section::kData) {
+        switch (opcode) {
+          case mcap::kHeader:
+            throw FormatError{"second Header record", offset};
+          case mcap::kSchema: {
+            SchemaInfo schema;
+            schema.id = c.u16("schema id");
+            schema.name = c.string("schema name");
+            schema.encoding = c.string("schema encoding");
+            schema.data = c.string("schema data");
+            if (schema.id == 0) throw FormatError{"schema id 0 is reserved", offset};
+            auto it = schema_index.find(schema.id);
+            if (it == schema_index.end()) {
+              schema_index[schema.id] = s.schemas.size();
+              s.schemas.push_back(std::move(schema));
+            } else if (s.schemas[it->second].name != schema.name) {
+              throw FormatError{"schema " + std::to_string(schema.id) + " redefined", offset};
+            }
+            break;
+          }
+          case mcap::kChannel: {
+            ChannelInfo channel;
+            channel.id = c.u16("channel id");
+            channel.schema_id = c.u16("channel schema_id");
+            channel.topic = c.string("channel topic");
+            channel.message_encoding = c.string("channel message_encoding");
+            channel.metadata = c.metadata("channel metadata");
+            if (channel.schema_id != 0) {
+              auto sit = schema_index.find(channel.schema_id);
+              if (sit == schema_index.end()) {
+                throw FormatError{"channel " + std::to_string(channel.id) + " refers to unknown schema " +
+                                      std::to_string(channel.schema_id),
+                                  offset};
+              }
+              channel.schema_name = s.schemas[sit->second].name;
+            }
+            auto it = channel_index.find(channel.id);
+            if (it == channel_index.end()) {
+              channel_index[channel.id] = s.channels.size();
+              s.channels.push_back(std::move(channel));
+            } else if (s.channels[it->second].topic != channel.topic ||
+                       s.channels[it->second].schema_id != channel.schema_id) {
+              throw FormatError{"channel " + std::to_string(channel.id) + " redefined", offset};
+            }
+            break;
+          }
+          case mcap::kMessage: {
+            const std::uint16_t channel_id = c.u16("message channel_id");
+            const std::uint32_t sequence = c.u32("message sequence");
+            const std::uint64_t log_time = c.u64("message log_time");
+            const std::uint64_t publish_time = c.u64("message publish_time");
+            auto it = channel_index.find(channel_id);
+            if (it == channel_index.end()) {
+              throw FormatError{"message on unknown channel " + std::to_string(channel_id), offset};
+            }
+            ChannelInfo& channel = s.channels[it->second];
+            if (s.message_count == 0 || log_time < s.start_time_ns) s.start_time_ns = log_time;
+            if (s.message_count == 0 || log_time > s.end_time_ns) s.end_time_ns = log_time;
+            ++s.message_count;
+            ++channel.message_count;
+            const MessageView view{channel,  sequence,    log_time, publish_time,
+                                   c.here(), c.remaining(), offset,  path_};
+            callback(view);
+            break;
+          }
+          case mcap::kDataEnd: {
+            const std::uint32_t crc = c.u32("data_end data_section_crc");
+            if (crc != 0 && crc != data_crc) throw FormatError{"data section CRC mismatch", offset};
+            section = Section::kSummary;
+            summary_begin = next;
+            break;
+          }
+          case mcap::kChunk:
+            ++s.skipped_chunks;
+            break;
+          default:
+            break;  // MessageIndex, Attachment, Metadata, unknown: skipped, as the spec asks
+        }
+        if (section == Section::kData) {
+          data_crc = mcap::crc32_update(data_crc, prefix, sizeof(prefix));
+          data_crc = mcap::crc32_update(data_crc, buffer_.data(), buffer_.size());
+        }
+      } else {
+        switch (opcode) {
+          case mcap::kStatistics: {
+            if (stats_seen) throw FormatError{"duplicate Statistics record", offset};
+            stats_seen = true;
+            stats_count = c.u64("statistics message_count");
+            c.u16("statistics schema_count");
+            c.u32("statistics channel_count");
+            c.u32("statistics attachment_count");
+            c.u32("statistics metadata_count");
+            c.u32("statistics chunk_count");
+            c.u64("statistics message_start_time");
+            c.u64("statistics message_end_time");
+            const std::uint32_t n = c.u32("statistics channel_message_counts");
+            if (n > c.remaining() || n % 10 != 0) {
+              throw FormatError{"bad statistics channel_message_counts length", c.file_offset()};
+            }
+            for (std::uint32_t i = 0; i < n / 10; ++i) {
+              const std::uint16_t id = c.u16("statistics channel id");
+              stats_channels[id] = c.u64("statistics channel count");
+            }
+            break;
+          }
+          case mcap::kSchema:
+          case mcap::kChannel:
+          case mcap::kSummaryOffset:
+          case mcap::kChunkIndex:
+          case mcap::kAttachmentIndex:
+          case mcap::kMetadataIndex:
+            break;
+          default:
+            if (opcode <= mcap::kDataEnd) {
+              throw FormatError{"record opcode " + hex2(opcode) + " not allowed in the summary", offset};
+            }
+            break;
+        }
+        summary_crc = mcap::crc32_update(summary_crc, prefix, sizeof(prefix));
+        summary_crc = mcap::crc32_update(summary_crc, buffer_.data(), buffer_.size());
+      }
+      offset = next;
+      s.valid_end = offset;
+    }
+  } catch (const FormatError& e) {
+    scanned_ = false;
+    garbage(e.what, e.offset);
+  }
+  s.torn_tail = !s.complete;
+  if (stats_seen) {
+    s.statistics_present = true;
+    bool match = stats_count == s.message_count;
+    for (const auto& ch : s.channels) {
+      auto it = stats_channels.find(ch.id);
+      const std::uint64_t counted = it == stats_channels.end() ? 0 : it->second;
+      match = match && counted == ch.message_count;
+    }
+    s.statistics_match = match;
+  }
+  scanned_ = true;
+}
+
+RecoverResult recover(const std::string& input, const std::string& output) {
+  Reader reader(input);
+  const FileSummary summary = reader.summary();
+  std::FILE* out = std::fopen(output.c_str(), "wb");
+  if (!out) {
+    const int err = errno;
+    throw std::runtime_error(output + ": cannot open for writing: " + std::strerror(err));
+  }
+  auto write_out = [&](mcap::Writer& w) {
+    const auto& bytes = w.pending();
+    if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), out) != bytes.size()) {
+      const int err = errno;
+      std::fclose(out);
+      throw std::runtime_error(output + ": write failed: " + std::strerror(err));
+    }
+    w.consume_pending();
+  };
+  mcap::Writer writer;
+  writer.start(summary.profile, summary.library);
+  for (const auto& schema : summary.schemas) {
+    writer.add_schema(schema.id, schema.name, schema.encoding, schema.data);
+  }
+  for (const auto& channel : summary.channels) {
+    writer.add_channel(channel.id, channel.schema_id, channel.topic, channel.message_encoding,
+                       channel.metadata);
+  }
+  RecoverResult result;
+  reader.for_each_message([&](const MessageView& m) {
+    writer.add_message(m.channel.id, m.sequence, m.log_time_ns, m.publish_time_ns, m.data, m.size);
+    ++result.messages;
+    if (writer.pending().size() > (1u << 20)) write_out(writer);
+  });
+  writer.finish();
+  write_out(writer);
+  if (std::fclose(out) != 0) {
+    const int err = errno;
+    throw std::runtime_error(output + ": close failed: " + std::strerror(err));
+  }
+  result.was_torn = summary.torn_tail;
+  result.valid_end = summary.valid_end;
+  return result;
+}
+
+}  // namespace teleop::log

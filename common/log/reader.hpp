@@ -1,0 +1,145 @@
+#pragma once
+// Reads MCAP files written by the Recorder (and other unchunked MCAP files) without trusting
+// them: every length is checked against the record and the file, no allocation follows a
+// length larger than the bytes that exist. Three outcomes:
+//   * a complete file (footer + trailing magic, summary checked against its CRC);
+//   * a torn tail (crash while recording): the records before it are delivered and
+//     summary().torn_tail / valid_end tell where the valid data ends;
+//   * garbage: std::runtime_error "<file>: <what> at byte offset N".
+// Records are streamed in file order; chunks (which we never write) are skipped and counted.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "log/cdr.hpp"
+#include "log/mcap_format.hpp"
+
+namespace teleop::log {
+
+struct SchemaInfo {
+  std::uint16_t id = 0;
+  std::string name, encoding;
+  std::string data;
+};
+
+struct ChannelInfo {
+  std::uint16_t id = 0;
+  std::uint16_t schema_id = 0;  // 0 = no schema
+  std::string topic, message_encoding;
+  mcap::Metadata metadata;
+  std::string schema_name;  // "" when schema_id is 0
+  std::uint64_t message_count = 0;
+};
+
+struct FileSummary {
+  std::string profile, library;  // from the Header record
+  std::vector<SchemaInfo> schemas;    // in file order
+  std::vector<ChannelInfo> channels;  // in file order, with message counts
+  std::uint64_t message_count = 0;
+  std::uint64_t start_time_ns = 0, end_time_ns = 0;  // log time range (0, 0 if no message)
+  std::uint64_t file_size = 0;
+  bool complete = false;     // footer and trailing magic present
+  bool has_summary = false;  // a summary section was present and well formed
+  bool torn_tail = false;    // the file does not end with footer + magic
+  std::uint64_t valid_end = 0;  // end of the last complete record (== file_size if complete)
+  std::uint64_t skipped_chunks = 0;
+  bool statistics_present = false;
+  bool statistics_match = false;  // summary statistics equal what the data section holds
+};
+
+struct MessageView {
+  const ChannelInfo& channel;
+  std::uint32_t sequence;
+  std::uint64_t log_time_ns, publish_time_ns;
+  const std::uint8_t* data;  // valid during the callback only
+  std::size_t size;
+  std::uint64_t offset;  // file offset of the Message record
+  const std::string& file;
+
+  // Decodes the payload as T; throws std::runtime_error "<file>: ..." if the channel's
+  // schema is not T's or the payload is malformed.
+  template <class T>
+  T decode() const {
+    if (channel.schema_name != LogType<T>::kSchemaName || channel.message_encoding != "cdr") {
+      throw std::runtime_error(file + ": channel '" + channel.topic + "' holds '" +
+                               channel.schema_name + "' (" + channel.message_encoding +
+                               "), not '" + std::string(LogType<T>::kSchemaName) +
+                               "' at byte offset " + std::to_string(offset));
+    }
+    T out{};
+    std::string error;
+    if (!cdr::decode(data, size, out, error)) {
+      throw std::runtime_error(file + ": bad CDR payload in message on '" + channel.topic +
+                               "': " + error + ", record at byte offset " +
+                               std::to_string(offset));
+    }
+    return out;
+  }
+};
+
+class Reader {
+ public:
+  // Opens the file and checks the leading magic and the Header record; throws on failure.
+  explicit Reader(std::string path);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  using MessageCallback = std::function<void(const MessageView&)>;
+
+  // One pass over the file: every message in file order. Throws on garbage.
+  void for_each_message(const MessageCallback& callback);
+
+  // Every message of the channel `topic`, decoded as T. Throws if there is no such channel
+  // or it does not hold T. Returns the number of messages delivered.
+  template <class T>
+  std::size_t for_each(std::string_view topic,
+                       const std::function<void(const T&, const MessageView&)>& callback) {
+    std::size_t n = 0;
+    for_each_message([&](const MessageView& m) {
+      if (m.channel.topic != topic) return;
+      callback(m.template decode<T>(), m);
+      ++n;
+    });
+    require_channel(topic);
+    return n;
+  }
+
+  // The file's channels, counts and state; runs a pass if none has run yet.
+  const FileSummary& summary();
+
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  void require_channel(std::string_view topic) const;
+  [[noreturn]] void garbage(const std::string& what, std::uint64_t offset) const;
+  bool read_at(std::uint64_t offset, void* out, std::size_t size);
+  bool zeros_from(std::uint64_t offset);
+  void parse_summary(std::uint64_t offset);
+
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  FileSummary summary_;
+  bool scanned_ = false;
+  std::uint64_t data_start_ = 0;  // first record after the Header
+  std::vector<std::uint8_t> buffer_;
+};
+
+// Rewrites a (possibly torn) recording into a complete file: every complete record kept,
+// summary and footer written. Throws std::runtime_error on garbage or I/O errors.
+struct RecoverResult {
+  std::uint64_t messages = 0;
+  bool was_torn = false;
+  std::uint64_t valid_end = 0;
+};
+RecoverResult recover(const std::string& input, const std::string& output);
+
+}  // namespace teleop::log

@@ -1,0 +1,81 @@
+// Independent validity check: tests/tools/mcap_check.mjs reads our files with the reference
+// TypeScript MCAP reader and must see the channels, schemas and counts we wrote.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "log/recorder.hpp"
+#include "node_check.hpp"
+#include "temp_dir.hpp"
+#include "test_samples.hpp"
+
+namespace teleop::log {
+namespace {
+
+class McapCheck : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!test::node_available()) GTEST_SKIP() << "node not installed";
+    const auto modules = std::filesystem::path(TELEOP_MCAP_CHECK).parent_path() / "node_modules" /
+                         "@mcap" / "core";
+    ASSERT_TRUE(std::filesystem::exists(modules))
+        << "run `npm ci` in tests/tools (deploy/setup.sh does it)";
+  }
+  test::TempDir dir_;
+};
+
+TEST_F(McapCheck, ReferenceReaderSeesWhatWeWrote) {
+  const std::string path = dir_.file("check.mcap");
+  test::SampleMaker make(5);
+  {
+    auto rec = Recorder::open(path);
+    auto a = rec->add_channel<msgs::Reference>("station/reference");
+    auto b = rec->add_channel<msgs::VehicleState>("vehicle/state");
+    auto c = rec->add_channel<signals::Wrench>("station/feedback_wrench", {{"frame", "M"}});
+    for (std::uint64_t i = 1; i <= 37; ++i) rec->record(a, make.reference(i), 10 * i, 10 * i);
+    for (std::uint64_t i = 1; i <= 5; ++i) rec->record(b, make.vehicle_state(i), 10 * i, 10 * i);
+    for (std::uint64_t i = 1; i <= 11; ++i) rec->record(c, make.wrench(), 10 * i, 10 * i);
+    ASSERT_TRUE(rec->close());
+  }
+  const auto result = test::run_mcap_check(path);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string expected =
+      "{\"indexed\":true,\"complete\":true,\"channels\":["
+      "{\"id\":1,\"topic\":\"station/reference\",\"schemaName\":\"teleop_msgs::Reference\","
+      "\"messageEncoding\":\"cdr\"},"
+      "{\"id\":2,\"topic\":\"vehicle/state\",\"schemaName\":\"teleop_msgs::VehicleState\","
+      "\"messageEncoding\":\"cdr\"},"
+      "{\"id\":3,\"topic\":\"station/feedback_wrench\",\"schemaName\":\"teleop_signals::Wrench\","
+      "\"messageEncoding\":\"cdr\"}],"
+      "\"schemas\":[{\"id\":1,\"name\":\"teleop_msgs::Reference\",\"encoding\":\"omgidl\"},"
+      "{\"id\":2,\"name\":\"teleop_msgs::VehicleState\",\"encoding\":\"omgidl\"},"
+      "{\"id\":3,\"name\":\"teleop_signals::Wrench\",\"encoding\":\"omgidl\"}],"
+      "\"messageCounts\":{\"station/reference\":37,\"vehicle/state\":5,"
+      "\"station/feedback_wrench\":11},"
+      "\"statisticsCounts\":{\"station/reference\":37,\"vehicle/state\":5,"
+      "\"station/feedback_wrench\":11}}\n";
+  EXPECT_EQ(result.output, expected);
+}
+
+TEST_F(McapCheck, ReferenceReaderRefusesADamagedSummary) {
+  // Guards the check itself: a file whose summary CRC no longer matches must be refused.
+  const std::string path = dir_.file("bad.mcap");
+  {
+    auto rec = Recorder::open(path);
+    auto a = rec->add_channel<msgs::Ping>("link/ping");
+    rec->record(a, msgs::Ping{}, 1, 1);
+    ASSERT_TRUE(rec->close());
+  }
+  const auto size = std::filesystem::file_size(path);
+  std::FILE* f = std::fopen(path.c_str(), "r+b");
+  ASSERT_NE(f, nullptr);
+  std::fseek(f, static_cast<long>(size) - 8 - 4, SEEK_SET);  // footer summary_crc
+  std::fputc(0x5A, f);
+  std::fclose(f);
+  const auto result = test::run_mcap_check(path);
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("Incorrect summary CRC"), std::string::npos) << result.output;
+}
+
+}  // namespace
+}  // namespace teleop::log

@@ -1,0 +1,32 @@
+#pragma once
+// Runs tests/tools/mcap_check.mjs (the reference @mcap/core reader) on a file.
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+namespace teleop::log::test {
+
+struct NodeResult {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+inline bool node_available() { return std::string(TELEOP_NODE).find('/') != std::string::npos; }
+
+inline NodeResult run_mcap_check(const std::string& file) {
+  NodeResult r;
+  const std::string command =
+      std::string("'") + TELEOP_NODE + "' '" + TELEOP_MCAP_CHECK + "' '" + file + "' 2>&1";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) r.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace teleop::log::test

@@ -1,0 +1,220 @@
+// teleop-log: inspect, export and repair session recordings (MCAP) written by teleop_log.
+//   teleop-log info FILE
+//   teleop-log export FILE --channel NAME --csv [--out F]
+//   teleop-log recover FILE [--out F]
+// Exit codes: 0 ok, 1 bad file (message on stderr), 2 bad arguments.
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "log/reader.hpp"
+
+namespace {
+
+using namespace teleop::log;
+
+constexpr const char* kUsage =
+    "usage: teleop-log info FILE\n"
+    "       teleop-log export FILE --channel NAME --csv [--out F]\n"
+    "       teleop-log recover FILE [--out F]\n";
+
+struct BadArguments : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// CSV column names: nested structs as "header.stamp_ns", arrays as "p_ref_W[0]".
+struct CsvHeader {
+  std::string prefix;
+  std::string line;
+  template <class T>
+  void operator()(const char* name, const T& value) {
+    if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
+      line += "," + prefix + name;
+    } else {
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        line += "," + prefix + name + "[" + std::to_string(i) + "]";
+      }
+    }
+  }
+  template <class S>
+  void nested(const char* name, const S& s) {
+    const std::string saved = prefix;
+    prefix += std::string(name) + ".";
+    visit_fields(s, *this);
+    prefix = saved;
+  }
+};
+
+struct CsvRow {
+  std::FILE* out;
+  template <class T>
+  void operator()(const char*, const T& value) {
+    if constexpr (std::is_same_v<T, bool>) {
+      std::fputs(value ? ",1" : ",0", out);
+    } else if constexpr (std::is_enum_v<T>) {
+      std::fprintf(out, ",%u", static_cast<unsigned>(value));
+    } else if constexpr (std::is_floating_point_v<T>) {
+      std::fprintf(out, ",%.17g", value);
+    } else if constexpr (std::is_signed_v<T>) {
+      std::fprintf(out, ",%lld", static_cast<long long>(value));
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      std::fprintf(out, ",%llu", static_cast<unsigned long long>(value));
+    } else {
+      for (const auto& element : value) (*this)(nullptr, element);
+    }
+  }
+  template <class S>
+  void nested(const char*, const S& s) {
+    visit_fields(s, *this);
+  }
+};
+
+std::string default_output(const std::string& input, const std::string& suffix) {
+  const std::string ext = ".mcap";
+  std::string stem = input;
+  if (stem.size() > ext.size() && stem.compare(stem.size() - ext.size(), ext.size(), ext) == 0) {
+    stem.resize(stem.size() - ext.size());
+  }
+  return stem + suffix;
+}
+
+int info(const std::string& file) {
+  Reader reader(file);
+  const FileSummary& s = reader.summary();
+  std::printf("file        %s\n", file.c_str());
+  std::printf("size        %" PRIu64 " bytes\n", s.file_size);
+  std::printf("library     %s\n", s.library.c_str());
+  std::printf("complete    %s\n", s.complete ? "yes" : "no");
+  std::printf("summary     %s\n", s.has_summary ? (s.statistics_match ? "yes (statistics match)"
+                                                                       : "yes (statistics DIFFER)")
+                                                : "no");
+  if (s.torn_tail) {
+    std::printf("torn tail   yes at byte offset %" PRIu64 " (%" PRIu64 " bytes after it)\n",
+                s.valid_end, s.file_size - s.valid_end);
+  } else {
+    std::printf("torn tail   no\n");
+  }
+  std::printf("messages    %" PRIu64 "\n", s.message_count);
+  const double duration = s.message_count ? 1e-9 * static_cast<double>(s.end_time_ns - s.start_time_ns) : 0;
+  std::printf("duration    %.6f s (log time %" PRIu64 " .. %" PRIu64 " ns)\n", duration,
+              s.start_time_ns, s.end_time_ns);
+  if (s.skipped_chunks) std::printf("chunks      %" PRIu64 " skipped (not supported)\n", s.skipped_chunks);
+  std::printf("channels    %zu\n", s.channels.size());
+  std::printf("  %4s  %-32s %-32s %-8s %10s\n", "id", "topic", "schema", "encoding", "messages");
+  for (const auto& c : s.channels) {
+    std::printf("  %4u  %-32s %-32s %-8s %10" PRIu64 "\n", c.id, c.topic.c_str(),
+                c.schema_name.c_str(), c.message_encoding.c_str(), c.message_count);
+  }
+  return 0;
+}
+
+int export_csv(const std::string& file, const std::string& topic, const std::string& out_path) {
+  Reader reader(file);
+  const FileSummary& s = reader.summary();
+  const ChannelInfo* channel = nullptr;
+  for (const auto& c : s.channels) {
+    if (c.topic == topic) channel = &c;
+  }
+  if (!channel) {
+    std::string known;
+    for (const auto& c : s.channels) known += (known.empty() ? "" : ", ") + c.topic;
+    throw std::runtime_error(file + ": no channel '" + topic + "' (channels: " + known + ")");
+  }
+  const std::string schema = channel->schema_name;
+  std::FILE* out = stdout;
+  if (!out_path.empty()) {
+    out = std::fopen(out_path.c_str(), "w");
+    if (!out) throw std::runtime_error(out_path + ": cannot open for writing: " + std::strerror(errno));
+  }
+  bool known = false;
+  for_each_log_type([&](auto prototype) {
+    using T = decltype(prototype);
+    if (known || LogType<T>::kSchemaName != schema) return;
+    known = true;
+    CsvHeader header;
+    visit_fields(prototype, header);
+    std::fprintf(out, "log_time_ns,publish_time_ns%s\n", header.line.c_str());
+    CsvRow row{out};
+    reader.for_each<T>(topic, [&](const T& sample, const MessageView& m) {
+      std::fprintf(out, "%" PRIu64 ",%" PRIu64, m.log_time_ns, m.publish_time_ns);
+      visit_fields(sample, row);
+      std::fputc('\n', out);
+    });
+  });
+  const bool write_error = std::ferror(out) != 0;
+  if (out != stdout) std::fclose(out);
+  if (!known) throw std::runtime_error(file + ": channel '" + topic + "' has schema '" + schema + "', which this tool cannot decode");
+  if (write_error) throw std::runtime_error((out_path.empty() ? "stdout" : out_path) + ": write failed");
+  return 0;
+}
+
+int recover_file(const std::string& file, std::string out_path) {
+  if (out_path.empty()) out_path = default_output(file, ".recovered.mcap");
+  if (out_path == file) throw BadArguments("recover: --out must differ from the input file");
+  const RecoverResult r = recover(file, out_path);
+  std::fprintf(stderr, "%s: %" PRIu64 " messages kept%s; wrote %s\n", file.c_str(), r.messages,
+               r.was_torn ? (", torn tail at byte offset " + std::to_string(r.valid_end)).c_str()
+                          : "",
+               out_path.c_str());
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) throw BadArguments("missing command");
+  if (args[0] == "-h" || args[0] == "--help") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::string command = args[0];
+  std::string file, channel, out;
+  bool csv = false;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* option) {
+      if (i + 1 >= args.size()) throw BadArguments(std::string(option) + " needs a value");
+      return args[++i];
+    };
+    if (a == "--channel" && command == "export") {
+      channel = value("--channel");
+    } else if (a == "--csv" && command == "export") {
+      csv = true;
+    } else if (a == "--out" && (command == "export" || command == "recover")) {
+      out = value("--out");
+    } else if (!a.empty() && a[0] == '-') {
+      throw BadArguments(command + ": unknown option '" + a + "'");
+    } else if (file.empty()) {
+      file = a;
+    } else {
+      throw BadArguments(command + ": unexpected argument '" + a + "'");
+    }
+  }
+  if (command != "info" && command != "export" && command != "recover") {
+    throw BadArguments("unknown command '" + command + "'");
+  }
+  if (file.empty()) throw BadArguments(command + ": missing FILE");
+  if (command == "info") return info(file);
+  if (command == "export") {
+    if (channel.empty()) throw BadArguments("export: --channel NAME is required");
+    if (!csv) throw BadArguments("export: --csv is required (the only format)");
+    return export_csv(file, channel, out);
+  }
+  return recover_file(file, out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const BadArguments& e) {
+    std::fprintf(stderr, "teleop-log: %s\n%s", e.what(), kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "teleop-log: %s\n", e.what());
+    return 1;
+  }
+}
