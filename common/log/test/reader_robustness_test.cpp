@@ -63,7 +63,7 @@ class ReaderRobustness : public ::testing::Test {
     }
   }
 
-  test::TempDir dir_;
+  test::TempDir dir_{true};
   std::string original_;
   std::vector<char> bytes_;
   std::vector<msgs::Ping> pings_;
@@ -71,9 +71,9 @@ class ReaderRobustness : public ::testing::Test {
 };
 
 TEST_F(ReaderRobustness, TruncationAtEveryByteOffset) {
-  // Sanity: a file of about 2 KB (the schema IDL text dominates).
+  // A small file: ~1.5 KB of records plus both IDL texts twice (data section and summary).
   ASSERT_GT(bytes_.size(), 1000u);
-  ASSERT_LT(bytes_.size(), 12000u);
+  ASSERT_LT(bytes_.size(), 20000u);
   const std::string cut = dir_.file("cut.mcap");
   std::size_t previous_count = 0;
   for (std::size_t size = 0; size < bytes_.size(); ++size) {

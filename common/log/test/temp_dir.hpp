@@ -11,8 +11,11 @@ namespace teleop::log::test {
 
 class TempDir {
  public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "teleop_log_XXXXXX").string();
+  // `in_memory`: under /dev/shm when it exists, for tests that write thousands of files.
+  explicit TempDir(bool in_memory = false) {
+    std::filesystem::path base = std::filesystem::temp_directory_path();
+    if (in_memory && std::filesystem::is_directory("/dev/shm")) base = "/dev/shm";
+    std::string pattern = (base / "teleop_log_XXXXXX").string();
     if (!::mkdtemp(pattern.data())) std::abort();
     path_ = pattern;
   }
