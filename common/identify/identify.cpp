@@ -1,0 +1,798 @@
+#include "identify/identify.hpp"
+
+#include <ceres/ceres.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "control/models.hpp"
+
+namespace teleop::identify {
+namespace {
+
+constexpr const char* kAxisNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------------------------------------------------------------------------------
+// Data checks and segmentation.
+
+void check_series(const char* fn, const char* field, const std::vector<Vec6>& s, std::size_t n) {
+  if (s.size() != n) {
+    std::ostringstream os;
+    os << fn << ": '" << field << "' has " << s.size() << " samples, expected " << n
+       << " (all series must have the same length)";
+    throw std::invalid_argument(os.str());
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (int i = 0; i < 6; ++i)
+      if (!std::isfinite(s[k](i))) {
+        std::ostringstream os;
+        os << fn << ": '" << field << "'[" << k << "](" << i << ") = " << s[k](i)
+           << " is not finite";
+        throw std::invalid_argument(os.str());
+      }
+}
+
+struct Segment {
+  std::size_t begin = 0;  // first sample
+  std::size_t len = 0;    // number of samples
+};
+
+// Splits [0, n) at the breaks into segments of about segment_len samples; a remainder shorter
+// than half a segment joins the previous segment so no segment is too short to carry
+// information about the dynamics.
+std::vector<Segment> make_segments(const char* fn, std::size_t n, double dt,
+                                   std::vector<std::size_t> breaks, const Options& opt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    std::ostringstream os;
+    os << fn << ": 'dt' = " << dt << " must be > 0";
+    throw std::invalid_argument(os.str());
+  }
+  if (!(opt.segment_seconds > 0.0)) {
+    std::ostringstream os;
+    os << fn << ": Options::segment_seconds = " << opt.segment_seconds << " must be > 0";
+    throw std::invalid_argument(os.str());
+  }
+  const auto seg_len = static_cast<std::size_t>(std::llround(opt.segment_seconds / dt));
+  if (seg_len < 8) {
+    std::ostringstream os;
+    os << fn << ": Options::segment_seconds = " << opt.segment_seconds << " s is only "
+       << seg_len << " samples at dt = " << dt << " s; need >= 8";
+    throw std::invalid_argument(os.str());
+  }
+  breaks.push_back(0);
+  breaks.push_back(n);
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  if (breaks.back() != n) {
+    std::ostringstream os;
+    os << fn << ": 'breaks' holds index " << breaks.back() << " beyond the " << n << " samples";
+    throw std::invalid_argument(os.str());
+  }
+  std::vector<Segment> segs;
+  for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
+    const std::size_t run_begin = breaks[b], run_len = breaks[b + 1] - breaks[b];
+    const std::size_t full = run_len / seg_len, rest = run_len % seg_len;
+    for (std::size_t s = 0; s < full; ++s) segs.push_back({run_begin + s * seg_len, seg_len});
+    if (rest >= seg_len / 2)
+      segs.push_back({run_begin + full * seg_len, rest});
+    else if (full > 0)
+      segs.back().len += rest;
+  }
+  if (static_cast<int>(segs.size()) < opt.min_segments) {
+    std::ostringstream os;
+    os << fn << ": series too short: " << n << " samples (" << n * dt << " s at dt = " << dt
+       << " s) give " << segs.size() << " segment(s) of " << opt.segment_seconds
+       << " s; need at least Options::min_segments = " << opt.min_segments << " ("
+       << opt.min_segments * opt.segment_seconds << " s)";
+    throw std::invalid_argument(os.str());
+  }
+  return segs;
+}
+
+// ---------------------------------------------------------------------------------------
+// One axis, prepared for simulation. The input between samples is needed at the RK4 midpoint;
+// a 4-point cubic interpolation keeps that error O(dt^4), well below the 0.01 % target, where
+// linear interpolation would bias the fit at the upper excitation frequencies.
+
+struct AxisSeries {
+  std::vector<double> y;      // fitted output
+  std::vector<double> y_dot;  // derivative of the output state measured directly (impedance)
+  std::vector<double> u;      // input at the samples
+  std::vector<double> u_mid;  // input at k + 1/2 (for the step k -> k+1)
+};
+
+void fill_midpoints(AxisSeries& a, const std::vector<Segment>& segs) {
+  a.u_mid.assign(a.u.size(), 0.0);
+  for (const auto& s : segs) {
+    const std::size_t e = s.begin + s.len;
+    for (std::size_t k = s.begin; k + 1 < e; ++k) {
+      if (k > s.begin && k + 2 < e)
+        a.u_mid[k] = (-a.u[k - 1] + 9.0 * a.u[k] + 9.0 * a.u[k + 1] - a.u[k + 2]) / 16.0;
+      else
+        a.u_mid[k] = 0.5 * (a.u[k] + a.u[k + 1]);
+    }
+  }
+}
+
+// State derivative of one axis through the shared model functions of eq. (2) and (3), with
+// the axis's parameters in slot `axis` and inert values elsewhere. NX = 1: x = v;
+// NX = 2: x = [e_p; e_v].
+template <int NX, class T>
+void derivative(int axis, const T* theta, const T* x, const T& u, T* dx) {
+  using V6 = math::Vec6T<T>;
+  V6 M = V6::Ones(), D = V6::Zero(), in = V6::Zero();
+  M(axis) = theta[0];
+  D(axis) = theta[1];
+  in(axis) = u;
+  if constexpr (NX == 1) {
+    V6 V = V6::Zero();
+    V(axis) = x[0];
+    dx[0] = control::admittance_acceleration<T>(M, D, V, in, V6::Zero())(axis);
+  } else {
+    V6 K = V6::Zero(), pose = V6::Zero(), twist = V6::Zero();
+    K(axis) = theta[2];
+    pose(axis) = x[0];
+    twist(axis) = x[1];
+    control::TrackingErrorT<T> e;
+    e.e_p = pose.template head<3>();
+    e.e_R = pose.template tail<3>();
+    e.e_v = twist.template head<3>();
+    e.e_w = twist.template tail<3>();
+    dx[0] = x[1];
+    dx[1] = control::impedance_acceleration<T>(M, D, K, e, in)(axis);
+  }
+}
+
+// The model is linear in (x, u), hence so is one RK4 step:
+//   x+ = Phi x + g0 u_k + gm u_{k+1/2} + g1 u_{k+1}.
+// Its coefficients are found once per evaluation by stepping basis vectors; the simulation
+// then costs one small affine map per sample instead of four model evaluations.
+template <int NX, class T>
+struct StepMap {
+  T Phi[NX][NX];
+  T g0[NX], gm[NX], g1[NX];
+};
+
+template <int NX, class T>
+void rk4_step(int axis, const T* theta, double h, const T* x, const T& u0, const T& um,
+              const T& u1, T* out) {
+  T k1[NX], k2[NX], k3[NX], k4[NX], tmp[NX];
+  derivative<NX>(axis, theta, x, u0, k1);
+  for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(0.5 * h) * k1[i];
+  derivative<NX>(axis, theta, tmp, um, k2);
+  for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(0.5 * h) * k2[i];
+  derivative<NX>(axis, theta, tmp, um, k3);
+  for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(h) * k3[i];
+  derivative<NX>(axis, theta, tmp, u1, k4);
+  for (int i = 0; i < NX; ++i)
+    out[i] = x[i] + T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
+}
+
+template <int NX, class T>
+StepMap<NX, T> make_step_map(int axis, const T* theta, double h) {
+  StepMap<NX, T> m;
+  const T zero(0), one(1);
+  T x[NX], out[NX];
+  for (int j = 0; j < NX; ++j) {
+    for (int i = 0; i < NX; ++i) x[i] = (i == j) ? one : zero;
+    rk4_step<NX>(axis, theta, h, x, zero, zero, zero, out);
+    for (int i = 0; i < NX; ++i) m.Phi[i][j] = out[i];
+  }
+  for (int i = 0; i < NX; ++i) x[i] = zero;
+  rk4_step<NX>(axis, theta, h, x, one, zero, zero, m.g0);
+  rk4_step<NX>(axis, theta, h, x, zero, one, zero, m.gm);
+  rk4_step<NX>(axis, theta, h, x, zero, zero, one, m.g1);
+  return m;
+}
+
+// Per-sample Huber loss folded into the residual: r~ = sign(r) sqrt(rho(r^2)), so that
+// sum r~^2 is the Huber objective. Ceres applies a LossFunction to a whole residual block's
+// squared norm, which here would down-weight entire segments instead of single outliers.
+template <class T>
+T huber_residual(const T& r, double delta) {
+  using std::sqrt;
+  if (!(delta > 0.0) || !std::isfinite(delta)) return r;
+  if (r > T(delta)) return sqrt(T(2.0 * delta) * r - T(delta * delta));
+  if (r < T(-delta)) return -sqrt(T(-2.0 * delta) * r - T(delta * delta));
+  return r;
+}
+
+// The series sampled every `factor` samples, segment by segment, for the least-squares
+// stage: the parameters are continuous-time, so a coarser simulation step finds nearly the
+// same optimum at a fraction of the cost; the full-rate Huber stage then needs few
+// iterations. With an even factor the input at the coarse midpoint is a logged sample.
+void decimate(const AxisSeries& a, const std::vector<Segment>& segs, std::size_t factor,
+              AxisSeries& out, std::vector<Segment>& out_segs) {
+  out = {};
+  out_segs.clear();
+  for (const auto& s : segs) {
+    Segment d{out.y.size(), (s.len + factor - 1) / factor};
+    for (std::size_t j = 0; j < d.len; ++j) {
+      const std::size_t k = s.begin + j * factor;
+      out.y.push_back(a.y[k]);
+      if (!a.y_dot.empty()) out.y_dot.push_back(a.y_dot[k]);
+      out.u.push_back(a.u[k]);
+      const std::size_t mid = k + factor / 2;
+      out.u_mid.push_back(j + 1 < d.len ? (factor % 2 == 0 ? a.u[mid] : 0.5 * (a.u[mid] + a.u[mid + 1]))
+                                        : 0.0);
+    }
+    out_segs.push_back(d);
+  }
+}
+
+// Output error of one segment: simulate from the free initial state x0 with the logged
+// input, compare with the logged output (the first state component).
+template <int NX>
+struct SegmentCost {
+  static constexpr int kNumParams = NX + 1;
+  SegmentCost(const AxisSeries* series, Segment seg, int axis, double dt, double delta)
+      : series_(series), seg_(seg), axis_(axis), dt_(dt), delta_(delta) {}
+
+  template <class T>
+  bool operator()(const T* log_theta, const T* x0, T* residuals) const {
+    using std::exp;
+    T theta[kNumParams];
+    for (int i = 0; i < kNumParams; ++i) theta[i] = exp(log_theta[i]);
+    const StepMap<NX, T> m = make_step_map<NX>(axis_, theta, dt_);
+    T x[NX], nx[NX];
+    for (int i = 0; i < NX; ++i) x[i] = x0[i];
+    const double* y = series_->y.data() + seg_.begin;
+    const double* u = series_->u.data() + seg_.begin;
+    const double* um = series_->u_mid.data() + seg_.begin;
+    for (std::size_t k = 0; k < seg_.len; ++k) {
+      residuals[k] = huber_residual(T(y[k]) - x[0], delta_);
+      if (k + 1 == seg_.len) break;
+      for (int i = 0; i < NX; ++i) {
+        T acc = m.g0[i] * u[k] + m.gm[i] * um[k] + m.g1[i] * u[k + 1];
+        for (int j = 0; j < NX; ++j) acc += m.Phi[i][j] * x[j];
+        nx[i] = acc;
+      }
+      for (int i = 0; i < NX; ++i) x[i] = nx[i];
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const AxisSeries* series, Segment seg, int axis, double dt,
+                                     double delta) {
+    return new ceres::AutoDiffCostFunction<SegmentCost, ceres::DYNAMIC, kNumParams, NX>(
+        new SegmentCost(series, seg, axis, dt, delta), static_cast<int>(seg.len));
+  }
+
+  // Plain (non-robust) residuals at given parameters, for the NRMSE and the noise scale.
+  static void plain_residuals(const AxisSeries& series, Segment seg, int axis, double dt,
+                              const double* log_theta, const double* x0, double* out) {
+    SegmentCost c(&series, seg, axis, dt, 0.0);
+    c(log_theta, x0, out);
+  }
+
+ private:
+  const AxisSeries* series_;
+  Segment seg_;
+  int axis_;
+  double dt_;
+  double delta_;
+};
+
+// A linear residual R [theta; x0] with constant Jacobian R: stands in for one segment in the
+// covariance problem (only the Jacobian matters there).
+template <int NX, int P>
+class FactorCost : public ceres::SizedCostFunction<NX + P, P, NX> {
+ public:
+  explicit FactorCost(Eigen::Matrix<double, NX + P, NX + P> R) : R_(std::move(R)) {}
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    Eigen::Matrix<double, NX + P, 1> z;
+    for (int c = 0; c < NX; ++c) z(c) = params[1][c];
+    for (int c = 0; c < P; ++c) z(NX + c) = params[0][c];
+    Eigen::Map<Eigen::Matrix<double, NX + P, 1>> out(residuals);
+    out = R_ * z;
+    if (jacobians) {
+      for (int r = 0; r < NX + P; ++r) {
+        if (jacobians[0])
+          for (int c = 0; c < P; ++c) jacobians[0][r * P + c] = R_(r, NX + c);
+        if (jacobians[1])
+          for (int c = 0; c < NX; ++c) jacobians[1][r * NX + c] = R_(r, c);
+      }
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Matrix<double, NX + P, NX + P> R_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Equation-error start: least squares of u = m a + d v (+ k p) with accelerations from
+// central differences of the measured velocity. Biased under noise, hence only a start.
+
+template <int NX>
+std::array<double, NX + 1> equation_error_start(const AxisSeries& a,
+                                                 const std::vector<Segment>& segs, double dt) {
+  constexpr int P = NX + 1;
+  const std::vector<double>& vel = (NX == 1) ? a.y : a.y_dot;
+  // A 10 ms stencil: one-sample differences of noisy velocities are mostly noise.
+  const auto s = static_cast<std::size_t>(std::max<long long>(1, std::llround(0.01 / dt)));
+  Eigen::Matrix<double, P, P> A = Eigen::Matrix<double, P, P>::Zero();
+  Eigen::Matrix<double, P, 1> b = Eigen::Matrix<double, P, 1>::Zero();
+  for (const auto& seg : segs) {
+    for (std::size_t k = seg.begin + s; k + s < seg.begin + seg.len; ++k) {
+      Eigen::Matrix<double, P, 1> phi;
+      phi(0) = (vel[k + s] - vel[k - s]) / (2.0 * s * dt);
+      phi(1) = vel[k];
+      if constexpr (NX == 2) phi(2) = a.y[k];
+      A += phi * phi.transpose();
+      b += phi * a.u[k];
+    }
+  }
+  Eigen::Matrix<double, P, 1> th = A.ldlt().solve(b);
+  std::array<double, P> out{};
+  // The log parametrisation needs a positive start; a sign flip from noise is repaired with
+  // the magnitude, which the output-error fit then corrects.
+  for (int i = 0; i < P; ++i) {
+    double v = std::abs(th(i));
+    if (!std::isfinite(v) || v < 1e-9) v = 1.0;
+    out[i] = v;
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  return v[mid];
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+class ProgressForwarder : public ceres::IterationCallback {
+ public:
+  ProgressForwarder(const Options& opt, Progress base) : opt_(opt), base_(base) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (opt_.progress) {
+      Progress p = base_;
+      p.iteration = s.iteration;
+      p.cost = s.cost;
+      opt_.progress(p);
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const Options& opt_;
+  Progress base_;
+};
+
+template <int NX>
+struct AxisFit {
+  static constexpr int P = NX + 1;
+  std::array<double, P> log_theta{};
+  std::vector<std::array<double, NX>> x0;
+  ceres::Solver::Summary summary;
+};
+
+// Solves one output-error problem over the given segments (indices into segs, repeats
+// allowed for the bootstrap). x0 holds one initial state per listed segment.
+template <int NX>
+void solve(const AxisSeries& series, const std::vector<Segment>& segs,
+           const std::vector<std::size_t>& use, int axis, double dt, double delta,
+           const Options& opt, Progress base, AxisFit<NX>& fit) {
+  ceres::Problem::Options popt;
+  ceres::Problem problem(popt);
+  auto* ordering = new ceres::ParameterBlockOrdering;
+  for (std::size_t i = 0; i < use.size(); ++i) {
+    problem.AddResidualBlock(
+        SegmentCost<NX>::Create(&series, segs[use[i]], axis, dt, delta), nullptr,
+        fit.log_theta.data(), fit.x0[i].data());
+    ordering->AddElementToGroup(fit.x0[i].data(), 0);
+  }
+  ordering->AddElementToGroup(fit.log_theta.data(), 1);
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.linear_solver_ordering.reset(ordering);
+  so.max_num_iterations = opt.max_iterations;
+  so.num_threads = std::max(1, opt.num_threads);
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  ProgressForwarder cb(opt, base);
+  so.callbacks.push_back(&cb);
+  ceres::Solve(so, &problem, &fit.summary);
+}
+
+template <int NX>
+AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
+                    const std::vector<Segment>& segs, double dt, const Options& opt,
+                    double& boot_seconds) {
+  constexpr int P = NX + 1;
+  AxisResult res;
+  ParameterEstimate* est[3] = {&res.M, &res.D, &res.K};
+  const char* pname[3] = {"M", "D", "K"};
+  auto refuse = [&](const std::string& why) {
+    res.identifiable = false;
+    res.reason = why;
+    for (auto* e : est) *e = {kNaN, kNaN, kNaN, kNaN};
+    if (NX == 1) res.K = {};
+    res.nrmse = kNaN;
+    return res;
+  };
+
+  // Excitation check before fitting: without input variance there is nothing to identify.
+  {
+    const double mean = std::accumulate(series.u.begin(), series.u.end(), 0.0) / series.u.size();
+    double var = 0.0;
+    for (double v : series.u) var += (v - mean) * (v - mean);
+    const double sd = std::sqrt(var / series.u.size());
+    if (sd < opt.min_input_std) {
+      std::ostringstream os;
+      os << "not identifiable: input standard deviation " << sd << " < Options::min_input_std "
+         << opt.min_input_std << " (axis not excited)";
+      return refuse(os.str());
+    }
+  }
+
+  AxisFit<NX> fit;
+  const auto start = equation_error_start<NX>(series, segs, dt);
+  for (int i = 0; i < P; ++i) fit.log_theta[i] = std::log(start[i]);
+  std::vector<std::size_t> all(segs.size());
+  std::iota(all.begin(), all.end(), 0);
+  fit.x0.resize(segs.size());
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const std::size_t n0 = std::min<std::size_t>(5, segs[i].len), b = segs[i].begin;
+    double y0 = 0.0, yd0 = 0.0;
+    for (std::size_t k = b; k < b + n0; ++k) {
+      y0 += series.y[k] / n0;
+      if (NX == 2) yd0 += series.y_dot[k] / n0;
+    }
+    fit.x0[i][0] = y0;
+    if constexpr (NX == 2) fit.x0[i][1] = yd0;
+  }
+
+  Progress base;
+  base.side = side;
+  base.axis = axis;
+  // Stage 1, plain least squares: converges from the biased start without the slow
+  // L1-like steps Huber takes far from the optimum. Stage 2 refits under Huber with the
+  // noise scale taken robustly (MAD) from the stage-1 residuals.
+  {
+    const auto factor = static_cast<std::size_t>(std::max<long long>(1, std::llround(0.004 / dt)));
+    if (factor > 1) {
+      AxisSeries coarse;
+      std::vector<Segment> coarse_segs;
+      decimate(series, segs, factor, coarse, coarse_segs);
+      solve<NX>(coarse, coarse_segs, all, axis, dt * factor, 0.0, opt, base, fit);
+    } else {
+      solve<NX>(series, segs, all, axis, dt, 0.0, opt, base, fit);
+    }
+  }
+  if (!fit.summary.IsSolutionUsable())
+    return refuse("not identifiable: solver failed (least-squares stage): " +
+                  fit.summary.message);
+  int iterations = static_cast<int>(fit.summary.iterations.size());
+
+  auto residuals_all = [&](const AxisFit<NX>& f) {
+    std::vector<double> r(series.y.size(), 0.0);
+    std::vector<double> out;
+    out.reserve(series.y.size());
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      SegmentCost<NX>::plain_residuals(series, segs[i], axis, dt, f.log_theta.data(),
+                                       f.x0[i].data(), r.data());
+      out.insert(out.end(), r.begin(), r.begin() + segs[i].len);
+    }
+    return out;
+  };
+  std::vector<double> r = residuals_all(fit);
+  double y_scale = 0.0;
+  for (const auto& s : segs)
+    for (std::size_t k = s.begin; k < s.begin + s.len; ++k) y_scale += series.y[k] * series.y[k];
+  y_scale = std::sqrt(y_scale / r.size());
+  const double med = median(r);
+  std::vector<double> dev(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) dev[i] = std::abs(r[i] - med);
+  // Floor: noise-free data would otherwise give delta ~ 0 and a pure L1 objective.
+  const double sigma = std::max(1.4826 * median(dev), 1e-12 * y_scale + 1e-300);
+  const double delta = opt.huber_k * sigma;
+
+  solve<NX>(series, segs, all, axis, dt, delta, opt, base, fit);
+  iterations += static_cast<int>(fit.summary.iterations.size());
+  res.iterations = iterations;
+  if (!fit.summary.IsSolutionUsable())
+    return refuse("not identifiable: solver failed (Huber stage): " + fit.summary.message);
+
+  // NRMSE on the plain residuals.
+  r = residuals_all(fit);
+  {
+    double ss = 0.0, mean = 0.0, sv = 0.0;
+    std::size_t n = 0;
+    for (const auto& s : segs)
+      for (std::size_t k = s.begin; k < s.begin + s.len; ++k, ++n) mean += series.y[k];
+    mean /= n;
+    for (const auto& s : segs)
+      for (std::size_t k = s.begin; k < s.begin + s.len; ++k)
+        sv += (series.y[k] - mean) * (series.y[k] - mean);
+    for (double v : r) ss += v * v;
+    res.nrmse = sv > 0.0 ? std::sqrt(ss / sv) : kNaN;
+  }
+
+  // Covariance of the log parameters, with the per-segment initial states marginalised
+  // (they are free parameters of the same Jacobian), scaled by the residual variance.
+  // ceres::Covariance on the full Jacobian (60 000 rows for 60 s) costs more than the fit,
+  // so it runs on an equivalent problem: each segment's Jacobian block [J_x0 J_theta] is
+  // replaced by its R factor, which has the same J^T J and hence the same covariance.
+  double sd_log[P];
+  {
+    ceres::Problem::Options popt;
+    popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(popt);
+    AxisFit<NX> copy = fit;
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      std::unique_ptr<ceres::CostFunction> cost(
+          SegmentCost<NX>::Create(&series, segs[i], axis, dt, delta));
+      const std::size_t m = segs[i].len;
+      std::vector<double> res(m), jt(m * P), jx(m * NX);
+      double* jac[2] = {jt.data(), jx.data()};
+      const double* params[2] = {fit.log_theta.data(), fit.x0[i].data()};
+      if (!cost->Evaluate(params, res.data(), jac))
+        return refuse("not identifiable: Jacobian evaluation failed at the solution");
+      Eigen::MatrixXd A(m, NX + P);
+      for (std::size_t r = 0; r < m; ++r) {
+        for (int c = 0; c < NX; ++c) A(r, c) = jx[r * NX + c];
+        for (int c = 0; c < P; ++c) A(r, NX + c) = jt[r * P + c];
+      }
+      Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+      const Eigen::MatrixXd R = qr.matrixQR().topRows(NX + P).template triangularView<Eigen::Upper>();
+      problem.AddResidualBlock(new FactorCost<NX, P>(R), nullptr, copy.log_theta.data(),
+                               copy.x0[i].data());
+    }
+    ceres::Covariance::Options copt;
+    copt.algorithm_type = ceres::DENSE_SVD;
+    ceres::Covariance cov(copt);
+    std::vector<std::pair<const double*, const double*>> blocks = {
+        {copy.log_theta.data(), copy.log_theta.data()}};
+    if (!cov.Compute(blocks, &problem))
+      return refuse(
+          "not identifiable: Fisher information is singular (ceres::Covariance failed); the "
+          "axis is not excited enough");
+    double C[P * P];
+    cov.GetCovarianceBlock(copy.log_theta.data(), copy.log_theta.data(), C);
+    const double n_res = static_cast<double>(r.size());
+    const double dof = n_res - P - NX * static_cast<double>(segs.size());
+    const double s2 = 2.0 * fit.summary.final_cost / std::max(1.0, dof);
+    for (int i = 0; i < P; ++i) sd_log[i] = std::sqrt(std::max(0.0, C[i * P + i]) * s2);
+  }
+
+  for (int i = 0; i < P; ++i) {
+    const double v = std::exp(fit.log_theta[i]);
+    *est[i] = {v, v * sd_log[i], v * std::exp(-1.96 * sd_log[i]), v * std::exp(1.96 * sd_log[i])};
+  }
+  for (int i = 0; i < P; ++i) {
+    if (!(sd_log[i] <= opt.max_relative_std_error)) {
+      std::ostringstream os;
+      os << "not identifiable: Fisher information too small for " << pname[i]
+         << ": relative std error " << sd_log[i] << " > Options::max_relative_std_error "
+         << opt.max_relative_std_error;
+      return refuse(os.str());
+    }
+  }
+
+  // Segment bootstrap: whole segments resampled with replacement carry their own input
+  // noise and its effect on the output, which the covariance does not see.
+  if (opt.bootstrap_samples > 0) {
+    const auto tb = std::chrono::steady_clock::now();
+    struct Timer {
+      std::chrono::steady_clock::time_point t;
+      double& acc;
+      ~Timer() { acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); }
+    } timer{tb, boot_seconds};
+    std::mt19937_64 rng(opt.bootstrap_seed * 1000003ull + static_cast<unsigned>(side) * 101ull +
+                        static_cast<unsigned>(axis));
+    std::uniform_int_distribution<std::size_t> pick(0, segs.size() - 1);
+    std::vector<double> samples[P];
+    Options bopt = opt;
+    bopt.max_iterations = std::min(opt.max_iterations, 30);
+    for (int b = 0; b < opt.bootstrap_samples; ++b) {
+      AxisFit<NX> bf;
+      bf.log_theta = fit.log_theta;
+      std::vector<std::size_t> use(segs.size());
+      bf.x0.resize(segs.size());
+      for (std::size_t i = 0; i < segs.size(); ++i) {
+        use[i] = pick(rng);
+        bf.x0[i] = fit.x0[use[i]];
+      }
+      Progress bp = base;
+      bp.bootstrap = true;
+      bp.replicate = b;
+      solve<NX>(series, segs, use, axis, dt, delta, bopt, bp, bf);
+      if (!bf.summary.IsSolutionUsable()) continue;
+      for (int i = 0; i < P; ++i) samples[i].push_back(std::exp(bf.log_theta[i]));
+    }
+    if (samples[0].size() * 2 < static_cast<std::size_t>(opt.bootstrap_samples)) {
+      std::ostringstream os;
+      os << "not identifiable: only " << samples[0].size() << " of " << opt.bootstrap_samples
+         << " bootstrap refits converged";
+      return refuse(os.str());
+    }
+    for (int i = 0; i < P; ++i) {
+      est[i]->ci95_low = percentile(samples[i], 0.025);
+      est[i]->ci95_high = percentile(samples[i], 0.975);
+    }
+  }
+  res.identifiable = true;
+  return res;
+}
+
+template <int NX>
+IdentificationResult run(Side side, const std::vector<AxisSeries>& axes,
+                         const std::vector<Segment>& segs, double dt, const Options& opt) {
+  IdentificationResult out;
+  out.side = side;
+  out.bootstrap_used = opt.bootstrap_samples > 0;
+  // Axes are independent problems: with several threads each worker takes whole axes, and
+  // the user's callback is serialised so it need not be thread-safe.
+  const int workers = std::clamp(opt.num_threads, 1, 6);
+  std::mutex progress_mutex;
+  Options wopt = opt;
+  wopt.num_threads = 1;
+  if (opt.progress && workers > 1)
+    wopt.progress = [&](const Progress& p) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      opt.progress(p);
+    };
+  double seconds[6] = {0, 0, 0, 0, 0, 0};
+  auto work = [&](int first) {
+    for (int i = first; i < 6; i += workers) {
+      double boot = 0.0;
+      const auto t0 = std::chrono::steady_clock::now();
+      out.axes[i] = fit_axis<NX>(side, i, axes[i], segs, dt, wopt, boot);
+      seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - boot;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  out.fit_seconds = std::accumulate(seconds, seconds + 6, 0.0);
+  return out;
+}
+
+}  // namespace
+
+bool IdentificationResult::all_identifiable() const {
+  for (const auto& a : axes)
+    if (!a.identifiable) return false;
+  return true;
+}
+
+std::string IdentificationResult::summary() const {
+  std::ostringstream os;
+  const bool imp = side == Side::kImpedance;
+  os << (imp ? "vehicle impedance (eq. 3)" : "haptic admittance (eq. 2)") << ", 95 % interval from "
+     << (bootstrap_used ? "segment bootstrap" : "covariance") << "\n";
+  os << std::setprecision(5);
+  for (int i = 0; i < 6; ++i) {
+    const AxisResult& a = axes[i];
+    os << "  " << std::setw(5) << kAxisNames[i] << ": ";
+    if (!a.identifiable) {
+      os << a.reason << "\n";
+      continue;
+    }
+    auto put = [&](const char* n, const ParameterEstimate& e) {
+      os << n << " = " << e.value << " +- " << e.std_error << " [" << e.ci95_low << ", "
+         << e.ci95_high << "]  ";
+    };
+    put("M", a.M);
+    put("D", a.D);
+    if (imp) put("K", a.K);
+    os << "nrmse " << a.nrmse << "\n";
+  }
+  return os.str();
+}
+
+IdentificationResult identify_admittance(const AdmittanceData& data, const Options& options) {
+  const char* fn = "identify_admittance";
+  const std::size_t n = data.V_H.size();
+  check_series(fn, "V_H", data.V_H, n);
+  check_series(fn, "tau_H", data.tau_H, n);
+  check_series(fn, "tau_fb", data.tau_fb, n);
+  const auto segs = make_segments(fn, n, data.dt, data.breaks, options);
+  std::vector<AxisSeries> axes(6);
+  for (int i = 0; i < 6; ++i) {
+    axes[i].y.resize(n);
+    axes[i].u.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      axes[i].y[k] = data.V_H[k](i);
+      axes[i].u[k] = data.tau_H[k](i) + data.tau_fb[k](i);
+    }
+    fill_midpoints(axes[i], segs);
+  }
+  return run<1>(Side::kAdmittance, axes, segs, data.dt, options);
+}
+
+IdentificationResult identify_impedance(const ImpedanceData& data, const Options& options) {
+  const char* fn = "identify_impedance";
+  const std::size_t n = data.e_pose.size();
+  check_series(fn, "e_pose", data.e_pose, n);
+  check_series(fn, "e_twist", data.e_twist, n);
+  check_series(fn, "tau_ext", data.tau_ext, n);
+  const auto segs = make_segments(fn, n, data.dt, data.breaks, options);
+  std::vector<AxisSeries> axes(6);
+  for (int i = 0; i < 6; ++i) {
+    axes[i].y.resize(n);
+    axes[i].y_dot.resize(n);
+    axes[i].u.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      axes[i].y[k] = data.e_pose[k](i);
+      axes[i].y_dot[k] = data.e_twist[k](i);
+      axes[i].u[k] = data.tau_ext[k](i);
+    }
+    fill_midpoints(axes[i], segs);
+  }
+  return run<2>(Side::kImpedance, axes, segs, data.dt, options);
+}
+
+std::string to_yaml(const IdentificationResult& result, const YamlFallback* fallback) {
+  const bool imp = result.side == Side::kImpedance;
+  std::string missing;
+  for (int i = 0; i < 6; ++i)
+    if (!result.axes[i].identifiable) missing += std::string(missing.empty() ? "" : ", ") + kAxisNames[i];
+  if (!missing.empty() && fallback == nullptr)
+    throw std::runtime_error(std::string("to_yaml: refusing to write ") +
+                             (imp ? "vehicle.impedance" : "haptic.admittance") +
+                             ": axes not identifiable: " + missing +
+                             " (pass a YamlFallback to write defaults for them)");
+  auto values = [&](int which) {
+    std::vector<double> v(6);
+    for (int i = 0; i < 6; ++i) {
+      const AxisResult& a = result.axes[i];
+      const ParameterEstimate& e = which == 0 ? a.M : which == 1 ? a.D : a.K;
+      const Vec6& fb = which == 0 ? fallback->M : which == 1 ? fallback->D : fallback->K;
+      v[i] = a.identifiable ? e.value : fb(i);
+    }
+    return v;
+  };
+  YAML::Emitter em;
+  em.SetDoublePrecision(10);
+  em << YAML::Comment(std::string("identified offline (teleop_identify, output error); ") +
+                      (missing.empty() ? "all axes identified"
+                                       : "FALLBACK values for axes: " + missing));
+  em << YAML::BeginMap << YAML::Key << (imp ? "vehicle" : "haptic") << YAML::Value
+     << YAML::BeginMap << YAML::Key << (imp ? "impedance" : "admittance") << YAML::Value
+     << YAML::BeginMap;
+  const char* keys[3] = {"M", "D", "K"};
+  for (int w = 0; w < (imp ? 3 : 2); ++w)
+    em << YAML::Key << keys[w] << YAML::Value << YAML::Flow << values(w);
+  em << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  if (!em.good()) throw std::runtime_error("to_yaml: emitter error: " + em.GetLastError());
+  return std::string(em.c_str()) + "\n";
+}
+
+void write_yaml(const IdentificationResult& result, const std::string& path,
+                const YamlFallback* fallback) {
+  const std::string text = to_yaml(result, fallback);
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("write_yaml: cannot open '" + path + "' for writing");
+  f << text;
+  if (!f) throw std::runtime_error("write_yaml: write to '" + path + "' failed");
+}
+
+}  // namespace teleop::identify

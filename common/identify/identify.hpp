@@ -1,0 +1,123 @@
+#pragma once
+// Offline identification of the rendered dynamics from logged time series:
+//   haptic side, eq. (2):  M_adm dV + D_adm V = tau_H + tau_fb      (per axis: m dv + d v = u)
+//   vehicle side, eq. (3): M_v de_v + D_v e_v + K_v e_p = tau_ext   (per axis, de_p = e_v)
+// All matrices are diagonal; the 6 axes are [linear; angular] and are identified separately.
+//
+// Method (why, in short): equation error on finite-difference accelerations is badly biased
+// by noise on the differentiated signal (measured here: mass ~45 % low at 30 dB), so it only
+// seeds the fit. The estimate is an output-error fit in Ceres: the model is simulated from the
+// logged input over segments of a few seconds, each segment with its own free initial state,
+// and the logged output (velocity for eq. 2, pose error for eq. 3) is fitted under a Huber
+// loss. Parameters are log-parametrised so they stay positive. Standard errors come from
+// ceres::Covariance scaled by the residual variance; because that is overconfident when the
+// logged input is noisy, a segment bootstrap gives the 95 % interval.
+//
+// This is the only library of the project that links Ceres.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "math/lie.hpp"
+
+namespace teleop::identify {
+
+using math::Vec6;
+
+// Logged haptic-device series, one sample every dt.
+struct AdmittanceData {
+  double dt = 0.0;                 // sample period [s]
+  std::vector<Vec6> V_H;           // handle twist [v; w] in H [m/s; rad/s] (the fitted output)
+  std::vector<Vec6> tau_H;         // human wrench on the handle, in H [N; N m]
+  std::vector<Vec6> tau_fb;        // rendered feedback wrench, in H [N; N m]
+  // Indices where a new continuous recording starts (0 implied). Segments never cross one,
+  // so several logs can be concatenated.
+  std::vector<std::size_t> breaks;
+};
+
+// Logged vehicle series, one sample every dt.
+struct ImpedanceData {
+  double dt = 0.0;                 // sample period [s]
+  std::vector<Vec6> e_pose;        // [e_p; e_R] of eq. (4),(5) in S [m; rad] (the fitted output)
+  std::vector<Vec6> e_twist;       // [e_v; e_w] of eq. (6),(7) in S [m/s; rad/s]
+  std::vector<Vec6> tau_ext;       // external wrench at the CoM in S [N; N m]
+  std::vector<std::size_t> breaks; // as in AdmittanceData
+};
+
+enum class Side { kAdmittance, kImpedance };
+
+// One iteration report, for a terminal progress indication.
+struct Progress {
+  Side side = Side::kAdmittance;
+  int axis = 0;          // 0..5
+  int iteration = 0;     // Ceres iteration of the current solve
+  double cost = 0.0;     // Ceres cost (1/2 sum of squared, Huber-transformed residuals)
+  bool bootstrap = false;
+  int replicate = 0;     // bootstrap replicate index when bootstrap is true
+};
+
+struct Options {
+  double segment_seconds = 3.0;   // length of one simulated segment [s]
+  int min_segments = 2;           // a series shorter than this many segments is rejected
+  double huber_k = 1.345;         // Huber threshold in units of the robust noise sigma
+  int max_iterations = 100;
+  int num_threads = 1;             // > 1: axes are fitted in parallel worker threads
+  // Excitation checks. An axis whose input standard deviation is below min_input_std (in
+  // the input's unit) is not fitted; a fitted axis whose parameter has a relative standard
+  // error above max_relative_std_error is "not identifiable" (too little Fisher information).
+  double min_input_std = 1e-9;
+  double max_relative_std_error = 0.2;
+  // Segment bootstrap: replicates resample whole segments with replacement and refit.
+  // 0 disables it; the interval then comes from the covariance (log-normal).
+  int bootstrap_samples = 50;
+  unsigned bootstrap_seed = 1;
+  // May be empty. Called once per Ceres iteration; never concurrently (serialised when
+  // num_threads > 1).
+  std::function<void(const Progress&)> progress;
+};
+
+struct ParameterEstimate {
+  double value = 0.0;       // SI: kg, kg m^2, N s/m, N m s/rad, N/m, N m/rad
+  double std_error = 0.0;   // covariance-based, scaled by the residual variance
+  double ci95_low = 0.0;    // bootstrap percentile interval (covariance if bootstrap off)
+  double ci95_high = 0.0;
+};
+
+struct AxisResult {
+  ParameterEstimate M, D, K;  // K only for the impedance side
+  double nrmse = 0.0;         // ||y - y_sim|| / ||y - mean(y)|| on the fitted output
+  bool identifiable = false;
+  std::string reason;         // why not, when !identifiable
+  int iterations = 0;         // Ceres iterations of the main fit
+};
+
+struct IdentificationResult {
+  Side side = Side::kAdmittance;
+  AxisResult axes[6];
+  bool bootstrap_used = false;
+  double fit_seconds = 0.0;   // sum over axes of the fit time, bootstrap excluded [s]
+  bool all_identifiable() const;
+  std::string summary() const;  // human-readable table
+};
+
+// Both throw std::invalid_argument naming the field, index and rule when the data are
+// unusable (sizes differ, dt <= 0, non-finite sample, series too short).
+IdentificationResult identify_admittance(const AdmittanceData& data, const Options& options = {});
+IdentificationResult identify_impedance(const ImpedanceData& data, const Options& options = {});
+
+// YAML whose keys match the service configs:
+//   admittance -> haptic: {admittance: {M: [6], D: [6]}}
+//   impedance  -> vehicle: {impedance: {M: [6], D: [6], K: [6]}}
+// Throws std::runtime_error naming the axes when some axis is not identifiable, unless a
+// fallback result for those axes is wanted: then pass allow_fallback with fallback values
+// (diagonals, [linear; angular]) that are written for those axes, marked in a comment.
+struct YamlFallback {
+  Vec6 M = Vec6::Zero(), D = Vec6::Zero(), K = Vec6::Zero();
+};
+std::string to_yaml(const IdentificationResult& result, const YamlFallback* fallback = nullptr);
+void write_yaml(const IdentificationResult& result, const std::string& path,
+                const YamlFallback* fallback = nullptr);
+
+}  // namespace teleop::identify

@@ -1,0 +1,47 @@
+#pragma once
+// Synthetic identification data with known parameters: the models of eq. (2) and (3)
+// driven by a multisine on every axis, integrated finely with the exact (analytic) input,
+// sampled, then corrupted with white noise at a chosen SNR on the output and/or the input,
+// and optionally with outliers. Used by the identify tests and benchmark.
+
+#include <limits>
+
+#include "identify/identify.hpp"
+
+namespace teleop::identify::synthetic {
+
+struct Spec {
+  double dt = 1e-3;             // sample period [s]
+  double duration = 60.0;       // [s]
+  double f_min_hz = 0.05;       // multisine band [Hz]
+  double f_max_hz = 5.0;
+  int components = 16;          // sines per axis, log-spaced, random phases
+  Vec6 input_rms = (Vec6() << 10, 10, 10, 1, 1, 1).finished();  // [N; N m]; 0 = unexcited
+  double output_snr_db = std::numeric_limits<double>::infinity();  // on the fitted output(s)
+  double input_snr_db = std::numeric_limits<double>::infinity();   // on the logged input(s)
+  double outlier_fraction = 0.0;  // of output samples replaced by a spike
+  double outlier_scale = 10.0;    // spike size in output rms
+  int substeps = 2;               // RK4 steps per sample for the truth (error ~(w h)^5)
+  unsigned seed = 1;
+};
+
+// Defaults: the paper's Table I for the haptic device.
+struct AdmittanceTruth {
+  Vec6 M = (Vec6() << 10, 10, 10, 1, 1, 1).finished();  // [kg; kg m^2]
+  Vec6 D = (Vec6() << 5, 5, 5, 1, 1, 1).finished();     // [N s/m; N m s/rad]
+};
+
+// A plausible closed loop for a ~4 kg OMAV (well damped, ~0.4 Hz natural frequency).
+struct ImpedanceTruth {
+  Vec6 M = (Vec6() << 4, 4, 4, 0.2, 0.2, 0.2).finished();       // [kg; kg m^2]
+  Vec6 D = (Vec6() << 12, 12, 12, 0.8, 0.8, 0.8).finished();    // [N s/m; N m s/rad]
+  Vec6 K = (Vec6() << 20, 20, 20, 1.5, 1.5, 1.5).finished();    // [N/m; N m/rad]
+};
+
+// tau_H carries the multisine, tau_fb a smaller independent one (as the rendered feedback
+// would); both are logged with input noise.
+AdmittanceData make_admittance(const Spec& spec, const AdmittanceTruth& truth = {});
+// tau_ext is the multisine; e_pose and e_twist are both logged with output noise.
+ImpedanceData make_impedance(const Spec& spec, const ImpedanceTruth& truth = {});
+
+}  // namespace teleop::identify::synthetic
