@@ -121,9 +121,10 @@ bool Recorder::write_pending() {
 
 void Recorder::run() {
   using Clock = std::chrono::steady_clock;
-  const auto poll = std::min<std::chrono::milliseconds>(options_.flush_interval / 2 +
-                                                            std::chrono::milliseconds(1),
-                                                        std::chrono::milliseconds(10));
+  // Waking twice per flush interval keeps the flush deadline while costing few wake-ups;
+  // the ring (8192 slots by default) holds 400 ms of 20 channels at 1 kHz, far more.
+  const auto poll = std::max<std::chrono::milliseconds>(options_.flush_interval / 2,
+                                                        std::chrono::milliseconds(1));
   auto last_write = Clock::now();
   auto last_sync = last_write;
   std::uint64_t written_messages = 0;  // in writer_, not yet flushed

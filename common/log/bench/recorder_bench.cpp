@@ -60,6 +60,23 @@ int main(int argc, char** argv) {
     else wrenches.push_back(rec->add_channel<log::signals::Wrench>(topic));
   }
 
+  // Baseline: the same 1 kHz loop (sleep, clock reads) without record(), so the figure
+  // below can separate the recorder's cost from the loop's own wake-ups.
+  double baseline_cpu = 0;
+  const int baseline_seconds = 3;
+  std::thread([&] {
+    const double cpu0 = thread_cpu_s();
+    auto next = std::chrono::steady_clock::now();
+    std::int64_t sink = 0;
+    for (int k = 0; k < baseline_seconds * 1000; ++k) {
+      for (int c = 0; c < channels; ++c) sink += now_ns() - now_ns();
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+    baseline_cpu = (thread_cpu_s() - cpu0) / baseline_seconds;
+    if (sink == 1) std::puts("");  // keeps the clock reads from being optimised out
+  }).join();
+
   const std::size_t ticks = static_cast<std::size_t>(seconds) * 1000;
   std::vector<std::uint32_t> durations_ns;
   durations_ns.reserve(ticks * static_cast<std::size_t>(channels));
@@ -110,6 +127,9 @@ int main(int argc, char** argv) {
   std::printf("  CPU producer+writer %.2f %% of one core (producer thread %.2f %%, rest %.2f %%)\n",
               100 * total_cpu / wall, 100 * producer_cpu / wall,
               100 * (total_cpu - producer_cpu) / wall);
+  std::printf("  CPU of the recorder %.2f %% of one core (producer+writer minus the bare 1 kHz "
+              "loop, %.2f %%)\n",
+              100 * (total_cpu / wall - baseline_cpu), 100 * baseline_cpu);
   std::printf("  record() time       p50 %.2f us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
               pct(0.5), pct(0.99), pct(0.999), durations_ns.back() / 1000.0);
   std::printf("  file                %.1f MB, %.1f MB per minute\n", size / 1e6,
