@@ -92,7 +92,10 @@ int info(const std::string& file) {
                                                                        : "yes (statistics DIFFER)")
                                                 : "no");
   if (s.torn_tail) {
-    std::printf("torn tail   yes at byte offset %" PRIu64 " (%" PRIu64 " bytes after it)\n",
+    // A recording killed between two flushes ends on a record boundary: no partial record,
+    // but still no footer.
+    std::printf("torn tail   yes at byte offset %" PRIu64 " (%" PRIu64
+                " bytes of partial record after it; no footer: run `teleop-log recover`)\n",
                 s.valid_end, s.file_size - s.valid_end);
   } else {
     std::printf("torn tail   no\n");
