@@ -233,6 +233,12 @@ void decimate(const AxisSeries& a, const std::vector<Segment>& segs, std::size_t
   }
 }
 
+inline double scalar_part(double v) { return v; }
+template <class T, int N>
+double scalar_part(const ceres::Jet<T, N>& j) {
+  return j.a;
+}
+
 // Output error of one segment: simulate from the free initial state x0 with the logged
 // input, compare with the logged output (the first state component).
 template <int NX>
@@ -261,6 +267,8 @@ struct SegmentCost {
         nx[i] = acc;
       }
       for (int i = 0; i < NX; ++i) x[i] = nx[i];
+      // A trial step into unstable parameters must fail cleanly, not fill residuals with inf.
+      if ((k & 63) == 0 && !(std::abs(scalar_part(x[0])) < 1e100)) return false;
     }
     return true;
   }
@@ -317,26 +325,62 @@ class FactorCost : public ceres::SizedCostFunction<NX + P, P, NX> {
 // Equation-error start: least squares of u = m a + d v (+ k p) with accelerations from
 // central differences of the measured velocity. Biased under noise, hence only a start.
 
+double median(std::vector<double> v);
+
+// Running median of 5 within each segment: logged spikes would otherwise dominate the
+// finite-difference accelerations of the start (they are handled by Huber in the fit).
+std::vector<double> despike(const std::vector<double>& x, const std::vector<Segment>& segs) {
+  std::vector<double> out = x;
+  for (const auto& s : segs)
+    for (std::size_t k = s.begin + 2; k + 2 < s.begin + s.len; ++k) {
+      double w[5] = {x[k - 2], x[k - 1], x[k], x[k + 1], x[k + 2]};
+      std::nth_element(w, w + 2, w + 5);
+      out[k] = w[2];
+    }
+  return out;
+}
+
+// h: simulation step of the first fit. The start is kept where that RK4 step is stable
+// (|h lambda| <= 0.5), so the first evaluation cannot overflow.
 template <int NX>
 std::array<double, NX + 1> equation_error_start(const AxisSeries& a,
-                                                 const std::vector<Segment>& segs, double dt) {
+                                                 const std::vector<Segment>& segs, double dt,
+                                                 double h) {
   constexpr int P = NX + 1;
-  const std::vector<double>& vel = (NX == 1) ? a.y : a.y_dot;
+  const std::vector<double> vel = despike((NX == 1) ? a.y : a.y_dot, segs);
+  const std::vector<double> pos = NX == 2 ? despike(a.y, segs) : std::vector<double>{};
   // A 10 ms stencil: one-sample differences of noisy velocities are mostly noise.
   const auto s = static_cast<std::size_t>(std::max<long long>(1, std::llround(0.01 / dt)));
-  Eigen::Matrix<double, P, P> A = Eigen::Matrix<double, P, P>::Zero();
-  Eigen::Matrix<double, P, 1> b = Eigen::Matrix<double, P, 1>::Zero();
+  std::vector<Eigen::Matrix<double, P, 1>> phis;
+  std::vector<double> us;
   for (const auto& seg : segs) {
     for (std::size_t k = seg.begin + s; k + s < seg.begin + seg.len; ++k) {
       Eigen::Matrix<double, P, 1> phi;
       phi(0) = (vel[k + s] - vel[k - s]) / (2.0 * s * dt);
       phi(1) = vel[k];
-      if constexpr (NX == 2) phi(2) = a.y[k];
-      A += phi * phi.transpose();
-      b += phi * a.u[k];
+      if constexpr (NX == 2) phi(2) = pos[k];
+      phis.push_back(phi);
+      us.push_back(a.u[k]);
     }
   }
-  Eigen::Matrix<double, P, 1> th = A.ldlt().solve(b);
+  // Huber by iteratively reweighted least squares: a few passes are plenty for a start.
+  Eigen::Matrix<double, P, 1> th = Eigen::Matrix<double, P, 1>::Zero();
+  std::vector<double> w(us.size(), 1.0), r(us.size());
+  for (int pass = 0; pass < 4; ++pass) {
+    Eigen::Matrix<double, P, P> A = Eigen::Matrix<double, P, P>::Zero();
+    Eigen::Matrix<double, P, 1> b = Eigen::Matrix<double, P, 1>::Zero();
+    for (std::size_t i = 0; i < us.size(); ++i) {
+      A += w[i] * phis[i] * phis[i].transpose();
+      b += w[i] * phis[i] * us[i];
+    }
+    th = A.ldlt().solve(b);
+    for (std::size_t i = 0; i < us.size(); ++i) r[i] = us[i] - phis[i].dot(th);
+    std::vector<double> absr(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) absr[i] = std::abs(r[i]);
+    const double delta = 1.345 * 1.4826 * median(absr);
+    for (std::size_t i = 0; i < r.size(); ++i)
+      w[i] = (delta > 0.0 && absr[i] > delta) ? delta / absr[i] : 1.0;
+  }
   std::array<double, P> out{};
   // The log parametrisation needs a positive start; a sign flip from noise is repaired with
   // the magnitude, which the output-error fit then corrects.
@@ -345,6 +389,8 @@ std::array<double, NX + 1> equation_error_start(const AxisSeries& a,
     if (!std::isfinite(v) || v < 1e-9) v = 1.0;
     out[i] = v;
   }
+  out[0] = std::max(out[0], 2.0 * h * out[1]);
+  if constexpr (NX == 2) out[0] = std::max(out[0], 4.0 * h * h * out[2]);
   return out;
 }
 
@@ -452,7 +498,8 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
   }
 
   AxisFit<NX> fit;
-  const auto start = equation_error_start<NX>(series, segs, dt);
+  const auto factor = static_cast<std::size_t>(std::max<long long>(1, std::llround(0.004 / dt)));
+  const auto start = equation_error_start<NX>(series, segs, dt, dt * factor);
   for (int i = 0; i < P; ++i) fit.log_theta[i] = std::log(start[i]);
   std::vector<std::size_t> all(segs.size());
   std::iota(all.begin(), all.end(), 0);
@@ -475,7 +522,6 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
   // L1-like steps Huber takes far from the optimum. Stage 2 refits under Huber with the
   // noise scale taken robustly (MAD) from the stage-1 residuals.
   {
-    const auto factor = static_cast<std::size_t>(std::max<long long>(1, std::llround(0.004 / dt)));
     if (factor > 1) {
       AxisSeries coarse;
       std::vector<Segment> coarse_segs;
@@ -506,15 +552,29 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
   for (const auto& s : segs)
     for (std::size_t k = s.begin; k < s.begin + s.len; ++k) y_scale += series.y[k] * series.y[k];
   y_scale = std::sqrt(y_scale / r.size());
-  const double med = median(r);
-  std::vector<double> dev(r.size());
-  for (std::size_t i = 0; i < r.size(); ++i) dev[i] = std::abs(r[i] - med);
-  // Floor: noise-free data would otherwise give delta ~ 0 and a pure L1 objective.
-  const double sigma = std::max(1.4826 * median(dev), 1e-12 * y_scale + 1e-300);
-  const double delta = opt.huber_k * sigma;
-
-  solve<NX>(series, segs, all, axis, dt, delta, opt, base, fit);
-  iterations += static_cast<int>(fit.summary.iterations.size());
+  // Robust noise scale (MAD); noise-free data would otherwise give delta ~ 0 and a pure L1
+  // objective, hence the floor.
+  auto robust_sigma = [&](const std::vector<double>& res) {
+    const double med = median(res);
+    std::vector<double> dev(res.size());
+    for (std::size_t i = 0; i < res.size(); ++i) dev[i] = std::abs(res[i] - med);
+    return std::max(1.4826 * median(dev), 1e-12 * y_scale + 1e-300);
+  };
+  double sigma = robust_sigma(r);
+  double delta = opt.huber_k * sigma;
+  // The least-squares residuals overstate the noise when outliers pulled that fit; the
+  // scale is re-estimated after each Huber fit until it settles.
+  for (int round = 0; round < 3; ++round) {
+    solve<NX>(series, segs, all, axis, dt, delta, opt, base, fit);
+    iterations += static_cast<int>(fit.summary.iterations.size());
+    if (!fit.summary.IsSolutionUsable())
+      return refuse("not identifiable: solver failed (Huber stage): " + fit.summary.message);
+    r = residuals_all(fit);
+    const double s_new = robust_sigma(r);
+    if (round == 2 || s_new > 0.8 * sigma) break;
+    sigma = s_new;
+    delta = opt.huber_k * sigma;
+  }
   res.iterations = iterations;
   if (!fit.summary.IsSolutionUsable())
     return refuse("not identifiable: solver failed (Huber stage): " + fit.summary.message);
