@@ -19,13 +19,15 @@ namespace teleop::control {
 template <class S>
 struct ImpedanceParamsT {
   // Eq. (3) gains, diagonals [x y z linear; x y z angular] in S. Chosen for a 4.5 kg
-  // vehicle: rendered inertia equal to the plant's nominal values, soft stiffness so contact
-  // forces stay in the 5-20 N range of the paper for a few cm of reference penetration, and
-  // damping ratio 1 (D = 2 sqrt(K M)): 2 sqrt(40*4.5) = 26.83, 2 sqrt(4*0.3) = 2.191.
+  // vehicle: rendered inertia 4.5 kg / 0.3 kg m^2; soft translational stiffness so contact
+  // forces stay in the 5-20 N range of the paper for a few decimetres of reference
+  // penetration; rotational stiffness high enough that a few N of friction at the 0.6 m rod
+  // pitch the vehicle by a few degrees only (4 N x 0.6 m / 15 N m/rad = 9 deg); damping
+  // ratio 1, D = 2 sqrt(K M): 2 sqrt(40 * 4.5) = 26.833, 2 sqrt(15 * 0.3) = 4.2426.
   Vec6T<S> M_v = (Vec6T<S>() << S(4.5), S(4.5), S(4.5), S(0.3), S(0.3), S(0.3)).finished();
   Vec6T<S> D_v =
-      (Vec6T<S>() << S(26.833), S(26.833), S(26.833), S(2.1909), S(2.1909), S(2.1909)).finished();
-  Vec6T<S> K_v = (Vec6T<S>() << S(40), S(40), S(40), S(4), S(4), S(4)).finished();
+      (Vec6T<S>() << S(26.833), S(26.833), S(26.833), S(4.2426), S(4.2426), S(4.2426)).finished();
+  Vec6T<S> K_v = (Vec6T<S>() << S(40), S(40), S(40), S(15), S(15), S(15)).finished();
   // Plant model used for the compensation terms.
   S mass = S(4.5);                                                   // [kg]
   Mat3T<S> J = (Vec3T<S>(S(0.3), S(0.3), S(0.3))).asDiagonal();      // [kg m^2] in S

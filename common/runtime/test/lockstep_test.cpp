@@ -1,0 +1,260 @@
+// Acceptance tests of the teleoperation loop, run in lockstep (one process, virtual clock):
+// cross-axis coupling shows up in the reference only with a coupled operator, recentering
+// idles a released handle, rate control makes the push equal the felt contact force,
+// push-and-slide feedback signs match the paper, and a seed gives a bit-identical trace.
+
+#include "runtime/lockstep_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace teleop::runtime {
+namespace {
+
+using math::Vec3;
+using math::Vec6;
+
+// Self-contained scripts (10 s of rest after the rotation lets the lightly damped device
+// settle, so its residual motion does not count as coupling) (the deploy/ files may be retuned; these assertions need fixed
+// phases). Axes [x y z roll pitch yaw] of M = S.
+const char* kOmni = R"(
+name: omni_test
+duration_s: 44
+intents:
+  - {start_s: 1, end_s: 5, kind: hold_displacement, axis: 5, value: 0.3, ramp_s: 0.5}
+  - {start_s: 15, end_s: 19, kind: hold_displacement, axis: 1, value: 0.1, ramp_s: 0.5}
+  - {start_s: 21, end_s: 23, kind: hold_displacement, axis: 0, value: 0.1, ramp_s: 0.5}
+  - {start_s: 23, end_s: 44, kind: release}
+)";
+
+// Wall 0.1 m ahead of the tool tip: push along x_S (feed-forward 10 N), then push along
+// x_S while pushing up, then down. The contact loop (handle admittance, rate-control
+// integrator, vehicle stiffness) is lightly damped with a passive hand: it rings for ~15 s.
+const char* kPushSlide = R"(
+name: push_slide_test
+duration_s: 30
+intents:
+  - {start_s: 1, end_s: 20, kind: push, axis: 0, value: 10, ramp_s: 0.5}
+  - {start_s: 20, end_s: 25, kind: push, direction: [1, 0, 1, 0, 0, 0], value: 10, ramp_s: 0.3}
+  - {start_s: 25, end_s: 30, kind: push, direction: [1, 0, -1, 0, 0, 0], value: 10, ramp_s: 0.3}
+world:
+  wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 0], stiffness_N_per_m: 2000,
+         damping_Ns_per_m: 30, mu_coulomb: 0.4, viscous_Ns_per_m: 5}
+  tool: {r_ST_S: [0.6, 0, 0]}
+vehicle: {p_W: [0, 0, 1.5], q_WS: [1, 0, 0, 0]}
+)";
+
+Vec6 xi_ref(const LockstepSample& r) {
+  Vec6 xi;
+  xi << r.v_ref_S[0], r.v_ref_S[1], r.v_ref_S[2], r.w_ref_S[0], r.w_ref_S[1], r.w_ref_S[2];
+  return xi;
+}
+
+// sum |off-axis part of the reference twist| / sum |intended component| over [t0, t1).
+double off_axis_ratio(const std::vector<LockstepSample>& trace, int axis, double t0, double t1) {
+  double off = 0.0;
+  double on = 0.0;
+  for (const LockstepSample& r : trace) {
+    if (r.t < t0 || r.t >= t1) continue;
+    Vec6 xi = xi_ref(r);
+    on += std::abs(xi[axis]);
+    xi[axis] = 0.0;
+    off += xi.norm();
+  }
+  return on > 0.0 ? off / on : -1.0;
+}
+
+template <class F>
+double mean_over(const std::vector<LockstepSample>& trace, double t0, double t1, F f) {
+  double sum = 0.0;
+  int n = 0;
+  for (const LockstepSample& r : trace) {
+    if (r.t < t0 || r.t >= t1) continue;
+    sum += f(r);
+    ++n;
+  }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+LockstepConfig base_config(const sim::OperatorParams& human, std::uint64_t seed) {
+  LockstepConfig cfg;
+  cfg.human = human;
+  cfg.seed = seed;
+  cfg.delay_station_to_vehicle_s = 0.005;
+  cfg.delay_vehicle_to_station_s = 0.005;
+  return cfg;
+}
+
+LockstepRunner run(const LockstepConfig& cfg, const char* yaml) {
+  LockstepRunner runner(cfg, sim::parse_scenario(yaml, "test.yaml"));
+  runner.run();
+  return runner;
+}
+
+// Free flight: the F/T noise would otherwise be rendered on the handle and show up as a
+// small off-axis reference too; these tests isolate the operator's coupling.
+LockstepConfig free_flight(const sim::OperatorParams& human) {
+  LockstepConfig cfg = base_config(human, 1);
+  cfg.ft.noise_force_N = 0.0;
+  cfg.ft.noise_torque_Nm = 0.0;
+  return cfg;
+}
+
+// Translation-only rate control, as an operator holding the vehicle's attitude would do: a
+// passive wrist under rotational rate control lets the friction torque feedback rotate the
+// reference, which is the operator's job to counter, not this test's subject.
+LockstepConfig push_slide() {
+  LockstepConfig cfg = base_config(sim::perfect_operator(), 1);
+  cfg.station.rate.w_max = 0.0;
+  return cfg;
+}
+
+TEST(Lockstep, CoupledOperatorLeaksIntoOtherAxesPerfectOneDoesNot) {
+  const LockstepRunner coupled = run(free_flight(sim::paper_like_operator()), kOmni);
+  const LockstepRunner perfect = run(free_flight(sim::perfect_operator()), kOmni);
+  const double coupled_y = off_axis_ratio(coupled.trace(), 1, 16.0, 19.0);
+  const double coupled_yaw = off_axis_ratio(coupled.trace(), 5, 2.0, 5.0);
+  const double perfect_y = off_axis_ratio(perfect.trace(), 1, 16.0, 19.0);
+  const double perfect_yaw = off_axis_ratio(perfect.trace(), 5, 2.0, 5.0);
+  std::cout << "off-axis ratio y: coupled " << coupled_y << " perfect " << perfect_y
+            << "; yaw: coupled " << coupled_yaw << " perfect " << perfect_yaw << "\n";
+  EXPECT_GT(coupled_y, 0.05);  // paper Fig. 4: y <-> z during translation
+  EXPECT_GT(coupled_yaw, 0.01);  // x/y translation during rotation
+  EXPECT_GE(perfect_y, 0.0);
+  // Not exactly 0: the device still rings a little from the rotation phase, and a rotated
+  // handle maps its translation into M off-axis.
+  EXPECT_LT(perfect_y, 0.01);
+  EXPECT_GE(perfect_yaw, 0.0);
+  EXPECT_LT(perfect_yaw, 1e-3);  // from rest: a pure rotation never translates the handle
+  // The intended axis really moved: ~0.085 m/s and ~0.3 rad/s * sin -> well above zero.
+  const double v_y = mean_over(perfect.trace(), 17.0, 19.0, [](auto& r) { return r.v_ref_S[1]; });
+  EXPECT_GT(v_y, 0.05);
+  // The vehicle followed: it moved along y_W by roughly the integral of v_y.
+  EXPECT_GT(perfect.trace()[20000].p_W_S[1], 0.2);
+}
+
+TEST(Lockstep, RecenteringIdlesAReleasedHandleAndStopsTheVehicle) {
+  const LockstepRunner r = run(base_config(sim::paper_like_operator(), 1), kOmni);
+  const LockstepSample& pushed = r.trace()[static_cast<std::size_t>(22.5 / 0.001)];
+  EXPECT_GT(pushed.p_MH[0], 0.05);  // the hand held it out before releasing
+  const LockstepSample& last = r.trace().back();
+  const Vec3 p(last.p_MH[0], last.p_MH[1], last.p_MH[2]);
+  EXPECT_LT(p.norm(), 2e-3) << p.transpose();
+  EXPECT_LT(xi_ref(last).norm(), 2e-3);
+  EXPECT_LT(Vec3(last.v_W[0], last.v_W[1], last.v_W[2]).norm(), 5e-3);
+  EXPECT_EQ(last.vehicle_mode, msgs::Mode::kTrack);  // still armed: stopped by the spring only
+}
+
+TEST(Lockstep, PushAndSlide) {
+  const LockstepRunner r = run(push_slide(), kPushSlide);
+  const auto& tr = r.trace();
+  // Steady contact at the end of the push phase (before its 0.5 s ramp-down): the handle is back at idle and the human's
+  // push equals the contact force (rate control: only p_H = 0 stops the reference).
+  const double f_c = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.tau_ext_S[0]; });
+  const double f_h = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.tau_H[0]; });
+  const double p_x = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.p_MH[0]; });
+  const double contact_fraction =
+      mean_over(tr, 17.0, 19.5, [](auto& s) { return s.in_contact ? 1.0 : 0.0; });
+  std::cout << "steady contact: f_c " << f_c << " N, human push " << f_h << " N, p_H,x "
+            << p_x << " m\n";
+  EXPECT_EQ(contact_fraction, 1.0);
+  EXPECT_LT(f_c, -5.0);  // the wall pushes the vehicle back along -x_S
+  EXPECT_NEAR(-f_c, f_h, 0.1 * std::abs(f_c));
+  EXPECT_LT(std::abs(p_x), 2e-3);
+  // The operator feels a force spike along -x_S when contact starts.
+  double min_fb_x = 0.0;
+  for (const auto& s : tr) {
+    if (s.t < 20.0) min_fb_x = std::min(min_fb_x, s.tau_fb_ext_M[0]);
+  }
+  EXPECT_LT(min_fb_x, -5.0);
+  // Friction at the tip pitches the vehicle: feedback torque about y_S > 0 sliding up, < 0 down.
+  const double tau_y_up = mean_over(tr, 21.0, 25.0, [](auto& s) { return s.tau_fb_ext_M[4]; });
+  const double tau_y_down = mean_over(tr, 26.0, 30.0, [](auto& s) { return s.tau_fb_ext_M[4]; });
+  const double vz_up = mean_over(tr, 21.0, 25.0, [](auto& s) { return s.v_W[2]; });
+  const double vz_down = mean_over(tr, 26.0, 30.0, [](auto& s) { return s.v_W[2]; });
+  std::cout << "slide up: v_z " << vz_up << " tau_y " << tau_y_up << "; down: v_z " << vz_down
+            << " tau_y " << tau_y_down << "\n";
+  EXPECT_GT(vz_up, 0.005);
+  EXPECT_LT(vz_down, -0.005);
+  EXPECT_GT(tau_y_up, 0.3);
+  EXPECT_LT(tau_y_down, -0.3);
+  EXPECT_EQ(mean_over(tr, 3.0, 30.0, [](auto& s) { return s.in_contact ? 1.0 : 0.0; }), 1.0);
+}
+
+TEST(Lockstep, SameSeedGivesABitIdenticalTrace) {
+  LockstepConfig cfg;
+  cfg.duration_s = 6.0;
+  cfg.delay_station_to_vehicle_s = 0.02;
+  cfg.delay_vehicle_to_station_s = 0.03;
+  const sim::Scenario s = sim::parse_scenario(kPushSlide, "test.yaml");
+  auto csv = [&](std::uint64_t seed) {
+    LockstepConfig c = cfg;
+    c.seed = seed;
+    LockstepRunner r(c, s);
+    r.run();
+    std::ostringstream o;
+    r.write_csv(o);
+    return o.str();
+  };
+  const std::string a = csv(7);
+  const std::string b = csv(7);
+  const std::string other = csv(8);
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(a == other);  // the seed does drive the noise
+  // 6 s at 1 kHz plus the header line.
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 6001);
+}
+
+TEST(Lockstep, DelayLineDelaysAndKeepsTheNewest) {
+  DelayLine<int> line(3);
+  int out = -1;
+  line.push(0, 10);
+  line.push(1, 11);
+  EXPECT_FALSE(line.pop_latest(2, &out));
+  EXPECT_TRUE(line.pop_latest(3, &out));
+  EXPECT_EQ(out, 10);
+  line.push(2, 12);
+  EXPECT_TRUE(line.pop_latest(10, &out));
+  EXPECT_EQ(out, 12);
+  EXPECT_EQ(line.in_flight(), 0u);
+}
+
+TEST(Lockstep, LinkDelayShowsInTheEchoedRoundTrip) {
+  LockstepConfig cfg;
+  cfg.duration_s = 0.5;
+  cfg.delay_station_to_vehicle_s = 0.020;
+  cfg.delay_vehicle_to_station_s = 0.030;
+  LockstepRunner r(cfg, sim::parse_scenario(kOmni, "test.yaml"));
+  r.run();
+  // Vehicle tracks only after the arm reference arrived and the state went round.
+  EXPECT_EQ(r.vehicle().mode(), msgs::Mode::kTrack);
+  EXPECT_EQ(r.trace()[19].vehicle_mode, msgs::Mode::kHold);
+}
+
+TEST(Lockstep, WritesCsvAndNamesAnUnwritablePath) {
+  LockstepConfig cfg;
+  cfg.duration_s = 0.01;
+  LockstepRunner r(cfg, sim::parse_scenario(kOmni, "test.yaml"));
+  r.run();
+  const char* dir = std::getenv("TELEOP_BINARY_DIR");
+  const std::string path = std::string(dir ? dir : ".") + "/lockstep_test_trace.csv";
+  r.write_csv(path);
+  std::ifstream f(path);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header.rfind("t,p_MH_0,", 0), 0u);
+  try {
+    r.write_csv("/nonexistent/dir/trace.csv");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/dir/trace.csv: cannot open for writing");
+  }
+}
+
+}  // namespace
+}  // namespace teleop::runtime
