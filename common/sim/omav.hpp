@@ -20,17 +20,18 @@ using math::Wrench;
 
 // Defaults in the spirit of the OMAV of the paper's ref. [Bodie 2020]: ~4.5 kg with the
 // contact rod, arm-span ~1 m. Rendered inertia = physical inertia (no inertia shaping, no
-// force feedback in the controller); K_v chosen soft in translation so contact forces stay
-// moderate when the rate-controlled reference runs into a wall, stiffer in rotation so that
-// friction at the 0.6 m rod pitches the vehicle by a few degrees only; D_v critically
+// force feedback in the controller). K_v is soft in translation (60 N/m: ~0.6 Hz) so contact
+// forces stay moderate when the rate-controlled reference runs into a wall, and stiffer in
+// rotation (30 N m/rad: ~2.7 Hz attitude bandwidth) so that friction at the 0.6 m rod
+// pitches the vehicle by a few degrees only, as in the paper's Fig. 6. D_v is critically
 // damped: D = 2 sqrt(K M).
 struct OmavParams {
   enum Model { kIdealImpedance, kRigidBody };
 
   // Rendered impedance diagonals, [linear; angular].
   Vec6 M_v = (Vec6() << 4.5, 4.5, 4.5, 0.10, 0.10, 0.16).finished();  // [kg; kg m^2]
-  Vec6 D_v = (Vec6() << 33.0, 33.0, 33.0, 2.5, 2.5, 3.1).finished();   // [N s/m; N m s]
-  Vec6 K_v = (Vec6() << 60.0, 60.0, 60.0, 15.0, 15.0, 15.0).finished();  // [N/m; N m/rad]
+  Vec6 D_v = (Vec6() << 33.0, 33.0, 33.0, 3.5, 3.5, 4.4).finished();   // [N s/m; N m s]
+  Vec6 K_v = (Vec6() << 60.0, 60.0, 60.0, 30.0, 30.0, 30.0).finished();  // [N/m; N m/rad]
   double mass_kg = 4.5;
   Vec3 inertia_diag_kgm2 = Vec3(0.10, 0.10, 0.16);  // principal inertia in S [kg m^2]
   // Per-axis bound on the control wrench beyond gravity compensation, in S [N; N m]: about

@@ -1,5 +1,6 @@
 #include "sim/operator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -15,9 +16,14 @@ namespace {
 OperatorParams base_operator() {
   OperatorParams p;
   p.M_H << 1.5, 1.5, 1.5, 0.01, 0.01, 0.01;
-  p.D_H << 8.0, 8.0, 8.0, 0.2, 0.2, 0.2;
+  p.D_H << 20.0, 20.0, 20.0, 0.5, 0.5, 0.5;
   p.kp << 300.0, 300.0, 300.0, 8.0, 8.0, 8.0;
   p.kd << 30.0, 30.0, 30.0, 1.5, 1.5, 1.5;
+  // Loose in translation (so leaks show, as in the paper), firmer at the wrist; the integral
+  // corrects drift within ~3 s (translation) and ~0.6 s (rotation).
+  p.kp_idle << 60.0, 60.0, 60.0, 10.0, 10.0, 10.0;
+  p.kd_idle << 10.0, 10.0, 10.0, 1.5, 1.5, 1.5;
+  p.ki_idle << 40.0, 40.0, 40.0, 20.0, 20.0, 20.0;
   return p;
 }
 
@@ -27,19 +33,20 @@ OperatorParams paper_like_operator() {
   OperatorParams p = base_operator();
   Mat6& C = p.coupling;  // C(i, j): effort on axis i per unit of intended effort on axis j
   // Translation inputs: strong y <-> z coupling, a little x <-> y and x -> z.
-  C(1, 2) = 0.30;
-  C(2, 1) = 0.25;
-  C(0, 1) = 0.05;
-  C(1, 0) = 0.05;
-  C(2, 0) = 0.10;
-  // Rotation inputs: the wrist drags the handle in x and y (N per N m); ~1-2 cm at the
-  // paper's recentering stiffness for a 0.35 rad input.
-  C(0, 3) = 0.6;
-  C(1, 3) = 0.8;
-  C(0, 4) = 0.8;
-  C(1, 4) = 0.6;
-  C(0, 5) = 0.7;
-  C(1, 5) = 0.7;
+  // With the loose idle hold (60 N/m + 50 N/m recentering) y moves ~0.3 x z.
+  C(1, 2) = 0.70;
+  C(2, 1) = 0.60;
+  C(0, 1) = 0.10;
+  C(1, 0) = 0.10;
+  C(2, 0) = 0.20;
+  // Rotation inputs: the wrist drags the handle in x and y (N per N m); ~0.5-1 cm for a
+  // 0.35 rad input against the paper's recentering.
+  C(0, 3) = 1.2;
+  C(1, 3) = 1.6;
+  C(0, 4) = 1.6;
+  C(1, 4) = 1.2;
+  C(0, 5) = 1.4;
+  C(1, 5) = 1.4;
   // ... and couples roll and pitch weakly.
   C(3, 4) = 0.10;
   C(4, 3) = 0.10;
@@ -65,7 +72,10 @@ void SimulatedOperator::reset() {
   normal_.reset();
   noise_H_.setZero();
   noise_started_ = false;
-  t_noise_ = 0.0;
+  started_ = false;
+  t_last_ = 0.0;
+  idle_integral_M_.setZero();
+  last_intent_ = nullptr;
 }
 
 bool SimulatedOperator::grasping(double t) const {
@@ -73,69 +83,92 @@ bool SimulatedOperator::grasping(double t) const {
   return in == nullptr || in->kind != IntentKind::kRelease;
 }
 
-void SimulatedOperator::advance_noise(double t) {
+void SimulatedOperator::advance_noise(double /*t*/, double dt) {
   Vec6 sigma;
   sigma << Vec3::Constant(params_.noise_force_N), Vec3::Constant(params_.noise_torque_Nm);
   if (!noise_started_) {
     for (int i = 0; i < 6; ++i) noise_H_[i] = sigma[i] * normal_(rng_);
     noise_started_ = true;
-    t_noise_ = t;
     return;
   }
-  const double dt = t - t_noise_;
   if (dt <= 0.0) return;
   // Exact discretisation of a first-order Gauss-Markov process: the stationary std dev
   // does not depend on the caller's step.
   const double a = std::exp(-dt / params_.noise_corr_time_s);
   const double b = std::sqrt(1.0 - a * a);
   for (int i = 0; i < 6; ++i) noise_H_[i] = a * noise_H_[i] + b * sigma[i] * normal_(rng_);
-  t_noise_ = t;
 }
 
 Wrench SimulatedOperator::active_wrench_H(double t, const HandleState& s) {
-  advance_noise(t);
+  const double dt = started_ ? std::max(0.0, t - t_last_) : 0.0;
+  started_ = true;
+  t_last_ = std::max(t_last_, t);
+  advance_noise(t, dt);
+
   const Intent* in = active_intent(scenario_, t);
+  if (in != last_intent_) {
+    // A new task: the operator re-grips, whatever drift correction was held is let go.
+    idle_integral_M_.setZero();
+    last_intent_ = in;
+  }
   if (in != nullptr && in->kind == IntentKind::kRelease) return Wrench::Zero();
 
   const math::Mat3& R_MH = s.X_MH.R;
-  Wrench intended_M = Wrench::Zero();
+  Twist V_M;
+  V_M << R_MH * s.V_H.head<3>(), R_MH * s.V_H.tail<3>();
+  // Error from the handle to a target pose [m; rad], in M; rotation along the geodesic.
+  auto error_to = [&](const Vec6& target_M) {
+    Vec6 e_M;
+    e_M.head<3>() = target_M.head<3>() - s.X_MH.p;
+    const math::Mat3 R_target = math::exp_so3<double>(Vec3(target_M.tail<3>()));
+    e_M.tail<3>() = R_MH * math::log_so3<double>(math::Mat3(R_MH.transpose() * R_target));
+    return e_M;
+  };
+  auto nonzero = [](const Vec6& v) { return Vec6((v.array() != 0.0).cast<double>().matrix()); };
+
+  Wrench driven_M = Wrench::Zero();  // effort on the axes the intent drives
+  Vec6 driven = Vec6::Zero();        // 1 on those axes
   if (in != nullptr) {
     const double t_local = trial_time(scenario_, t).t_local;
     const double env = intent_envelope(*in, t_local);
-
-    auto pd_toward = [&](const Vec6& target_M, const Vec6& mask) {
-      Vec6 e_M;
-      e_M.head<3>() = target_M.head<3>() - s.X_MH.p;
-      // Geodesic error from the handle to the target attitude, in H, then seen from M.
-      const math::Mat3 R_target = math::exp_so3<double>(Vec3(target_M.tail<3>()));
-      e_M.tail<3>() = R_MH * math::log_so3<double>(math::Mat3(R_MH.transpose() * R_target));
-      Twist V_M;
-      V_M << R_MH * s.V_H.head<3>(), R_MH * s.V_H.tail<3>();
-      return Wrench(mask.cwiseProduct(params_.kp.cwiseProduct(e_M) - params_.kd.cwiseProduct(V_M)));
-    };
-    auto nonzero = [](const Vec6& v) {
-      return Vec6((v.array() != 0.0).cast<double>().matrix());
-    };
-
     switch (in->kind) {
       case IntentKind::kHoldDisplacement:
-        intended_M = pd_toward(env * in->target(), nonzero(in->direction));
+        driven = nonzero(in->direction);
+        driven_M = params_.kp.cwiseProduct(error_to(env * in->target())) -
+                   params_.kd.cwiseProduct(V_M);
         break;
       case IntentKind::kPush:
-        intended_M = env * in->target();
+        driven = nonzero(in->direction);
+        driven_M = env * in->target();
         break;
       case IntentKind::kMultisine:
+        driven = nonzero(in->amplitudes);
         if (in->signal == MultisineSignal::kForce) {
-          intended_M = multisine_value(*in, t_local);
+          driven_M = multisine_value(*in, t_local);
         } else {
-          intended_M = pd_toward(multisine_value(*in, t_local), nonzero(in->amplitudes));
+          driven_M = params_.kp.cwiseProduct(error_to(multisine_value(*in, t_local))) -
+                     params_.kd.cwiseProduct(V_M);
         }
         break;
       case IntentKind::kRelease:
         break;
     }
   }
-  const Wrench effective_M = intended_M + params_.coupling * intended_M;
+  const Vec6 idle = Vec6::Ones() - driven;
+  const Vec6 e_idle_M = idle.cwiseProduct(error_to(Vec6::Zero()));
+  idle_integral_M_ += dt * e_idle_M;
+  const Wrench integral_M = params_.ki_idle.cwiseProduct(idle_integral_M_)
+                                .cwiseMax(-params_.idle_integral_max)
+                                .cwiseMin(params_.idle_integral_max);
+  // Anti-windup: keep the state consistent with the clamped output.
+  for (int i = 0; i < 6; ++i) {
+    if (params_.ki_idle[i] > 0) idle_integral_M_[i] = integral_M[i] / params_.ki_idle[i];
+  }
+  const Wrench intended_M = driven.cwiseProduct(driven_M);
+  const Wrench holding_M = idle.cwiseProduct(params_.kp_idle.cwiseProduct(e_idle_M) -
+                                             params_.kd_idle.cwiseProduct(V_M) + integral_M);
+  // Only the deliberate effort leaks; the idle hold is what fights the leak.
+  const Wrench effective_M = intended_M + params_.coupling * intended_M + holding_M;
   Wrench out_H;
   out_H << R_MH.transpose() * effective_M.head<3>(), R_MH.transpose() * effective_M.tail<3>();
   return out_H + noise_H_;

@@ -5,13 +5,15 @@
 // x/y translation during rotations) and the hand is never perfectly still.
 //
 // Model of the hand, all in the handle idle frame M unless said otherwise:
-//   * hold_displacement: a PD on the intended axes only (the human drives those; the others
-//     are left to the device and its recentering), toward value * direction * envelope.
+//   * hold_displacement: a PD on the intended axes toward value * direction * envelope.
+//   * every axis the intent does not drive (all of them between intents): a loose PD toward
+//     idle plus a slow integral -- the operator keeps the handle still and corrects drift,
+//     which under rate control would otherwise turn a felt torque into a runaway rotation.
 //   * push: a feed-forward wrench value * direction * envelope.
 //   * release: hand off (zero wrench, see grasping()); the device recenters alone.
 //   * multisine: feed-forward (force) or PD-tracked (displacement) excitation.
 //   * no intent (gaps, rests): hand on the handle, passive, zero active wrench.
-// effective = (I + coupling) * intended, then rotated into H, plus band-limited Gaussian
+// effective = (I + coupling) * intended + idle hold, rotated into H, plus band-limited Gaussian
 // noise (first-order Gauss-Markov, stationary std dev noise_*). Deterministic for a seed.
 
 #include <cstdint>
@@ -34,6 +36,12 @@ struct OperatorParams {
   double noise_corr_time_s = 0.05;  // correlation time of the noise [s]
   Vec6 kp = Vec6::Zero();  // human PD stiffness toward the intended displacement [N/m; N m/rad]
   Vec6 kd = Vec6::Zero();  // human PD damping [N s/m; N m s]
+  // On the axes not driven by the intent: PD toward idle [N/m; N m/rad], [N s/m; N m s] and
+  // integral gain [N/(m s); N m/(rad s)], the integral wrench bounded by idle_integral_max.
+  Vec6 kp_idle = Vec6::Zero();
+  Vec6 kd_idle = Vec6::Zero();
+  Vec6 ki_idle = Vec6::Zero();
+  Vec6 idle_integral_max = (Vec6() << 20.0, 20.0, 20.0, 2.0, 2.0, 2.0).finished();  // [N; N m]
   std::uint64_t seed = 1;
 };
 
@@ -67,15 +75,18 @@ class SimulatedOperator {
   const OperatorParams& params() const { return params_; }
 
  private:
-  void advance_noise(double t);
+  void advance_noise(double t, double dt);
 
   OperatorParams params_;
   Scenario scenario_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   Vec6 noise_H_ = Vec6::Zero();
-  double t_noise_ = 0.0;
   bool noise_started_ = false;
+  double t_last_ = 0.0;
+  bool started_ = false;
+  Vec6 idle_integral_M_ = Vec6::Zero();  // integral of the idle-axis error, in M [m s; rad s]
+  const Intent* last_intent_ = nullptr;
 };
 
 }  // namespace teleop::sim

@@ -10,11 +10,11 @@ intents:
   - {start_s: 1, end_s: 13, kind: hold_displacement, axis: 0, value: 0.05, ramp_s: 0.5}
   # Push steadily along x_S.
   - {start_s: 13, end_s: 18, kind: push, axis: 0, value: 6, ramp_s: 0.5}
-  # Slide up: keep pushing x, add 2.4 N along z (handle ~5 cm up -> ~5 cm/s reference).
-  - {start_s: 18, end_s: 24, kind: push, direction: [1, 0, 0.4, 0, 0, 0], value: 6, ramp_s: 0.5}
+  # Slide up: keep pushing x, add 4.2 N along z; friction (0.3 x 6 N) takes 1.8 N of it.
+  - {start_s: 18, end_s: 24, kind: push, direction: [1, 0, 0.7, 0, 0, 0], value: 6, ramp_s: 0.5}
   - {start_s: 24, end_s: 26, kind: push, axis: 0, value: 6, ramp_s: 0.5}
   # Slide down.
-  - {start_s: 26, end_s: 32, kind: push, direction: [1, 0, -0.4, 0, 0, 0], value: 6, ramp_s: 0.5}
+  - {start_s: 26, end_s: 32, kind: push, direction: [1, 0, -0.7, 0, 0, 0], value: 6, ramp_s: 0.5}
   - {start_s: 32, end_s: 34, kind: push, axis: 0, value: 6, ramp_s: 0.5}
   # Retract, then let go of the handle.
   - {start_s: 34, end_s: 42, kind: hold_displacement, axis: 0, value: -0.05, ramp_s: 0.5}
@@ -25,7 +25,7 @@ world:
     point_W: [1.0, 0, 1.5]     # [m]
     stiffness_N_per_m: 2000    # board plus compliant tool tip
     damping_Ns_per_m: 30
-    mu_coulomb: 0.4            # felt-tip on whiteboard, rough
+    mu_coulomb: 0.3            # felt tip on a whiteboard
     viscous_Ns_per_m: 5
   tool:
     r_ST_S: [0.6, 0, 0]        # [m], paper: ~0.6 m rod along x_S

@@ -93,21 +93,35 @@ TEST(SimulatedOperator, PerfectOperatorHoldsOnlyTheIntendedAxis) {
   EXPECT_NEAR(s.tau_H.z(), 50.0 * s.X_MH.p.z(), 0.05);
 }
 
+// Largest |coordinate i| of the handle position over [t0, t1).
+double peak(const Trajectory& run, int i, double t0, double t1) {
+  double m = 0.0;
+  for (double t = t0; t < t1; t += kDt) m = std::max(m, std::abs(run.at(t).X_MH.p[i]));
+  return m;
+}
+
 TEST(SimulatedOperator, PaperLikeOperatorCouplesYZAndRotationIntoTranslation) {
   OperatorParams p = paper_like_operator();
   p.noise_force_N = 0.0;
   p.noise_torque_Nm = 0.0;
-  const HandleState z = simulate(p, scenario_of(kHoldZ), 6.0).at(5.9);
-  EXPECT_GT(z.X_MH.p.z(), 0.035);
-  // y follows z by the coupling ratio (the only stiffness on y is the recentering).
-  EXPECT_NEAR(z.X_MH.p.y(), 0.30 * z.X_MH.p.z(), 2e-3);
-  EXPECT_GT(std::abs(z.X_MH.p.y()), 5e-3);
+  const Trajectory z = simulate(p, scenario_of(kHoldZ), 7.0);
+  EXPECT_GT(z.at(5.9).X_MH.p.z(), 0.035);
+  // y follows z (the paper's y<->z coupling), then the operator slowly corrects it.
+  const double y_peak = peak(z, 1, 0.5, 7.0);
+  EXPECT_GT(y_peak, 0.2 * 0.05);
+  EXPECT_LT(y_peak, 0.6 * 0.05);
+  EXPECT_LT(std::abs(z.at(6.9).X_MH.p.y()), 0.5 * y_peak);
+  EXPECT_LT(peak(z, 0, 0.5, 7.0), 0.5 * y_peak);
 
-  const HandleState roll = simulate(p, scenario_of(kHoldRoll), 6.0).at(5.9);
-  EXPECT_GT(math::log_so3<double>(roll.X_MH.R).x(), 0.2);
-  EXPECT_GT(std::abs(roll.X_MH.p.x()), 3e-3);
-  EXPECT_GT(std::abs(roll.X_MH.p.y()), 3e-3);
-  EXPECT_LT(std::abs(roll.X_MH.p.z()), 1e-3);
+  const Trajectory roll = simulate(p, scenario_of(kHoldRoll), 7.0);
+  EXPECT_GT(math::log_so3<double>(roll.at(5.9).X_MH.R).x(), 0.2);
+  EXPECT_GT(peak(roll, 0, 0.5, 7.0), 3e-3);
+  EXPECT_GT(peak(roll, 1, 0.5, 7.0), 3e-3);
+  EXPECT_LT(peak(roll, 2, 0.5, 7.0), 1e-3);
+
+  // The perfect operator does none of this.
+  const Trajectory perfect = simulate(perfect_operator(), scenario_of(kHoldRoll), 7.0);
+  EXPECT_LT(peak(perfect, 0, 0.5, 7.0) + peak(perfect, 1, 0.5, 7.0), 1e-9);
 }
 
 TEST(SimulatedOperator, PushIsFeedForwardAndReleaseLetsGo) {
