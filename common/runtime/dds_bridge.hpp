@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "link/impaired_publisher.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "runtime/spsc_queue.hpp"
 #include "runtime/triple_buffer.hpp"
@@ -148,11 +149,17 @@ class OutboxBase {
 template <class T>
 class Outbox final : public OutboxBase {
  public:
+  // `impairment` (the link layer, off by default) is applied on this sending side: the
+  // publisher thread hands samples to it and its release thread publishes them when due.
   Outbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
-         Doorbell& bell)
+         Doorbell& bell, const link::ImpairmentConfig& impairment = {},
+         link::ReleaseThreadOptions release = {})
       : bell_(bell) {
-    publisher_ = participant.create_publisher<T>(topic, qos,
-                                                 [this](const transport::Event& e) { events_.count(e); });
+    auto raw = participant.create_publisher<T>(topic, qos,
+                                               [this](const transport::Event& e) { events_.count(e); });
+    auto impaired = link::impair(std::move(raw), impairment, release);
+    impaired_ = impaired.get();
+    publisher_ = std::move(impaired);
   }
   // 1 kHz thread.
   void offer(const T& sample) {
@@ -171,10 +178,12 @@ class Outbox final : public OutboxBase {
   std::uint64_t failed() const { return failed_.load(std::memory_order_relaxed); }
   const EventCounters& events() const { return events_; }
   std::int32_t matched() const { return publisher_->matched_count(); }
+  link::ImpairmentCounters link_counters() const { return impaired_->counters(); }
 
  private:
   Doorbell& bell_;
   TripleBuffer<T> slot_;
+  link::ImpairedPublisher<T>* impaired_ = nullptr;  // owned by publisher_
   std::unique_ptr<transport::Publisher<T>> publisher_;
   EventCounters events_;
   std::atomic<std::uint64_t> published_{0};

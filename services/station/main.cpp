@@ -9,6 +9,7 @@
 #include "coupling_meter.hpp"
 #include "devices/simulated_haptic_device.hpp"
 #include "runtime/dds_bridge.hpp"
+#include "link_summary.hpp"
 #include "session_log.hpp"
 #include "sim/scenario.hpp"
 #include "station_config.hpp"
@@ -39,7 +40,8 @@ int run(const service::StationConfig& cfg) {
   const std::uint32_t id = run_cfg.vehicle_id;
   runtime::Doorbell bell;
   runtime::Outbox<msgs::Reference> reference_out(*participant, transport::topic_name(id, "reference"),
-                                                 cfg.reference_qos, bell);
+                                                 cfg.reference_qos, bell, cfg.link.for_stream("reference"),
+                                                 {cfg.link.release_priority});
   runtime::Inbox<msgs::Feedback, safety::FeedbackLimits> feedback_in(
       *participant, transport::topic_name(id, "feedback"), cfg.feedback_qos, id, cfg.feedback_limits);
   runtime::Inbox<msgs::VehicleState, safety::StateLimits> state_in(
@@ -187,7 +189,8 @@ int run(const service::StationConfig& cfg) {
   std::printf("station: off-axis coupling ratio per intended axis:");
   for (int a = 0; a < 6; ++a)
     if (coupling.samples(a)) std::printf(" %s=%.3f", kAxes[a], coupling.ratio(a));
-  std::printf("\nstation: %s\n", slog.status().c_str());
+  std::printf("\nstation: link reference %s\n", service::link_summary(reference_out.link_counters()).c_str());
+  std::printf("station: %s\n", slog.status().c_str());
   return service::kExitOk;
 }
 

@@ -70,6 +70,7 @@ StationConfig load_station_config(const CommandLine& cli) {
           *s, "angular_speed_max_radps", s->get<double>("angular_speed_max_radps", l.angular_speed_max_radps));
     }
   }
+  c.link = load_link(root, {"reference"});
   root.finish();
   if (c.common.run.scenario.empty())
     throw config::ConfigError(root.display_name() + ": no scenario given ('station.scenario' or --scenario)");

@@ -10,8 +10,10 @@
 //               operator.model (paper_like | perfect), operator.seed, auto_arm
 //   validation: feedback.{force_abs_max_N, torque_abs_max_Nm},
 //               state.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
+//   link:       impair.reference.{...}, release_priority (see link_config.hpp)
 
 #include "devices/simulated_haptic_device.hpp"
+#include "link_config.hpp"
 #include "safety/validation.hpp"
 #include "service_options.hpp"
 #include "sim/scenario.hpp"
@@ -29,6 +31,7 @@ struct StationConfig {
   safety::FeedbackLimits feedback_limits;
   safety::StateLimits state_limits;
   sim::Scenario scenario;  // what the simulated operator does
+  LinkConfig link;         // impairment of the outgoing reference stream
 };
 
 // Throws config::ConfigError with the file, key, value and rule.

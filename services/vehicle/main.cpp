@@ -9,6 +9,7 @@
 
 #include "devices/simulated_vehicle.hpp"
 #include "runtime/dds_bridge.hpp"
+#include "link_summary.hpp"
 #include "session_log.hpp"
 #include "vehicle_config.hpp"
 
@@ -27,9 +28,11 @@ int run(const service::VehicleConfig& cfg) {
   const std::uint32_t id = run_cfg.vehicle_id;
   runtime::Doorbell bell;
   runtime::Outbox<msgs::Feedback> feedback_out(*participant, transport::topic_name(id, "feedback"),
-                                               cfg.feedback_qos, bell);
+                                               cfg.feedback_qos, bell, cfg.link.for_stream("feedback"),
+                                               {cfg.link.release_priority});
   runtime::Outbox<msgs::VehicleState> state_out(*participant, transport::topic_name(id, "vehicle_state"),
-                                                cfg.state_qos, bell);
+                                                cfg.state_qos, bell, cfg.link.for_stream("vehicle_state"),
+                                                {cfg.link.release_priority});
   runtime::Inbox<msgs::Reference, safety::ReferenceLimits> reference_in(
       *participant, transport::topic_name(id, "reference"), cfg.reference_qos, id, cfg.reference_limits);
   runtime::PublisherThread publisher(bell);
@@ -145,6 +148,7 @@ int run(const service::VehicleConfig& cfg) {
   std::printf("vehicle: feedback sent=%llu state sent=%llu\n",
               static_cast<unsigned long long>(feedback_out.published()),
               static_cast<unsigned long long>(state_out.published()));
+  std::printf("vehicle: link feedback %s\n", service::link_summary(feedback_out.link_counters()).c_str());
   std::printf("vehicle: %s\n", slog.status().c_str());
   return service::kExitOk;
 }

@@ -67,6 +67,7 @@ VehicleConfig load_vehicle_config(const CommandLine& cli) {
           *r, "angular_speed_max_radps", r->get<double>("angular_speed_max_radps", l.angular_speed_max_radps));
     }
   }
+  c.link = load_link(root, {"feedback", "vehicle_state"});
   root.finish();
 
   // The world comes with the scenario (a wall, the initial pose); none = free flight at the origin.

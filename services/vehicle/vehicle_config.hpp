@@ -9,8 +9,10 @@
 //   realtime:   rate_hz, fifo_priority, lock_memory, cpu
 //   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
 //   validation: reference.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
+//   link:       impair.{feedback,vehicle_state}.{...}, release_priority (see link_config.hpp)
 
 #include "devices/simulated_vehicle.hpp"
+#include "link_config.hpp"
 #include "safety/validation.hpp"
 #include "service_options.hpp"
 #include "vehicle/vehicle_core.hpp"
@@ -26,6 +28,7 @@ struct VehicleConfig {
   vehicle::VehicleParams core;
   devices::SimulatedVehicleConfig platform;
   safety::ReferenceLimits reference_limits;
+  LinkConfig link;  // impairment of the outgoing feedback and vehicle_state streams
 };
 
 VehicleConfig load_vehicle_config(const CommandLine& cli);
