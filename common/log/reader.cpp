@@ -92,14 +92,29 @@ Reader::Reader(std::string path) : path_(std::move(path)) {
     throw std::runtime_error(path_ + ": cannot seek: " + std::strerror(errno));
   }
   summary_.file_size = static_cast<std::uint64_t>(ftello(file_));
+  read_header();
+}
+
+Reader::Reader(const std::uint8_t* data, std::size_t size, std::string name)
+    : path_(std::move(name)), memory_(data) {
+  summary_.file_size = size;
+  read_header();
+}
+
+void Reader::read_header() {
+  // Closing here (not only in the destructor) because a throwing constructor runs none.
+  auto close_source = [this] {
+    if (file_) std::fclose(file_);
+    file_ = nullptr;
+  };
   std::uint8_t magic[8];
   if (summary_.file_size < sizeof(magic) || !read_at(0, magic, sizeof(magic))) {
-    std::fclose(file_);
+    close_source();
     throw std::runtime_error(path_ + ": file too short for the MCAP magic (" +
                              std::to_string(summary_.file_size) + " bytes) at byte offset 0");
   }
   if (std::memcmp(magic, mcap::kMagic, sizeof(magic)) != 0) {
-    std::fclose(file_);
+    close_source();
     throw std::runtime_error(path_ + ": not an MCAP file (bad magic) at byte offset 0");
   }
   data_start_ = sizeof(magic);
@@ -121,8 +136,7 @@ Reader::Reader(std::string path) : path_(std::move(path)) {
     summary_.library = c.string("header library");
     data_start_ += sizeof(prefix) + length;
   } catch (const FormatError& e) {
-    std::fclose(file_);
-    file_ = nullptr;
+    close_source();
     throw std::runtime_error(path_ + ": " + e.what + " at byte offset " + std::to_string(e.offset));
   }
 }
@@ -136,6 +150,11 @@ void Reader::garbage(const std::string& what, std::uint64_t offset) const {
 }
 
 bool Reader::read_at(std::uint64_t offset, void* out, std::size_t size) {
+  if (memory_ || !file_) {
+    if (!memory_ || offset > summary_.file_size || size > summary_.file_size - offset) return false;
+    if (size > 0) std::memcpy(out, memory_ + offset, size);
+    return true;
+  }
   if (fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) return false;
   return std::fread(out, 1, size, file_) == size;
 }

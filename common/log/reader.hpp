@@ -89,6 +89,10 @@ class Reader {
  public:
   // Opens the file and checks the leading magic and the Header record; throws on failure.
   explicit Reader(std::string path);
+  // Reads an MCAP image held in memory (a file mapped or received by other means, a fuzzer's
+  // input): same checks and outcomes as a file; `name` stands for the path in messages. The
+  // bytes are not copied and must outlive the Reader.
+  Reader(const std::uint8_t* data, std::size_t size, std::string name);
   ~Reader();
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -124,9 +128,11 @@ class Reader {
   bool read_at(std::uint64_t offset, void* out, std::size_t size);
   bool zeros_from(std::uint64_t offset);
   void parse_summary(std::uint64_t offset);
+  void read_header();  // after the source (file or memory) is set up; throws on failure
 
   std::string path_;
   std::FILE* file_ = nullptr;
+  const std::uint8_t* memory_ = nullptr;  // set instead of file_ for an in-memory image
   FileSummary summary_;
   bool scanned_ = false;
   std::uint64_t data_start_ = 0;  // first record after the Header
