@@ -401,14 +401,6 @@ double median(std::vector<double> v) {
   return v[mid];
 }
 
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-
 class ProgressForwarder : public ceres::IterationCallback {
  public:
   ProgressForwarder(const Options& opt, Progress base) : opt_(opt), base_(base) {}
@@ -692,9 +684,21 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
          << " bootstrap refits converged";
       return refuse(os.str());
     }
+    // Normal interval on the log scale from the bootstrap spread: steadier than percentiles
+    // with a few dozen replicates. The spread of a resampled sum of n segments
+    // underestimates by (n-1)/n, hence the correction; and the interval is never narrower
+    // than the covariance one, which still holds when there are few segments.
+    const double n_seg = static_cast<double>(segs.size());
     for (int i = 0; i < P; ++i) {
-      est[i]->ci95_low = percentile(samples[i], 0.025);
-      est[i]->ci95_high = percentile(samples[i], 0.975);
+      double mean = 0.0, var = 0.0;
+      for (double v : samples[i]) mean += std::log(v) / samples[i].size();
+      for (double v : samples[i]) var += (std::log(v) - mean) * (std::log(v) - mean);
+      var /= std::max<std::size_t>(1, samples[i].size() - 1);
+      const double sd_boot = std::sqrt(var * n_seg / std::max(1.0, n_seg - 1.0));
+      const double half = 1.96 * std::max(sd_boot, sd_log[i]);
+      const double v = std::exp(fit.log_theta[i]);
+      est[i]->ci95_low = v * std::exp(-half);
+      est[i]->ci95_high = v * std::exp(half);
     }
   }
   res.identifiable = true;
