@@ -20,26 +20,27 @@ TEST(TripleBuffer, ReaderSeesOnlyNewValuesAndNeverATornOne) {
   TripleBuffer<Big> buf;
   Big out;
   EXPECT_FALSE(buf.read(out));
-  std::atomic<bool> stop{false};
+  constexpr std::uint64_t kLast = 200000;
   std::thread writer([&] {
     Big b;
-    for (std::uint64_t i = 1; !stop; ++i) {
+    for (std::uint64_t i = 1; i <= kLast; ++i) {
       b.v.fill(i);
       buf.write(b);
     }
   });
   std::uint64_t last = 0, reads = 0;
-  const auto until = std::chrono::steady_clock::now() + 300ms;
-  while (std::chrono::steady_clock::now() < until) {
+  while (last < kLast) {
     if (!buf.read(out)) continue;
     ++reads;
     for (auto x : out.v) ASSERT_EQ(x, out.v[0]) << "torn read";
     ASSERT_GT(out.v[0], last) << "value went backwards or repeated";
     last = out.v[0];
   }
-  stop = true;
   writer.join();
-  EXPECT_GT(reads, 10u);
+  EXPECT_EQ(last, kLast);  // the newest value always gets through
+  EXPECT_FALSE(buf.read(out));  // and nothing is read twice
+  EXPECT_GE(reads, 1u);
+  EXPECT_EQ(buf.writes(), kLast);
 }
 
 TEST(SpscQueue, KeepsOrderAndReportsFull) {
