@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdio>
+#include <fstream>
 #include <mutex>
 #include <vector>
 
@@ -197,6 +201,118 @@ TEST_F(FastDdsQos, MatchedEventsCarryTheCurrentCount) {
   }
   ASSERT_TRUE(wait_until([&] { return sub->matched_count() == 0; }));
   EXPECT_EQ(reader_events.of(EventKind::kSubscriptionMatched).back().current_count, 0);
+}
+
+// wire_drop_probability goes through Fast DDS's test_UDPv4Transport on the sending side: with
+// intraprocess delivery and data sharing off, even a same-process pair loses samples.
+TEST(FastDdsWire, DropProbabilityLosesSamplesOnTheWire) {
+  auto lossy_config = loopback_config("wire_lossy");
+  lossy_config.wire_drop_probability = 0.5;
+  auto lossy = make_participant(lossy_config);
+  auto clean = make_participant(loopback_config("wire_clean"));
+  auto rx = make_participant(loopback_config("wire_rx"));
+  Qos q = high_rate_qos();
+  q.deadline.reset();
+  q.depth = 1000;  // the reader keeps everything: only the wire may lose
+  auto lossy_sub = rx->create_subscriber<msgs::Ping>("test/wire/lossy", q);
+  auto clean_sub = rx->create_subscriber<msgs::Ping>("test/wire/clean", q);
+  auto lossy_pub = lossy->create_publisher<msgs::Ping>("test/wire/lossy", q);
+  auto clean_pub = clean->create_publisher<msgs::Ping>("test/wire/clean", q);
+  ASSERT_TRUE(wait_until([&] {
+    return lossy_pub->matched_count() == 1 && lossy_sub->matched_count() == 1 &&
+           clean_pub->matched_count() == 1 && clean_sub->matched_count() == 1;
+  }));
+  constexpr int kSent = 400;
+  int lossy_got = 0, clean_got = 0;
+  msgs::Ping got;
+  for (int i = 1; i <= kSent; ++i) {
+    lossy_pub->publish(ping(static_cast<std::uint64_t>(i)));
+    clean_pub->publish(ping(static_cast<std::uint64_t>(i)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (lossy_sub->take(got)) ++lossy_got;
+    while (clean_sub->take(got)) ++clean_got;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  while (lossy_sub->take(got)) ++lossy_got;
+  while (clean_sub->take(got)) ++clean_got;
+  // Binomial(400, 0.5): 200 +- 10; the bounds are far outside that, and far from 400.
+  EXPECT_GT(lossy_got, kSent / 5) << "lossy " << lossy_got << " of " << kSent;
+  EXPECT_LT(lossy_got, kSent * 4 / 5) << "lossy " << lossy_got << " of " << kSent;
+  EXPECT_GT(clean_got, kSent * 9 / 10) << "clean " << clean_got << " of " << kSent;
+}
+
+// A participant built from a Fast DDS XML profile still gets the neutral entity QoS and talks
+// to a participant configured the neutral way.
+TEST(FastDdsXml, ParticipantFromProfileTalksToLoopbackParticipant) {
+  const std::string path = ::testing::TempDir() + "fastdds_profile_" +
+                           std::to_string(::getpid()) + ".xml";
+  {
+    std::ofstream xml(path);
+    xml << R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>lo_udp</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>16</maxInitialPeersRange>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="teleop_test_loopback">
+      <rtps>
+        <name>from_xml</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>lo_udp</transport_id></userTransports>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+)";
+  }
+  auto c = loopback_config("xml");
+  c.fastdds_profiles_file = path;
+  c.fastdds_participant_profile = "teleop_test_loopback";
+  auto from_xml = make_participant(c);
+  auto plain = make_participant(loopback_config("xml_peer"));
+  EventLog reader_events;
+  // Incompatible on purpose: proves the neutral QoS (reliable reader) is applied to the
+  // entities of the XML participant too.
+  auto strict_sub = from_xml->create_subscriber<msgs::Ping>("test/xml/strict", state_qos(),
+                                                            reader_events.handler());
+  Qos best_effort = high_rate_qos();
+  best_effort.deadline.reset();
+  auto loose_pub = plain->create_publisher<msgs::Ping>("test/xml/strict", best_effort);
+  auto sub = from_xml->create_subscriber<msgs::Ping>("test/xml/data", state_qos());
+  auto pub = plain->create_publisher<msgs::Ping>("test/xml/data", state_qos());
+  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_TRUE(pub->publish(ping(77)));
+  msgs::Ping got;
+  ASSERT_TRUE(wait_until([&] { return sub->take(got); }));
+  EXPECT_EQ(got.header.sequence_number, 77u);
+  EXPECT_TRUE(wait_until([&] { return reader_events.count(EventKind::kIncompatibleQos) > 0; }));
+  std::remove(path.c_str());
+
+  auto unknown = loopback_config("xml_unknown_profile");
+  unknown.fastdds_profiles_file = path;  // Fast DDS keeps files it has parsed
+  unknown.fastdds_participant_profile = "no_such_profile";
+  try {
+    make_participant(unknown);
+    FAIL() << "an unknown profile must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_profile"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
