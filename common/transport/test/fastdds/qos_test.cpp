@@ -203,6 +203,58 @@ TEST_F(FastDdsQos, MatchedEventsCarryTheCurrentCount) {
   EXPECT_EQ(reader_events.of(EventKind::kSubscriptionMatched).back().current_count, 0);
 }
 
+TEST_F(FastDdsQos, ManualLivelinessLostAndChangedWhenTheWriterGoesQuiet) {
+  const std::string topic = "test/qos/liveliness";
+  Qos q = state_qos();
+  q.liveliness = LivelinessKind::kManualByTopic;
+  q.liveliness_lease = std::chrono::milliseconds(200);
+  EventLog reader_events, writer_events;
+  auto sub = rx_->create_subscriber<msgs::Ping>(topic, q, reader_events.handler());
+  auto pub = tx_->create_publisher<msgs::Ping>(topic, q, writer_events.handler());
+  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_TRUE(pub->publish(ping(1)));  // asserts liveliness (manual by topic)
+  msgs::Ping got;
+  ASSERT_TRUE(wait_until([&] { return sub->take(got); }));
+  ASSERT_TRUE(wait_until([&] {
+    for (const auto& e : reader_events.of(EventKind::kLivelinessChanged))
+      if (e.current_count == 1) return true;
+    return false;
+  })) << "the reader never saw the writer alive";
+  // Silence for longer than the lease: lost on the writer, alive count back to 0 on the reader.
+  EXPECT_TRUE(wait_until([&] { return writer_events.count(EventKind::kLivelinessLost) > 0; },
+                         std::chrono::seconds(5)));
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const auto changed = reader_events.of(EventKind::kLivelinessChanged);
+        return !changed.empty() && changed.back().current_count == 0;
+      },
+      std::chrono::seconds(5)));
+}
+
+TEST_F(FastDdsQos, LifespanExpiresUntakenSamples) {
+  const std::string topic = "test/qos/lifespan";
+  Qos q = state_qos();
+  q.depth = 10;
+  q.lifespan = std::chrono::milliseconds(250);
+  auto sub = rx_->create_subscriber<msgs::Ping>(topic, q);
+  auto pub = tx_->create_publisher<msgs::Ping>(topic, q);
+  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  for (std::uint64_t i = 1; i <= 3; ++i) ASSERT_TRUE(pub->publish(ping(i)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  msgs::Ping got;
+  EXPECT_FALSE(sub->take(got)) << "sample " << got.header.sequence_number << " outlived its lifespan";
+  // A fresh sample taken promptly still arrives (poll faster than the lifespan).
+  ASSERT_TRUE(pub->publish(ping(4)));
+  bool fresh = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  while (!fresh && std::chrono::steady_clock::now() < give_up) {
+    fresh = sub->take(got);
+    if (!fresh) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(fresh);
+  EXPECT_EQ(got.header.sequence_number, 4u);
+}
+
 // wire_drop_probability goes through Fast DDS's test_UDPv4Transport on the sending side: with
 // intraprocess delivery and data sharing off, even a same-process pair loses samples.
 TEST(FastDdsWire, DropProbabilityLosesSamplesOnTheWire) {
