@@ -32,3 +32,9 @@ target_compile_definitions(transport_fastdds_rogue_test PRIVATE TEST_DOMAIN_ID=1
 teleop_add_benchmark(fastdds_raw_pingpong
   SOURCES raw_pingpong.cpp fastdds_loopback.cpp
   LIBS teleop_idl_fastdds fastrtps fastcdr)
+
+teleop_add_gtest(transport_fastdds_alloc_test
+  SOURCES alloc_test.cpp
+  LIBS teleop::transport
+  LABELS dds fastdds TIMEOUT 60)
+target_compile_definitions(transport_fastdds_alloc_test PRIVATE TEST_DOMAIN_ID=104)
