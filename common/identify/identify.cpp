@@ -60,6 +60,18 @@ std::vector<Segment> make_segments(const char* fn, std::size_t n, double dt,
     os << fn << ": 'dt' = " << dt << " must be > 0";
     throw std::invalid_argument(os.str());
   }
+  auto bad_option = [&](const char* name, double value, const char* rule) {
+    std::ostringstream os;
+    os << fn << ": Options::" << name << " = " << value << " " << rule;
+    throw std::invalid_argument(os.str());
+  };
+  if (opt.min_segments < 1) bad_option("min_segments", opt.min_segments, "must be >= 1");
+  if (!(opt.huber_k > 0.0)) bad_option("huber_k", opt.huber_k, "must be > 0 (inf: no Huber)");
+  if (opt.max_iterations < 1) bad_option("max_iterations", opt.max_iterations, "must be >= 1");
+  if (opt.bootstrap_samples < 0 || opt.bootstrap_samples == 1)
+    bad_option("bootstrap_samples", opt.bootstrap_samples, "must be 0 (off) or >= 2");
+  if (!(opt.max_relative_std_error > 0.0))
+    bad_option("max_relative_std_error", opt.max_relative_std_error, "must be > 0");
   if (!(opt.segment_seconds > 0.0)) {
     std::ostringstream os;
     os << fn << ": Options::segment_seconds = " << opt.segment_seconds << " must be > 0";
