@@ -50,7 +50,7 @@ TEST(IdentifyMonteCarlo, MonteCarloAt30dBExactInput) {
   std::vector<double> errors;
   for (unsigned trial = 0; trial < 20; ++trial) {
     syn::Spec spec;
-    spec.dt = 2e-3;
+    spec.dt = 5e-3;
     spec.duration = 30.0;
     spec.output_snr_db = 30.0;
     spec.seed = 100 + trial;
