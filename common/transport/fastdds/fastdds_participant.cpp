@@ -11,6 +11,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -214,6 +215,22 @@ frtps::rtps::Locator_t udp_locator(const std::string& address, const char* what)
   return loc;
 }
 
+// Shared by the transport's sending threads.
+class WireLoss {
+ public:
+  WireLoss(double probability, std::size_t seed)
+      : probability_(probability), rng_(static_cast<std::uint64_t>(seed)) {}
+  bool drop() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < probability_;
+  }
+
+ private:
+  const double probability_;
+  std::mutex mutex_;
+  std::mt19937_64 rng_;
+};
+
 dds::DomainParticipantQos participant_qos(const ParticipantConfig& c) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos q = factory->get_default_participant_qos();
@@ -226,10 +243,14 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& c) {
   std::shared_ptr<eprosima::fastdds::rtps::SocketTransportDescriptor> udp;
   if (c.wire_drop_probability > 0.0) {
     auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
-    const auto pct = static_cast<std::uint8_t>(
-        std::clamp(std::lround(c.wire_drop_probability * 100.0), 0L, 100L));
-    lossy->dropDataMessagesPercentage = pct;
-    lossy->dropDataFragMessagesPercentage = pct;
+    // Whole datagrams, Bernoulli(p), seeded from the participant: a lossy link. Not the
+    // descriptor's drop*Percentage knobs: those are deterministic accumulators applied per
+    // submessage, and a datagram is dropped if any of its submessages is, so a reliable
+    // repair batching >= 1/p samples is dropped every time and the stream never recovers
+    // (measured: 14 of 50 samples after 10 s at p = 0.3).
+    auto loss = std::make_shared<WireLoss>(c.wire_drop_probability,
+                                           std::hash<std::string>{}(c.name) ^ c.domain_id);
+    lossy->messages_filter_ = [loss](frtps::rtps::CDRMessage_t&) { return loss->drop(); };
     udp = lossy;
   } else {
     udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();

@@ -293,6 +293,37 @@ TEST(FastDdsWire, DropProbabilityLosesSamplesOnTheWire) {
   EXPECT_GT(clean_got, kSent * 9 / 10) << "clean " << clean_got << " of " << kSent;
 }
 
+// Reliable over a lossy wire: the 20 ms heartbeat of state_qos() repairs every loss quickly
+// (Fast DDS's default 3 s heartbeat would leave the tail missing for seconds).
+TEST(FastDdsWire, ReliableRepairsLossWithTheConfiguredHeartbeat) {
+  auto lossy_config = loopback_config("wire_reliable_tx");
+  lossy_config.wire_drop_probability = 0.3;
+  auto tx = make_participant(lossy_config);
+  auto rx = make_participant(loopback_config("wire_reliable_rx"));
+  Qos q = state_qos();
+  q.depth = 100;
+  auto sub = rx->create_subscriber<msgs::Ping>("test/wire/reliable", q);
+  auto pub = tx->create_publisher<msgs::Ping>("test/wire/reliable", q);
+  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  constexpr std::uint64_t kSent = 50;
+  std::vector<std::uint64_t> seqs;
+  msgs::Ping got;
+  for (std::uint64_t i = 1; i <= kSent; ++i) {
+    ASSERT_TRUE(pub->publish(ping(i)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    while (sub->take(got)) seqs.push_back(got.header.sequence_number);
+  }
+  // 1.5 s = 75 heartbeat periods: generous for this machine, far below the 3 s default.
+  wait_until(
+      [&] {
+        while (sub->take(got)) seqs.push_back(got.header.sequence_number);
+        return seqs.size() >= kSent;
+      },
+      std::chrono::milliseconds(1500));
+  ASSERT_EQ(seqs.size(), kSent);
+  for (std::uint64_t i = 0; i < kSent; ++i) EXPECT_EQ(seqs[i], i + 1);
+}
+
 // A participant built from a Fast DDS XML profile still gets the neutral entity QoS and talks
 // to a participant configured the neutral way.
 TEST(FastDdsXml, ParticipantFromProfileTalksToLoopbackParticipant) {
