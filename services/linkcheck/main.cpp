@@ -53,6 +53,10 @@ struct Options {
   std::uint32_t vehicle_id = 0;
   std::string csv;
   std::string label;
+  // How the ping side waits for the pong: on Subscriber::wait (the condition variable the
+  // vendor's listener thread signals, as the services' DDS threads do), or by spinning on
+  // take() (no thread hop, one core busy) to measure what that hop costs.
+  std::string wait = "condvar";  // condvar | spin
 };
 
 const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
@@ -60,6 +64,7 @@ const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
   --domain N                           DDS domain id (default 0)
   --loopback                           loopback-only profile (127.0.0.1, unicast discovery)
   --peers a,b,...                      unicast discovery peers (two machines)
+  --interfaces a,b,...                 only these interfaces (addresses or names)
   --mode paced|flood                   ping: fixed rate, or next ping when the pong is back
   --rate HZ                            paced rate (default 1000)
   --duration S                         measured seconds after warm-up (default 10)
@@ -67,8 +72,19 @@ const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
   --id N                               topic namespace (default 0: teleop/v0/ping)
   --csv FILE                           write every RTT sample [us]
   --label TEXT                         prefix of the result line
+  --wait condvar|spin                  ping: wait on Subscriber::wait (default), or spin
+                                       on take() to measure the listener->waiter hop
 exit codes: 0 ok, 1 no pong received / runtime failure, 2 bad arguments
 )";
+
+void split_list(const std::string& csv, std::vector<std::string>& out) {
+  std::stringstream ss(csv);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) throw std::invalid_argument("empty entry in list '" + csv + "'");
+    out.push_back(item);
+  }
+}
 
 bool parse(int argc, char** argv, Options& o) {
   o.dds.name = "linkcheck";
@@ -85,11 +101,10 @@ bool parse(int argc, char** argv, Options& o) {
     else if (k == "--vendor") o.dds.vendor = transport::vendor_from_string(value());
     else if (k == "--domain") o.dds.domain_id = static_cast<std::uint32_t>(std::stoul(value()));
     else if (k == "--loopback") o.dds.loopback_only = true;
-    else if (k == "--peers") {
-      std::stringstream ss(value());
-      std::string p;
-      while (std::getline(ss, p, ',')) o.dds.peers.push_back(p);
-    } else if (k == "--mode") o.mode = value();
+    else if (k == "--peers") split_list(value(), o.dds.peers);
+    else if (k == "--interfaces") split_list(value(), o.dds.interfaces);
+    else if (k == "--wait") o.wait = value();
+    else if (k == "--mode") o.mode = value();
     else if (k == "--rate") o.rate_hz = std::stod(value());
     else if (k == "--duration") o.duration_s = std::stod(value());
     else if (k == "--warmup") o.warmup_s = std::stod(value());
@@ -102,6 +117,8 @@ bool parse(int argc, char** argv, Options& o) {
     throw std::invalid_argument("--role must be ping or pong");
   if (o.mode != "paced" && o.mode != "flood")
     throw std::invalid_argument("--mode must be paced or flood");
+  if (o.wait != "condvar" && o.wait != "spin")
+    throw std::invalid_argument("--wait must be condvar or spin");
   if (!(o.rate_hz > 0)) throw std::invalid_argument("--rate must be > 0");
   return true;
 }
@@ -175,7 +192,7 @@ int run_ping(const Options& o) {
   const std::int64_t t_measure = t0 + static_cast<std::int64_t>(o.warmup_s * 1e9);
   const std::int64_t t_end = t_measure + static_cast<std::int64_t>(o.duration_s * 1e9);
   const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate_hz);
-  std::uint64_t seq = 0, sent = 0, received = 0;
+  std::uint64_t seq = 0, sent = 0, received = 0, skipped = 0;
   auto drain = [&] {
     msgs::Ping in;
     while (sub->take(in)) {
@@ -191,6 +208,7 @@ int run_ping(const Options& o) {
     ++sent;
   };
 
+  const bool spin = o.wait == "spin";
   if (o.mode == "paced") {
     std::int64_t next = now_ns();
     while (!g_stop && next < t_end) {
@@ -201,11 +219,20 @@ int run_ping(const Options& o) {
         drain();
         const std::int64_t left = next - now_ns();
         if (left <= 0) break;
+        if (spin) continue;
         if (left > 200'000) {
           sub->wait(std::chrono::nanoseconds(left - 100'000));
         } else {
           sleep_until_ns(next);
         }
+      }
+      // Woken late (descheduled on a loaded machine): skip the missed slots rather than
+      // send them in a burst, which would measure queueing behind our own pings and lose
+      // them to KEEP_LAST 1 at the pong side, not the link.
+      const std::int64_t late = now_ns() - next;
+      if (late >= period) {
+        skipped += static_cast<std::uint64_t>(late / period);
+        next += (late / period) * period;
       }
     }
     const std::int64_t grace = now_ns() + 200'000'000;
@@ -219,7 +246,7 @@ int run_ping(const Options& o) {
       send();
       const std::int64_t give_up = now_ns() + 100'000'000;  // a lost ping must not stall us
       while (received == before && now_ns() < give_up && !g_stop) {
-        sub->wait(50ms);
+        if (!spin) sub->wait(50ms);
         drain();
       }
     }
@@ -229,9 +256,11 @@ int run_ping(const Options& o) {
   const double lost = sent ? 100.0 * static_cast<double>(sent - std::min(sent, received)) /
                                  static_cast<double>(sent)
                            : 0.0;
-  std::printf("%s%s %s rtt_us %s lost=%.2f%%\n", o.label.empty() ? "" : (o.label + " ").c_str(),
-              transport::to_string(o.dds.vendor).c_str(), o.mode.c_str(),
-              stats::to_string(s).c_str(), lost);
+  std::printf("%s%s %s%s rtt_us %s lost=%.2f%% sent=%llu skipped_slots=%llu\n",
+              o.label.empty() ? "" : (o.label + " ").c_str(),
+              transport::to_string(o.dds.vendor).c_str(), o.mode.c_str(), spin ? " spin" : "",
+              stats::to_string(s).c_str(), lost, static_cast<unsigned long long>(sent),
+              static_cast<unsigned long long>(skipped));
   std::printf("RESULT p50=%.1f p90=%.1f p99=%.1f p999=%.1f n=%zu\n", s.p50, s.p90, s.p99, s.p999,
               s.count);
   if (!o.csv.empty()) {

@@ -1,0 +1,266 @@
+#!/usr/bin/env python3
+"""Report of one run_latency_suite.sh run: table, ratios to the raw floor, histogram.
+
+  latency_report.py OUT_DIR
+
+Reads OUT_DIR/manifest.tsv and the logs/sample files it names; writes OUT_DIR/results.csv,
+OUT_DIR/results.md and (if matplotlib is importable) OUT_DIR/rtt_hist.png, and prints the
+markdown to stdout. Exit 1 if a run of ours produced no RTT numbers, 2 on a bad OUT_DIR.
+
+All figures are round-trip times in microseconds. ddsperf prints one-way latency (= its
+measured RTT / 2) per second of run; those are doubled here, and its percentiles over the
+whole window are the count-weighted means of the per-second ones (ddsperf prints no raw
+samples and no p99.9).
+"""
+import csv
+import math
+import os
+import re
+import sys
+
+P50_TARGET = 1.10
+P99_TARGET = 1.5
+MODE_TITLE = {"paced": "paced 1 kHz", "flood": "back-to-back", "1kHz_loop": "1 kHz loops"}
+
+
+def nearest_rank(sorted_values, q):
+    if not sorted_values:
+        return None
+    k = max(0, min(len(sorted_values) - 1, math.ceil(q * len(sorted_values)) - 1))
+    return sorted_values[k]
+
+
+def read_samples(path):
+    values = []
+    with open(path) as f:
+        next(f, None)  # header
+        for line_no, line in enumerate(f, start=2):
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                values.append(float(line))
+            except ValueError:
+                sys.exit(f"latency_report: {path}:{line_no}: '{line}' is not a number")
+    return values
+
+
+def stats_of(values):
+    v = sorted(values)
+    return {
+        "n": len(v),
+        "p50": nearest_rank(v, 0.50),
+        "p90": nearest_rank(v, 0.90),
+        "p99": nearest_rank(v, 0.99),
+        "p999": nearest_rank(v, 0.999),
+        "max": v[-1] if v else None,
+    }
+
+
+def parse_ours(log_text):
+    m = re.search(r"lost=([0-9.]+)%", log_text)
+    return float(m.group(1)) if m else None
+
+
+def parse_raw_fastdds(log_text):
+    m = re.search(r"samples=(\d+) lost=(\d+) \(of (\d+)\)", log_text)
+    p = re.search(r"rtt_us p50=([0-9.]+) p90=([0-9.]+) p99=([0-9.]+) p99\.9=([0-9.]+) max=([0-9.]+)",
+                  log_text)
+    if not (m and p):
+        return None
+    n, lost, sent = (int(g) for g in m.groups())
+    s = dict(zip(["p50", "p90", "p99", "p999", "max"], (float(g) for g in p.groups())))
+    s["n"] = n
+    s["lost"] = 100.0 * lost / sent if sent else None
+    return s
+
+
+_UNIT = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+_DDSPERF = re.compile(
+    r"^\[\d+\]\s+([0-9.]+)\s+\S+\s+size \d+ mean ([0-9.]+)(ns|us|ms|s) min ([0-9.]+)(ns|us|ms|s) "
+    r"50% ([0-9.]+)(ns|us|ms|s) 90% ([0-9.]+)(ns|us|ms|s) 99% ([0-9.]+)(ns|us|ms|s) "
+    r"max ([0-9.]+)(ns|us|ms|s) cnt (\d+)")
+
+
+def parse_ddsperf(log_text, warmup_s):
+    """Per-second one-way lines -> RTT percentiles over the seconds after warm-up."""
+    rows = []
+    for line in log_text.splitlines():
+        m = _DDSPERF.match(line)
+        if not m:
+            continue
+        g = m.groups()
+        t = float(g[0])
+        val = lambda i: float(g[i]) * _UNIT[g[i + 1]] * 2.0  # one-way -> round trip
+        rows.append({"t": t, "p50": val(5), "p90": val(7), "p99": val(9), "max": val(11),
+                     "cnt": int(g[13])})
+    # The first line that counts is the first full second after the warm-up.
+    t_first = min((r["t"] for r in rows), default=0.0)
+    rows = [r for r in rows if r["t"] - t_first >= warmup_s and r["cnt"] > 0]
+    total = sum(r["cnt"] for r in rows)
+    if not total:
+        return None
+    wmean = lambda k: sum(r[k] * r["cnt"] for r in rows) / total
+    return {"n": total, "p50": wmean("p50"), "p90": wmean("p90"), "p99": wmean("p99"),
+            "p999": None, "max": max(r["max"] for r in rows), "lost": None}
+
+
+def parse_inband(log_text):
+    m = re.search(r"station: rtt_us n=(\d+) p50=([0-9.]+) p99=([0-9.]+) max=([0-9.]+)", log_text)
+    if not m:
+        return None
+    return {"n": int(m.group(1)), "p50": float(m.group(2)), "p90": None, "p99": float(m.group(3)),
+            "p999": None, "max": float(m.group(4)), "lost": None}
+
+
+def fmt(x, digits=1):
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: latency_report.py OUT_DIR")
+    out = sys.argv[1]
+    manifest = os.path.join(out, "manifest.tsv")
+    if not os.path.exists(manifest):
+        print(f"latency_report: {manifest} does not exist (not a suite output folder?)",
+              file=sys.stderr)
+        return 2
+    env_path = os.path.join(out, "environment.txt")
+    env = open(env_path).read() if os.path.exists(env_path) else ""
+    m = re.search(r"after ([0-9.]+) s warm-up", env)
+    warmup_s = float(m.group(1)) if m else 0.0
+
+    rows, samples = [], {}
+    missing = []
+    with open(manifest, newline="") as f:
+        for rec in csv.DictReader(f, delimiter="\t"):
+            log_path = os.path.join(out, rec["log"])
+            text = open(log_path, errors="replace").read() if os.path.exists(log_path) else ""
+            kind, ping, pong, mode = rec["kind"], rec["ping"], rec["pong"], rec["mode"]
+            s = None
+            if kind == "ours":
+                sp = os.path.join(out, rec["samples"])
+                if os.path.exists(sp):
+                    values = read_samples(sp)
+                    if values:
+                        s = stats_of(values)
+                        s["lost"] = parse_ours(text)
+                        samples[(ping, pong, mode)] = values
+                if s is None:
+                    missing.append(rec["log"])
+            elif kind == "raw":
+                s = parse_raw_fastdds(text) if ping == "fastdds" else parse_ddsperf(text, warmup_s)
+                if s is None:
+                    print(f"latency_report: no numbers in {rec['log']}", file=sys.stderr)
+            elif kind == "inband":
+                s = parse_inband(text)
+                if s is None:
+                    print(f"latency_report: no 'station: rtt_us' line in {rec['log']}",
+                          file=sys.stderr)
+            if s is not None:
+                rows.append(dict(kind=kind, ping=ping, pong=pong, mode=mode, **s))
+
+    raw = {(r["ping"], r["mode"]): r for r in rows if r["kind"] == "raw"}
+
+    def floor_of(ping, pong, mode):
+        # A mixed pair's RTT is one write + one read on each stack, i.e. half of each
+        # vendor's own round trip: its floor is the mean of the two same-vendor floors.
+        a, b = raw.get((ping, mode)), raw.get((pong, mode))
+        if not (a and b):
+            return None
+        return {k: (a[k] + b[k]) / 2.0 for k in ("p50", "p99")}
+
+    ratios = []
+    for r in rows:
+        if r["kind"] != "ours":
+            continue
+        fl = floor_of(r["ping"], r["pong"], r["mode"])
+        if fl is None:
+            continue
+        q50, q99 = r["p50"] / fl["p50"], r["p99"] / fl["p99"]
+        ratios.append(dict(pair=f"{r['ping']}->{r['pong']}", mode=r["mode"], ours_p50=r["p50"],
+                           raw_p50=fl["p50"], ratio_p50=q50, ours_p99=r["p99"], raw_p99=fl["p99"],
+                           ratio_p99=q99, ok=q50 <= P50_TARGET and q99 <= P99_TARGET))
+
+    with open(os.path.join(out, "results.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["kind", "ping_vendor", "pong_vendor", "mode", "n", "p50_us", "p90_us",
+                    "p99_us", "p999_us", "max_us", "lost_pct", "ratio_p50", "ratio_p99"])
+        by_key = {(x["pair"], x["mode"]): x for x in ratios}
+        for r in rows:
+            q = by_key.get((f"{r['ping']}->{r['pong']}", r["mode"])) if r["kind"] == "ours" else None
+            w.writerow([r["kind"], r["ping"], r["pong"], r["mode"], r["n"]] +
+                       ["" if r[k] is None else f"{r[k]:.1f}" for k in ("p50", "p90", "p99", "p999", "max")] +
+                       ["" if r.get("lost") is None else f"{r['lost']:.2f}",
+                        "" if q is None else f"{q['ratio_p50']:.3f}",
+                        "" if q is None else f"{q['ratio_p99']:.3f}"])
+
+    label = {"ours": "ours (teleop-linkcheck)", "raw": "raw floor", "inband": "in-band (station+vehicle)"}
+    md = ["# Round-trip latency [us]", "", "```", env.strip(), "```", "",
+          "| what | pair (ping -> pong) | mode | n | p50 | p90 | p99 | p99.9 | max | lost % |",
+          "|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        what = label[r["kind"]]
+        if r["kind"] == "raw":
+            what += " (ddsperf, 2 x one-way)" if r["ping"] == "cyclonedds" else " (fastdds_raw_pingpong)"
+        pair = r["ping"] if r["kind"] == "raw" else f"{r['ping']} -> {r['pong']}"
+        md.append(f"| {what} | {pair} | {MODE_TITLE.get(r['mode'], r['mode'])} | {r['n']} | "
+                  f"{fmt(r['p50'])} | {fmt(r['p90'])} | {fmt(r['p99'])} | {fmt(r['p999'])} | "
+                  f"{fmt(r['max'])} | {fmt(r.get('lost'), 2)} |")
+    md += ["", f"## Ours / raw floor (targets: p50 <= {P50_TARGET}, p99 <= {P99_TARGET})", "",
+           "Mixed pairs are compared with the mean of the two vendors' floors.", "",
+           "| pair | mode | ours p50 | raw p50 | ratio p50 | ours p99 | raw p99 | ratio p99 | targets |",
+           "|---|---|---:|---:|---:|---:|---:|---:|---|"]
+    for q in ratios:
+        md.append(f"| {q['pair']} | {MODE_TITLE[q['mode']]} | {q['ours_p50']:.1f} | {q['raw_p50']:.1f} | "
+                  f"{q['ratio_p50']:.2f} | {q['ours_p99']:.1f} | {q['raw_p99']:.1f} | "
+                  f"{q['ratio_p99']:.2f} | {'met' if q['ok'] else 'MISSED'} |")
+    if not ratios:
+        md.append("| (no raw floor in this run) | | | | | | | | |")
+    text = "\n".join(md) + "\n"
+    with open(os.path.join(out, "results.md"), "w") as f:
+        f.write(text)
+    print(text)
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("latency_report: matplotlib not importable; no rtt_hist.png", file=sys.stderr)
+    else:
+        modes = sorted({m for (_, _, m) in samples}, key=lambda m: m != "paced")
+        if modes:
+            fig, axes = plt.subplots(len(modes), 1, figsize=(9, 3.6 * len(modes)), squeeze=False)
+            for ax, mode in zip(axes[:, 0], modes):
+                all_v = [v for (a, b, m), vs in samples.items() if m == mode for v in vs]
+                lo = max(1.0, min(all_v))
+                hi = max(all_v)
+                edges = [lo * (hi / lo) ** (i / 120) for i in range(121)] if hi > lo else [lo, lo * 2]
+                for (a, b, m), vs in sorted(samples.items()):
+                    if m != mode:
+                        continue
+                    ax.hist(vs, bins=edges, histtype="step", density=True, label=f"ours {a}->{b}")
+                for (v, m), r in sorted(raw.items()):
+                    if m == mode:
+                        src = "ddsperf" if v == "cyclonedds" else "raw"
+                        ax.axvline(r["p50"], ls="--", lw=1, color="k" if v == "fastdds" else "0.5",
+                                   label=f"{src} {v} p50 {r['p50']:.0f} us")
+                ax.set_xscale("log")
+                ax.set_xlabel("round-trip time [us]")
+                ax.set_ylabel("density")
+                ax.set_title(f"RTT distribution, {MODE_TITLE[mode]} (loopback)")
+                ax.legend(fontsize=7)
+                ax.grid(True, which="both", alpha=0.3)
+            fig.tight_layout()
+            fig.savefig(os.path.join(out, "rtt_hist.png"), dpi=110)
+
+    if missing:
+        print("latency_report: no RTT samples from " + ", ".join(missing), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
