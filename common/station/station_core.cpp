@@ -18,7 +18,8 @@ std::int64_t to_ns(double t) { return static_cast<std::int64_t>(std::llround(t *
 
 }  // namespace
 
-StationCore::StationCore(const StationParams& params) : params_(params) {}
+StationCore::StationCore(const StationParams& params)
+    : params_(params), decoupler_(params.decoupling), meter_(params.coupling_meter) {}
 
 void StationCore::arm(const msgs::VehicleState& vs) {
   state_.armed = true;
@@ -27,7 +28,35 @@ void StationCore::arm(const msgs::VehicleState& vs) {
   state_.anchor_id = (vs.anchor_id > state_.anchor_id ? vs.anchor_id : state_.anchor_id) + 1;
   state_.ref = control::ReferenceState{};
   state_.ref.X_WSref = pose_of(vs);
+  decoupler_.reset_intent();
 }
+
+// --- Decoupling aids and coupling meter (decoupling.hpp, coupling_metrics.hpp) ---
+
+math::Twist StationCore::decouple(const StationInput& in, const math::Twist& command, double dt) {
+  if (!decoupler_.any_enabled()) return command;
+  return decoupler_.step(command, in.X_MH, in.V_H, dt, state_.armed);
+}
+
+void StationCore::render_aid(StationOutput& out, bool input_ok) {
+  out.decoupling = decoupler_.status();
+  if (!decoupler_.any_enabled() || !input_ok) return;
+  out.tau_fb_M = control::clamp_wrench(Wrench(out.tau_fb_M + out.decoupling.tau_aid_M),
+                                       params_.feedback.force_limit_M,
+                                       params_.feedback.torque_limit_M);
+}
+
+void StationCore::meter_coupling(const StationInput& in) {
+  if (!state_.armed) {
+    meter_.flush();
+    return;
+  }
+  math::Vec6 u;
+  u << state_.ref.v_ref_S, state_.ref.w_ref_S;
+  meter_.update(in.t, u, in.intended_axis);
+}
+
+// --- end decoupling ---
 
 double StationCore::watchdog_gain(double age) const {
   if (age <= params_.feedback_ramp_start) return 1.0;
@@ -50,6 +79,7 @@ const StationOutput& StationCore::step(const StationInput& in) {
   } else if (in.command == OperatorCommand::kArm && !state_.armed) {
     state_.arm_pending = true;
   }
+  if (in.set_axis_lock) decoupler_.set_lock(in.axis_lock);
   if (state_.arm_pending) {
     if (in.vehicle_state != nullptr) {
       arm(*in.vehicle_state);
@@ -68,10 +98,11 @@ const StationOutput& StationCore::step(const StationInput& in) {
   }
 
   // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
-  if (state_.armed && input_ok && dt > 0.0) {
-    const Twist command = control::rate_control_command(params_.rate, in.X_MH);
-    state_.ref = control::step_reference(params_.rate, state_.ref, command, dt);
-  } else if (!state_.armed) {
+  if (input_ok && dt > 0.0) {
+    const Twist command = decouple(in, control::rate_control_command(params_.rate, in.X_MH), dt);
+    if (state_.armed) state_.ref = control::step_reference(params_.rate, state_.ref, command, dt);
+  }
+  if (!state_.armed) {
     state_.ref.v_ref_S.setZero();
     state_.ref.w_ref_S.setZero();
   }
@@ -93,6 +124,7 @@ const StationOutput& StationCore::step(const StationInput& in) {
   r.mode = state_.armed ? msgs::Mode::kTrack : msgs::Mode::kHold;
   r.anchor_id = state_.anchor_id;
   out.mode = r.mode;
+  meter_coupling(in);
 
   // Feedback with its watchdog.
   Wrench wrench_ext = Wrench::Zero();
@@ -122,11 +154,31 @@ const StationOutput& StationCore::step(const StationInput& in) {
   }
   if (input_ok) {
     out.fb = control::feedback_wrench(params_.feedback, in.X_MH, wrench_ext, out.feedback_gain);
+    // --- passivity hook (optional, default off) -------------------------------------------
+    // The PC damps the interaction part against the commanded rate when the energy the
+    // vehicle reported does not cover what the link would give the operator.
+    if (params_.passivity.mode != passivity::Mode::kOff) {
+      Twist xi_cmd_S;
+      xi_cmd_S << state_.ref.v_ref_S, state_.ref.w_ref_S;
+      const Wrench F_M = passivity::force_port_step(params_.passivity, out.passivity_port,
+                                                    out.fb.interaction_M, xi_cmd_S,
+                                                    in.passivity_remote_energy_J, dt,
+                                                    &out.passivity);
+      if (out.passivity.damping > 0.0) {
+        out.fb.interaction_M = F_M;
+        out.fb.total_M = control::clamp_wrench(Wrench(out.fb.recentering_M + F_M),
+                                               params_.feedback.force_limit_M,
+                                               params_.feedback.torque_limit_M);
+      }
+    }
+    out.passivity_energy_J = out.passivity_port.energy_in_J;
+    // --- end passivity hook ---------------------------------------------------------------
   } else {
     out.fb = control::FeedbackWrenches{};
     out.status = StationStatus::kInvalidInput;
   }
   out.tau_fb_M = out.fb.total_M;
+  render_aid(out, input_ok);
   return out;
 }
 

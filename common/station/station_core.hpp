@@ -23,6 +23,9 @@
 #include "control/feedback.hpp"
 #include "control/reference.hpp"
 #include "msgs/messages.hpp"
+#include "passivity/tdpa.hpp"  // passivity hook
+#include "station/coupling_metrics.hpp"
+#include "station/decoupling.hpp"
 
 namespace teleop::station {
 
@@ -36,6 +39,12 @@ struct StationParams {
   control::FeedbackParams feedback;
   double feedback_ramp_start = 0.002;  // [s] age at which the interaction part starts fading
   double feedback_timeout = 0.1;       // [s] age at which it is zero
+  // Passivity controller on the feedback port (passivity/tdpa.hpp); default off.
+  passivity::PassivityParams passivity;
+  // Decoupling aids (decoupling.hpp; default all off = the paper's method) and the online
+  // coupling meter (coupling_metrics.hpp) fed with the reference twist while armed.
+  DecouplingParams decoupling;
+  CouplingMeterParams coupling_meter;
 };
 
 enum class OperatorCommand : std::uint8_t { kNone = 0, kArm, kDisarm };
@@ -58,15 +67,30 @@ struct StationInput {
   double feedback_received_t = 0.0;          // station clock when it was received [s]
   const msgs::VehicleState* vehicle_state = nullptr;  // latest valid VehicleState, or none
   OperatorCommand command = OperatorCommand::kNone;
+  // Passivity: cumulative energy into the link at the vehicle's port, as last reported [J].
+  double passivity_remote_energy_J = 0.0;
+  // Axis lock request from the operator (decoupling aid (c)); applied when set_axis_lock.
+  bool set_axis_lock = false;
+  AxisLock axis_lock = AxisLock::kFree;
+  // Which axis the operator means, when a simulator knows (0..5, kNoIntent); kUnknownIntent
+  // lets the coupling meter detect it from the dominant command.
+  int intended_axis = kUnknownIntent;
 };
 
 struct StationOutput {
   msgs::Reference reference;       // to publish this cycle
   control::FeedbackWrenches fb;    // parts and clamped total, in M [N; N m]
-  Wrench tau_fb_M = Wrench::Zero();  // = fb.total_M, what the handle must render [N; N m]
+  // What the handle must render [N; N m]: fb.total_M, plus the decoupling aid wrench
+  // (decoupling.tau_aid_M) when an aid is on, clamped to the feedback limits.
+  Wrench tau_fb_M = Wrench::Zero();
+  DecouplingStatus decoupling;  // what the aids did this cycle
   double feedback_gain = 0.0;      // watchdog gain applied to the interaction part [-]
   double feedback_age = -1.0;      // [s], -1 when no feedback yet
   double round_trip = -1.0;        // reference stamp -> feedback receipt minus vehicle hold [s]
+  // Passivity (all zero while params.passivity.mode is kOff).
+  double passivity_energy_J = 0.0;      // cumulative energy into the link here, to send [J]
+  passivity::PortStep passivity;        // this step's power, observed energy W, damping
+  passivity::PortState passivity_port;  // cumulative in/out/dissipated energy
   msgs::Mode mode = msgs::Mode::kHold;
   StationStatus status = StationStatus::kOk;
 };
@@ -82,6 +106,9 @@ class StationCore {
   bool armed() const { return state_.armed; }
   std::uint32_t anchor_id() const { return state_.anchor_id; }
   const control::ReferenceState& reference_state() const { return state_.ref; }
+  // Online coupling of the sent reference twist (segments while armed).
+  const CouplingMeter& coupling() const { return meter_; }
+  AxisLock axis_lock() const { return decoupler_.status().lock; }
 
  private:
   struct State {
@@ -98,9 +125,15 @@ class StationCore {
 
   void arm(const msgs::VehicleState& vs);
   double watchdog_gain(double age) const;
+  // Decoupling: shapes the eq. (8)-(9) command; the aid wrench goes into render_aid().
+  math::Twist decouple(const StationInput& in, const math::Twist& command, double dt);
+  void render_aid(StationOutput& out, bool input_ok);
+  void meter_coupling(const StationInput& in);
 
   StationParams params_;
   State state_;
+  Decoupler decoupler_;
+  CouplingMeter meter_;
 };
 
 }  // namespace teleop::station

@@ -1,0 +1,172 @@
+#include "coupling_eval.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace teleop::coupling_eval {
+namespace {
+
+using math::Vec6;
+
+bool multi_axis(const sim::Intent& in) {
+  return (in.direction.array() != 0.0).count() > 1;
+}
+
+// What the intent asks of eq. (8)-(9): a held displacement [m; rad] times the gains, or a
+// pushed wrench read through the recentering spring (the passive hand settles at F / K_rec).
+Vec6 intended_command(const sim::Intent& in, const station::StationParams& p) {
+  Vec6 target = in.target();
+  if (in.kind == sim::IntentKind::kPush) target = target.cwiseQuotient(p.feedback.K_rec);
+  target.head<3>() *= p.rate.v_max;
+  target.tail<3>() *= p.rate.w_max;
+  return target;
+}
+
+}  // namespace
+
+const char* name(Method m) {
+  switch (m) {
+    case Method::kPlain: return "plain";
+    case Method::kAdaptive: return "adaptive";
+    case Method::kSnap: return "snap";
+    case Method::kAdaptiveSnap: return "adaptive+snap";
+    case Method::kLockTranslation: return "lock_translation";
+  }
+  return "?";
+}
+
+station::DecouplingParams decoupling_for(Method m) {
+  station::DecouplingParams d;
+  d.adaptive.enabled = m == Method::kAdaptive || m == Method::kAdaptiveSnap;
+  d.snap.enabled = m == Method::kSnap || m == Method::kAdaptiveSnap;
+  if (m == Method::kLockTranslation) {
+    d.lock.enabled = true;
+    d.lock.initial = station::AxisLock::kTranslationOnly;
+  }
+  return d;
+}
+
+sim::Scenario load(const std::string& rel) {
+  const char* src = std::getenv("TELEOP_SOURCE_DIR");
+  const std::string root = src != nullptr ? src : TELEOP_SOURCE_DIR_DEFAULT;
+  return sim::load_scenario(root + "/" + rel);
+}
+
+RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions& opt) {
+  sim::Scenario scenario = scenario_in;
+  if (opt.trials > 0) scenario.trials = opt.trials;
+  runtime::LockstepConfig cfg;
+  cfg.human = opt.human;
+  cfg.seed = opt.seed;
+  cfg.delay_station_to_vehicle_s = 0.005;
+  cfg.delay_vehicle_to_station_s = 0.005;
+  cfg.record_trace = false;
+  // Free flight with a noiseless F/T sensor: the rendered sensor noise would otherwise move
+  // the handle off-axis too; the subject here is the operator's coupling.
+  cfg.ft.noise_force_N = 0.0;
+  cfg.ft.noise_torque_Nm = 0.0;
+  cfg.station.decoupling = decoupling_for(method);
+  runtime::LockstepRunner runner(cfg, scenario);
+  const station::StationParams& sp = cfg.station;
+
+  const double period = scenario.duration_s + scenario.rest_s;
+  const std::size_t n_intents = scenario.intents.size();
+  // Multi-axis intents: sum of u over the steady window, per trial.
+  std::vector<Vec6> dir_sum(static_cast<std::size_t>(scenario.trials) * n_intents, Vec6::Zero());
+  std::vector<long> dir_n(dir_sum.size(), 0);
+
+  std::vector<station::CouplingSample> samples;
+  samples.reserve(static_cast<std::size_t>(runner.total_steps()));
+  while (runner.steps_done() < runner.total_steps()) {
+    runner.step();
+    const runtime::LockstepSample& r = runner.last_sample();
+    station::CouplingSample s;
+    s.t = r.t;
+    for (int i = 0; i < 3; ++i) {
+      s.u_S[i] = r.v_ref_S[static_cast<std::size_t>(i)];
+      s.u_S[3 + i] = r.w_ref_S[static_cast<std::size_t>(i)];
+    }
+    s.intended_axis = station::kNoIntent;
+    const sim::Intent* in = sim::active_intent(scenario, r.t);
+    if (in != nullptr && (in->kind == sim::IntentKind::kHoldDisplacement ||
+                          in->kind == sim::IntentKind::kPush)) {
+      const std::size_t idx = static_cast<std::size_t>(in - scenario.intents.data());
+      const int trial = static_cast<int>(std::floor(r.t / period));
+      if (!multi_axis(*in)) {
+        s.intended_axis = sim::intended_axis(scenario, r.t);
+        s.target_speed =
+            kSpeedFraction * std::abs(intended_command(*in, sp)[s.intended_axis]);
+      } else {
+        const double t_local = r.t - trial * period;
+        if (t_local >= in->start_s + in->ramp_s + 0.5 && t_local < in->end_s - in->ramp_s) {
+          const std::size_t k = static_cast<std::size_t>(trial) * n_intents + idx;
+          dir_sum[k] += s.u_S;
+          ++dir_n[k];
+        }
+      }
+    }
+    samples.push_back(s);
+  }
+
+  RunResult out;
+  out.segments = station::segment_coupling(samples);
+  for (int trial = 0; trial < scenario.trials; ++trial) {
+    for (std::size_t idx = 0; idx < n_intents; ++idx) {
+      const std::size_t k = static_cast<std::size_t>(trial) * n_intents + idx;
+      if (dir_n[k] == 0) continue;
+      const Vec6 mean = dir_sum[k] / static_cast<double>(dir_n[k]);
+      const Vec6 want = intended_command(scenario.intents[idx], sp);
+      DirectionResult d;
+      d.intent = idx;
+      d.trial = trial;
+      const double c = mean.norm() > 0 ? mean.dot(want) / (mean.norm() * want.norm()) : -1.0;
+      d.angle_deg = std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / M_PI;
+      d.speed_fraction = mean.dot(want) / want.squaredNorm();
+      out.directions.push_back(d);
+    }
+  }
+  return out;
+}
+
+station::CouplingSummary summarise(const std::vector<RunResult>& runs) {
+  station::CouplingSummary s;
+  for (const RunResult& r : runs) {
+    for (const station::SegmentCoupling& seg : r.segments) s.add(seg);
+  }
+  return s;
+}
+
+double mean_angle_deg(const std::vector<RunResult>& runs) {
+  double sum = 0.0;
+  int n = 0;
+  for (const RunResult& r : runs) {
+    for (const DirectionResult& d : r.directions) {
+      sum += d.angle_deg;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : -1.0;
+}
+
+double max_angle_deg(const std::vector<RunResult>& runs) {
+  double m = -1.0;
+  for (const RunResult& r : runs) {
+    for (const DirectionResult& d : r.directions) m = std::max(m, d.angle_deg);
+  }
+  return m;
+}
+
+double mean_speed_fraction(const std::vector<RunResult>& runs) {
+  double sum = 0.0;
+  int n = 0;
+  for (const RunResult& r : runs) {
+    for (const DirectionResult& d : r.directions) {
+      sum += d.speed_fraction;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : -1.0;
+}
+
+}  // namespace teleop::coupling_eval
