@@ -112,7 +112,7 @@ TEST(Decoupler, LocksFollowTheOperatorAndRenderASpring) {
   Twist out = run(d, u, 1.0);
   EXPECT_TRUE(out.head<3>().isApprox(u.head<3>(), 0.0));
   EXPECT_TRUE(out.tail<3>().isZero(0.0));
-  EXPECT_NEAR(d.status().tau_aid_M[5], -p.lock.K[5] * std::sin(0.2), 1e-9);
+  EXPECT_NEAR(d.status().tau_aid_M[5], -p.lock.K[5] * math::vee(handle_for(u).R)[2], 1e-9);
   EXPECT_DOUBLE_EQ(d.status().tau_aid_M[0], 0.0);
   ASSERT_TRUE(d.set_lock(AxisLock::kYaw));
   out = run(d, u, 1.0);
