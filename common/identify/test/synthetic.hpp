@@ -31,11 +31,11 @@ struct AdmittanceTruth {
   Vec6 D = (Vec6() << 5, 5, 5, 1, 1, 1).finished();     // [N s/m; N m s/rad]
 };
 
-// A plausible closed loop for a ~4 kg OMAV (well damped, ~0.4 Hz natural frequency).
+// The vehicle service defaults (deploy/config/vehicle.yaml): critically damped, ~0.5 Hz.
 struct ImpedanceTruth {
-  Vec6 M = (Vec6() << 4, 4, 4, 0.2, 0.2, 0.2).finished();       // [kg; kg m^2]
-  Vec6 D = (Vec6() << 12, 12, 12, 0.8, 0.8, 0.8).finished();    // [N s/m; N m s/rad]
-  Vec6 K = (Vec6() << 20, 20, 20, 1.5, 1.5, 1.5).finished();    // [N/m; N m/rad]
+  Vec6 M = (Vec6() << 4.5, 4.5, 4.5, 0.3, 0.3, 0.3).finished();                  // [kg; kg m^2]
+  Vec6 D = (Vec6() << 26.833, 26.833, 26.833, 2.1909, 2.1909, 2.1909).finished();  // [N s/m; N m s/rad]
+  Vec6 K = (Vec6() << 40, 40, 40, 4, 4, 4).finished();                             // [N/m; N m/rad]
 };
 
 // tau_H carries the multisine, tau_fb a smaller independent one (as the rendered feedback
