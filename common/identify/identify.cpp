@@ -505,6 +505,13 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
   const auto factor = static_cast<std::size_t>(std::max<long long>(1, std::llround(0.004 / dt)));
   const auto start = equation_error_start<NX>(series, segs, dt, dt * factor);
   for (int i = 0; i < P; ++i) fit.log_theta[i] = std::log(start[i]);
+  if (opt.equation_error_only) {
+    for (int i = 0; i < P; ++i) *est[i] = {start[i], kNaN, kNaN, kNaN};
+    res.nrmse = kNaN;
+    res.identifiable = true;
+    res.reason = "equation error only (diagnostic, no uncertainty)";
+    return res;
+  }
   std::vector<std::size_t> all(segs.size());
   std::iota(all.begin(), all.end(), 0);
   fit.x0.resize(segs.size());

@@ -79,6 +79,10 @@ struct Options {
   // May be empty. Called once per Ceres iteration; never concurrently (serialised when
   // num_threads > 1).
   std::function<void(const Progress&)> progress;
+  // Diagnostic only: report the equation-error start (finite-difference accelerations,
+  // despiked, Huber IRLS) instead of the output-error fit, to show its noise bias. No
+  // uncertainty is reported then (std_error and interval are NaN).
+  bool equation_error_only = false;
 };
 
 struct ParameterEstimate {

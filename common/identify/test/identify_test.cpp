@@ -115,6 +115,35 @@ TEST(Identify, HuberLossRejectsOutliers) {
   EXPECT_LT(robust, ls);
 }
 
+// Why the output-error fit exists: on the same noisy series the equation-error estimate
+// (differentiated velocities) is biased far beyond the output-error one.
+TEST(Identify, OutputErrorBeatsEquationErrorAt30dB) {
+  syn::Spec spec;
+  spec.dt = 2e-3;
+  spec.duration = 30.0;
+  spec.output_snr_db = 30.0;
+  spec.seed = 400;
+  const auto id = syn::make_impedance(spec, kImp);
+  const auto ad = syn::make_admittance(spec, kAdm);
+  Options ee = fast_options();
+  ee.equation_error_only = true;
+  const auto ri_ee = identify_impedance(id, ee);
+  const auto ra_ee = identify_admittance(ad, ee);
+  const auto ri = identify_impedance(id, fast_options());
+  const auto ra = identify_admittance(ad, fast_options());
+  double mass_ee = 0.0, mass_oe = 0.0;  // mean relative mass error over the 12 axes
+  for (int i = 0; i < 6; ++i) {
+    mass_ee += (std::abs(ri_ee.axes[i].M.value / kImp.M(i) - 1) +
+                std::abs(ra_ee.axes[i].M.value / kAdm.M(i) - 1)) / 12;
+    mass_oe += (std::abs(ri.axes[i].M.value / kImp.M(i) - 1) +
+                std::abs(ra.axes[i].M.value / kAdm.M(i) - 1)) / 12;
+  }
+  std::printf("30 dB mean |mass error|: equation error %.2f %%, output error %.3f %%\n",
+              100 * mass_ee, 100 * mass_oe);
+  EXPECT_LT(mass_oe, 0.01);
+  EXPECT_GT(mass_ee, 5 * mass_oe);
+}
+
 TEST(Identify, UnexcitedAxisIsReportedNotIdentifiable) {
   syn::Spec spec;
   spec.dt = 2e-3;
