@@ -2,7 +2,7 @@
 # boundary) and the lockstep runner (one process, virtual clock, no threads).
 teleop_add_library(runtime
   SOURCES realtime_loop.cpp dds_bridge.cpp lockstep_runner.cpp
-  PUBLIC_DEPS teleop::transport teleop::safety teleop::link teleop::station teleop::vehicle
+  PUBLIC_DEPS teleop::transport teleop::safety teleop::link teleop::passivity teleop::station teleop::vehicle
               teleop::sim teleop::msgs Threads::Threads)
 if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(runtime_realtime_test SOURCES test/realtime_test.cpp LIBS teleop::runtime)

@@ -26,9 +26,10 @@ void copy_to(const V& v, std::array<double, N>& out) {
 
 LockstepConfig LockstepRunner::aligned(LockstepConfig c) {
   if (!(c.dt > 0.0)) throw std::invalid_argument("lockstep: 'dt' = " + std::to_string(c.dt) + " must be > 0");
-  if (c.delay_station_to_vehicle_s < 0.0 || c.delay_vehicle_to_station_s < 0.0) {
-    throw std::invalid_argument("lockstep: link delays must be >= 0");
-  }
+  // The services' own rule set, under the keys a service config would use.
+  link::validate(c.link.reference, "lockstep.link.reference");
+  link::validate(c.link.feedback, "lockstep.link.feedback");
+  link::validate(c.link.vehicle_state, "lockstep.link.vehicle_state");
   if (c.vehicle_state_every < 1) {
     throw std::invalid_argument("lockstep: 'vehicle_state_every' = " +
                                 std::to_string(c.vehicle_state_every) + " must be >= 1");
@@ -56,9 +57,10 @@ LockstepRunner::LockstepRunner(const LockstepConfig& config, sim::Scenario scena
       arm_(config_.admittance, config_.human),
       omav_(config_.omav, initial_state(scenario_)),
       ft_(config_.ft, scenario_.tool),
-      to_vehicle_(steps_of(config_.delay_station_to_vehicle_s, config_.dt)),
-      feedback_to_station_(steps_of(config_.delay_vehicle_to_station_s, config_.dt)),
-      state_to_station_(steps_of(config_.delay_vehicle_to_station_s, config_.dt)) {
+      to_vehicle_(config_.link.reference, 0),
+      feedback_to_station_(config_.link.feedback, 0),
+      state_to_station_(config_.link.vehicle_state, 0),
+      dt_ns_(std::llround(config_.dt * 1e9)) {
   config_.station.feedback.r_ST_S = scenario_.tool.r_ST_S;
   const double duration = config_.duration_s > 0.0 ? config_.duration_s
                                                    : sim::total_duration_s(scenario_);
@@ -70,17 +72,42 @@ void LockstepRunner::step() {
   const double dt = config_.dt;
   const double t = static_cast<double>(k_) * dt;
 
+  const link::TimeNs t_ns = k_ * dt_ns_;
+
   // 1. Link deliveries (receipt time = now on the receiver's clock; both clocks are virtual).
-  if (to_vehicle_.pop_latest(k_, &last_reference_)) {
+  while (to_vehicle_.pop_due(t_ns, popped_reference_)) {
+    if (has_reference_ && popped_reference_.msg.header.sequence_number <=
+                              last_reference_.msg.header.sequence_number) {
+      ++reference_receipt_.rejected_stale;
+      vehicle_.note_reference_rejected();
+      continue;
+    }
+    last_reference_ = popped_reference_;
     has_reference_ = true;
     reference_received_t_ = t;
+    ++reference_receipt_.accepted;
     vehicle_.note_reference_valid();
   }
-  if (feedback_to_station_.pop_latest(k_, &last_feedback_)) {
+  while (feedback_to_station_.pop_due(t_ns, popped_feedback_)) {
+    if (has_feedback_ && popped_feedback_.msg.header.sequence_number <=
+                             last_feedback_.msg.header.sequence_number) {
+      ++feedback_receipt_.rejected_stale;
+      continue;
+    }
+    last_feedback_ = popped_feedback_;
     has_feedback_ = true;
     feedback_received_t_ = t;
+    ++feedback_receipt_.accepted;
   }
-  if (state_to_station_.pop_latest(k_, &last_state_)) has_state_ = true;
+  while (state_to_station_.pop_due(t_ns, popped_state_)) {
+    if (has_state_ && popped_state_.header.sequence_number <= last_state_.header.sequence_number) {
+      ++state_receipt_.rejected_stale;
+      continue;
+    }
+    last_state_ = popped_state_;
+    has_state_ = true;
+    ++state_receipt_.accepted;
+  }
 
   // 2. Station.
   const sim::HandleState& handle = arm_.state();
@@ -89,7 +116,8 @@ void LockstepRunner::step() {
   sin.X_MH = handle.X_MH;
   sin.V_H = handle.V_H;
   sin.tau_H = handle.tau_H;
-  sin.feedback = has_feedback_ ? &last_feedback_ : nullptr;
+  sin.feedback = has_feedback_ ? &last_feedback_.msg : nullptr;
+  sin.passivity_remote_energy_J = has_feedback_ ? last_feedback_.passivity_energy_J : 0.0;
   sin.feedback_received_t = feedback_received_t_;
   sin.vehicle_state = has_state_ ? &last_state_ : nullptr;
   if (!arm_sent_ && t >= config_.arm_at_s) {
@@ -97,7 +125,7 @@ void LockstepRunner::step() {
     arm_sent_ = true;
   }
   const station::StationOutput& sout = station_.step(sin);
-  to_vehicle_.push(k_, sout.reference);
+  to_vehicle_.offer(ReferenceSample{sout.reference, sout.passivity_energy_J}, t_ns);
 
   // 3. Operator and haptic device.
   arm_.set_grasped(operator_.grasping(t));
@@ -116,7 +144,8 @@ void LockstepRunner::step() {
       scenario_.wall ? sim::contact(*scenario_.wall, scenario_.tool, x) : sim::ContactResult{};
   vehicle::VehicleInput vin;
   vin.t = t;
-  vin.reference = has_reference_ ? &last_reference_ : nullptr;
+  vin.reference = has_reference_ ? &last_reference_.msg : nullptr;
+  vin.passivity_remote_energy_J = has_reference_ ? last_reference_.passivity_energy_J : 0.0;
   vin.reference_received_t = reference_received_t_;
   vin.state.X_WS = x.X_WS;
   vin.state.v_W = x.v_W;
@@ -124,8 +153,8 @@ void LockstepRunner::step() {
   vin.wrench_ext_S = ft_.measure_at_com_S(c);
   vin.in_contact = c.in_contact;
   const vehicle::VehicleOutput& vout = vehicle_.step(vin);
-  feedback_to_station_.push(k_, vout.feedback);
-  if (k_ % config_.vehicle_state_every == 0) state_to_station_.push(k_, vout.vehicle_state);
+  feedback_to_station_.offer(FeedbackSample{vout.feedback, vout.passivity_energy_J}, t_ns);
+  if (k_ % config_.vehicle_state_every == 0) state_to_station_.offer(vout.vehicle_state, t_ns);
 
   copy_to(sout.reference.v_ref_S, row.v_ref_S);
   copy_to(sout.reference.w_ref_S, row.w_ref_S);
@@ -142,6 +171,17 @@ void LockstepRunner::step() {
   row.vehicle_mode = vout.mode;
   row.station_status = static_cast<std::uint8_t>(sout.status);
   row.vehicle_status = static_cast<std::uint8_t>(vout.status);
+  row.pass_station_in_J = sout.passivity_port.energy_in_J;
+  row.pass_station_out_J = sout.passivity_port.energy_out_J;
+  row.pass_station_observed_J = sout.passivity.observed_J;
+  row.pass_station_damping = sout.passivity.damping;
+  row.pass_station_dissipated_J = sout.passivity_port.dissipated_J;
+  row.pass_vehicle_in_J = vout.passivity_port.energy_in_J;
+  row.pass_vehicle_out_J = vout.passivity_port.energy_out_J;
+  row.pass_vehicle_observed_J = vout.passivity.observed_J;
+  row.pass_vehicle_damping = vout.passivity.damping;
+  row.pass_vehicle_dissipated_J = vout.passivity_port.dissipated_J;
+  row.pass_drift_m = vout.passivity_drift.drift_S.head<3>().norm();
 
   // 5. Plant.
   omav_.step(dt, vout.u_S, c.tau_ext_S, vout.error);
@@ -181,7 +221,10 @@ void LockstepRunner::write_csv(std::ostream& o) const {
   header(o, "w_S", 3);
   header(o, "tau_ext_S", 6);
   header(o, "u_S", 6);
-  o << ",in_contact,station_mode,vehicle_mode,station_status,vehicle_status\n";
+  o << ",in_contact,station_mode,vehicle_mode,station_status,vehicle_status"
+    << ",pass_station_in_J,pass_station_out_J,pass_station_observed_J,pass_station_damping"
+    << ",pass_station_dissipated_J,pass_vehicle_in_J,pass_vehicle_out_J"
+    << ",pass_vehicle_observed_J,pass_vehicle_damping,pass_vehicle_dissipated_J,pass_drift_m\n";
   const auto old_precision = o.precision(17);
   for (const LockstepSample& r : trace_) {
     o << r.t;
@@ -200,7 +243,12 @@ void LockstepRunner::write_csv(std::ostream& o) const {
     put(o, r.tau_ext_S);
     put(o, r.u_S);
     o << ',' << int(r.in_contact) << ',' << int(r.station_mode) << ',' << int(r.vehicle_mode)
-      << ',' << int(r.station_status) << ',' << int(r.vehicle_status) << '\n';
+      << ',' << int(r.station_status) << ',' << int(r.vehicle_status) << ',' << r.pass_station_in_J
+      << ',' << r.pass_station_out_J << ',' << r.pass_station_observed_J << ','
+      << r.pass_station_damping << ',' << r.pass_station_dissipated_J << ','
+      << r.pass_vehicle_in_J << ',' << r.pass_vehicle_out_J << ',' << r.pass_vehicle_observed_J
+      << ',' << r.pass_vehicle_damping << ',' << r.pass_vehicle_dissipated_J << ','
+      << r.pass_drift_m << '\n';
   }
   o.precision(old_precision);
 }

@@ -1,10 +1,19 @@
 #pragma once
 // Lockstep runner: the whole teleoperation loop in ONE process on a virtual clock, no threads.
 // StationCore + VehicleCore + simulated devices (operator on an admittance haptic arm; OMAV
-// plant with a wall and an F/T sensor) + an in-process link with a constant delay per
-// direction. Deterministic for a seed and much faster than real time, so stability sweeps
-// and acceptance tests run in seconds. The general impairment layer (jitter, loss, ...)
-// lives in common/link; this runner only needs a delay line.
+// plant with a wall and an F/T sensor) + an in-process link: each stream goes through the
+// impairment layer's pure model (link::ImpairmentModel, the same link::ImpairmentConfig the
+// services read from link.impair.<stream>), so delay, jitter, loss (Bernoulli,
+// Gilbert-Elliott), duplication, reordering and outages apply on the virtual clock.
+// Deterministic for a seed and much faster than real time, so stability sweeps and
+// acceptance tests run in seconds.
+//
+// Receivers behave like the services' validators: a sample not newer (by sequence) than the
+// last accepted one on its stream -- a late duplicate or a reordered sample -- is rejected and
+// counted; the newest accepted sample is kept (a KEEP_LAST 1 reader).
+//
+// Passivity (common/passivity, off by default): each core computes the energy flowing into
+// the link at its port and the other side receives it with that stream's impairment.
 //
 // Order inside one step k (t = k dt):
 //   1. deliver link samples due by t (reference to the vehicle; feedback/state to the station)
@@ -21,19 +30,44 @@
 #include <string>
 #include <vector>
 
+#include "link/impairment_model.hpp"
 #include "msgs/messages.hpp"
-#include "runtime/lockstep_delay_line.hpp"
+#include "passivity/tdpa.hpp"
 #include "sim/sim.hpp"
 #include "station/station_core.hpp"
 #include "vehicle/vehicle_core.hpp"
 
 namespace teleop::runtime {
 
+// One impairment config per stream, as in the services' link.impair.<stream> sections.
+// Default: perfect links (pass-through; a sample sent in step k is received in step k + 1),
+// each direction with its own seed.
+struct LockstepLink {
+  link::ImpairmentConfig reference;      // station -> vehicle
+  link::ImpairmentConfig feedback;       // vehicle -> station
+  link::ImpairmentConfig vehicle_state;  // vehicle -> station
+  LockstepLink() {
+    reference.seed = 0x5EF;
+    feedback.seed = 0xFEED;
+    vehicle_state.seed = 0x57A7E;
+  }
+};
+
+// What crosses the link. The passivity energy rides beside the message until the IDL carries
+// it (msgs::*::passivity_energy_J); the runner then copies it into the message itself.
+struct ReferenceSample {
+  msgs::Reference msg;
+  double passivity_energy_J = 0.0;  // cumulative energy into the link at the station port [J]
+};
+struct FeedbackSample {
+  msgs::Feedback msg;
+  double passivity_energy_J = 0.0;  // cumulative energy into the link at the vehicle port [J]
+};
+
 struct LockstepConfig {
   double dt = 0.001;          // virtual period [s]
   double duration_s = 0.0;    // run length [s]; <= 0: the scenario's total duration
-  double delay_station_to_vehicle_s = 0.0;  // constant one-way delay of Reference [s]
-  double delay_vehicle_to_station_s = 0.0;  // constant one-way delay of Feedback/VehicleState [s]
+  LockstepLink link;
   int vehicle_state_every = 20;  // VehicleState period in steps (50 Hz at 1 kHz)
   double arm_at_s = 0.0;         // the operator presses "arm" at this time [s]
   // Seeds the operator noise and the F/T sensor noise (different streams).
@@ -49,6 +83,21 @@ struct LockstepConfig {
   sim::OperatorParams human = sim::paper_like_operator();
   sim::OmavParams omav = rigid_body_omav();
   sim::FtSensorParams ft;
+
+  // Enables a constant one-way delay on every stream (other impairment settings kept) [s].
+  void set_delays(double station_to_vehicle_s, double vehicle_to_station_s) {
+    link.reference.enabled = true;
+    link.reference.delay_s = station_to_vehicle_s;
+    link.feedback.enabled = true;
+    link.feedback.delay_s = vehicle_to_station_s;
+    link.vehicle_state.enabled = true;
+    link.vehicle_state.delay_s = vehicle_to_station_s;
+  }
+  // Same passivity mode on both ports.
+  void set_passivity(passivity::Mode mode) {
+    station.passivity.mode = mode;
+    vehicle.passivity.mode = mode;
+  }
 
   static sim::OmavParams rigid_body_omav() {
     sim::OmavParams p;
@@ -79,6 +128,26 @@ struct LockstepSample {
   msgs::Mode vehicle_mode = msgs::Mode::kHold;
   std::uint8_t station_status = 0;  // station::StationStatus
   std::uint8_t vehicle_status = 0;  // vehicle::VehicleStatus
+  // Passivity telemetry (zero with the mode off). Station = feedback port, vehicle =
+  // reference port; in/out cumulative [J], observed = remote in - local out [J], damping:
+  // station alpha [N s/m], vehicle beta [m/(N s)], drift: |linear| reference drift [m].
+  double pass_station_in_J = 0.0;
+  double pass_station_out_J = 0.0;
+  double pass_station_observed_J = 0.0;
+  double pass_station_damping = 0.0;
+  double pass_station_dissipated_J = 0.0;
+  double pass_vehicle_in_J = 0.0;
+  double pass_vehicle_out_J = 0.0;
+  double pass_vehicle_observed_J = 0.0;
+  double pass_vehicle_damping = 0.0;
+  double pass_vehicle_dissipated_J = 0.0;
+  double pass_drift_m = 0.0;
+};
+
+// Per-stream receipt counts at the receiver.
+struct LockstepReceipt {
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected_stale = 0;  // not newer than the last accepted (duplicate, reordered)
 };
 
 class LockstepRunner {
@@ -103,6 +172,13 @@ class LockstepRunner {
   const vehicle::VehicleCore& vehicle() const { return vehicle_; }
   const sim::Omav& omav() const { return omav_; }
   const sim::HapticArm& arm() const { return arm_; }
+  // What each stream's impairment did, and what its receiver accepted.
+  const link::ImpairmentCounters& reference_link() const { return to_vehicle_.counters(); }
+  const link::ImpairmentCounters& feedback_link() const { return feedback_to_station_.counters(); }
+  const link::ImpairmentCounters& vehicle_state_link() const { return state_to_station_.counters(); }
+  const LockstepReceipt& reference_receipt() const { return reference_receipt_; }
+  const LockstepReceipt& feedback_receipt() const { return feedback_receipt_; }
+  const LockstepReceipt& vehicle_state_receipt() const { return state_receipt_; }
 
   // CSV with one header line; doubles printed with 17 significant digits (round-trip exact).
   void write_csv(std::ostream& out) const;
@@ -120,22 +196,26 @@ class LockstepRunner {
   sim::HapticArm arm_;
   sim::Omav omav_;
   sim::FtSensor ft_;
-  DelayLine<msgs::Reference> to_vehicle_;
-  DelayLine<msgs::Feedback> feedback_to_station_;
-  DelayLine<msgs::VehicleState> state_to_station_;
-  std::int64_t delay_sv_steps_ = 0;
-  std::int64_t delay_vs_steps_ = 0;
+  link::ImpairmentModel<ReferenceSample> to_vehicle_;
+  link::ImpairmentModel<FeedbackSample> feedback_to_station_;
+  link::ImpairmentModel<msgs::VehicleState> state_to_station_;
+  link::TimeNs dt_ns_ = 0;
   std::int64_t total_steps_ = 0;
   std::int64_t k_ = 0;
   // Latest delivered samples and their receipt times.
-  msgs::Reference last_reference_;
+  ReferenceSample last_reference_;
   bool has_reference_ = false;
   double reference_received_t_ = 0.0;
-  msgs::Feedback last_feedback_;
+  FeedbackSample last_feedback_;
   bool has_feedback_ = false;
   double feedback_received_t_ = 0.0;
   msgs::VehicleState last_state_;
   bool has_state_ = false;
+  LockstepReceipt reference_receipt_, feedback_receipt_, state_receipt_;
+  // Pop scratch (no allocation per step).
+  ReferenceSample popped_reference_;
+  FeedbackSample popped_feedback_;
+  msgs::VehicleState popped_state_;
   bool arm_sent_ = false;
   std::vector<LockstepSample> trace_;
   LockstepSample last_;

@@ -19,6 +19,7 @@ void VehicleCore::enter_hold(const SE3& X_WS) {
   state_.mode = msgs::Mode::kHold;
   state_.X_WS_hold = X_WS;
   state_.hold_pose_valid = true;
+  state_.out.passivity_drift.drift_S.setZero();  // a re-arm re-anchors: no drift to return
 }
 
 const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
@@ -60,13 +61,28 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
     SE3 X_ref;
     X_ref.p = Vec3(ref->p_ref_W[0], ref->p_ref_W[1], ref->p_ref_W[2]);
     X_ref.R = math::quat_from_wxyz(ref->q_W_Sref).normalized().toRotationMatrix();
-    const Vec3 v_ref_S(ref->v_ref_S[0], ref->v_ref_S[1], ref->v_ref_S[2]);
-    const Vec3 w_ref_S(ref->w_ref_S[0], ref->w_ref_S[1], ref->w_ref_S[2]);
+    Vec3 v_ref_S(ref->v_ref_S[0], ref->v_ref_S[1], ref->v_ref_S[2]);
+    Vec3 w_ref_S(ref->w_ref_S[0], ref->w_ref_S[1], ref->w_ref_S[2]);
     if (params_.extrapolate_reference && ref_age > 0.0) {
       math::Twist xi;
       xi << v_ref_S, w_ref_S;
       X_ref = math::integrate_body(X_ref, xi, ref_age);
     }
+    // --- passivity hook (optional, default off) -----------------------------------------
+    // The PC may slow the reference along the contact wrench; what it holds back is drift,
+    // applied to the pose as X_ref exp(drift) and returned when the energy budget allows.
+    if (params_.passivity.mode != passivity::Mode::kOff) {
+      const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
+      math::Twist xi;
+      xi << v_ref_S, w_ref_S;
+      xi = passivity::flow_port_step_with_drift(params_.passivity, out.passivity_port,
+                                                out.passivity_drift, xi, wrench_ext,
+                                                in.passivity_remote_energy_J, dt, &out.passivity);
+      X_ref = math::integrate_body(X_ref, out.passivity_drift.drift_S, 1.0);
+      v_ref_S = xi.head<3>();
+      w_ref_S = xi.tail<3>();
+    }
+    // --- end passivity hook ---------------------------------------------------------------
     out.X_WSref = X_ref;
     out.v_ref_W = X_ref.R * v_ref_S;
     out.w_ref_S = w_ref_S;
@@ -84,6 +100,11 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
   if (u.saturated && out.status == VehicleStatus::kOk) out.status = VehicleStatus::kSaturated;
   if (!measurement_ok) out.status = VehicleStatus::kInvalidInput;
   out.mode = state_.mode;
+  if (std::isfinite(in.t)) {  // passivity: the port's dt
+    state_.last_t = in.t;
+    state_.has_last_t = true;
+  }
+  out.passivity_energy_J = out.passivity_port.energy_in_J;
 
   const std::int64_t stamp = to_ns(in.t);
   msgs::Feedback& fb = out.feedback;

@@ -18,6 +18,7 @@
 
 #include "control/impedance.hpp"
 #include "msgs/messages.hpp"
+#include "passivity/tdpa.hpp"
 
 namespace teleop::vehicle {
 
@@ -30,6 +31,8 @@ struct VehicleParams {
   control::ImpedanceParams impedance;
   double reference_timeout = 0.1;    // [s] age of the last valid reference that forces hold
   bool extrapolate_reference = true;  // move the held reference with its twist
+  // Passivity controller on the reference port (passivity/tdpa.hpp); default off.
+  passivity::PassivityParams passivity;
 };
 
 // What the state estimator delivers.
@@ -54,6 +57,8 @@ struct VehicleInput {
   MeasuredState state;
   Wrench wrench_ext_S = Wrench::Zero();  // measured external wrench at the CoM in S [N; N m]
   bool in_contact = false;
+  // Passivity: cumulative energy into the link at the station's port, as last reported [J].
+  double passivity_remote_energy_J = 0.0;
 };
 
 struct VehicleOutput {
@@ -66,6 +71,11 @@ struct VehicleOutput {
   SE3 X_WSref;                           // reference pose used this step [m]
   Vec3 v_ref_W = Vec3::Zero();           // reference velocity used, in W [m/s]
   Vec3 w_ref_S = Vec3::Zero();           // reference rate used, in Sref [rad/s]
+  // Passivity (all zero while params.passivity.mode is kOff).
+  double passivity_energy_J = 0.0;  // cumulative energy into the link at this port, to send [J]
+  passivity::PortStep passivity;    // this step's power, observed energy W, damping
+  passivity::PortState passivity_port;  // cumulative in/out/dissipated energy
+  passivity::DriftState passivity_drift;  // reference drift caused by the PC [m; rad]
 };
 
 class VehicleCore {
@@ -97,6 +107,8 @@ class VehicleCore {
     std::uint64_t reference_timeouts = 0;
     std::uint64_t deadline_missed = 0;
     MeasuredState last_good;
+    double last_t = 0.0;  // passivity: previous step time [s]
+    bool has_last_t = false;
     VehicleOutput out;
   };
 

@@ -68,8 +68,7 @@ vehicle: {p_W: [0, 0, 1.5], q_WS: [1, 0, 0, 0]}
 void BM_LockstepStepInContact(benchmark::State& state) {
   runtime::LockstepConfig cfg;
   cfg.record_trace = false;
-  cfg.delay_station_to_vehicle_s = 0.01;
-  cfg.delay_vehicle_to_station_s = 0.01;
+  cfg.set_delays(0.01, 0.01);
   cfg.station.rate.w_max = 0.0;  // keep the push in contact indefinitely
   runtime::LockstepRunner runner(cfg, sim::parse_scenario(kLongPush, "bench.yaml"));
   while (runner.time() < 5.0) runner.step();  // into steady contact

@@ -84,8 +84,7 @@ LockstepConfig base_config(const sim::OperatorParams& human, std::uint64_t seed)
   LockstepConfig cfg;
   cfg.human = human;
   cfg.seed = seed;
-  cfg.delay_station_to_vehicle_s = 0.005;
-  cfg.delay_vehicle_to_station_s = 0.005;
+  cfg.set_delays(0.005, 0.005);
   return cfg;
 }
 
@@ -188,8 +187,7 @@ TEST(Lockstep, PushAndSlide) {
 TEST(Lockstep, SameSeedGivesABitIdenticalTrace) {
   LockstepConfig cfg;
   cfg.duration_s = 6.0;
-  cfg.delay_station_to_vehicle_s = 0.02;
-  cfg.delay_vehicle_to_station_s = 0.03;
+  cfg.set_delays(0.02, 0.03);
   const sim::Scenario s = sim::parse_scenario(kPushSlide, "test.yaml");
   auto csv = [&](std::uint64_t seed) {
     LockstepConfig c = cfg;
@@ -210,25 +208,50 @@ TEST(Lockstep, SameSeedGivesABitIdenticalTrace) {
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 6001);
 }
 
-TEST(Lockstep, DelayLineDelaysAndKeepsTheNewest) {
-  DelayLine<int> line(3);
-  int out = -1;
-  line.push(0, 10);
-  line.push(1, 11);
-  EXPECT_FALSE(line.pop_latest(2, &out));
-  EXPECT_TRUE(line.pop_latest(3, &out));
-  EXPECT_EQ(out, 10);
-  line.push(2, 12);
-  EXPECT_TRUE(line.pop_latest(10, &out));
-  EXPECT_EQ(out, 12);
-  EXPECT_EQ(line.in_flight(), 0u);
+TEST(Lockstep, ImpairmentLayerDropsJittersAndReceiversKeepTheNewest) {
+  LockstepConfig cfg;
+  cfg.duration_s = 3.0;
+  cfg.set_delays(0.020, 0.030);
+  cfg.link.reference.jitter.kind = link::JitterKind::kUniform;
+  cfg.link.reference.jitter.a = 0.005;  // > the 1 ms period: reorders
+  cfg.link.reference.loss.kind = link::LossKind::kBernoulli;
+  cfg.link.reference.loss.p = 0.1;
+  cfg.link.feedback.loss.kind = link::LossKind::kGilbertElliott;
+  cfg.link.feedback.loss.p_good_to_bad = 0.02;
+  cfg.link.feedback.loss.p_bad_to_good = 0.2;  // ~9 % loss in bursts of ~5
+  LockstepRunner r(cfg, sim::parse_scenario(kOmni, "test.yaml"));
+  r.run();
+  const link::ImpairmentCounters& ref = r.reference_link();
+  EXPECT_EQ(ref.offered, 3000u);
+  EXPECT_NEAR(static_cast<double>(ref.dropped_loss) / ref.offered, 0.1, 0.03);
+  EXPECT_NEAR(ref.mean_delay_s(), 0.020, 0.001);
+  EXPECT_GT(ref.out_of_order, 0u);
+  // Every released reference is either accepted or rejected as stale (nothing else happens
+  // to it in the lockstep receiver), and reordering does produce stale ones.
+  EXPECT_EQ(r.reference_receipt().accepted + r.reference_receipt().rejected_stale,
+            ref.delivered);
+  EXPECT_GT(r.reference_receipt().rejected_stale, 0u);
+  const link::ImpairmentCounters& fb = r.feedback_link();
+  EXPECT_NEAR(static_cast<double>(fb.dropped_loss) / fb.offered, 0.09, 0.05);
+  EXPECT_EQ(r.feedback_receipt().rejected_stale, 0u);  // constant delay: never out of order
+  EXPECT_EQ(r.vehicle_state_link().offered, 150u);     // every 20th step
+  EXPECT_EQ(r.vehicle().mode(), msgs::Mode::kTrack);   // tracking survives the loss
+  // Bad impairment config: the services' validator, naming the lockstep key.
+  LockstepConfig bad;
+  bad.link.feedback.loss.p = 1.5;
+  try {
+    LockstepRunner b(bad, sim::parse_scenario(kOmni, "test.yaml"));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lockstep.link.feedback.loss.p"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Lockstep, LinkDelayShowsInTheEchoedRoundTrip) {
   LockstepConfig cfg;
   cfg.duration_s = 0.5;
-  cfg.delay_station_to_vehicle_s = 0.020;
-  cfg.delay_vehicle_to_station_s = 0.030;
+  cfg.set_delays(0.020, 0.030);
   LockstepRunner r(cfg, sim::parse_scenario(kOmni, "test.yaml"));
   r.run();
   // Vehicle tracks only after the arm reference arrived and the state went round.
