@@ -2,7 +2,8 @@
 // starts from inputs that get past the first checks:
 //   <out>/cdr_validate/        selector byte + payloads from log::cdr::encode
 //   <out>/fastdds_deserialize/ selector byte + the same payloads (the wire layout is shared)
-//   <out>/mcap_reader/         a small recording from log::Recorder, and a torn copy
+//   <out>/mcap_reader/         a small recording from log::Recorder, a torn copy, and a
+//                              compact file of every message type from log::mcap::Writer
 // The YAML corpora are copied from deploy/ by run_fuzz.sh.
 //   usage: teleop_fuzz_make_seeds <out-dir>
 
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "log/cdr.hpp"
+#include "log/mcap_format.hpp"
 #include "log/recorder.hpp"
 
 namespace fs = std::filesystem;
@@ -119,6 +121,9 @@ void sample_seeds(const fs::path& cdr_dir, const fs::path& dds_dir, std::uint8_t
   write_file(cdr_dir / (std::string(name) + "_sequence"), seq);
 }
 
+// A recording from the Recorder (one channel: each schema record carries the whole IDL, so
+// fewer channels keep the seed, and every mutation of it, small), a torn copy of it, and a
+// compact file of all four message types with empty schema texts, from the same writer.
 void mcap_seeds(const fs::path& dir) {
   const fs::path path = dir / "recording.mcap";
   {
@@ -126,22 +131,36 @@ void mcap_seeds(const fs::path& dir) {
     options.ring_capacity = 64;
     auto recorder = log::Recorder::open(path.string(), options);
     const auto ref = recorder->add_channel<msgs::Reference>("teleop/v1/reference", {{"vendor", "fastdds"}});
-    const auto fb = recorder->add_channel<msgs::Feedback>("teleop/v1/feedback");
-    const auto st = recorder->add_channel<msgs::VehicleState>("teleop/v1/vehicle_state");
-    const auto pg = recorder->add_channel<msgs::Ping>("teleop/v1/ping");
     for (std::uint64_t i = 1; i <= 3; ++i) {
       const auto t = static_cast<std::int64_t>(i) * 1000000;
       recorder->record(ref, reference(i), t, t - 10);
-      recorder->record(fb, feedback(i), t + 1, t - 5);
-      recorder->record(st, vehicle_state(i), t + 2, t);
-      recorder->record(pg, ping(i), t + 3, t);
     }
     if (!recorder->close()) throw std::runtime_error("recorder failed: " + recorder->stats().failure);
   }
   std::ifstream in(path, std::ios::binary);
   const Bytes whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // A crash mid-recording leaves a prefix: keep one that ends inside the last message.
+  // A crash mid-recording leaves a prefix: keep one that ends inside the summary.
   write_file(dir / "recording_torn.mcap", Bytes(whole.begin(), whole.end() - 120));
+
+  log::mcap::Writer writer;
+  writer.start("", "teleop fuzz seeds");
+  auto channel = [&](std::uint16_t id, std::string_view schema, const char* topic) {
+    writer.add_schema(id, schema, "omgidl", "");
+    writer.add_channel(id, id, topic, "cdr", {});
+  };
+  channel(1, log::LogType<msgs::Reference>::kSchemaName, "reference");
+  channel(2, log::LogType<msgs::Feedback>::kSchemaName, "feedback");
+  channel(3, log::LogType<msgs::VehicleState>::kSchemaName, "vehicle_state");
+  channel(4, log::LogType<msgs::Ping>::kSchemaName, "ping");
+  auto message = [&](std::uint16_t id, std::uint64_t t, const Bytes& payload) {
+    writer.add_message(id, 0, t, t, payload.data(), payload.size());
+  };
+  message(1, 10, encode(reference(1)));
+  message(2, 11, encode(feedback(1)));
+  message(3, 12, encode(vehicle_state(1)));
+  message(4, 13, encode(ping(1)));
+  writer.finish();
+  write_file(dir / "compact.mcap", writer.pending());
 }
 
 }  // namespace

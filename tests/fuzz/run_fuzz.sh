@@ -3,9 +3,10 @@
 # their corpora from valid inputs, replays the saved regressions, then fuzzes every target.
 # Fails (exit 1) on any finding; exits 77 (ctest: skipped) if clang is missing.
 #
-#   tests/fuzz/run_fuzz.sh [--smoke]          10^6 executions per target (the ctest fuzz_smoke)
+#   tests/fuzz/run_fuzz.sh [--smoke]          fixed executions per target (the ctest fuzz_smoke):
+#                                             10^6, 10^5 for the two YAML targets (see below)
 #   tests/fuzz/run_fuzz.sh --long [SECONDS]   SECONDS per target (default 600), no run limit
-#   options: --runs N          executions per target instead of 10^6
+#   options: --runs N          executions per target instead of the smoke figures
 #            --build-dir DIR   clang build folder (default <source>/build-fuzz-clang)
 #            --targets "a b"   subset, e.g. "config scenario"
 #            --jobs N          targets fuzzed at once (default 2)
@@ -17,7 +18,12 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 src=$(cd "$here/../.." && pwd)
 mode=smoke
-runs=1000000
+runs=""
+# Smoke executions per target. 10^6 where the budget allows it; the YAML targets run about
+# 2-3 thousand inputs per CPU second under ASan (yaml-cpp allocates a node per token), so
+# 10^6 of them would take ~10 CPU minutes each: they get fewer here and time in --long.
+declare -A smoke_runs=([cdr_validate]=1000000 [fastdds_deserialize]=1000000 [mcap_reader]=1000000
+                       [config]=100000 [scenario]=100000)
 seconds=600
 build=""
 targets="cdr_validate fastdds_deserialize config scenario mcap_reader"
@@ -63,19 +69,23 @@ echo "clang build: $((t_built - t_start)) s"
 seeds=$build/seeds
 rm -rf "$seeds"
 mkdir -p "$seeds/config" "$seeds/scenario"
-"$build/tests/fuzz/teleop_fuzz_make_seeds" "$seeds"
-cp "$src"/deploy/config/*.yaml "$seeds/config/"
-cp "$src"/deploy/scenarios/*.yaml "$seeds/scenario/"
+"$build/fuzz/teleop_fuzz_make_seeds" "$seeds"
+# Comments stripped: mutations spent inside comments exercise nothing.
+strip_comments() { sed -E 's/[[:space:]]+#.*$//; /^[[:space:]]*#/d; /^[[:space:]]*$/d' "$1" >"$2/$(basename "$1")"; }
+for f in "$src"/deploy/config/*.yaml; do strip_comments "$f" "$seeds/config"; done
+for f in "$src"/deploy/scenarios/*.yaml; do strip_comments "$f" "$seeds/scenario"; done
 
 # ---- replay + fuzz ----------------------------------------------------------------------
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0
 run_target() {  # target -> log in $build/logs/<target>.log
-  local t=$1 bin=$build/tests/fuzz/fuzz_$1 log=$build/logs/$1.log
+  local t=$1 bin=$build/fuzz/fuzz_$1 log=$build/logs/$1.log
   local corpus=$build/corpus/$t artifacts=$build/artifacts/$t/
   mkdir -p "$corpus" "$artifacts" "$seeds/$t"
-  local limit=(-runs="$runs")
+  local n=${runs:-${smoke_runs[$t]:-1000000}}
+  echo "$n" >"$build/logs/$t.want"
+  local limit=(-runs="$n")
   [[ $mode == long ]] && limit=(-max_total_time="$seconds")
   # -timeout: one input taking 10 s is a hang; rss 2 GB: these parsers need a few MB.
   set +e
@@ -87,7 +97,7 @@ run_target() {  # target -> log in $build/logs/<target>.log
 mkdir -p "$build/logs"
 present=()
 for t in $targets; do
-  if [[ ! -x "$build/tests/fuzz/fuzz_$t" ]]; then
+  if [[ ! -x "$build/fuzz/fuzz_$t" ]]; then
     echo "fuzz_$t: not built (see the configure log): skipped"
     continue
   fi
@@ -95,7 +105,7 @@ for t in $targets; do
   # Every saved finding must stay fixed: libFuzzer runs the given files once each.
   reg=$here/regressions/$t
   if compgen -G "$reg/*" >/dev/null; then
-    if ! "$build/tests/fuzz/fuzz_$t" -runs=1 "$reg"/* >"$build/logs/$t.regressions.log" 2>&1; then
+    if ! "$build/fuzz/fuzz_$t" -runs=1 "$reg"/* >"$build/logs/$t.regressions.log" 2>&1; then
       echo "fuzz_$t: REGRESSION FAILS (log: $build/logs/$t.regressions.log)"
       grep -m3 -E "FUZZ FINDING|ERROR: |runtime error" "$build/logs/$t.regressions.log" || true
       status=1
@@ -127,8 +137,9 @@ for t in "${present[@]}"; do
     status=1
   else
     echo "fuzz_$t: ${execs:-?} executions, ${rate:-?} exec/s, $cov, no finding"
-    if [[ $mode == smoke && ${execs:-0} -lt $runs ]]; then
-      echo "fuzz_$t: fewer than $runs executions"; status=1
+    want=$(cat "$build/logs/$t.want")
+    if [[ $mode == smoke && ${execs:-0} -lt $want ]]; then
+      echo "fuzz_$t: fewer than $want executions"; status=1
     fi
   fi
 done

@@ -1,0 +1,3 @@
+name: x
+duration_s: 1
+[1]: 2
