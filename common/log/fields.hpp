@@ -33,6 +33,7 @@ void visit_fields(S& s, V& v) {
   v("w_ref_S", s.w_ref_S);
   v("mode", s.mode);
   v("anchor_id", s.anchor_id);
+  v("passivity_energy_J", s.passivity_energy_J);
 }
 
 template <class S, class V, IfStruct<S, msgs::Feedback> = 0>
@@ -43,6 +44,7 @@ void visit_fields(S& s, V& v) {
   v("echo_sequence", s.echo_sequence);
   v("echo_stamp_ns", s.echo_stamp_ns);
   v("echo_held_ns", s.echo_held_ns);
+  v("passivity_energy_J", s.passivity_energy_J);
 }
 
 template <class S, class V, IfStruct<S, msgs::VehicleState> = 0>

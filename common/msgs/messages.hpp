@@ -26,6 +26,7 @@ struct Reference {
   std::array<double, 3> w_ref_S{};           // [rad/s] in Sref
   Mode mode = Mode::kHold;
   std::uint32_t anchor_id = 0;
+  double passivity_energy_J = 0.0;  // [J]
 };
 
 struct Feedback {
@@ -35,6 +36,7 @@ struct Feedback {
   std::uint64_t echo_sequence = 0;
   std::int64_t echo_stamp_ns = 0;  // station clock [ns]
   std::int64_t echo_held_ns = 0;   // [ns]
+  double passivity_energy_J = 0.0;  // [J]
 };
 
 struct VehicleState {
@@ -66,12 +68,13 @@ inline bool operator==(const SampleHeader& a, const SampleHeader& b) {
 inline bool operator==(const Reference& a, const Reference& b) {
   return a.header == b.header && a.p_ref_W == b.p_ref_W && a.q_W_Sref == b.q_W_Sref &&
          a.v_ref_S == b.v_ref_S && a.w_ref_S == b.w_ref_S && a.mode == b.mode &&
-         a.anchor_id == b.anchor_id;
+         a.anchor_id == b.anchor_id && a.passivity_energy_J == b.passivity_energy_J;
 }
 inline bool operator==(const Feedback& a, const Feedback& b) {
   return a.header == b.header && a.wrench_ext_S == b.wrench_ext_S &&
          a.in_contact == b.in_contact && a.echo_sequence == b.echo_sequence &&
-         a.echo_stamp_ns == b.echo_stamp_ns && a.echo_held_ns == b.echo_held_ns;
+         a.echo_stamp_ns == b.echo_stamp_ns && a.echo_held_ns == b.echo_held_ns &&
+         a.passivity_energy_J == b.passivity_energy_J;
 }
 inline bool operator==(const VehicleState& a, const VehicleState& b) {
   return a.header == b.header && a.p_W_S == b.p_W_S && a.q_W_S == b.q_W_S && a.v_W == b.v_W &&

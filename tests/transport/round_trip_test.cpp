@@ -32,6 +32,7 @@ msgs::Reference make_reference() {
   r.w_ref_S = {-1e3, 2e-3, 3.0};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 0xdeadbeef;
+  r.passivity_energy_J = -0.125;
   return r;
 }
 msgs::Feedback make_feedback() {
@@ -42,6 +43,7 @@ msgs::Feedback make_feedback() {
   f.echo_sequence = 99;
   f.echo_stamp_ns = 1234567890123;
   f.echo_held_ns = 777;
+  f.passivity_energy_J = 3.5e-3;
   return f;
 }
 msgs::VehicleState make_state() {
@@ -112,6 +114,7 @@ TEST_P(RoundTrip, EveryMessageTypeFieldByField) {
   EXPECT_EQ(got_ref.w_ref_S, ref.w_ref_S);
   EXPECT_EQ(got_ref.mode, ref.mode);
   EXPECT_EQ(got_ref.anchor_id, ref.anchor_id);
+  EXPECT_EQ(got_ref.passivity_energy_J, ref.passivity_energy_J);
 
   const auto fb = make_feedback();
   const auto got_fb = echo(*participant, fb);
@@ -121,6 +124,7 @@ TEST_P(RoundTrip, EveryMessageTypeFieldByField) {
   EXPECT_EQ(got_fb.echo_sequence, fb.echo_sequence);
   EXPECT_EQ(got_fb.echo_stamp_ns, fb.echo_stamp_ns);
   EXPECT_EQ(got_fb.echo_held_ns, fb.echo_held_ns);
+  EXPECT_EQ(got_fb.passivity_energy_J, fb.passivity_energy_J);
   EXPECT_TRUE(got_fb == fb);
 
   const auto st = make_state();

@@ -83,7 +83,7 @@ TEST(Cdr, BooleanIsOneByteAndNextUint64IsRealigned) {
   f.echo_sequence = 0xABCDull;
   f.echo_held_ns = 3;
   std::uint8_t b[256];
-  ASSERT_EQ(cdr::encode(f, b, sizeof(b)), 4u + 104u);
+  ASSERT_EQ(cdr::encode(f, b, sizeof(b)), 4u + 112u);
   EXPECT_EQ(b[4 + 72], 1);
   for (int i = 73; i < 80; ++i) EXPECT_EQ(b[4 + i], 0);
   EXPECT_EQ(read_u64<std::uint64_t>(b + 4 + 80), 0xABCDull);
@@ -95,7 +95,7 @@ TEST(Cdr, ReferenceModeIsUint8ThenAlignedUint32) {
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 0x0A0B0C0Du;
   std::uint8_t b[256];
-  ASSERT_EQ(cdr::encode(r, b, sizeof(b)), 4u + 136u);
+  ASSERT_EQ(cdr::encode(r, b, sizeof(b)), 4u + 144u);
   EXPECT_EQ(b[4 + 128], 1);
   EXPECT_EQ(b[4 + 132], 0x0D);
   EXPECT_EQ(b[4 + 135], 0x0A);
@@ -112,7 +112,7 @@ TEST(Cdr, DecodeReportsTruncationBadHeaderAndBadBoolean) {
   const std::size_t size = cdr::encode(msgs::Feedback{}, b, sizeof(b));
   msgs::Feedback out;
   std::string error;
-  EXPECT_FALSE(cdr::decode(b, size - 8, out, error));
+  EXPECT_FALSE(cdr::decode(b, size - 16, out, error));
   EXPECT_NE(error.find("payload ends inside a field (field 'echo_held_ns')"), std::string::npos)
       << error;
 

@@ -41,6 +41,7 @@ inline void to_dds(const msgs::Reference& in, teleop_msgs_Reference& out) {
   copy_to(in.w_ref_S, out.w_ref_S);
   out.mode = static_cast<uint8_t>(in.mode);
   out.anchor_id = in.anchor_id;
+  out.passivity_energy_J = in.passivity_energy_J;
 }
 // The wire mode byte is copied as is (an unknown value stays unknown): validating it is the
 // receiver's job, which counts and logs rejects.
@@ -52,6 +53,7 @@ inline void from_dds(const teleop_msgs_Reference& in, msgs::Reference& out) {
   copy_from(in.w_ref_S, out.w_ref_S);
   out.mode = static_cast<msgs::Mode>(in.mode);
   out.anchor_id = in.anchor_id;
+  out.passivity_energy_J = in.passivity_energy_J;
 }
 
 inline void to_dds(const msgs::Feedback& in, teleop_msgs_Feedback& out) {
@@ -61,6 +63,7 @@ inline void to_dds(const msgs::Feedback& in, teleop_msgs_Feedback& out) {
   out.echo_sequence = in.echo_sequence;
   out.echo_stamp_ns = in.echo_stamp_ns;
   out.echo_held_ns = in.echo_held_ns;
+  out.passivity_energy_J = in.passivity_energy_J;
 }
 inline void from_dds(const teleop_msgs_Feedback& in, msgs::Feedback& out) {
   from_dds(in.header, out.header);
@@ -69,6 +72,7 @@ inline void from_dds(const teleop_msgs_Feedback& in, msgs::Feedback& out) {
   out.echo_sequence = in.echo_sequence;
   out.echo_stamp_ns = in.echo_stamp_ns;
   out.echo_held_ns = in.echo_held_ns;
+  out.passivity_energy_J = in.passivity_energy_J;
 }
 
 inline void to_dds(const msgs::VehicleState& in, teleop_msgs_VehicleState& out) {

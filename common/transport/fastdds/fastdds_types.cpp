@@ -36,6 +36,7 @@ void to_dds(const msgs::Reference& in, teleop_msgs::Reference& out) {
   out.w_ref_S() = in.w_ref_S;
   out.mode(mode_to_dds(in.mode));
   out.anchor_id(in.anchor_id);
+  out.passivity_energy_J(in.passivity_energy_J);
 }
 
 void to_dds(const msgs::Feedback& in, teleop_msgs::Feedback& out) {
@@ -45,6 +46,7 @@ void to_dds(const msgs::Feedback& in, teleop_msgs::Feedback& out) {
   out.echo_sequence(in.echo_sequence);
   out.echo_stamp_ns(in.echo_stamp_ns);
   out.echo_held_ns(in.echo_held_ns);
+  out.passivity_energy_J(in.passivity_energy_J);
 }
 
 void to_dds(const msgs::VehicleState& in, teleop_msgs::VehicleState& out) {
@@ -76,6 +78,7 @@ void from_dds(const teleop_msgs::Reference& in, msgs::Reference& out) {
   out.w_ref_S = in.w_ref_S();
   out.mode = mode_from_dds(in.mode());
   out.anchor_id = in.anchor_id();
+  out.passivity_energy_J = in.passivity_energy_J();
 }
 
 void from_dds(const teleop_msgs::Feedback& in, msgs::Feedback& out) {
@@ -85,6 +88,7 @@ void from_dds(const teleop_msgs::Feedback& in, msgs::Feedback& out) {
   out.echo_sequence = in.echo_sequence();
   out.echo_stamp_ns = in.echo_stamp_ns();
   out.echo_held_ns = in.echo_held_ns();
+  out.passivity_energy_J = in.passivity_energy_J();
 }
 
 void from_dds(const teleop_msgs::VehicleState& in, msgs::VehicleState& out) {
