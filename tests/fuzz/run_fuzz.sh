@@ -102,17 +102,19 @@ for t in $targets; do
     continue
   fi
   present+=("$t")
-  # Every saved finding must stay fixed: libFuzzer runs the given files once each.
+  # Every saved finding must stay fixed; one process per file so each failure is named.
   reg=$here/regressions/$t
-  if compgen -G "$reg/*" >/dev/null; then
-    if ! "$build/fuzz/fuzz_$t" -runs=1 "$reg"/* >"$build/logs/$t.regressions.log" 2>&1; then
-      echo "fuzz_$t: REGRESSION FAILS (log: $build/logs/$t.regressions.log)"
-      grep -m3 -E "FUZZ FINDING|ERROR: |runtime error" "$build/logs/$t.regressions.log" || true
-      status=1
+  for f in "$reg"/*; do
+    [[ -f $f ]] || continue
+    rlog=$build/logs/$t.regression.$(basename "$f").log
+    if "$build/fuzz/fuzz_$t" -runs=1 "$f" >"$rlog" 2>&1; then
+      echo "fuzz_$t: regression $(basename "$f") passes"
     else
-      echo "fuzz_$t: $(ls "$reg" | wc -l) regression input(s) pass"
+      echo "fuzz_$t: REGRESSION FAILS: tests/fuzz/regressions/$t/$(basename "$f") (log: $rlog)"
+      grep -m2 -E "FUZZ FINDING|ERROR: AddressSanitizer|runtime error" "$rlog" | cut -c1-300 || true
+      status=1
     fi
-  fi
+  done
 done
 
 running=0
