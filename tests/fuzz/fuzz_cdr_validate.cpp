@@ -10,7 +10,7 @@
 //   * decode either succeeds or fails with a non-empty message naming a payload byte offset;
 //   * a decoded sample re-encodes to a payload that decodes to the same bytes again;
 //   * safety::check accepts a sample exactly when the documented rules hold (vehicle id,
-//     every number finite, mode 0/1, unit quaternion, per-axis limits);
+//     every floating-point field finite, mode 0/1, unit quaternion, per-axis limits);
 //   * the Validator accepts a content-valid sample exactly when its sequence is newer than
 //     the last accepted from that writer, and its counters add up.
 
@@ -54,7 +54,8 @@ constexpr double kNormSlack = 1e-9;
 // 1 = the rules surely hold, 0 = surely violated, -1 = too close to a norm boundary to say.
 int rules(const msgs::Reference& r, const safety::ReferenceLimits& l) {
   if (r.header.vehicle_id != kVehicleId || !all_finite(r.p_ref_W) || !all_finite(r.q_W_Sref) ||
-      !all_finite(r.v_ref_S) || !all_finite(r.w_ref_S) || !mode_ok(r.mode) ||
+      !all_finite(r.v_ref_S) || !all_finite(r.w_ref_S) || !std::isfinite(r.passivity_energy_J) ||
+      !mode_ok(r.mode) ||
       !all_within(r.p_ref_W, 0, 3, l.position_abs_max_m) ||
       !all_within(r.v_ref_S, 0, 3, l.linear_speed_max_mps) ||
       !all_within(r.w_ref_S, 0, 3, l.angular_speed_max_radps))
@@ -65,6 +66,7 @@ int rules(const msgs::Reference& r, const safety::ReferenceLimits& l) {
 }
 int rules(const msgs::Feedback& f, const safety::FeedbackLimits& l) {
   return f.header.vehicle_id == kVehicleId && all_finite(f.wrench_ext_S) &&
+         std::isfinite(f.passivity_energy_J) &&
          all_within(f.wrench_ext_S, 0, 3, l.force_abs_max_N) &&
          all_within(f.wrench_ext_S, 3, 6, l.torque_abs_max_Nm);
 }

@@ -99,7 +99,7 @@ template <class T, class Make, class Bend>
 void sample_seeds(const fs::path& cdr_dir, const fs::path& dds_dir, std::uint8_t type,
                   const char* name, Make make, Bend bend) {
   std::vector<T> samples{make(1)};
-  for (int variant = 0; variant < 4; ++variant) {
+  for (int variant = 0; variant < 5; ++variant) {
     T s = make(2 + variant);
     bend(s, variant);
     samples.push_back(s);
@@ -180,12 +180,14 @@ int main(int argc, char** argv) {
       if (v == 1) r.v_ref_S[0] = 50.0;
       if (v == 2) r.q_W_Sref = {0.5, 0.5, 0.5, 0.0};
       if (v == 3) r.header.vehicle_id = 2;
+      if (v == 4) r.passivity_energy_J = nan;
     });
     sample_seeds<msgs::Feedback>(cdr, dds, 1, "feedback", feedback, [&](msgs::Feedback& f, int v) {
       if (v == 0) f.wrench_ext_S[4] = nan;
       if (v == 1) f.wrench_ext_S[0] = -1e4;
       if (v == 2) f.wrench_ext_S[5] = 1e3;
       if (v == 3) f.in_contact = false;
+      if (v == 4) f.passivity_energy_J = -nan;
     });
     sample_seeds<msgs::VehicleState>(cdr, dds, 2, "vehicle_state", vehicle_state,
                                      [&](msgs::VehicleState& s, int v) {
@@ -193,6 +195,7 @@ int main(int argc, char** argv) {
                                        if (v == 1) s.p_W_S[0] = 2e3;
                                        if (v == 2) s.q_W_S = {1.01, 0, 0, 0};
                                        if (v == 3) s.mode = static_cast<msgs::Mode>(7);
+                                       if (v == 4) s.mode = msgs::Mode::kHold;
                                      });
     sample_seeds<msgs::Ping>(cdr, dds, 3, "ping", ping, [](msgs::Ping& p, int v) { p.echo_stamp_ns = -v; });
     mcap_seeds(mcap);
