@@ -27,6 +27,6 @@ check_row() {  # kind, label
 }
 check_row ours "ours fastdds->fastdds"
 check_row raw "raw fastdds floor"
-grep -qE '^\| fastdds->fastdds \| paced 1 kHz \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \|' "$out/results.md" ||
+grep -qE '^\| fastdds->fastdds \| paced 1 kHz \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \[[0-9.]+-[0-9.]+\] \|' "$out/results.md" ||
   fail "results.md has no ratio row for fastdds->fastdds"
 echo "PASS: latency suite tools run and report numbers (output in $out)"
