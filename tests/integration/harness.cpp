@@ -1,0 +1,136 @@
+#include "harness.hpp"
+
+#include <time.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace teleop::integration {
+
+std::string service_binary(Service s) {
+  return testing::binary_path(s == Service::kStation ? "services/station/teleop-station"
+                                                     : "services/vehicle/teleop-vehicle");
+}
+
+std::vector<std::string> service_args(Service s, const ServiceRun& run) {
+  const std::string config =
+      run.config.empty()
+          ? testing::source_path(s == Service::kStation ? "deploy/config/station.yaml" : "deploy/config/vehicle.yaml")
+          : run.config;
+  std::vector<std::string> a = {"--config", config, "--vendor", run.vendor, "--domain", std::to_string(run.domain),
+                                "--vehicle-id", std::to_string(run.vehicle_id)};
+  if (!run.scenario.empty()) a.insert(a.end(), {"--scenario", run.scenario});
+  if (run.duration_s > 0) a.insert(a.end(), {"--duration", std::to_string(run.duration_s)});
+  if (!run.log.empty()) a.insert(a.end(), {"--log", run.log});
+  return a;
+}
+
+std::unique_ptr<ChildProcess> start(Service s, const ServiceRun& run) {
+  return std::make_unique<ChildProcess>(service_binary(s), service_args(s, run), run.output);
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix) {
+  std::map<std::string, double> out;
+  std::istringstream in(output);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) != 0) continue;
+    static const std::regex kv(R"(([A-Za-z_][A-Za-z0-9_.]*)=(-?[0-9.]+))");
+    for (std::sregex_iterator it(line.begin(), line.end(), kv), end; it != end; ++it)
+      out[(*it)[1].str()] = std::stod((*it)[2].str());
+    break;
+  }
+  return out;
+}
+
+double rejections(const std::map<std::string, double>& counts) {
+  double n = 0;
+  for (const auto& [k, v] : counts)
+    if (k != "accepted") n += v;
+  return n;
+}
+
+void Recording::read() {
+  log::Reader reader(path_);
+  reader.for_each_message([&](const log::MessageView& m) {
+    const auto h = handlers_.find(m.channel.topic);
+    if (h != handlers_.end()) h->second(m);
+  });
+  summary_ = reader.summary();
+  for (const auto& [topic, handler] : handlers_) {
+    bool found = false;
+    for (const auto& c : summary_.channels) found = found || c.topic == topic;
+    if (!found) throw std::runtime_error(path_ + ": no channel '" + topic + "'");
+  }
+}
+
+std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>& mode) {
+  for (const auto& m : mode)
+    if (m.value.mode == static_cast<std::uint8_t>(msgs::Mode::kTrack)) return m.log_ns;
+  return -1;
+}
+
+TrackReport track_report(const std::vector<Stamped<log::signals::ModeSignal>>& vehicle_mode,
+                         const std::vector<Stamped<msgs::Reference>>& received, std::int64_t t0,
+                         std::int64_t t1, double reference_timeout_s) {
+  TrackReport r;
+  const auto timeout_ns = static_cast<std::int64_t>(reference_timeout_s * 1e9);
+  std::size_t next_ref = 0;  // first reference received after the current mode sample
+  const Stamped<msgs::Reference>* last_ref = nullptr;
+  std::uint8_t prev_mode = 255;
+  for (const auto& m : vehicle_mode) {
+    while (next_ref < received.size() && received[next_ref].log_ns <= m.log_ns) {
+      if (last_ref && received[next_ref].log_ns >= t0 && received[next_ref].log_ns <= t1) {
+        const double gap_ms = (received[next_ref].log_ns - last_ref->log_ns) * 1e-6;
+        if (gap_ms > r.max_reference_gap_ms) r.max_reference_gap_ms = gap_ms;
+      }
+      last_ref = &received[next_ref++];
+    }
+    if (m.log_ns >= t0 && m.log_ns <= t1) {
+      const bool track = m.value.mode == static_cast<std::uint8_t>(msgs::Mode::kTrack);
+      (track ? r.track : r.hold)++;
+      if (!track && prev_mode == static_cast<std::uint8_t>(msgs::Mode::kTrack)) {
+        if (!last_ref || m.log_ns - last_ref->log_ns > timeout_ns) ++r.watchdog_holds;
+        else if (last_ref->value.mode == msgs::Mode::kHold) ++r.commanded_holds;
+        else ++r.unexplained_holds;
+      }
+    }
+    prev_mode = m.value.mode;
+  }
+  return r;
+}
+
+std::string scenario_path(const std::string& name) {
+  return testing::source_path("tests/integration/scenarios/" + name);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+std::string replace_once(const std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos)
+    throw std::runtime_error("'" + from + "' does not occur exactly once");
+  return text.substr(0, at) + to + text.substr(at + from.size());
+}
+
+}  // namespace teleop::integration

@@ -1,0 +1,134 @@
+#pragma once
+// Acceptance-test harness for the two services: starts teleop-station / teleop-vehicle as
+// real processes (real DDS over loopback), parses the summary lines they print at exit, and
+// reads the signals they recorded (MCAP, common/log) back as time series.
+//
+// Times: every log time is CLOCK_MONOTONIC [ns] of the recording process; all processes of
+// a test run on one machine, so these times, monotonic_ns() here and the times of both
+// services' logs are on one clock and can be subtracted directly.
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "log/reader.hpp"
+#include "log/signals.hpp"
+#include "msgs/messages.hpp"
+#include "process.hpp"
+
+namespace teleop::integration {
+
+using testing::ChildProcess;
+
+// What one service run gets on its command line. Empty/zero fields are not passed.
+struct ServiceRun {
+  std::string vendor = "cyclonedds";  // fastdds | cyclonedds
+  std::uint32_t domain = 60;          // 60..99: one per test so tests run in parallel
+  std::uint32_t vehicle_id = 1;
+  std::string config;    // "" = deploy/config/<service>.yaml of the source tree
+  std::string scenario;  // "" = the config's
+  double duration_s = 0;  // 0 = not passed
+  std::string log;        // MCAP path; "" = not passed
+  std::string output;     // where stdout+stderr go (read back with ChildProcess::output())
+};
+
+enum class Service { kStation, kVehicle };
+
+std::string service_binary(Service s);
+std::vector<std::string> service_args(Service s, const ServiceRun& run);
+std::unique_ptr<ChildProcess> start(Service s, const ServiceRun& run);
+
+// CLOCK_MONOTONIC [ns], the clock the services stamp their logs with.
+std::int64_t monotonic_ns();
+
+// The "key=value" integers of the first output line starting with `prefix`, e.g.
+// prefix "vehicle: reference " on "vehicle: reference accepted=5 wrong_vehicle=0 ..." gives
+// {accepted: 5, wrong_vehicle: 0, ...}. Empty map if there is no such line.
+std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix);
+// Sum of the validation rejections of an Inbox summary (every verdict except accepted, plus
+// queue overflows).
+double rejections(const std::map<std::string, double>& counts);
+
+// A recorded sample with the log time it was recorded at.
+template <class T>
+struct Stamped {
+  std::int64_t log_ns;
+  T value;
+};
+
+// One pass over a recording, collecting the channels asked for:
+//   Recording rec(path);
+//   auto& mode = rec.channel<log::signals::ModeSignal>("vehicle/mode");
+//   rec.read();  // throws on garbage or a missing channel; a torn tail is fine
+// The files are ~10 MB per 10 s of run: one pass instead of one per channel matters on a
+// busy 2-core CI machine.
+class Recording {
+ public:
+  explicit Recording(std::string path) : path_(std::move(path)) {}
+  template <class T>
+  std::vector<Stamped<T>>& channel(const std::string& topic) {
+    auto series = std::make_shared<std::vector<Stamped<T>>>();
+    handlers_[topic] = [series](const log::MessageView& m) {
+      series->push_back({static_cast<std::int64_t>(m.log_time_ns), m.decode<T>()});
+    };
+    keep_.push_back(series);
+    return *series;
+  }
+  void read();
+  const log::FileSummary& summary() const { return summary_; }
+
+ private:
+  std::string path_;
+  std::map<std::string, std::function<void(const log::MessageView&)>> handlers_;
+  std::vector<std::shared_ptr<void>> keep_;
+  log::FileSummary summary_;
+};
+
+// Log time of the first station/mode or vehicle/mode sample in track, or -1.
+std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>& mode);
+
+// How the vehicle held between t0 and t1: every track -> hold switch must be explained by
+// the watchdog (no valid reference received for > reference_timeout before it) or by a hold
+// reference; anything else is a vehicle that drops out of track by itself. Stalls happen:
+// on a loaded 2-core machine a process can be descheduled for > 100 ms, and then holding is
+// exactly what the vehicle must do.
+struct TrackReport {
+  std::size_t track = 0, hold = 0;  // vehicle/mode samples in [t0, t1]
+  int watchdog_holds = 0;           // after a reference gap > timeout
+  int commanded_holds = 0;          // after a hold reference
+  int unexplained_holds = 0;
+  double max_reference_gap_ms = 0;  // largest gap between received references in [t0, t1]
+  double track_fraction() const { return track + hold ? double(track) / double(track + hold) : 0.0; }
+};
+TrackReport track_report(const std::vector<Stamped<log::signals::ModeSignal>>& vehicle_mode,
+                         const std::vector<Stamped<msgs::Reference>>& received, std::int64_t t0,
+                         std::int64_t t1, double reference_timeout_s = 0.1);
+
+// Mean of f(sample) over samples with log time in [t0, t1]; NaN if none.
+template <class T>
+double mean_over(const std::vector<Stamped<T>>& s, std::int64_t t0, std::int64_t t1,
+                 const std::function<double(const T&)>& f) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& x : s)
+    if (x.log_ns >= t0 && x.log_ns <= t1) {
+      sum += f(x.value);
+      ++n;
+    }
+  return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Scenario YAMLs of this suite (tests/integration/scenarios/<name>).
+std::string scenario_path(const std::string& name);
+
+// Reads a text file; writes one (throw on failure, naming the path).
+std::string read_text(const std::string& path);
+void write_text(const std::string& path, const std::string& text);
+// Replaces the one occurrence of `from` in `text` (throws if it is not there exactly once).
+std::string replace_once(const std::string& text, const std::string& from, const std::string& to);
+
+}  // namespace teleop::integration
