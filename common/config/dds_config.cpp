@@ -1,6 +1,8 @@
 #include "config/dds_config.hpp"
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 
 namespace teleop::config {
 namespace {
@@ -9,16 +11,57 @@ using std::chrono::duration_cast;
 using std::chrono::milliseconds;
 using transport::Nanos;
 
+// 1000 h: far beyond any sensible QoS duration, far below what int64 nanoseconds hold.
+constexpr double kMaxMs = 3.6e9;
+
 Nanos from_ms(double ms) {
   return duration_cast<Nanos>(std::chrono::duration<double, std::milli>(ms));
+}
+
+double duration_ms(const Map& m, const std::string& key, double def) {
+  const double ms = non_negative(m, key, m.get<double>(key, def));
+  m.check(key, ms <= kMaxMs, ms, "must be <= 3.6e+09 (1000 h)");
+  return ms;
 }
 double to_ms(Nanos d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
 std::optional<Nanos> optional_duration(const Map& m, const std::string& key,
                                        const std::optional<Nanos>& def) {
-  const double ms = non_negative(m, key, m.get<double>(key, def ? to_ms(*def) : 0.0));
+  const double ms = duration_ms(m, key, def ? to_ms(*def) : 0.0);
   if (ms == 0.0) return std::nullopt;
   return from_ms(ms);
+}
+
+// A security document must exist when the service starts, not when discovery first needs it
+// (the vendors report a missing file as a bare "participant creation failed").
+std::string security_file(const Map& m, const std::string& key) {
+  const auto path = m.required<std::string>(key);
+  m.check(key, !path.empty(), path, "must name a file");
+  std::error_code ec;
+  m.check(key, std::filesystem::is_regular_file(path, ec) && std::ifstream(path).good(), path,
+          "is not a readable file");
+  return path;
+}
+
+transport::SecurityConfig load_security(const Map& m, transport::Vendor vendor) {
+  transport::SecurityConfig s;
+  s.enabled = m.get<bool>("enabled", false);
+  if (!s.enabled) {
+    // Present but off: the paths may still be there (to toggle one key); mark them read.
+    for (const char* key : {"identity_ca", "identity_certificate", "private_key", "permissions_ca",
+                            "governance", "permissions"})
+      m.get<std::string>(key, "");
+    return s;
+  }
+  if (vendor == transport::Vendor::kInProc)
+    m.fail("enabled", "true", "needs vendor fastdds or cyclonedds (inproc has no DDS Security)");
+  s.identity_ca = security_file(m, "identity_ca");
+  s.identity_certificate = security_file(m, "identity_certificate");
+  s.private_key = security_file(m, "private_key");
+  s.permissions_ca = security_file(m, "permissions_ca");
+  s.governance = security_file(m, "governance");
+  s.permissions = security_file(m, "permissions");
+  return s;
 }
 
 }  // namespace
@@ -29,8 +72,7 @@ transport::Qos load_qos(const Map& m, const transport::Qos& d) {
   const auto rel = one_of(m, "reliability", m.get<std::string>("reliability", to_string(d.reliability)),
                           {"best_effort", "reliable"});
   q.reliability = rel == "reliable" ? Reliability::kReliable : Reliability::kBestEffort;
-  q.max_blocking_time =
-      from_ms(non_negative(m, "max_blocking_ms", m.get<double>("max_blocking_ms", to_ms(d.max_blocking_time))));
+  q.max_blocking_time = from_ms(duration_ms(m, "max_blocking_ms", to_ms(d.max_blocking_time)));
   const auto dur = one_of(m, "durability", m.get<std::string>("durability", to_string(d.durability)),
                           {"volatile", "transient_local"});
   q.durability = dur == "transient_local" ? Durability::kTransientLocal : Durability::kVolatile;
@@ -47,8 +89,7 @@ transport::Qos load_qos(const Map& m, const transport::Qos& d) {
                  : live == "manual_by_participant" ? LivelinessKind::kManualByParticipant
                                                    : LivelinessKind::kManualByTopic;
   q.liveliness_lease = optional_duration(m, "liveliness_lease_ms", d.liveliness_lease);
-  q.heartbeat_period =
-      from_ms(positive(m, "heartbeat_ms", m.get<double>("heartbeat_ms", to_ms(d.heartbeat_period))));
+  q.heartbeat_period = from_ms(positive(m, "heartbeat_ms", duration_ms(m, "heartbeat_ms", to_ms(d.heartbeat_period))));
   return q;
 }
 
@@ -69,6 +110,7 @@ transport::ParticipantConfig load_participant(const Map& m) {
   c.shared_memory = m.get<bool>("shared_memory", false);
   c.wire_drop_probability =
       in_range(m, "wire_drop_probability", m.get<double>("wire_drop_probability", 0.0), 0.0, 1.0);
+  if (const auto sec = m.optional_child("security")) c.security = load_security(*sec, c.vendor);
   return c;
 }
 

@@ -13,6 +13,14 @@
 //     cyclonedds_config: ""      # <CycloneDDS> XML text or file:// URI
 //     shared_memory: false
 //     wire_drop_probability: 0   # vendor test hook, 0..1
+//     security:                  # DDS Security; deploy/security/make_security.sh makes these
+//       enabled: false           # true: every path below is required and must be readable
+//       identity_ca: /etc/teleop/security/identity_ca.pem      # paths as given (relative:
+//       identity_certificate: /etc/teleop/security/station-1/cert.pem   # to the cwd)
+//       private_key: /etc/teleop/security/station-1/key.pem
+//       permissions_ca: /etc/teleop/security/permissions_ca.pem
+//       governance: /etc/teleop/security/governance.p7s
+//       permissions: /etc/teleop/security/station-1/permissions.p7s
 //     qos:                       # per stream, every policy optional
 //       reference: {reliability: best_effort, depth: 1, deadline_ms: 5}
 //

@@ -320,7 +320,12 @@ std::vector<Map> Map::optional_list(const std::string& key) const {
 
 void Map::finish() const {
   for (const auto& kv : impl_->node) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      const std::string where = impl_->prefix.empty() ? "the top level" : "'" + impl_->prefix.substr(0, impl_->prefix.size() - 1) + "'";
+      throw ConfigError(impl_->file + ": a key of " + where + " is " + scalar_text(kv.first) +
+                        ", keys must be plain names");
+    }
+    const std::string key = kv.first.Scalar();
     bool read = false;
     for (const auto& k : impl_->used) read = read || k == key;
     if (!read) throw ConfigError(impl_->file + ": unknown key '" + path(key) + "'");

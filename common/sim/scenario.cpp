@@ -62,7 +62,10 @@ class Reader {
   void only_keys(const YAML::Node& map, const std::string& prefix,
                  std::initializer_list<const char*> allowed) const {
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())
+        throw std::runtime_error(file_ + ": a key under '" + (prefix.empty() ? "(top level)" : prefix) +
+                                 "' is " + show(kv.first) + ", keys must be plain names");
+      const std::string k = kv.first.Scalar();
       bool ok = false;
       for (const char* a : allowed) ok = ok || k == a;
       if (!ok) {

@@ -66,6 +66,11 @@ TEST(DdsConfig, ErrorsNameKeyValueAndRule) {
             "vehicle.yaml: 'dds.qos.reliability' = 'sometimes' must be one of best_effort | reliable");
   EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 1, qos: {deadline: 5}}\n"),
             "vehicle.yaml: unknown key 'dds.qos.deadline'");
+  // Found by fuzzing: 1e300 ms overflowed the nanosecond conversion.
+  EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 1, qos: {deadline_ms: 1e300}}\n"),
+            "vehicle.yaml: 'dds.qos.deadline_ms' = 1e+300 must be <= 3.6e+09 (1000 h)");
+  EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 1, qos: {heartbeat_ms: 1e300}}\n"),
+            "vehicle.yaml: 'dds.qos.heartbeat_ms' = 1e+300 must be <= 3.6e+09 (1000 h)");
 }
 
 }  // namespace

@@ -106,6 +106,16 @@ TEST(YamlMap, SyntaxErrorNamesTheLine) {
   EXPECT_NE(msg.find("YAML syntax error"), std::string::npos) << msg;
 }
 
+// Found by fuzzing: a list used as a key escaped as a yaml-cpp exception.
+TEST(YamlMap, NonScalarKeysAreRejectedWithTheirPlace) {
+  auto none = [](const Map&) {};
+  EXPECT_EQ(error_of("[a, b]: 1\n", none),
+            "station.yaml: a key of the top level is a list, keys must be plain names");
+  auto child = [](const Map& m) { m.child("dds"); };
+  EXPECT_EQ(error_of("dds:\n  [1]: 2\n", child),
+            "station.yaml: a key of 'dds' is a list, keys must be plain names");
+}
+
 TEST(YamlMap, MissingFileIsNamed) {
   try {
     Map::load_file("/nonexistent/station.yaml");
