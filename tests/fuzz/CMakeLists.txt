@@ -14,10 +14,11 @@ endif()
 if(TELEOP_BUILD_TESTS AND NOT TELEOP_FUZZ_TARGETS_DEFINED)
   teleop_add_gtest(fuzz_reader_memory_test SOURCES reader_memory_test.cpp LIBS teleop::log
                    LABELS unit TIMEOUT 30)
-  # Smoke: >= 10^6 executions per target, regressions replayed, the clang build included.
+  # Smoke: 10^6 executions per target (10^5 for the YAML ones, see README.md), regressions
+  # replayed, the clang build included (about 7 min when clean on a loaded machine).
   add_test(NAME fuzz_smoke
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --smoke
                    --build-dir ${CMAKE_BINARY_DIR}/fuzz-build)
-  set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 480 RUN_SERIAL TRUE
+  set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE
                        SKIP_RETURN_CODE 77)
 endif()
