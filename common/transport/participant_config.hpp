@@ -30,6 +30,19 @@ inline Vendor vendor_from_string(const std::string& s) {
                               "' (expected fastdds | cyclonedds | inproc)");
 }
 
+// DDS Security (OMG DDS-Security 1.1 builtin plugins: PKI-DH authentication, Access-Permissions,
+// AES-GCM-GMAC crypto). Plain file paths; the backends turn them into "file:" URIs. The
+// documents are made by deploy/security/make_security.sh. Off = a plain, open participant.
+struct SecurityConfig {
+  bool enabled = false;
+  std::string identity_ca;           // CA certificate that signed every peer's identity (PEM)
+  std::string identity_certificate;  // this participant's certificate (PEM), signed by it
+  std::string private_key;           // this participant's private key (PEM, unencrypted)
+  std::string permissions_ca;        // CA certificate that signed governance and permissions
+  std::string governance;            // signed governance document (S/MIME, .p7s)
+  std::string permissions;           // signed permissions document of this identity (.p7s)
+};
+
 struct ParticipantConfig {
   Vendor vendor = Vendor::kFastDds;
   std::uint32_t domain_id = 0;         // 0..232 (RTPS port mapping)
@@ -57,6 +70,8 @@ struct ParticipantConfig {
   // Network-level loss injected by the vendor's own test hooks (Fast DDS
   // test_UDPv4TransportDescriptor; Cyclone Internal/Test/XmitLossiness). 0 = off.
   double wire_drop_probability = 0.0;
+
+  SecurityConfig security;
 };
 
 }  // namespace teleop::transport
