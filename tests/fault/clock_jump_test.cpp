@@ -1,0 +1,118 @@
+// A sender whose stamps jump by +1 h and then -1 h (fault_fake_station --mode clock-jump: 1 s
+// of true stamps, 1 s at +1 h, 1 s at -1 h, then silence). The vehicle's watchdog runs on its
+// own steady clock (receive times), so:
+//  * no false trip: it tracks through both jumps without a single hold or timeout;
+//  * no missed timeout: when the sender goes silent it holds within reference_timeout + one
+//    period of the last reference, although the last stamps claim to be an hour old (or an
+//    hour in the future).
+#include <cstdio>
+#include <thread>
+
+#include "fault_support.hpp"
+
+namespace teleop::fault {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct JumpCase {
+  const char* name;
+  const char* vehicle_vendor;
+  const char* sender_vendor;
+  std::uint32_t domain;
+};
+
+class ClockJump : public ::testing::TestWithParam<JumpCase> {};
+
+TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
+  const JumpCase& c = GetParam();
+  const std::string dir = testing::make_temp_dir(std::string("fault-jump-") + c.name);
+  ServiceRun vehicle_run;
+  vehicle_run.vendor = c.vehicle_vendor;
+  vehicle_run.domain = c.domain;
+  vehicle_run.scenario = fault_scenario("push_early.yaml");
+  vehicle_run.duration_s = 30;  // cap; stopped by the test
+  vehicle_run.log = dir + "/vehicle.mcap";
+  vehicle_run.output = dir + "/vehicle.out";
+  auto vehicle = integration::start(Service::kVehicle, vehicle_run);
+  testing::ChildProcess sender(fake_station_binary(),
+                               {"--vendor", c.sender_vendor, "--domain", std::to_string(c.domain), "--mode",
+                                "clock-jump", "--phases", "0:1.0,3600:1.0,-3600:1.0", "--linger-s", "0.8"},
+                               dir + "/sender.out");
+  ASSERT_EQ(sender.wait(30s), 0) << sender.output();
+  ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
+
+  const std::string out = sender.output();
+  const auto p0 = integration::parse_counts(out, "fake-station: phase0 ");
+  const auto p1 = integration::parse_counts(out, "fake-station: phase1 ");
+  const auto p2 = integration::parse_counts(out, "fake-station: phase2 ");
+  ASSERT_FALSE(p0.empty() || p1.empty() || p2.empty()) << out;
+  const auto t_first = static_cast<std::int64_t>(p0.at("start_ns"));
+  const auto t_jump_up = static_cast<std::int64_t>(p1.at("start_ns"));
+  const auto t_jump_down = static_cast<std::int64_t>(p2.at("start_ns"));
+  const auto t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
+
+  Recording vlog(vehicle_run.log);
+  const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
+  const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
+  vlog.read();
+
+  // The jumps were real: stamp - receive time per phase.
+  double skew_s[3] = {0, 0, 0};
+  std::size_t n[3] = {0, 0, 0};
+  for (const auto& r : received) {
+    const int k = r.log_ns < t_jump_up ? 0 : r.log_ns < t_jump_down ? 1 : 2;
+    skew_s[k] += (r.value.header.stamp_ns - r.log_ns) * 1e-9;
+    ++n[k];
+  }
+  for (int k = 0; k < 3; ++k) skew_s[k] = n[k] ? skew_s[k] / n[k] : 0;
+  std::printf("[figures] clock jump (%s): stamp - receive time per phase %.3f s, %+.1f s, %+.1f s (%zu, %zu, %zu "
+              "references)\n",
+              c.name, skew_s[0], skew_s[1], skew_s[2], n[0], n[1], n[2]);
+  EXPECT_NEAR(skew_s[0], 0.0, 0.05);
+  EXPECT_NEAR(skew_s[1], 3600.0, 0.05);
+  EXPECT_NEAR(skew_s[2], -3600.0, 0.05);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(n[k], 800u) << "phase " << k << " mostly lost";
+
+  // No false trip: track from shortly after the first reference to the last, no hold between.
+  const std::int64_t t_track = integration::first_track_ns(mode);
+  ASSERT_GE(t_track, 0) << "the vehicle never tracked the fake station\n" << vehicle->output();
+  EXPECT_LT(t_track, t_first + 200 * kMs);
+  const auto report = integration::track_report(mode, received, t_track, t_last_publish);
+  std::printf("[figures] clock jump (%s): %zu track / %zu hold cycles while the stamps jumped, largest reference "
+              "gap %.1f ms\n",
+              c.name, report.track, report.hold, report.max_reference_gap_ms);
+  // A hold is legitimate only after a real silence on the vehicle's clock (a loaded 2-core
+  // machine can deschedule a process for > 100 ms); a jump alone must never cause one.
+  EXPECT_EQ(report.unexplained_holds, 0);
+  if (report.max_reference_gap_ms <= 100.0)
+    EXPECT_EQ(report.hold, 0u) << "the watchdog tripped on a stamp jump (watchdog holds " << report.watchdog_holds
+                               << ")";
+  else
+    std::printf("[figures] a real %.1f ms stall happened: %d watchdog hold(s) are the right answer to it\n",
+                report.max_reference_gap_ms, report.watchdog_holds);
+
+  // No missed timeout: the hold after the silence.
+  const std::size_t hold_at = find_switch(mode, kTrack, kHold, t_last_publish - 5 * kMs);
+  ASSERT_GT(hold_at, 0u) << "the vehicle kept tracking a silent sender whose stamps said otherwise";
+  const HoldFigures h = hold_figures(mode, received, hold_at);
+  std::printf("[figures] clock jump (%s): sender silent, stamps -1 h: hold %.3f ms after the last reference (last "
+              "track tick %.3f ms, tick gap %.3f ms)\n",
+              c.name, h.hold_latency_ns * 1e-6, h.last_track_age_ns * 1e-6, h.tick_gap_ns * 1e-6);
+  EXPECT_LE(h.last_track_age_ns, kReferenceTimeoutNs);
+  EXPECT_LE(h.hold_latency_ns, kWatchdogBoundNs);
+  EXPECT_GE(h.hold_latency_ns, kReferenceTimeoutNs) << "held before the timeout";
+
+  const auto counts = integration::parse_counts(vehicle->output(), "vehicle: reference ");
+  const auto status = integration::parse_counts(vehicle->output(), "vehicle: mode=");
+  EXPECT_EQ(integration::rejections(counts), 0) << vehicle->output();
+  EXPECT_EQ(status.at("reference_timeouts"), 1 + report.watchdog_holds) << vehicle->output();
+}
+
+INSTANTIATE_TEST_SUITE_P(ClockJump, ClockJump,
+                         ::testing::Values(JumpCase{"vehicle_fastdds", "fastdds", "cyclonedds", 24},
+                                           JumpCase{"vehicle_cyclonedds", "cyclonedds", "fastdds", 25}),
+                         [](const ::testing::TestParamInfo<JumpCase>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace teleop::fault

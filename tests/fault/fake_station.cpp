@@ -1,0 +1,326 @@
+// fault_fake_station: a station impostor for the fault suite, written against the neutral
+// transport API (teleop::transport) only, so it runs on either vendor. Two modes:
+//
+//   clock-jump  the only station of a vehicle: anchors at the vehicle's state, then publishes
+//               valid track References at 1 kHz whose stamp_ns is its steady clock plus a
+//               per-phase offset (e.g. 0, +1 h, -1 h), then stops publishing (and stays
+//               alive for --linger-s) so the vehicle's own watchdog has to catch the silence.
+//   rogue       a second writer beside a running legit station: mirrors one legit Reference
+//               under its own high sequence number (a new writer's first valid sample is
+//               accepted by design; mirroring makes it harmless), then publishes non-finite,
+//               huge, wrong-vehicle, bad-quaternion, stale-sequence and duplicated References
+//               whose content, if applied, would move the vehicle by 0.5 m.
+//
+//   fault_fake_station --vendor V --domain N [--vehicle-id 1] --mode clock-jump
+//                      [--phases 0:1.5,3600:1.5,-3600:1.5] [--linger-s 1] [--wait-s 10]
+//   fault_fake_station --vendor V --domain N [--vehicle-id 1] --mode rogue
+//                      [--rounds 100] [--rate-hz 500] [--wait-s 10]
+//
+// Prints "fake-station: key=value ..." lines (CLOCK_MONOTONIC ns, counts) for the tests.
+// Exit status: 0 ok, 2 bad usage, 3 no peer in time, 4 setup failure.
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "transport/transport.hpp"
+
+namespace {
+
+using namespace teleop;
+using namespace std::chrono_literals;
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = t_ns / 1000000000LL;
+  ts.tv_nsec = t_ns % 1000000000LL;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+struct Phase {
+  double offset_s = 0;    // added to the stamps [s]
+  double duration_s = 0;  // [s]
+};
+
+struct Options {
+  std::string vendor = "cyclonedds";
+  std::uint32_t domain = 0;
+  std::uint32_t vehicle_id = 1;
+  std::string mode;
+  std::vector<Phase> phases = {{0, 1.5}, {3600, 1.5}, {-3600, 1.5}};
+  double linger_s = 1.0;
+  double wait_s = 10.0;
+  int rounds = 100;
+  double rate_hz = 500;
+};
+
+double number(const std::string& option, const std::string& v) {
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(v, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || !std::isfinite(d))
+    throw std::invalid_argument(option + " '" + v + "' is not a number");
+  return d;
+}
+
+std::vector<Phase> parse_phases(const std::string& v) {
+  std::vector<Phase> out;
+  std::size_t at = 0;
+  while (at <= v.size()) {
+    const std::size_t comma = std::min(v.find(',', at), v.size());
+    const std::string item = v.substr(at, comma - at);
+    const std::size_t colon = item.find(':');
+    if (colon == std::string::npos)
+      throw std::invalid_argument("--phases item '" + item + "' is not OFFSET_S:DURATION_S");
+    Phase p{number("--phases offset", item.substr(0, colon)), number("--phases duration", item.substr(colon + 1))};
+    if (p.duration_s <= 0) throw std::invalid_argument("--phases duration in '" + item + "' must be > 0");
+    out.push_back(p);
+    at = comma + 1;
+  }
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--vendor") o.vendor = value();
+    else if (k == "--domain") o.domain = static_cast<std::uint32_t>(number(k, value()));
+    else if (k == "--vehicle-id") o.vehicle_id = static_cast<std::uint32_t>(number(k, value()));
+    else if (k == "--mode") o.mode = value();
+    else if (k == "--phases") o.phases = parse_phases(value());
+    else if (k == "--linger-s") o.linger_s = number(k, value());
+    else if (k == "--wait-s") o.wait_s = number(k, value());
+    else if (k == "--rounds") o.rounds = static_cast<int>(number(k, value()));
+    else if (k == "--rate-hz") o.rate_hz = number(k, value());
+    else throw std::invalid_argument("unknown option '" + k + "'");
+  }
+  if (o.mode != "clock-jump" && o.mode != "rogue")
+    throw std::invalid_argument("--mode '" + o.mode + "' must be clock-jump or rogue");
+  if (o.rate_hz <= 0 || o.rate_hz > 10000) throw std::invalid_argument("--rate-hz must be in (0, 10000]");
+  if (o.rounds < 1) throw std::invalid_argument("--rounds must be >= 1");
+  return o;
+}
+
+// Waits for one sample, polling; false after `wait_s`.
+template <class T>
+bool wait_for(transport::Subscriber<T>& sub, T& out, double wait_s, bool (*wanted)(const T&)) {
+  const std::int64_t give_up = monotonic_ns() + static_cast<std::int64_t>(wait_s * 1e9);
+  while (monotonic_ns() < give_up) {
+    T s;
+    bool got = false;
+    while (sub.take(s))
+      if (wanted(s)) {
+        out = s;
+        got = true;
+      }
+    if (got) return true;
+    sub.wait(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+int clock_jump(const Options& o, transport::Participant& participant) {
+  auto state_sub = participant.create_subscriber<msgs::VehicleState>(
+      transport::topic_name(o.vehicle_id, "vehicle_state"), transport::state_qos(), [](const transport::Event&) {});
+  auto pub = participant.create_publisher<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
+                                                           transport::high_rate_qos(),
+                                                           [](const transport::Event&) {});
+  msgs::VehicleState vs;
+  if (!wait_for<msgs::VehicleState>(*state_sub, vs, o.wait_s, [](const msgs::VehicleState&) { return true; })) {
+    std::fprintf(stderr, "fault_fake_station: no VehicleState within %.1f s\n", o.wait_s);
+    return 3;
+  }
+  // Anchored where the vehicle is, like a real station's arm: a valid, harmless reference.
+  msgs::Reference r;
+  r.header.vehicle_id = o.vehicle_id;
+  r.p_ref_W = vs.p_W_S;
+  r.q_W_Sref = vs.q_W_S;
+  r.mode = msgs::Mode::kTrack;
+  r.anchor_id = vs.anchor_id + 1;
+  std::uint64_t sequence = 0;
+  constexpr std::int64_t kPeriodNs = 1000000;
+  std::int64_t next = monotonic_ns();
+  for (std::size_t k = 0; k < o.phases.size(); ++k) {
+    const Phase& ph = o.phases[k];
+    const auto offset_ns = static_cast<std::int64_t>(std::llround(ph.offset_s * 1e9));
+    const std::int64_t start = monotonic_ns();
+    const std::int64_t end = start + static_cast<std::int64_t>(ph.duration_s * 1e9);
+    std::uint64_t published = 0;
+    std::int64_t last_ns = start;
+    while (true) {
+      sleep_until_ns(next);
+      next += kPeriodNs;
+      const std::int64_t now = monotonic_ns();
+      if (now >= end) break;
+      r.header.sequence_number = ++sequence;
+      r.header.stamp_ns = now + offset_ns;
+      if (pub->publish(r)) ++published;
+      last_ns = now;
+    }
+    std::printf("fake-station: phase%zu offset_s=%.0f start_ns=%lld last_publish_ns=%lld published=%llu\n", k,
+                ph.offset_s, static_cast<long long>(start), static_cast<long long>(last_ns),
+                static_cast<unsigned long long>(published));
+  }
+  std::printf("fake-station: stopped publishing at_ns=%lld anchor=%u sequence=%llu\n",
+              static_cast<long long>(monotonic_ns()), r.anchor_id, static_cast<unsigned long long>(sequence));
+  std::fflush(stdout);
+  std::this_thread::sleep_for(std::chrono::duration<double>(o.linger_s));
+  return 0;
+}
+
+// Legit stations number from 1; the rogue's numbers are far above anything they reach.
+constexpr std::uint64_t kRogueSequence = 1000000000000ULL;
+
+bool legit(const msgs::Reference& r) {
+  return r.header.sequence_number < kRogueSequence / 2 && std::isfinite(r.p_ref_W[0]) &&
+         r.mode == msgs::Mode::kTrack;
+}
+
+int rogue(const Options& o, transport::Participant& participant) {
+  auto sub = participant.create_subscriber<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
+                                                            transport::high_rate_qos(),
+                                                            [](const transport::Event&) {});
+  auto pub = participant.create_publisher<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
+                                                           transport::high_rate_qos(),
+                                                           [](const transport::Event&) {});
+  msgs::Reference legit_ref;
+  if (!wait_for<msgs::Reference>(*sub, legit_ref, o.wait_s, legit)) {
+    std::fprintf(stderr, "fault_fake_station: no tracking Reference from a legit station within %.1f s\n",
+                 o.wait_s);
+    return 3;
+  }
+  const std::int64_t wait_match_until = monotonic_ns() + static_cast<std::int64_t>(o.wait_s * 1e9);
+  while (pub->matched_count() < 1 && monotonic_ns() < wait_match_until) std::this_thread::sleep_for(5ms);
+  // Our writer is matched with its own participant's reader too: wait for the vehicle (2).
+  std::this_thread::sleep_for(300ms);
+  msgs::Reference s;
+  while (sub->take(s))
+    if (legit(s)) legit_ref = s;
+  const std::int64_t t_start = monotonic_ns();
+
+  std::uint64_t mirror = 0, non_finite = 0, out_of_range = 0, wrong_vehicle = 0, bad_quaternion = 0, stale = 0,
+                duplicate = 0;
+  // The harmless first samples of this writer, three in case best effort loses one: every
+  // later valid-content sample is numbered below the first of them (stale) or equal to it
+  // (a duplicate, or stale if a later mirror arrived), so none can be accepted.
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    while (sub->take(s))
+      if (legit(s)) legit_ref = s;
+    msgs::Reference m = legit_ref;
+    m.header.sequence_number = kRogueSequence + k;
+    if (pub->publish(m)) ++mirror;
+    std::this_thread::sleep_for(2ms);
+  }
+
+  const auto period_ns = static_cast<std::int64_t>(1e9 / o.rate_hz);
+  std::int64_t next = monotonic_ns() + period_ns;
+  std::uint64_t up = kRogueSequence + 2;  // content-rejected samples: sequence is not looked at
+  std::uint64_t down = kRogueSequence;    // stale: below the first accepted one
+  for (int round = 0; round < o.rounds; ++round) {
+    while (sub->take(s))
+      if (legit(s)) legit_ref = s;
+    // What the rogue wants applied: the legit reference 0.5 m off, moving at 1.5 m/s (in range).
+    msgs::Reference evil = legit_ref;
+    evil.p_ref_W[0] += 0.5;
+    evil.v_ref_S = {1.5, 0.0, 0.0};
+    evil.anchor_id = legit_ref.anchor_id + 100;
+    for (int kind = 0; kind < 6; ++kind) {
+      sleep_until_ns(next);
+      next += period_ns;
+      msgs::Reference x = evil;
+      x.header.stamp_ns = monotonic_ns();
+      std::uint64_t* counter = nullptr;
+      switch (kind) {
+        case 0:
+          x.header.sequence_number = ++up;
+          x.p_ref_W[round % 3] = (round % 2) ? std::numeric_limits<double>::quiet_NaN()
+                                             : std::numeric_limits<double>::infinity();
+          counter = &non_finite;
+          break;
+        case 1:
+          x.header.sequence_number = ++up;
+          if (round % 2) x.p_ref_W[0] = 1e6;
+          else x.v_ref_S[1] = 50.0;
+          counter = &out_of_range;
+          break;
+        case 2:
+          x.header.sequence_number = ++up;
+          x.header.vehicle_id = o.vehicle_id + 1;
+          counter = &wrong_vehicle;
+          break;
+        case 3:
+          x.header.sequence_number = ++up;
+          x.q_W_Sref = {2.0, 0.0, 0.0, 0.0};
+          counter = &bad_quaternion;
+          break;
+        case 4:
+          x.header.sequence_number = --down;
+          counter = &stale;
+          break;
+        case 5:
+          x.header.sequence_number = kRogueSequence;
+          counter = &duplicate;
+          break;
+      }
+      if (pub->publish(x)) ++*counter;
+    }
+  }
+  std::printf("fake-station: rogue start_ns=%lld end_ns=%lld mirror=%llu non_finite=%llu out_of_range=%llu "
+              "wrong_vehicle=%llu bad_quaternion=%llu stale=%llu duplicate=%llu\n",
+              static_cast<long long>(t_start), static_cast<long long>(monotonic_ns()),
+              static_cast<unsigned long long>(mirror), static_cast<unsigned long long>(non_finite),
+              static_cast<unsigned long long>(out_of_range), static_cast<unsigned long long>(wrong_vehicle),
+              static_cast<unsigned long long>(bad_quaternion), static_cast<unsigned long long>(stale),
+              static_cast<unsigned long long>(duplicate));
+  std::fflush(stdout);
+  // Let the last samples go out before the participant goes.
+  std::this_thread::sleep_for(200ms);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  try {
+    o = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fault_fake_station: %s\n", e.what());
+    return 2;
+  }
+  try {
+    transport::ParticipantConfig pc;
+    pc.vendor = transport::vendor_from_string(o.vendor);
+    pc.domain_id = o.domain;
+    pc.name = "fault_fake_station";
+    pc.loopback_only = true;
+    auto participant = transport::make_participant(pc);
+    return o.mode == "clock-jump" ? clock_jump(o, *participant) : rogue(o, *participant);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fault_fake_station: %s\n", e.what());
+    return 4;
+  }
+}

@@ -1,0 +1,191 @@
+#pragma once
+// What the fault-suite cases share on top of the integration harness (tests/integration/
+// harness.hpp, linked, not copied): paths of the suite's helper programs, test configs
+// written to a temp dir (deploy/config/*.yaml plus a `link:` section or a replaced line),
+// and the searches every case makes in a vehicle's or station's recording (mode switches,
+// the last reference before a time, gaps in a received stream).
+//
+// Times are CLOCK_MONOTONIC [ns] throughout, the clock of every log on this machine.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "harness.hpp"
+
+namespace teleop::fault {
+
+using integration::monotonic_ns;
+using integration::Recording;
+using integration::Service;
+using integration::ServiceRun;
+using integration::Stamped;
+using log::signals::ModeSignal;
+using log::signals::Pose;
+using log::signals::Wrench;
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kPeriodNs = 1 * kMs;                // both loops run at 1 kHz
+constexpr std::int64_t kReferenceTimeoutNs = 100 * kMs;    // vehicle.reference_timeout_s
+constexpr std::int64_t kFeedbackTimeoutNs = 100 * kMs;     // station feedback.timeout_s
+// Watchdog bound on wall time: the timeout, the tick that sees it, and one more period for a
+// loop that wakes late (absolute deadlines: a late tick is followed by on-time ones).
+constexpr std::int64_t kWatchdogBoundNs = kReferenceTimeoutNs + 2 * kPeriodNs;
+// The brief's bound for noticing a dead peer (kill -9), from the kill.
+constexpr std::int64_t kPeerLossBoundNs = 200 * kMs;
+
+inline std::string fault_scenario(const std::string& name) {
+  return testing::source_path("tests/fault/scenarios/" + name);
+}
+inline std::string fake_station_binary() { return FAULT_FAKE_STATION; }
+inline std::string record_writer_binary() { return FAULT_RECORD_WRITER; }
+inline std::string rogue_writer_binary() { return FAULT_ROGUE_WRITER; }
+inline std::string teleop_log_binary() { return FAULT_TELEOP_LOG; }
+
+inline std::string deploy_config(Service s) {
+  return testing::source_path(s == Service::kStation ? "deploy/config/station.yaml" : "deploy/config/vehicle.yaml");
+}
+
+// deploy/config/<service>.yaml with `yaml_tail` appended (a top-level section such as
+// `link:`), written to dir/name; returns the path.
+inline std::string config_with(Service s, const std::string& dir, const std::string& name,
+                               const std::string& yaml_tail) {
+  const std::string path = dir + "/" + name;
+  integration::write_text(path, integration::read_text(deploy_config(s)) + "\n" + yaml_tail);
+  return path;
+}
+
+// A `link:` section that takes `stream` down for [start_s, start_s + duration_s) after the
+// publisher's creation, and changes nothing else.
+inline std::string outage_yaml(const std::string& stream, double start_s, double duration_s) {
+  return "link:\n  impair:\n    " + stream + ":\n      enabled: true\n      outages: [{start_s: " +
+         std::to_string(start_s) + ", duration_s: " + std::to_string(duration_s) + "}]\n";
+}
+
+inline double norm6(const std::array<double, 6>& w) {
+  double s = 0;
+  for (double x : w) s += x * x;
+  return std::sqrt(s);
+}
+inline Eigen::Vector3d position(const Pose& p) { return {p.p[0], p.p[1], p.p[2]}; }
+inline Eigen::Quaterniond rotation(const Pose& p) { return {p.q[0], p.q[1], p.q[2], p.q[3]}; }
+
+constexpr std::uint8_t kHold = 0, kTrack = 1;
+
+// Index of the first mode sample at or after index `from` and log time `t_from` that
+// switches from `a` to `b` (the sample in `b`), or 0 if there is none.
+inline std::size_t find_switch(const std::vector<Stamped<ModeSignal>>& mode, std::uint8_t a, std::uint8_t b,
+                               std::int64_t t_from = 0, std::size_t from = 1) {
+  for (std::size_t i = std::max<std::size_t>(from, 1); i < mode.size(); ++i)
+    if (mode[i].log_ns >= t_from && mode[i - 1].value.mode == a && mode[i].value.mode == b) return i;
+  return 0;
+}
+
+// Last sample with log time <= t, or nullptr.
+template <class T>
+const Stamped<T>* last_at_or_before(const std::vector<Stamped<T>>& s, std::int64_t t) {
+  const Stamped<T>* out = nullptr;
+  for (const auto& x : s) {
+    if (x.log_ns > t) break;
+    out = &x;
+  }
+  return out;
+}
+
+// The first gap of at least `min_gap_ns` between consecutive samples after `t_from`:
+// index of the sample after the gap, or 0.
+template <class T>
+std::size_t find_gap(const std::vector<Stamped<T>>& s, std::int64_t min_gap_ns, std::int64_t t_from) {
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (s[i - 1].log_ns >= t_from && s[i].log_ns - s[i - 1].log_ns >= min_gap_ns) return i;
+  return 0;
+}
+
+// How the vehicle went into hold after the reference stopped at some time: what the logs say
+// about the watchdog. `hold_at` indexes the first hold sample (find_switch(.., 1, 0)).
+struct HoldFigures {
+  std::int64_t last_ref_ns = 0;        // last valid reference received before the hold
+  std::int64_t hold_latency_ns = 0;    // hold sample - last_ref
+  std::int64_t last_track_age_ns = 0;  // last track sample - last_ref
+  std::int64_t tick_gap_ns = 0;        // between the last track and the first hold sample
+};
+inline HoldFigures hold_figures(const std::vector<Stamped<ModeSignal>>& mode,
+                                const std::vector<Stamped<msgs::Reference>>& received, std::size_t hold_at) {
+  HoldFigures f;
+  const auto* last = last_at_or_before(received, mode[hold_at].log_ns);
+  if (!last) return f;
+  f.last_ref_ns = last->log_ns;
+  f.hold_latency_ns = mode[hold_at].log_ns - last->log_ns;
+  f.last_track_age_ns = mode[hold_at - 1].log_ns - last->log_ns;
+  f.tick_gap_ns = mode[hold_at].log_ns - mode[hold_at - 1].log_ns;
+  return f;
+}
+
+// The reference the vehicle tracks, across a re-arm at mode/ref_pose index `rearm_at` (both
+// channels are recorded once per cycle, so indices match): the step at the switch and the
+// largest distance from the held pose over the first 10 ms.
+struct RearmFigures {
+  double jump_m = 0, jump_deg = 0, jump10_m = 0;
+  double drift_while_holding_m = 0;  // the held reference must not move
+};
+inline RearmFigures rearm_figures(const std::vector<Stamped<Pose>>& ref_pose, std::size_t hold_at,
+                                  std::size_t rearm_at) {
+  RearmFigures f;
+  const Pose& held = ref_pose[rearm_at - 1].value;
+  for (std::size_t i = hold_at; i < rearm_at; ++i)
+    f.drift_while_holding_m = std::max(f.drift_while_holding_m, (position(ref_pose[i].value) - position(held)).norm());
+  const Pose& first = ref_pose[rearm_at].value;
+  f.jump_m = (position(first) - position(held)).norm();
+  f.jump_deg = rotation(first).angularDistance(rotation(held)) * 180.0 / M_PI;
+  for (std::size_t i = rearm_at; i < ref_pose.size() && ref_pose[i].log_ns < ref_pose[rearm_at].log_ns + 10 * kMs;
+       ++i)
+    f.jump10_m = std::max(f.jump10_m, (position(ref_pose[i].value) - position(held)).norm());
+  return f;
+}
+
+// How the station's rendered interaction feedback went after the last Feedback received at
+// t_last_fb (until t_next_fb, the next one, or the end of the log).
+struct FadeFigures {
+  double before_N = 0;           // |interaction| on the last tick <= t_last_fb
+  std::int64_t zero_after_ns = -1;  // first exactly-zero tick - t_last_fb, -1 if never
+  double after_max_N = 0;        // largest |interaction| from the zero tick to t_next_fb
+  bool monotone = true;          // never grew between t_last_fb and the zero tick
+  bool gradual = false;          // some tick strictly between full and zero (a ramp, not a cliff)
+};
+inline FadeFigures fade_figures(const std::vector<Stamped<Wrench>>& interaction, std::int64_t t_last_fb,
+                                std::int64_t t_next_fb) {
+  FadeFigures f;
+  double prev = -1;
+  std::int64_t t_zero = -1;
+  for (const auto& w : interaction) {
+    const double n = norm6(w.value.wrench);
+    if (w.log_ns <= t_last_fb) {
+      f.before_N = n;
+      continue;
+    }
+    if (w.log_ns >= t_next_fb) break;
+    if (t_zero < 0) {
+      if (prev >= 0 && n > prev + 1e-6 * (1 + prev)) f.monotone = false;
+      if (n > 0 && n < 0.9 * f.before_N) f.gradual = true;
+      if (n == 0.0) {
+        t_zero = w.log_ns;
+        f.zero_after_ns = t_zero - t_last_fb;
+      }
+      prev = n;
+    } else {
+      f.after_max_N = std::max(f.after_max_N, n);
+    }
+  }
+  return f;
+}
+
+// "fake-station: phase1 offset_s=3600 start_ns=..." -> its numbers (parse_counts by prefix).
+inline std::map<std::string, double> line_counts(const std::string& output, const std::string& prefix) {
+  return integration::parse_counts(output, prefix);
+}
+
+}  // namespace teleop::fault

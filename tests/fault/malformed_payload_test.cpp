@@ -1,0 +1,123 @@
+// A rogue Fast DDS participant (dds_rogue_writer, common/transport/test/fastdds) sends
+// malformed payloads -- a bad CDR encapsulation, then truncated samples -- on the running
+// vehicle's reference topic (best effort, type teleop_msgs::Reference), each followed by a
+// few well-formed samples for another vehicle id. On either vendor the vehicle must survive,
+// keep tracking the legit station throughout, and its summary and log must show the attack:
+// the well-formed followers are counted as wrong_vehicle (so the reader still works after
+// the garbage) and, where the vendor reports it, the malformed ones as vendor rejections.
+//
+// The rogue writer offers no deadline, which the services' 5 ms reference deadline would
+// refuse at matching (incompatible QoS, a defence by accident): the vehicle's test config
+// requests none (dds.qos.reference.deadline_ms: 0) so that the payloads really arrive.
+#include <cstdio>
+#include <thread>
+
+#include "fault_support.hpp"
+
+namespace teleop::fault {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct MalformedCase {
+  const char* name;
+  const char* vehicle_vendor;
+  std::uint32_t domain;
+};
+
+class MalformedPayload : public ::testing::TestWithParam<MalformedCase> {};
+
+constexpr int kMalformed = 100;  // per mode
+constexpr int kFollowers = 10;   // well-formed samples for vehicle 77 after each mode
+
+TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
+  const MalformedCase& c = GetParam();
+  const std::string dir = testing::make_temp_dir(std::string("fault-malformed-") + c.name);
+  const std::string vehicle_yaml = integration::replace_once(
+      integration::read_text(deploy_config(Service::kVehicle)),
+      "reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}",
+      "reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}");
+  ServiceRun vehicle_run;
+  vehicle_run.vendor = c.vehicle_vendor;
+  vehicle_run.domain = c.domain;
+  vehicle_run.config = dir + "/vehicle.yaml";
+  integration::write_text(vehicle_run.config, vehicle_yaml);
+  vehicle_run.scenario = fault_scenario("push_early.yaml");
+  vehicle_run.duration_s = 10;
+  vehicle_run.log = dir + "/vehicle.mcap";
+  vehicle_run.output = dir + "/vehicle.out";
+  ServiceRun station_run = vehicle_run;
+  station_run.config = "";
+  station_run.vendor = c.vehicle_vendor;
+  station_run.duration_s = 9;
+  station_run.log = "";
+  station_run.output = dir + "/station.out";
+  auto vehicle = integration::start(Service::kVehicle, vehicle_run);
+  auto station = integration::start(Service::kStation, station_run);
+  std::this_thread::sleep_for(1500ms);
+
+  std::int64_t t_attack[2] = {0, 0};
+  const char* modes[] = {"bad-encapsulation", "truncated"};
+  for (int k = 0; k < 2; ++k) {
+    t_attack[k] = monotonic_ns();
+    testing::ChildProcess rogue(rogue_writer_binary(),
+                                {"--domain", std::to_string(c.domain), "--topic", "teleop/v1/reference", "--mode",
+                                 modes[k], "--count", std::to_string(kMalformed), "--valid-after",
+                                 std::to_string(kFollowers), "--best-effort", "--type-name",
+                                 "teleop_msgs::Reference"},
+                                dir + "/rogue-" + modes[k] + ".out");
+    ASSERT_EQ(rogue.wait(30s), 0) << rogue.output();
+    ASSERT_TRUE(vehicle->running()) << "the vehicle died of " << modes[k] << " payloads\n" << vehicle->output();
+  }
+  const std::int64_t t_attack_end = monotonic_ns();
+  ASSERT_EQ(station->wait(20s), 0) << station->output();
+  ASSERT_EQ(vehicle->wait(10s), 0) << vehicle->output();
+
+  const std::string out = vehicle->output();
+  const auto counts = integration::parse_counts(out, "vehicle: reference ");
+  ASSERT_FALSE(counts.empty()) << out;
+  std::printf("[figures] malformed (%s): vehicle summary: %s\n", c.name,
+              out.substr(out.find("vehicle: reference "), out.find('\n', out.find("vehicle: reference ")) -
+                                                               out.find("vehicle: reference "))
+                  .c_str());
+  // The followers got through: the reader works after the garbage. Best effort on loopback.
+  EXPECT_GE(counts.at("wrong_vehicle"), 2 * kFollowers - 2) << out;
+  EXPECT_LE(counts.at("wrong_vehicle"), 2 * kFollowers) << out;
+  // No malformed payload decoded into something that passed, or into a counted verdict other
+  // than what the followers explain.
+  EXPECT_EQ(integration::rejections(counts), counts.at("wrong_vehicle")) << out;
+  if (std::string(c.vehicle_vendor) == "fastdds") {
+    // Fast DDS reports the failed deserializations (kSampleRejected); the summary must too.
+    ASSERT_TRUE(counts.count("vendor_rejected"))
+        << "the vehicle's summary does not say that it dropped malformed samples (want 'vendor_rejected=N' on "
+           "the 'vehicle: reference' line)\n"
+        << out;
+    EXPECT_GE(counts.at("vendor_rejected"), 1) << out;
+  }
+
+  Recording vlog(vehicle_run.log);
+  const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
+  const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
+  const auto& state = vlog.channel<msgs::VehicleState>("teleop/v1/vehicle_state/sent");
+  vlog.read();
+  ASSERT_FALSE(state.empty());
+  std::printf("[figures] malformed (%s): vehicle log: last VehicleState references_rejected=%llu\n", c.name,
+              static_cast<unsigned long long>(state.back().value.references_rejected));
+  EXPECT_EQ(static_cast<double>(state.back().value.references_rejected), counts.at("wrong_vehicle"));
+  for (const auto& r : received) ASSERT_EQ(r.value.header.vehicle_id, 1u);
+
+  const auto report = integration::track_report(mode, received, t_attack[0], t_attack_end);
+  std::printf("[figures] malformed (%s): during the attack (%.1f s) %zu track / %zu hold cycles, largest "
+              "reference gap %.1f ms\n",
+              c.name, (t_attack_end - t_attack[0]) * 1e-9, report.track, report.hold, report.max_reference_gap_ms);
+  EXPECT_GT(report.track_fraction(), 0.95) << "the vehicle stopped tracking during the attack";
+  EXPECT_EQ(report.unexplained_holds, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Malformed, MalformedPayload,
+                         ::testing::Values(MalformedCase{"vehicle_fastdds", "fastdds", 27},
+                                           MalformedCase{"vehicle_cyclonedds", "cyclonedds", 28}),
+                         [](const ::testing::TestParamInfo<MalformedCase>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace teleop::fault

@@ -1,0 +1,134 @@
+// A rogue participant on the session's domain (fault_fake_station --mode rogue, a second
+// Reference writer beside the legit station) sends non-finite, huge, wrong-vehicle,
+// bad-quaternion, stale-sequence and duplicated References whose content would move the
+// vehicle 0.5 m and make it race at 1.5 m/s. None may be applied: every reference the
+// vehicle accepted is one the legit station sent (same content), its tracked reference
+// never steps, and every rogue sample is counted under its verdict in the vehicle's summary.
+#include <cstdio>
+#include <thread>
+
+#include "fault_support.hpp"
+
+namespace teleop::fault {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr std::uint64_t kRogueSequence = 1000000000000ULL;  // fake_station.cpp
+
+bool same_content(const msgs::Reference& a, const msgs::Reference& b) {
+  return a.header.vehicle_id == b.header.vehicle_id && a.p_ref_W == b.p_ref_W && a.q_W_Sref == b.q_W_Sref &&
+         a.v_ref_S == b.v_ref_S && a.w_ref_S == b.w_ref_S && a.mode == b.mode && a.anchor_id == b.anchor_id;
+}
+
+TEST(RogueReferences, NoneAppliedAllCounted) {
+  const std::string dir = testing::make_temp_dir("fault-rogue");
+  ServiceRun vehicle_run;
+  vehicle_run.vendor = "cyclonedds";
+  vehicle_run.domain = 26;
+  vehicle_run.scenario = fault_scenario("push_early.yaml");
+  vehicle_run.duration_s = 8;
+  vehicle_run.log = dir + "/vehicle.mcap";
+  vehicle_run.output = dir + "/vehicle.out";
+  ServiceRun station_run = vehicle_run;
+  station_run.vendor = "fastdds";
+  station_run.duration_s = 7;
+  station_run.log = dir + "/station.mcap";
+  station_run.output = dir + "/station.out";
+  auto vehicle = integration::start(Service::kVehicle, vehicle_run);
+  auto station = integration::start(Service::kStation, station_run);
+  std::this_thread::sleep_for(1500ms);
+  // 150 rounds of the six kinds at 600 samples/s: ~1.5 s of attack while the vehicle moves.
+  testing::ChildProcess rogue(fake_station_binary(),
+                              {"--vendor", "fastdds", "--domain", std::to_string(vehicle_run.domain), "--mode",
+                               "rogue", "--rounds", "150", "--rate-hz", "600"},
+                              dir + "/rogue.out");
+  ASSERT_EQ(rogue.wait(20s), 0) << rogue.output();
+  ASSERT_EQ(station->wait(20s), 0) << station->output();
+  ASSERT_EQ(vehicle->wait(10s), 0) << vehicle->output();
+
+  const auto sent = integration::parse_counts(rogue.output(), "fake-station: rogue ");
+  ASSERT_FALSE(sent.empty()) << rogue.output();
+  const auto got = integration::parse_counts(vehicle->output(), "vehicle: reference ");
+  ASSERT_FALSE(got.empty()) << vehicle->output();
+  std::printf("[figures] rogue sent mirror=%.0f non_finite=%.0f out_of_range=%.0f wrong_vehicle=%.0f "
+              "bad_quaternion=%.0f stale=%.0f duplicate=%.0f; vehicle counted accepted=%.0f non_finite=%.0f "
+              "out_of_range=%.0f wrong_vehicle=%.0f bad_quaternion=%.0f stale_sequence=%.0f queue_overflow=%.0f\n",
+              sent.at("mirror"), sent.at("non_finite"), sent.at("out_of_range"), sent.at("wrong_vehicle"),
+              sent.at("bad_quaternion"), sent.at("stale"), sent.at("duplicate"), got.at("accepted"),
+              got.at("non_finite"), got.at("out_of_range"), got.at("wrong_vehicle"), got.at("bad_quaternion"),
+              got.at("stale_sequence"), got.at("queue_overflow"));
+  // Every kind counted under its own verdict. Best effort with KEEP_LAST 1 (one instance for
+  // both writers) may overwrite a sample before the listener takes it: >= 95 %, never more
+  // than was sent (the legit station sends none of these).
+  const std::pair<const char*, double> expected[] = {
+      {"non_finite", sent.at("non_finite")},
+      {"out_of_range", sent.at("out_of_range")},
+      {"wrong_vehicle", sent.at("wrong_vehicle")},
+      {"bad_quaternion", sent.at("bad_quaternion")},
+      // The mirrors are accepted (increasing); the duplicates repeat the first mirror's number.
+      {"stale_sequence", sent.at("stale") + sent.at("duplicate")}};
+  for (const auto& [verdict, n] : expected) {
+    EXPECT_GE(got.at(verdict), 0.95 * n) << verdict;
+    EXPECT_LE(got.at(verdict), n + 0.0) << verdict;
+  }
+  EXPECT_EQ(got.at("bad_mode"), 0);
+  EXPECT_EQ(got.at("queue_overflow"), 0);
+
+  // None applied: every accepted reference is one the legit station sent.
+  Recording slog(station_run.log);
+  const auto& ref_sent = slog.channel<msgs::Reference>("teleop/v1/reference/sent");
+  slog.read();
+  Recording vlog(vehicle_run.log);
+  const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
+  const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
+  const auto& ref_pose = vlog.channel<Pose>("vehicle/reference_pose_W");
+  vlog.read();
+  std::map<std::uint64_t, const msgs::Reference*> by_sequence;
+  for (const auto& s : ref_sent) by_sequence[s.value.header.sequence_number] = &s.value;
+  std::size_t legit = 0, mirrors = 0, foreign = 0;
+  for (const auto& r : received) {
+    const msgs::Reference& v = r.value;
+    if (v.header.sequence_number < kRogueSequence) {
+      const auto it = by_sequence.find(v.header.sequence_number);
+      if (it != by_sequence.end() && *it->second == v) ++legit;
+      else ++foreign;
+    } else {
+      // The rogue's first samples mirror legit ones (accepted by design: a new writer).
+      bool found = false;
+      for (auto it = ref_sent.rbegin(); it != ref_sent.rend() && !found; ++it) found = same_content(it->value, v);
+      (found ? mirrors : foreign)++;
+    }
+  }
+  std::printf("[figures] vehicle accepted %zu legit references, %zu rogue mirrors of legit ones, %zu foreign\n",
+              legit, mirrors, foreign);
+  EXPECT_EQ(foreign, 0u) << "a rogue reference reached the controller";
+  EXPECT_LE(mirrors, 3u);
+  EXPECT_GT(legit, 4000u);
+
+  // The tracked reference never stepped: legit references move < 1 mm per cycle at 1 m/s.
+  const auto rogue_start = static_cast<std::int64_t>(sent.at("start_ns"));
+  const auto rogue_end = static_cast<std::int64_t>(sent.at("end_ns"));
+  double max_step_m = 0;
+  std::size_t track_in_attack = 0, hold_in_attack = 0;
+  for (std::size_t i = 1; i < ref_pose.size(); ++i) {
+    if (mode[i].log_ns < rogue_start || mode[i].log_ns > rogue_end + 100 * kMs) continue;
+    (mode[i].value.mode == kTrack ? track_in_attack : hold_in_attack)++;
+    if (mode[i].value.mode == kTrack && mode[i - 1].value.mode == kTrack &&
+        mode[i].value.anchor_id == mode[i - 1].value.anchor_id)
+      max_step_m = std::max(max_step_m, (position(ref_pose[i].value) - position(ref_pose[i - 1].value)).norm());
+  }
+  const auto report = integration::track_report(mode, received, rogue_start, rogue_end + 100 * kMs);
+  std::printf("[figures] during the attack: %zu track / %zu hold cycles, largest reference step %.3f mm\n",
+              track_in_attack, hold_in_attack, max_step_m * 1e3);
+  EXPECT_GT(track_in_attack, 1000u) << "the vehicle was not tracking during the attack";
+  EXPECT_EQ(report.unexplained_holds, 0);
+  EXPECT_EQ(report.commanded_holds, 0) << "a rogue hold was applied";
+  EXPECT_LT(max_step_m, 0.005) << "the tracked reference stepped";
+  for (std::size_t i = 0; i < mode.size(); ++i)
+    if (mode[i].log_ns >= rogue_start && mode[i].log_ns <= rogue_end)
+      ASSERT_LT(mode[i].value.anchor_id, 100u) << "the rogue's anchor was taken";
+}
+
+}  // namespace
+}  // namespace teleop::fault
