@@ -19,8 +19,8 @@ double book(PortState& state, double power_W, double remote_in_J, double dt) {
 // Energy the port may still let out this step [J]: never negative, so a budget already
 // overdrawn (e.g. before the PC was switched on) stops the output rather than asking the
 // damper to pull energy back in.
-double budget(const PortState& state, double remote_in_J) {
-  return std::max(0.0, remote_in_J - state.energy_out_J);
+double budget(const PassivityParams& params, const PortState& state, double remote_in_J) {
+  return std::max(0.0, remote_in_J + params.energy_reserve_J - state.energy_out_J);
 }
 
 }  // namespace
@@ -35,7 +35,7 @@ Wrench force_port_step(const PassivityParams& params, PortState& state, const Wr
   }
   const double out_J = F.dot(xi_cmd_S) * dt;  // > 0: the link gives energy to the handle side
   if (params.mode == Mode::kControl && out_J > 0.0) {
-    const double allowed_J = budget(state, remote_in_J);
+    const double allowed_J = budget(params, state, remote_in_J);
     const double xi_sq = xi_cmd_S.squaredNorm();
     if (out_J > allowed_J && xi_sq > params.min_norm * params.min_norm) {
       s.damping = (out_J - allowed_J) / (xi_sq * dt);
@@ -61,7 +61,7 @@ Twist flow_port_step(const PassivityParams& params, PortState& state, const Twis
   }
   const double out_J = -f_S.dot(xi) * dt;  // > 0: the link does work on the vehicle side
   if (params.mode == Mode::kControl && out_J > 0.0) {
-    const double allowed_J = budget(state, remote_in_J);
+    const double allowed_J = budget(params, state, remote_in_J);
     const double f_sq = f_S.squaredNorm();
     if (out_J > allowed_J && f_sq > params.min_norm * params.min_norm) {
       s.damping = (out_J - allowed_J) / (f_sq * dt);
@@ -81,7 +81,8 @@ Twist flow_port_step_with_drift(const PassivityParams& params, PortState& state,
                                 DriftState& drift, const Twist& xi_received_S, const Wrench& f_S,
                                 double remote_in_J, double dt, PortStep* step) {
   Twist xi = xi_received_S;
-  if (params.mode == Mode::kControl && params.drift_return_rate > 0.0 && dt > 0.0) {
+  if (params.mode == Mode::kControl && params.drift_return_rate > 0.0 && dt > 0.0 &&
+      f_S.norm() < params.drift_return_max_wrench) {
     Twist ret = -params.drift_return_rate * drift.drift_S;
     for (int i = 0; i < 6; ++i) {
       ret[i] = std::clamp(ret[i], -params.drift_return_speed_max, params.drift_return_speed_max);
@@ -90,7 +91,7 @@ Twist flow_port_step_with_drift(const PassivityParams& params, PortState& state,
     // alone goes to the PC (a return cut by the damper would only add drift elsewhere).
     const Twist candidate = xi + ret;
     const double out_J = -f_S.dot(candidate) * dt;
-    if (out_J <= 0.0 || out_J <= budget(state, remote_in_J)) xi = candidate;
+    if (out_J <= 0.0 || out_J <= budget(params, state, remote_in_J)) xi = candidate;
   }
   const Twist applied = flow_port_step(params, state, xi, f_S, remote_in_J, dt, step);
   if (params.mode == Mode::kControl) {

@@ -21,6 +21,15 @@
 //   flow port   (admittance type):  xi' = xi + beta f,   beta >= 0 [m/(N s)]
 // The corrections are bounded by construction: |alpha xi| <= |F|, |beta f| <= |xi|.
 //
+// Energy reserve: strict TDPA (energy_reserve_J = 0) starves the vehicle at every contact
+// onset: the station feels the force, and so puts energy in, only a round trip after the
+// vehicle started pushing, and its report needs another one-way delay; the PC then blocks the
+// push for that long, the handle keeps commanding, and the force overshoots as if the delay
+// were doubled. A finite reserve E_0 on each port (budget = remote in + E_0 - local out) lets
+// the first contact transient through; the link can then generate at most E_0 per port in
+// total (passive with initial storage E_0), which is what stops a delay-driven oscillation,
+// since it keeps generating energy.
+//
 // Why the commanded rate and not the handle's velocity at the station: under SE(3) rate
 // control the vehicle moves with xi = v_max p_H, a function of the handle's POSITION. With the
 // physical handle velocity as the flow, the rate mapping itself produces energy at zero delay
@@ -30,8 +39,8 @@
 //
 // Drift: the flow port's correction moves the vehicle's reference away from the station's
 // (position drift). The vehicle accumulates it (drift_S, the integral of xi' - xi in Sref
-// coordinates) and returns it at drift_return_rate whenever that fits in the energy budget;
-// its magnitude is telemetry.
+// coordinates) and returns it at drift_return_rate out of contact whenever that fits in the
+// energy budget; its magnitude is telemetry.
 //
 // Twists and wrenches are [linear; angular]; the dot products mix units the usual way
 // ([N][m/s] + [N m][rad/s] = [W]). Pure functions on a params/state pair; no allocation.
@@ -57,10 +66,19 @@ struct PassivityParams {
   // Below this norm of the quantity the damper would act along (f at the flow port, xi at
   // the force port) the PC leaves the step alone: its power is below noise [N or m/s].
   double min_norm = 1e-9;
+  // Initial energy credit per port [J]; see above. Tuned on tests/stability (push-and-slide,
+  // 10 N against a stiff wall through the default 40 N/m impedance, which stores
+  // 1/2 f^2 / K_v = 1.25 J): 0.3-0.6 J gave the longest stable delays; 0 starves the first
+  // contact (overshoot), >= 1 J leaves delay-driven ringing undamped too long.
+  double energy_reserve_J = 0.6;
   // Vehicle only: rate at which drift is returned [1/s] (0 = never) and the fastest return
-  // twist per axis [m/s; rad/s]; spent only when the energy budget allows.
+  // twist per axis [m/s; rad/s]; spent only when the energy budget allows, and only while
+  // the contact wrench is below drift_return_max_wrench (norm, [N; N m] mixed): in contact
+  // the drift is harmless under rate control (the operator integrates until the felt force
+  // is right, wherever the reference is), and returning it would push into the contact.
   double drift_return_rate = 0.5;
   double drift_return_speed_max = 0.05;
+  double drift_return_max_wrench = 1.0;
 };
 
 // One port's energy book-keeping; what persists between steps. Zero-initialised = no energy.

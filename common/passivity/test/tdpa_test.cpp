@@ -36,9 +36,11 @@ Vec6 vec(double a, double b = 0, double c = 0, double d = 0, double e = 0, doubl
   return v;
 }
 
+// Strict TDPA (no reserve) unless a test says otherwise.
 PassivityParams with_mode(Mode m) {
   PassivityParams p;
   p.mode = m;
+  p.energy_reserve_J = 0.0;
   return p;
 }
 
@@ -186,6 +188,20 @@ TEST(Tdpa, UndelayedLinkIsLosslessAndDelayedOneIsObservedAndControlled) {
   EXPECT_GE(wv_c, -1e-9);
 }
 
+TEST(Tdpa, ReserveLetsThatMuchThroughAndNoMore) {
+  PassivityParams p = with_mode(Mode::kControl);
+  p.energy_reserve_J = 0.5;
+  PortState st;
+  PortStep s;
+  double first_cut_J = -1.0;
+  for (int k = 0; k < 100000; ++k) {
+    flow_port_step(p, st, vec(0.2), vec(-10), 0.0, kDt, &s);  // 2 W out, nothing reported
+    if (s.damping > 0.0 && first_cut_J < 0.0) first_cut_J = st.energy_out_J;
+  }
+  EXPECT_NEAR(first_cut_J, 0.5, 2.0 * kDt + 1e-12);  // unmodified until the reserve is spent
+  EXPECT_NEAR(st.energy_out_J, 0.5, 1e-9);           // and never beyond it
+}
+
 TEST(Tdpa, DriftIsIntegratedAndReturnedInFreeSpace) {
   PassivityParams p = with_mode(Mode::kControl);
   PortState st;
@@ -195,6 +211,9 @@ TEST(Tdpa, DriftIsIntegratedAndReturnedInFreeSpace) {
   for (int k = 0; k < 1000; ++k) flow_port_step_with_drift(p, st, d, vec(0.1), vec(-5), 0.0, kDt, &s);
   EXPECT_NEAR(d.drift_S[0], -0.1, 2e-3);
   EXPECT_NEAR(d.max_drift_m, 0.1, 2e-3);
+  // Still in contact, operator at rest: the drift is left alone (returning it would push).
+  for (int k = 0; k < 1000; ++k) flow_port_step_with_drift(p, st, d, vec(0.0), vec(-5), 0.0, kDt, &s);
+  EXPECT_NEAR(d.drift_S[0], -0.1, 2e-3);
   // Out of contact: the drift is returned at the configured rate, bounded speed.
   for (int k = 0; k < 20000; ++k) flow_port_step_with_drift(p, st, d, vec(0.0), vec(0.0), 0.0, kDt, &s);
   EXPECT_LT(std::abs(d.drift_S[0]), 1e-4);
