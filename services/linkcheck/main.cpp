@@ -57,6 +57,11 @@ struct Options {
   // vendor's listener thread signals, as the services' DDS threads do), or by spinning on
   // take() (no thread hop, one core busy) to measure what that hop costs.
   std::string wait = "condvar";  // condvar | spin
+  // Paced, when the pinger wakes up late (descheduled): skip the missed 1 ms slots (a fixed-
+  // rate loop), or catch up like fastdds_raw_pingpong: wait for the pong in flight, then send
+  // the missed pings one after the other -- those go out right after a pong, on a hot path,
+  // and come back faster than a ping after a sleep.
+  std::string late = "skip";  // skip | catchup
 };
 
 const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
@@ -74,6 +79,9 @@ const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
   --label TEXT                         prefix of the result line
   --wait condvar|spin                  ping: wait on Subscriber::wait (default), or spin
                                        on take() to measure the listener->waiter hop
+  --late skip|catchup                  paced ping woken late: skip missed slots (default),
+                                       or send them after the pong in flight (as the raw
+                                       Fast DDS ping-pong does)
 exit codes: 0 ok, 1 no pong received / runtime failure, 2 bad arguments
 )";
 
@@ -104,6 +112,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (k == "--peers") split_list(value(), o.dds.peers);
     else if (k == "--interfaces") split_list(value(), o.dds.interfaces);
     else if (k == "--wait") o.wait = value();
+    else if (k == "--late") o.late = value();
     else if (k == "--mode") o.mode = value();
     else if (k == "--rate") o.rate_hz = std::stod(value());
     else if (k == "--duration") o.duration_s = std::stod(value());
@@ -119,6 +128,8 @@ bool parse(int argc, char** argv, Options& o) {
     throw std::invalid_argument("--mode must be paced or flood");
   if (o.wait != "condvar" && o.wait != "spin")
     throw std::invalid_argument("--wait must be condvar or spin");
+  if (o.late != "skip" && o.late != "catchup")
+    throw std::invalid_argument("--late must be skip or catchup");
   if (!(o.rate_hz > 0)) throw std::invalid_argument("--rate must be > 0");
   return true;
 }
@@ -209,6 +220,7 @@ int run_ping(const Options& o) {
   };
 
   const bool spin = o.wait == "spin";
+  const bool catchup = o.late == "catchup";
   if (o.mode == "paced") {
     std::int64_t next = now_ns();
     while (!g_stop && next < t_end) {
@@ -220,6 +232,12 @@ int run_ping(const Options& o) {
         const std::int64_t left = next - now_ns();
         if (left <= 0) break;
         if (spin) continue;
+        // Nothing outstanding: sleep to the next slot in one go (a timed wait that times out
+        // would be one more wake-up per period, as the raw ping-pong does not have).
+        if (received >= sent) {
+          sleep_until_ns(next);
+          continue;
+        }
         if (left > 200'000) {
           sub->wait(std::chrono::nanoseconds(left - 100'000));
         } else {
@@ -229,6 +247,15 @@ int run_ping(const Options& o) {
       // Woken late (descheduled on a loaded machine): skip the missed slots rather than
       // send them in a burst, which would measure queueing behind our own pings and lose
       // them to KEEP_LAST 1 at the pong side, not the link.
+      if (catchup) {
+        const std::int64_t give_up = now_ns() + 100'000'000;
+        while (received < sent && now_ns() < give_up && !g_stop) {
+          if (!spin) sub->wait(10ms);
+          drain();
+        }
+        if (now_ns() > next + 50'000'000) next = now_ns();  // as the raw ping-pong
+        continue;
+      }
       const std::int64_t late = now_ns() - next;
       if (late >= period) {
         skipped += static_cast<std::uint64_t>(late / period);

@@ -307,11 +307,13 @@ def main():
                 all_v = [v for (a, b, m), vs in samples.items() if m == mode for v in vs]
                 lo = max(1.0, min(all_v))
                 hi = max(all_v)
-                edges = [lo * (hi / lo) ** (i / 120) for i in range(121)] if hi > lo else [lo, lo * 2]
+                edges = [lo * (hi / lo) ** (i / 80) for i in range(81)] if hi > lo else [lo, lo * 2]
                 for (a, b, m), vs in sorted(samples.items()):
                     if m != mode:
                         continue
-                    ax.hist(vs, bins=edges, histtype="step", density=True, label=f"ours {a}->{b}")
+                    # Fraction per log-spaced bin on a log axis: the tail stays visible.
+                    ax.hist(vs, bins=edges, histtype="step", weights=[1.0 / len(vs)] * len(vs),
+                            label=f"ours {a}->{b} (n={len(vs)})")
                 for (v, m), r in sorted(raw.items()):
                     if m == mode:
                         src = "ddsperf" if v.startswith("cyclonedds") else "raw"
@@ -320,7 +322,8 @@ def main():
                                    label=f"{src} {v} p50 {r['p50']:.0f} us")
                 ax.set_xscale("log")
                 ax.set_xlabel("round-trip time [us]")
-                ax.set_ylabel("density")
+                ax.set_yscale("log")
+                ax.set_ylabel("fraction of samples per bin")
                 ax.set_title(f"RTT distribution, {MODE_TITLE[mode]} (loopback)")
                 ax.legend(fontsize=7)
                 ax.grid(True, which="both", alpha=0.3)

@@ -7,13 +7,16 @@
 #   tests/latency/run_latency_suite.sh [--build-dir build] [--out DIR] [--duration 10]
 #        [--rounds 5] [--warmup 1] [--pairs "fastdds:fastdds cyclonedds:cyclonedds ..."]
 #        [--modes "paced flood"] [--no-raw] [--no-inband] [--inband-duration 8]
-#        [--domain-base 205] [--quick]
+#        [--late skip|catchup] [--domain-base 205] [--quick]
 #
 # A pair is ping_vendor:pong_vendor ("fastdds:cyclonedds" = the pinging side, like the
 # station, on Fast DDS and the answering side on Cyclone). Modes: paced = one ping per 1 ms
 # (our control rate), flood = back-to-back (next ping as soon as the pong is in).
 # Each combination is measured for --duration seconds in total, split into --rounds rounds
-# (each after its own warm-up) that alternate ours and the raw floor.
+# (each after its own warm-up) that alternate ours and the raw floor. --late: what our paced
+# pinger does when it wakes up late (teleop-linkcheck --late): skip the missed slots
+# (default, a fixed-rate loop) or catch up after the pong in flight as fastdds_raw_pingpong
+# does (see README.md, "paced p50").
 # Results go to DIR (default build-dir/latency-<date>): results.csv, results.md, rtt_hist.png
 # (if matplotlib is importable), the RTT samples of every run of ours, and every log.
 # --quick: one pair (fastdds:fastdds), paced, 1 s after 0.5 s warm-up, one round, raw
@@ -29,6 +32,7 @@ out_dir=""
 duration=10
 warmup=1
 rounds=5
+late=skip
 pairs="fastdds:fastdds cyclonedds:cyclonedds fastdds:cyclonedds cyclonedds:fastdds"
 modes="paced flood"
 do_raw=1
@@ -45,6 +49,7 @@ while [[ $# -gt 0 ]]; do
     --duration) duration=$2; shift 2 ;;
     --warmup) warmup=$2; shift 2 ;;
     --rounds) rounds=$2; shift 2 ;;
+    --late) late=$2; shift 2 ;;
     --pairs) pairs=$2; shift 2 ;;
     --modes) modes=$2; shift 2 ;;
     --no-raw) do_raw=0; shift ;;
@@ -53,13 +58,14 @@ while [[ $# -gt 0 ]]; do
     --domain-base) domain_base=$2; shift 2 ;;
     --quick) pairs="fastdds:fastdds"; modes="paced"; duration=1; warmup=0.5; rounds=1; raw_vendors="fastdds"
              do_inband=0; shift ;;
-    -h|--help) sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
 [[ "$duration" =~ ^[0-9]+(\.[0-9]+)?$ ]] || die "--duration '$duration' must be a positive number of seconds"
 [[ "$warmup" =~ ^[0-9]+(\.[0-9]+)?$ ]] || die "--warmup '$warmup' must be a number of seconds"
 [[ "$rounds" =~ ^[1-9][0-9]*$ ]] || die "--rounds '$rounds' must be a positive integer"
+[[ $late == skip || $late == catchup ]] || die "--late '$late' must be skip or catchup"
 [[ "$domain_base" =~ ^[0-9]+$ ]] && (( domain_base + 24 <= 232 )) ||
   die "--domain-base '$domain_base' must be an integer <= 208 (the suite uses 24 domain ids)"
 for mode in $modes; do
@@ -89,7 +95,7 @@ printf 'kind\tping\tpong\tmode\tround\tlog\tsamples\n' >"$manifest"
   echo "host: $(uname -n) $(uname -r), $(nproc) cores"
   echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "git: $(git -C "$source_dir" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-  echo "duration: ${duration} s in ${rounds} rounds, each after ${warmup} s warm-up"
+  echo "duration: ${duration} s in ${rounds} rounds, each after ${warmup} s warm-up; paced late policy of ours: $late"
 } >"$out_dir/environment.txt"
 
 # Every background process we start, so a failure or Ctrl-C never leaves one behind.
@@ -130,7 +136,7 @@ run_ours() {  # ping_vendor pong_vendor mode round
     >"$out_dir/$tag.pong.log" 2>&1 &
   pong_pid=$!; children+=("$pong_pid")
   if ! "$linkcheck" --role ping --vendor "$ping_v" --domain "$domain" --loopback \
-       --mode "$mode" --rate 1000 --duration "$round_s" --warmup "$warmup" \
+       --mode "$mode" --rate 1000 --duration "$round_s" --warmup "$warmup" --late "$late" \
        --csv "$out_dir/$tag.csv" --label "$ping_v->$pong_v" >"$out_dir/$tag.log" 2>&1; then
     echo "   FAILED, see $out_dir/$tag.log" >&2; failures=$((failures + 1))
   fi
