@@ -76,8 +76,8 @@ void LockstepRunner::step() {
 
   // 1. Link deliveries (receipt time = now on the receiver's clock; both clocks are virtual).
   while (to_vehicle_.pop_due(t_ns, popped_reference_)) {
-    if (has_reference_ && popped_reference_.msg.header.sequence_number <=
-                              last_reference_.msg.header.sequence_number) {
+    if (has_reference_ && popped_reference_.header.sequence_number <=
+                              last_reference_.header.sequence_number) {
       ++reference_receipt_.rejected_stale;
       vehicle_.note_reference_rejected();
       continue;
@@ -89,8 +89,8 @@ void LockstepRunner::step() {
     vehicle_.note_reference_valid();
   }
   while (feedback_to_station_.pop_due(t_ns, popped_feedback_)) {
-    if (has_feedback_ && popped_feedback_.msg.header.sequence_number <=
-                             last_feedback_.msg.header.sequence_number) {
+    if (has_feedback_ && popped_feedback_.header.sequence_number <=
+                             last_feedback_.header.sequence_number) {
       ++feedback_receipt_.rejected_stale;
       continue;
     }
@@ -116,8 +116,7 @@ void LockstepRunner::step() {
   sin.X_MH = handle.X_MH;
   sin.V_H = handle.V_H;
   sin.tau_H = handle.tau_H;
-  sin.feedback = has_feedback_ ? &last_feedback_.msg : nullptr;
-  sin.passivity_remote_energy_J = has_feedback_ ? last_feedback_.passivity_energy_J : 0.0;
+  sin.feedback = has_feedback_ ? &last_feedback_ : nullptr;
   sin.feedback_received_t = feedback_received_t_;
   sin.vehicle_state = has_state_ ? &last_state_ : nullptr;
   if (!arm_sent_ && t >= config_.arm_at_s) {
@@ -125,7 +124,7 @@ void LockstepRunner::step() {
     arm_sent_ = true;
   }
   const station::StationOutput& sout = station_.step(sin);
-  to_vehicle_.offer(ReferenceSample{sout.reference, sout.passivity_energy_J}, t_ns);
+  to_vehicle_.offer(sout.reference, t_ns);
 
   // 3. Operator and haptic device.
   arm_.set_grasped(operator_.grasping(t));
@@ -144,8 +143,7 @@ void LockstepRunner::step() {
       scenario_.wall ? sim::contact(*scenario_.wall, scenario_.tool, x) : sim::ContactResult{};
   vehicle::VehicleInput vin;
   vin.t = t;
-  vin.reference = has_reference_ ? &last_reference_.msg : nullptr;
-  vin.passivity_remote_energy_J = has_reference_ ? last_reference_.passivity_energy_J : 0.0;
+  vin.reference = has_reference_ ? &last_reference_ : nullptr;
   vin.reference_received_t = reference_received_t_;
   vin.state.X_WS = x.X_WS;
   vin.state.v_W = x.v_W;
@@ -153,7 +151,7 @@ void LockstepRunner::step() {
   vin.wrench_ext_S = ft_.measure_at_com_S(c);
   vin.in_contact = c.in_contact;
   const vehicle::VehicleOutput& vout = vehicle_.step(vin);
-  feedback_to_station_.offer(FeedbackSample{vout.feedback, vout.passivity_energy_J}, t_ns);
+  feedback_to_station_.offer(vout.feedback, t_ns);
   if (k_ % config_.vehicle_state_every == 0) state_to_station_.offer(vout.vehicle_state, t_ns);
 
   copy_to(sout.reference.v_ref_S, row.v_ref_S);

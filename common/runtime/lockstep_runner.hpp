@@ -13,7 +13,8 @@
 // counted; the newest accepted sample is kept (a KEEP_LAST 1 reader).
 //
 // Passivity (common/passivity, off by default): each core computes the energy flowing into
-// the link at its port and the other side receives it with that stream's impairment.
+// the link at its port and sends it in its message (passivity_energy_J); the other side
+// receives it with that stream's impairment.
 //
 // Order inside one step k (t = k dt):
 //   1. deliver link samples due by t (reference to the vehicle; feedback/state to the station)
@@ -51,17 +52,6 @@ struct LockstepLink {
     feedback.seed = 0xFEED;
     vehicle_state.seed = 0x57A7E;
   }
-};
-
-// What crosses the link. The passivity energy rides beside the message until the IDL carries
-// it (msgs::*::passivity_energy_J); the runner then copies it into the message itself.
-struct ReferenceSample {
-  msgs::Reference msg;
-  double passivity_energy_J = 0.0;  // cumulative energy into the link at the station port [J]
-};
-struct FeedbackSample {
-  msgs::Feedback msg;
-  double passivity_energy_J = 0.0;  // cumulative energy into the link at the vehicle port [J]
 };
 
 struct LockstepConfig {
@@ -196,25 +186,25 @@ class LockstepRunner {
   sim::HapticArm arm_;
   sim::Omav omav_;
   sim::FtSensor ft_;
-  link::ImpairmentModel<ReferenceSample> to_vehicle_;
-  link::ImpairmentModel<FeedbackSample> feedback_to_station_;
+  link::ImpairmentModel<msgs::Reference> to_vehicle_;
+  link::ImpairmentModel<msgs::Feedback> feedback_to_station_;
   link::ImpairmentModel<msgs::VehicleState> state_to_station_;
   link::TimeNs dt_ns_ = 0;
   std::int64_t total_steps_ = 0;
   std::int64_t k_ = 0;
   // Latest delivered samples and their receipt times.
-  ReferenceSample last_reference_;
+  msgs::Reference last_reference_;
   bool has_reference_ = false;
   double reference_received_t_ = 0.0;
-  FeedbackSample last_feedback_;
+  msgs::Feedback last_feedback_;
   bool has_feedback_ = false;
   double feedback_received_t_ = 0.0;
   msgs::VehicleState last_state_;
   bool has_state_ = false;
   LockstepReceipt reference_receipt_, feedback_receipt_, state_receipt_;
   // Pop scratch (no allocation per step).
-  ReferenceSample popped_reference_;
-  FeedbackSample popped_feedback_;
+  msgs::Reference popped_reference_;
+  msgs::Feedback popped_feedback_;
   msgs::VehicleState popped_state_;
   bool arm_sent_ = false;
   std::vector<LockstepSample> trace_;

@@ -156,13 +156,15 @@ const StationOutput& StationCore::step(const StationInput& in) {
     out.fb = control::feedback_wrench(params_.feedback, in.X_MH, wrench_ext, out.feedback_gain);
     // --- passivity hook (optional, default off) -------------------------------------------
     // The PC damps the interaction part against the commanded rate when the energy the
-    // vehicle reported does not cover what the link would give the operator.
+    // vehicle reported (Feedback::passivity_energy_J) does not cover what the link would give
+    // the operator. Our own goes out in Reference::passivity_energy_J.
     if (params_.passivity.mode != passivity::Mode::kOff) {
+      const double remote_in_J = in.feedback != nullptr ? in.feedback->passivity_energy_J : 0.0;
       Twist xi_cmd_S;
       xi_cmd_S << state_.ref.v_ref_S, state_.ref.w_ref_S;
       const Wrench F_M = passivity::force_port_step(params_.passivity, out.passivity_port,
                                                     out.fb.interaction_M, xi_cmd_S,
-                                                    in.passivity_remote_energy_J, dt,
+                                                    remote_in_J, dt,
                                                     &out.passivity);
       if (out.passivity.damping > 0.0) {
         out.fb.interaction_M = F_M;
@@ -172,6 +174,7 @@ const StationOutput& StationCore::step(const StationInput& in) {
       }
     }
     out.passivity_energy_J = out.passivity_port.energy_in_J;
+    out.reference.passivity_energy_J = out.passivity_energy_J;
     // --- end passivity hook ---------------------------------------------------------------
   } else {
     out.fb = control::FeedbackWrenches{};

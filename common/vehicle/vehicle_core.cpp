@@ -71,13 +71,15 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
     // --- passivity hook (optional, default off) -----------------------------------------
     // The PC may slow the reference along the contact wrench; what it holds back is drift,
     // applied to the pose as X_ref exp(drift) and returned when the energy budget allows.
+    // The station's energy comes in Reference::passivity_energy_J, ours goes out in
+    // Feedback::passivity_energy_J.
     if (params_.passivity.mode != passivity::Mode::kOff) {
       const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
       math::Twist xi;
       xi << v_ref_S, w_ref_S;
       xi = passivity::flow_port_step_with_drift(params_.passivity, out.passivity_port,
                                                 out.passivity_drift, xi, wrench_ext,
-                                                in.passivity_remote_energy_J, dt, &out.passivity);
+                                                ref->passivity_energy_J, dt, &out.passivity);
       X_ref = math::integrate_body(X_ref, out.passivity_drift.drift_S, 1.0);
       v_ref_S = xi.head<3>();
       w_ref_S = xi.tail<3>();
@@ -113,6 +115,7 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
   fb.header.stamp_ns = stamp;
   for (int i = 0; i < 6; ++i) fb.wrench_ext_S[i] = wrench_ext[i];
   fb.in_contact = in.in_contact;
+  fb.passivity_energy_J = out.passivity_energy_J;
   if (ref != nullptr) {
     fb.echo_sequence = ref->header.sequence_number;
     fb.echo_stamp_ns = ref->header.stamp_ns;

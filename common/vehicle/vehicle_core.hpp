@@ -57,8 +57,6 @@ struct VehicleInput {
   MeasuredState state;
   Wrench wrench_ext_S = Wrench::Zero();  // measured external wrench at the CoM in S [N; N m]
   bool in_contact = false;
-  // Passivity: cumulative energy into the link at the station's port, as last reported [J].
-  double passivity_remote_energy_J = 0.0;
 };
 
 struct VehicleOutput {
@@ -72,7 +70,7 @@ struct VehicleOutput {
   Vec3 v_ref_W = Vec3::Zero();           // reference velocity used, in W [m/s]
   Vec3 w_ref_S = Vec3::Zero();           // reference rate used, in Sref [rad/s]
   // Passivity (all zero while params.passivity.mode is kOff).
-  double passivity_energy_J = 0.0;  // cumulative energy into the link at this port, to send [J]
+  double passivity_energy_J = 0.0;  // cumulative energy into the link here (= in Feedback) [J]
   passivity::PortStep passivity;    // this step's power, observed energy W, damping
   passivity::PortState passivity_port;  // cumulative in/out/dissipated energy
   passivity::DriftState passivity_drift;  // reference drift caused by the PC [m; rad]
