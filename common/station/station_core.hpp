@@ -67,8 +67,6 @@ struct StationInput {
   double feedback_received_t = 0.0;          // station clock when it was received [s]
   const msgs::VehicleState* vehicle_state = nullptr;  // latest valid VehicleState, or none
   OperatorCommand command = OperatorCommand::kNone;
-  // Passivity: cumulative energy into the link at the vehicle's port, as last reported [J].
-  double passivity_remote_energy_J = 0.0;
   // Axis lock request from the operator (decoupling aid (c)); applied when set_axis_lock.
   bool set_axis_lock = false;
   AxisLock axis_lock = AxisLock::kFree;
@@ -88,7 +86,7 @@ struct StationOutput {
   double feedback_age = -1.0;      // [s], -1 when no feedback yet
   double round_trip = -1.0;        // reference stamp -> feedback receipt minus vehicle hold [s]
   // Passivity (all zero while params.passivity.mode is kOff).
-  double passivity_energy_J = 0.0;      // cumulative energy into the link here, to send [J]
+  double passivity_energy_J = 0.0;      // cumulative energy into the link here (= in Reference) [J]
   passivity::PortStep passivity;        // this step's power, observed energy W, damping
   passivity::PortState passivity_port;  // cumulative in/out/dissipated energy
   msgs::Mode mode = msgs::Mode::kHold;
