@@ -1,16 +1,22 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Figure of the stability suite: contact force vs time for chosen round-trip delays, without
 and with the passivity stabilizer, plus the swept stability map.
 
     build/tests/stability/stability_sweep --csv sweep.csv --traces traces.csv
-    python3 tests/stability/plot_stability.py traces.csv sweep.csv -o stability.png
+    /usr/bin/python3 tests/stability/plot_stability.py traces.csv sweep.csv -o stability.png
+
+(the system Python has matplotlib; a pyenv python3 on PATH may not.)
 """
 import argparse
 import csv
 import sys
 from collections import defaultdict
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit("plot_stability.py: matplotlib is missing for " + sys.executable +
+             "; run it with /usr/bin/python3")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
