@@ -40,4 +40,6 @@ add_subdirectory(common)
 add_subdirectory(services)
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(tests)
+elseif(TELEOP_BUILD_FUZZERS)
+  include(tests/fuzz/fuzzers.cmake)  # the clang fuzz build runs without the test suites
 endif()

@@ -61,7 +61,8 @@ std::string RejectCounters::summary() const {
 
 Verdict check(const msgs::Reference& r, std::uint32_t vehicle_id, const ReferenceLimits& l) {
   if (r.header.vehicle_id != vehicle_id) return Verdict::kWrongVehicle;
-  if (!finite(r.p_ref_W) || !finite(r.q_W_Sref) || !finite(r.v_ref_S) || !finite(r.w_ref_S))
+  if (!finite(r.p_ref_W) || !finite(r.q_W_Sref) || !finite(r.v_ref_S) || !finite(r.w_ref_S) ||
+      !std::isfinite(r.passivity_energy_J))
     return Verdict::kNonFinite;
   if (!valid_mode(r.mode)) return Verdict::kBadMode;
   if (!unit(r.q_W_Sref, l.quaternion_norm_tolerance)) return Verdict::kBadQuaternion;
@@ -74,7 +75,7 @@ Verdict check(const msgs::Reference& r, std::uint32_t vehicle_id, const Referenc
 
 Verdict check(const msgs::Feedback& f, std::uint32_t vehicle_id, const FeedbackLimits& l) {
   if (f.header.vehicle_id != vehicle_id) return Verdict::kWrongVehicle;
-  if (!finite(f.wrench_ext_S)) return Verdict::kNonFinite;
+  if (!finite(f.wrench_ext_S) || !std::isfinite(f.passivity_energy_J)) return Verdict::kNonFinite;
   if (!within(f.wrench_ext_S, 0, 3, l.force_abs_max_N) ||
       !within(f.wrench_ext_S, 3, 6, l.torque_abs_max_Nm))
     return Verdict::kOutOfRange;

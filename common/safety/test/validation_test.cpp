@@ -30,6 +30,9 @@ TEST(Validation, RejectsEachKindOfBadReference) {
   r.w_ref_S[2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(check(r, 3, lim), Verdict::kNonFinite);
   r = good_reference(1);
+  r.passivity_energy_J = std::numeric_limits<double>::quiet_NaN();  // found by fuzzing
+  EXPECT_EQ(check(r, 3, lim), Verdict::kNonFinite);
+  r = good_reference(1);
   r.v_ref_S[0] = 1e6;
   EXPECT_EQ(check(r, 3, lim), Verdict::kOutOfRange);
   r = good_reference(1);
@@ -53,6 +56,9 @@ TEST(Validation, FeedbackLimitsApplyToForceAndTorqueSeparately) {
   EXPECT_EQ(check(f, 1, lim), Verdict::kAccepted);
   f.wrench_ext_S[3] = 6;  // 6 N m is over the torque limit though under the force limit
   EXPECT_EQ(check(f, 1, lim), Verdict::kOutOfRange);
+  f.wrench_ext_S[3] = 0;
+  f.passivity_energy_J = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(check(f, 1, lim), Verdict::kNonFinite);
 }
 
 TEST(Validation, SequenceMustIncreasePerWriter) {
