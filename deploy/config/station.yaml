@@ -18,7 +18,7 @@ dds:
   vendor: fastdds               # fastdds | cyclonedds (the vehicle may use the other one)
   domain_id: 0
   participant_name: station
-  loopback_only: true           # both services on this machine; see station-two-machines.yaml
+  loopback_only: true           # both services on this machine; see station_two_machines.yaml
   qos:
     reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}
     feedback: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}

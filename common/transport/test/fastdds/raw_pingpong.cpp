@@ -252,8 +252,13 @@ int main(int argc, char** argv) {
           rtt_us.push_back(static_cast<double>(t1 - t0) / 1000.0);
         else
           ++lost;
-        if (mode == "paced" && std::chrono::steady_clock::now() > next + std::chrono::milliseconds(50))
-          next = std::chrono::steady_clock::now();  // do not burst to catch up after a stall
+        // Paced like a fixed-rate control loop (and like teleop-linkcheck): a slot that has
+        // already passed is skipped, never sent late back to back, which would turn a paced
+        // run into a partly back-to-back one and flatter the floor.
+        if (mode == "paced") {
+          const auto now = std::chrono::steady_clock::now();
+          while (next + std::chrono::milliseconds(1) < now) next += std::chrono::milliseconds(1);
+        }
       }
       const std::size_t n = rtt_us.size();
       std::vector<double> v = rtt_us;
