@@ -32,8 +32,7 @@ command -v fastdds >/dev/null 2>&1 && fastdds shm clean >/dev/null 2>&1 || true
 rm -rf "$out"
 mkdir -p "$out"
 cd "$here"
-vehicle_pid=""
-cleanup() { [ -n "$vehicle_pid" ] && kill -TERM "$vehicle_pid" 2>/dev/null || true; }
+cleanup() { kill -TERM "${station_pids[@]:-}" "${vehicle_pids[@]:-}" 2>/dev/null || true; }
 trap cleanup EXIT
 
 export_channels() {  # log dir channel...
@@ -44,30 +43,41 @@ export_channels() {  # log dir channel...
   done
 }
 
-run_pair() {  # name scenario
-  local name="$1" scenario="$2" dir="$out/$1"
+start_pair() {  # name scenario vehicle_id: starts vehicle then station in the background
+  local name="$1" scenario="$2" id="$3" dir="$out/$1"
   mkdir -p "$dir"
-  echo "demo: $name -- vehicle ($vehicle_vendor) and station ($station_vendor), domain $domain"
+  echo "demo: $name -- vehicle $id ($vehicle_vendor) and station ($station_vendor), domain $domain"
   "$build/services/vehicle/teleop-vehicle" --config deploy/config/vehicle.yaml --vendor "$vehicle_vendor" \
-      --domain "$domain" --scenario "$scenario" --log "$dir/vehicle.mcap" >"$dir/vehicle.txt" 2>&1 &
-  vehicle_pid=$!
+      --domain "$domain" --vehicle-id "$id" --scenario "$scenario" --log "$dir/vehicle.mcap" \
+      >"$dir/vehicle.txt" 2>&1 &
+  vehicle_pids+=($!)
   "$build/services/station/teleop-station" --config deploy/config/station.yaml --vendor "$station_vendor" \
-      --domain "$domain" --scenario "$scenario" --log "$dir/station.mcap" >"$dir/station.txt" 2>&1 \
-      || { echo "demo: station failed:"; cat "$dir/station.txt"; exit 1; }
-  kill -TERM "$vehicle_pid"
-  wait "$vehicle_pid" || { echo "demo: vehicle failed:"; cat "$dir/vehicle.txt"; exit 1; }
-  vehicle_pid=""
-  export_channels "$dir/station.mcap" "$dir/station" teleop/v1/reference/sent station/feedback_total_M station/mode
-  export_channels "$dir/vehicle.mcap" "$dir/vehicle" teleop/v1/feedback/sent vehicle/pose_W
+      --domain "$domain" --vehicle-id "$id" --scenario "$scenario" --log "$dir/station.mcap" \
+      >"$dir/station.txt" 2>&1 &
+  station_pids+=($!)
 }
 
-start=$(date +%s)
-run_pair omnidirectional deploy/scenarios/omnidirectional.yaml
-run_pair push_and_slide deploy/scenarios/push_and_slide.yaml
+finish_pair() {  # index name vehicle_id: waits for the station (it ends with its scenario), stops the vehicle
+  local i="$1" name="$2" id="$3" dir="$out/$2"
+  wait "${station_pids[$i]}" || { echo "demo: station of $name failed:"; cat "$dir/station.txt"; exit 1; }
+  kill -TERM "${vehicle_pids[$i]}"
+  wait "${vehicle_pids[$i]}" || { echo "demo: vehicle of $name failed:"; cat "$dir/vehicle.txt"; exit 1; }
+  export_channels "$dir/station.mcap" "$dir/station" "teleop/v$id/reference/sent" station/feedback_total_M station/mode
+  export_channels "$dir/vehicle.mcap" "$dir/vehicle" "teleop/v$id/feedback/sent" vehicle/pose_W
+}
 
-python3 deploy/plot/figures.py omni --station-dir "$out/omnidirectional/station" \
+# Both pairs at once on one domain (topics are namespaced by vehicle id, so they never cross).
+start=$(date +%s)
+vehicle_pids=()
+station_pids=()
+start_pair omnidirectional deploy/scenarios/omnidirectional.yaml 1
+start_pair push_and_slide deploy/scenarios/push_and_slide.yaml 2
+finish_pair 1 push_and_slide 2
+finish_pair 0 omnidirectional 1
+
+python3 deploy/plot/figures.py omni --vehicle-id 1 --station-dir "$out/omnidirectional/station" \
     --scenario deploy/scenarios/omnidirectional.yaml --out "$out/fig4_omnidirectional.png"
-python3 deploy/plot/figures.py slide --station-dir "$out/push_and_slide/station" \
+python3 deploy/plot/figures.py slide --vehicle-id 2 --station-dir "$out/push_and_slide/station" \
     --vehicle-dir "$out/push_and_slide/vehicle" --scenario deploy/scenarios/push_and_slide.yaml \
     --out "$out/fig6_push_and_slide.png"
 

@@ -56,7 +56,7 @@ COLORS = ["tab:red", "tab:green", "tab:blue"]
 def omni(args):
     duration, rest, trials, _ = scenario_timing(args.scenario)
     t0 = armed_time(args.station_dir)
-    ref = load(args.station_dir, "teleop/v1/reference/sent")
+    ref = load(args.station_dir, f"teleop/v{args.vehicle_id}/reference/sent")
     fb = load(args.station_dir, "station/feedback_total_M")
     t_ref = ref["log_time_ns"] * 1e-9 - t0
     t_fb = fb["log_time_ns"] * 1e-9 - t0
@@ -99,7 +99,7 @@ def omni(args):
 def slide(args):
     _, _, _, s = scenario_timing(args.scenario)
     t0 = armed_time(args.station_dir)
-    fb = load(args.vehicle_dir, "teleop/v1/feedback/sent")
+    fb = load(args.vehicle_dir, f"teleop/v{args.vehicle_id}/feedback/sent")
     pose = load(args.vehicle_dir, "vehicle/pose_W")
     t_fb = fb["log_time_ns"] * 1e-9 - t0
     t_p = pose["log_time_ns"] * 1e-9 - t0
@@ -135,6 +135,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("kind", choices=["omni", "slide"])
     ap.add_argument("--station-dir", required=True)
+    ap.add_argument("--vehicle-id", type=int, default=1)
     ap.add_argument("--vehicle-dir")
     ap.add_argument("--scenario", required=True)
     ap.add_argument("--out", required=True)

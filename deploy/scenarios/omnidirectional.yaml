@@ -6,7 +6,7 @@
 name: omnidirectional
 duration_s: 48
 trials: 5
-rest_s: 5
+rest_s: 2
 intents:
   # x: +0.05 m, then -0.05 m
   - {start_s: 0.5, end_s: 3.5, kind: hold_displacement, axis: 0, value: 0.05, ramp_s: 0.4}
