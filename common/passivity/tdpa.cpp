@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace teleop::passivity {
 namespace {
@@ -23,7 +25,42 @@ double budget(const PassivityParams& params, const PortState& state, double remo
   return std::max(0.0, remote_in_J + params.energy_reserve_J - state.energy_out_J);
 }
 
+void require(bool ok, const std::string& prefix, const char* key, double value, const char* rule) {
+  if (ok) return;
+  std::ostringstream m;
+  m << prefix << '.' << key << " = " << value << ' ' << rule;
+  throw std::invalid_argument(m.str());
+}
+
 }  // namespace
+
+std::string to_string(Mode mode) {
+  switch (mode) {
+    case Mode::kOff: return "off";
+    case Mode::kObserve: return "observe";
+    case Mode::kControl: return "control";
+  }
+  return "off";
+}
+
+Mode mode_from_string(const std::string& text, const std::string& key) {
+  if (text == "off") return Mode::kOff;
+  if (text == "observe") return Mode::kObserve;
+  if (text == "control") return Mode::kControl;
+  throw std::invalid_argument("'" + key + "' = '" + text + "' must be one of off, observe, control");
+}
+
+void validate(const PassivityParams& p, const std::string& prefix) {
+  require(std::isfinite(p.min_norm) && p.min_norm > 0.0, prefix, "min_norm", p.min_norm, "must be > 0");
+  require(std::isfinite(p.energy_reserve_J) && p.energy_reserve_J >= 0.0, prefix,
+          "energy_reserve_J", p.energy_reserve_J, "must be >= 0");
+  require(std::isfinite(p.drift_return_rate) && p.drift_return_rate >= 0.0, prefix,
+          "drift_return_rate", p.drift_return_rate, "must be >= 0");
+  require(std::isfinite(p.drift_return_speed_max) && p.drift_return_speed_max >= 0.0, prefix,
+          "drift_return_speed_max", p.drift_return_speed_max, "must be >= 0");
+  require(std::isfinite(p.drift_return_max_wrench) && p.drift_return_max_wrench >= 0.0, prefix,
+          "drift_return_max_wrench", p.drift_return_max_wrench, "must be >= 0");
+}
 
 Wrench force_port_step(const PassivityParams& params, PortState& state, const Wrench& F_link_M,
                        const Twist& xi_cmd_S, double remote_in_J, double dt, PortStep* step) {

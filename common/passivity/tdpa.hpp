@@ -46,6 +46,7 @@
 // ([N][m/s] + [N m][rad/s] = [W]). Pure functions on a params/state pair; no allocation.
 
 #include <cstdint>
+#include <string>
 
 #include "math/lie.hpp"
 
@@ -80,6 +81,14 @@ struct PassivityParams {
   double drift_return_speed_max = 0.05;
   double drift_return_max_wrench = 1.0;
 };
+
+// "off" | "observe" | "control", for the services' config (passivity.mode).
+std::string to_string(Mode mode);
+// Throws std::invalid_argument "'<key>' = '<text>' must be one of off, observe, control".
+Mode mode_from_string(const std::string& text, const std::string& key = "passivity.mode");
+// Throws std::invalid_argument naming the key under `prefix` and the rule, e.g.
+// "station.passivity.energy_reserve_J = -1 must be >= 0".
+void validate(const PassivityParams& params, const std::string& prefix = "passivity");
 
 // One port's energy book-keeping; what persists between steps. Zero-initialised = no energy.
 struct PortState {

@@ -30,6 +30,8 @@ LockstepConfig LockstepRunner::aligned(LockstepConfig c) {
   link::validate(c.link.reference, "lockstep.link.reference");
   link::validate(c.link.feedback, "lockstep.link.feedback");
   link::validate(c.link.vehicle_state, "lockstep.link.vehicle_state");
+  passivity::validate(c.station.passivity, "lockstep.station.passivity");
+  passivity::validate(c.vehicle.passivity, "lockstep.vehicle.passivity");
   if (c.vehicle_state_every < 1) {
     throw std::invalid_argument("lockstep: 'vehicle_state_every' = " +
                                 std::to_string(c.vehicle_state_every) + " must be >= 1");

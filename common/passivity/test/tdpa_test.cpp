@@ -225,6 +225,26 @@ TEST(Tdpa, DriftIsIntegratedAndReturnedInFreeSpace) {
   EXPECT_EQ(d2.drift_S, Vec6::Zero());
 }
 
+TEST(Tdpa, ConfigTextAndValidationNameTheKey) {
+  EXPECT_EQ(mode_from_string("control"), Mode::kControl);
+  EXPECT_EQ(to_string(Mode::kObserve), "observe");
+  try {
+    mode_from_string("on", "station.passivity.mode");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "'station.passivity.mode' = 'on' must be one of off, observe, control");
+  }
+  PassivityParams p;
+  EXPECT_NO_THROW(validate(p));
+  p.energy_reserve_J = -1.0;
+  try {
+    validate(p, "vehicle.passivity");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "vehicle.passivity.energy_reserve_J = -1 must be >= 0");
+  }
+}
+
 TEST(Tdpa, StepsDoNotAllocate) {
   const PassivityParams p = with_mode(Mode::kControl);
   PortState st, veh;
