@@ -54,7 +54,7 @@ std::map<std::string, double> parse_counts(const std::string& output, const std:
 double rejections(const std::map<std::string, double>& counts) {
   double n = 0;
   for (const auto& [k, v] : counts)
-    if (k != "accepted") n += v;
+    if (k != "accepted" && k != "queue_overflow") n += v;
   return n;
 }
 

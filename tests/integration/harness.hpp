@@ -49,8 +49,9 @@ std::int64_t monotonic_ns();
 // prefix "vehicle: reference " on "vehicle: reference accepted=5 wrong_vehicle=0 ..." gives
 // {accepted: 5, wrong_vehicle: 0, ...}. Empty map if there is no such line.
 std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix);
-// Sum of the validation rejections of an Inbox summary (every verdict except accepted, plus
-// queue overflows).
+// Sum of the validation rejections of an Inbox summary (every verdict except accepted).
+// queue_overflow is not one: it counts valid samples the 1 kHz loop did not drain in time
+// (a stalled process), see the pair test.
 double rejections(const std::map<std::string, double>& counts);
 
 // A recorded sample with the log time it was recorded at.

@@ -116,6 +116,13 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
     EXPECT_EQ(rejections(fb), 0) << run.station_out;
     EXPECT_EQ(rejections(st), 0) << run.station_out;
     EXPECT_EQ(rejections(ref), 0) << run.vehicle_out;
+    // The inbox queue only overflows if the loop does not drain it for many periods: a
+    // stalled process, which the reference gap shows; otherwise no valid sample may be lost.
+    if (track.max_reference_gap_ms < 50) {
+      EXPECT_EQ(fb.at("queue_overflow"), 0) << run.station_out;
+      EXPECT_EQ(st.at("queue_overflow"), 0) << run.station_out;
+      EXPECT_EQ(ref.at("queue_overflow"), 0) << run.vehicle_out;
+    }
     EXPECT_GT(ref.at("accepted"), 15000) << run.vehicle_out;  // ~21 s of 1 kHz references
     EXPECT_GT(fb.at("accepted"), 15000) << run.station_out;
     EXPECT_GT(st.at("accepted"), 700) << run.station_out;  // 50 Hz

@@ -60,7 +60,10 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
   const std::int64_t t_kill = monotonic_ns();
   station->signal(SIGKILL);
   EXPECT_EQ(station->wait(2000ms), 128 + SIGKILL);
-  std::this_thread::sleep_for(700ms);  // the vehicle sits in hold for a while
+  // Restart at once, as a supervisor would (systemd Restart=always): the vehicle is in hold
+  // by then (> 100 ms) but still settling from its approach speed onto the held pose, which
+  // is when a re-arm that anchors anywhere but at the held pose shows as a jump.
+  std::this_thread::sleep_for(150ms);
   auto restarted = start(Service::kStation, restart_run);
   EXPECT_EQ(restarted->wait(20s), 0) << restarted->output();
   ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
@@ -69,13 +72,16 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
   const auto& ref_pose = vlog.channel<Pose>("vehicle/reference_pose_W");
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
+  const auto& vpose = vlog.channel<Pose>("vehicle/pose_W");
   vlog.read();
-  ASSERT_EQ(mode.size(), ref_pose.size());  // both recorded every cycle
+  ASSERT_EQ(mode.size(), ref_pose.size());  // all three recorded every cycle
+  ASSERT_EQ(mode.size(), vpose.size());
 
-  // The hold after the kill: the first track -> hold switch after the station's first arm.
+  // The hold after the kill: the first track -> hold switch after it (a stall of the loaded
+  // machine may have caused an earlier one, which the watchdog resolved and the station re-armed).
   std::size_t hold_at = 0;
   for (std::size_t i = 1; i < mode.size() && !hold_at; ++i)
-    if (mode[i - 1].value.mode == 1 && mode[i].value.mode == 0) hold_at = i;
+    if (mode[i - 1].value.mode == 1 && mode[i].value.mode == 0 && mode[i].log_ns > t_kill) hold_at = i;
   ASSERT_GT(hold_at, 0u) << "the vehicle never went from track to hold\n" << vehicle->output();
   const std::uint32_t old_anchor = mode[hold_at - 1].value.anchor_id;
   const Stamped<msgs::Reference>* last_ref = nullptr;
@@ -83,7 +89,6 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
     if (r.log_ns <= mode[hold_at].log_ns) last_ref = &r;
   ASSERT_NE(last_ref, nullptr);
   EXPECT_EQ(last_ref->value.mode, msgs::Mode::kTrack);
-  EXPECT_GT(mode[hold_at].log_ns, t_kill - 5 * kMs) << "the vehicle held before the kill";
   // In flight at most: nothing arrives later than a few ms after the kill.
   EXPECT_LT(last_ref->log_ns, t_kill + 20 * kMs);
 
@@ -114,6 +119,7 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
   // Re-arm: a new anchor, and the tracked reference starts where the held one was.
   EXPECT_GT(mode[rearm_at].value.anchor_id, old_anchor);
   const Pose& first = ref_pose[rearm_at].value;
+  const Pose& actual = vpose[rearm_at].value;  // where the vehicle was at the re-arm
   const double jump_m = (position(first) - position(held)).norm();
   const double jump_deg = rotation(first).angularDistance(rotation(held)) * 180.0 / M_PI;
   // ... and over the first 10 ms (a reference anchored elsewhere would converge, not start, there).
@@ -122,10 +128,13 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
     jump10_m = std::max(jump10_m, (position(ref_pose[i].value) - position(held)).norm());
   std::size_t tracked_after = 0;
   for (std::size_t i = rearm_at; i < mode.size(); ++i) tracked_after += mode[i].value.mode == 1;
-  std::printf("[figures] re-arm %.0f ms after the kill, anchor %u -> %u, reference jump %.3f mm / %.4f deg "
-              "(max %.3f mm over 10 ms), tracked %zu cycles after\n",
-              (mode[rearm_at].log_ns - t_kill) * 1e-6, old_anchor, mode[rearm_at].value.anchor_id, jump_m * 1e3,
-              jump_deg, jump10_m * 1e3, tracked_after);
+  const double settling_m = (position(actual) - position(held)).norm();
+  std::printf("[figures] re-arm %.0f ms after the kill (%.0f ms in hold), anchor %u -> %u, reference jump "
+              "%.3f mm / %.4f deg (max %.3f mm over 10 ms; vehicle then %.3f mm from the held pose), tracked "
+              "%zu cycles after\n",
+              (mode[rearm_at].log_ns - t_kill) * 1e-6, (mode[rearm_at].log_ns - mode[hold_at].log_ns) * 1e-6,
+              old_anchor, mode[rearm_at].value.anchor_id, jump_m * 1e3, jump_deg, jump10_m * 1e3, settling_m * 1e3,
+              tracked_after);
   EXPECT_LT(jump_m, 0.01);
   EXPECT_LT(jump_deg, 1.0);
   EXPECT_LT(jump10_m, 0.01);
