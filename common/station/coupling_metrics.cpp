@@ -75,12 +75,11 @@ SegmentCoupling SegmentAccumulator::finish(int axis, const Vec6& scale) const {
   const std::size_t k = static_cast<std::size_t>(axis);
   s.axis = axis;
   const double on = on_[k];
-  // An axis that never moved: every off-axis motion is "infinitely" coupled; report the
-  // off-axis sum against a tiny floor rather than dividing by zero.
-  const double denom = on > 1e-12 ? on : 1e-12;
-  s.ratio_all = all_[k] / denom;
-  s.ratio_same = same_[k] / denom;
-  s.ratio_cross = cross_[k] / denom;
+  // An axis that never moved (e.g. locked) has no defined ratio: -1, skipped by the summary.
+  const bool moved = on > 1e-9 * static_cast<double>(n_ > 0 ? n_ : 1);
+  s.ratio_all = moved ? all_[k] / on : -1.0;
+  s.ratio_same = moved ? same_[k] / on : -1.0;
+  s.ratio_cross = moved ? cross_[k] / on : -1.0;
   s.on_mean = n_ > 0 ? on / static_cast<double>(n_) : 0.0;
   s.time_to_speed = reached_t_[k] >= 0.0 ? reached_t_[k] - t_start_ : -1.0;
   return s;
@@ -98,7 +97,7 @@ double CouplingSummary::Welford::std() const {
 }
 
 void CouplingSummary::add(const SegmentCoupling& s) {
-  if (s.axis < 0 || s.axis > 5) return;
+  if (s.axis < 0 || s.axis > 5 || s.ratio_all < 0.0) return;
   const std::size_t k = static_cast<std::size_t>(s.axis);
   auto& acc = acc_[k];
   AxisCouplingStats& a = axes_[k];

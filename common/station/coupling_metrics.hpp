@@ -34,7 +34,7 @@ inline constexpr int kUnknownIntent = -2;  // not known: detect from the dominan
 struct CouplingMeterParams {
   // Per-axis command that counts as "full" when comparing axes [m/s x3; rad/s x3]; about the
   // paper's holds (5 cm, 0.35 rad handle offsets at gains 1/s).
-  Vec6 scale = (Vec6() << 0.05, 0.05, 0.05, 0.3, 0.3, 0.3).finished();
+  Vec6 scale = (Vec6() << 0.05, 0.05, 0.05, 0.25, 0.25, 0.25).finished();
   double active_on = 0.3;   // activity threshold that starts a detected segment [-]
   double active_off = 0.15;  // ... and ends it [-]
   double min_segment_s = 0.3;  // shorter segments are dropped [s]
@@ -45,7 +45,7 @@ struct SegmentCoupling {
   int axis = kNoIntent;  // intended (or detected dominant) axis 0..5
   double t_start = 0.0;  // [s]
   double t_end = 0.0;    // [s]
-  double ratio_all = 0.0;    // [-]
+  double ratio_all = 0.0;    // [-]; the three ratios are -1 if the axis never moved
   double ratio_same = 0.0;   // [-]
   double ratio_cross = 0.0;  // [-]
   double on_mean = 0.0;  // mean |u_axis| [m/s or rad/s]
@@ -92,6 +92,7 @@ struct AxisCouplingStats {
 
 class CouplingSummary {
  public:
+  // Ignores segments without an axis or with an undefined ratio (axis never moved).
   void add(const SegmentCoupling& s);
   const AxisCouplingStats& axis(int a) const { return axes_[static_cast<std::size_t>(a)]; }
   // Mean over the axes that have segments of their mean ratio_all; -1 if none.

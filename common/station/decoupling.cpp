@@ -66,6 +66,8 @@ void Decoupler::reset_intent() {
   status_.level.setZero();
   status_.dominant_axis = -1;
   for (bool& s : snapped_) s = false;
+  held_axis_ = -1;
+  held_for_s_ = 0.0;
 }
 
 Twist Decoupler::step(const Twist& command_S, const SE3& X_MH, const Twist& V_H, double dt,
@@ -86,7 +88,18 @@ Twist Decoupler::step(const Twist& command_S, const SE3& X_MH, const Twist& V_H,
     }
   }
   const bool active = engaged && level_max >= params_.active_threshold;
+  const bool at_rest = !engaged || level_max < params_.rest_threshold;
   st.dominant_axis = active ? dominant : -1;
+  if (active && dominant == held_axis_) {
+    held_for_s_ += dt;
+  } else {
+    held_axis_ = active ? dominant : -1;
+    held_for_s_ = 0.0;
+  }
+  const bool stiffen = active && held_for_s_ >= params_.adaptive.engage_after_s;
+  // A new dominant axis (from rest or from another axis) decides the snapped set afresh:
+  // only axes already well up join it; the others must rise past exit_ratio to be let in.
+  const bool fresh = active && held_for_s_ == 0.0;
 
   const Vec6 locked = engaged && params_.lock.enabled ? locked_axes(st.lock) : Vec6::Zero();
   // Handle offset and velocity in M, as the recentering spring of eq. (11) sees them.
@@ -103,11 +116,15 @@ Twist Decoupler::step(const Twist& command_S, const SE3& X_MH, const Twist& V_H,
 
     // (b) snapping with hysteresis; (c) locks override.
     bool& snapped = snapped_[i];
-    if (!params_.snap.enabled || !active) {
+    if (!params_.snap.enabled || at_rest) {
       snapped = false;
-    } else if (r < params_.snap.enter_ratio) {
+    } else if (fresh) {
+      snapped = !(i == dominant ||
+                  (r > params_.snap.exit_ratio && st.level[i] >= params_.active_threshold));
+    } else if (active && r < params_.snap.enter_ratio) {
       snapped = true;
-    } else if (r > params_.snap.exit_ratio) {
+    } else if (active && r > params_.snap.exit_ratio &&
+               st.level[i] >= params_.active_threshold) {
       snapped = false;
     }
     double w_target = snapped ? params_.snap.residual_gain : 1.0;
@@ -116,7 +133,7 @@ Twist Decoupler::step(const Twist& command_S, const SE3& X_MH, const Twist& V_H,
 
     // (a) adaptive stiffening, (c) lock spring: weights limited by the wrench rate.
     const double s_target =
-        ad.enabled && active && locked[i] == 0.0
+        ad.enabled && stiffen && locked[i] == 0.0
             ? clamp01((ad.ratio_soft - r) / (ad.ratio_soft - ad.ratio_stiff))
             : 0.0;
     const double l_target = locked[i];

@@ -44,9 +44,11 @@ Vec6 locked_axes(AxisLock lock);
 
 struct DecouplingParams {
   // Normalisation of the command per axis [m/s x3; rad/s x3] (about a typical hold).
-  Vec6 scale = (Vec6() << 0.05, 0.05, 0.05, 0.3, 0.3, 0.3).finished();
+  Vec6 scale = (Vec6() << 0.05, 0.05, 0.05, 0.25, 0.25, 0.25).finished();
   double filter_time_s = 0.05;    // low-pass time constant of m_i [s]
   double active_threshold = 0.2;  // max_j m_j below this: no axis dominates [-]
+  // All m_j below this: the hand is at rest and sticky decisions (snapping) are forgotten [-].
+  double rest_threshold = 0.08;
 
   struct Adaptive {
     bool enabled = false;
@@ -58,12 +60,19 @@ struct DecouplingParams {
     // [N s/m x3; N m s/rad x3] so the stiffer spring on the device mass stays well damped.
     Vec6 K_extra = (Vec6() << 450, 450, 450, 18, 18, 18).finished();
     Vec6 D_extra = (Vec6() << 60, 60, 60, 1.5, 1.5, 1.5).finished();
+    // Stiffening starts only once the same axis has dominated this long [s]: a multi-axis
+    // motion whose axes rise at different speeds (a translation and a slower wrist rotation)
+    // must not be locked out by the stiffer spring before its slower axis has risen.
+    double engage_after_s = 0.8;
   } adaptive;
 
   struct Snap {
     bool enabled = false;
-    double enter_ratio = 0.4;  // an axis is snapped off when r_i falls below this [-]
-    double exit_ratio = 0.6;   // ... and released when r_i rises above this [-]
+    double enter_ratio = 0.5;  // an axis is snapped off when r_i falls below this [-]
+    // ... and released when r_i rises above this and m_i itself is above active_threshold
+    // (a leak left behind while the dominant axis returns to idle is not an intent) [-].
+    // Snapped axes stay snapped while the dominant axis fades, until the hand is at rest.
+    double exit_ratio = 0.65;
     double residual_gain = 0.0;  // command gain left on a snapped axis [-]
   } snap;
 
@@ -117,6 +126,8 @@ class Decoupler {
   DecouplingParams params_;
   DecouplingStatus status_;
   bool snapped_[6] = {false, false, false, false, false, false};
+  int held_axis_ = -1;      // dominant axis being timed for adaptive.engage_after_s
+  double held_for_s_ = 0.0;  // [s]
 };
 
 }  // namespace teleop::station

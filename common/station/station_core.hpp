@@ -107,6 +107,7 @@ class StationCore {
   // Online coupling of the sent reference twist (segments while armed).
   const CouplingMeter& coupling() const { return meter_; }
   AxisLock axis_lock() const { return decoupler_.status().lock; }
+  const StationOutput& last_output() const { return state_.out; }
 
  private:
   struct State {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 
 namespace teleop::coupling_eval {
@@ -59,8 +60,7 @@ RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions&
   runtime::LockstepConfig cfg;
   cfg.human = opt.human;
   cfg.seed = opt.seed;
-  cfg.delay_station_to_vehicle_s = 0.005;
-  cfg.delay_vehicle_to_station_s = 0.005;
+  cfg.set_delays(0.005, 0.005);
   cfg.record_trace = false;
   // Free flight with a noiseless F/T sensor: the rendered sensor noise would otherwise move
   // the handle off-axis too; the subject here is the operator's coupling.
@@ -76,8 +76,15 @@ RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions&
   std::vector<Vec6> dir_sum(static_cast<std::size_t>(scenario.trials) * n_intents, Vec6::Zero());
   std::vector<long> dir_n(dir_sum.size(), 0);
 
-  std::vector<station::CouplingSample> samples;
+  std::ofstream trace;
+  if (!opt.trace_csv.empty()) {
+    trace.open(opt.trace_csv);
+    trace << "t,u0,u1,u2,u3,u4,u5,axis,w0,w1,w2,w3,w4,w5,l0,l1,l2,l3,l4,l5,s0,s1,s2,s3,s4,s5\n";
+  }
+  std::vector<station::CouplingSample> samples;   // whole intents: time to speed
+  std::vector<station::CouplingSample> settled;   // after kSettleS: off-axis ratios
   samples.reserve(static_cast<std::size_t>(runner.total_steps()));
+  settled.reserve(static_cast<std::size_t>(runner.total_steps()));
   while (runner.steps_done() < runner.total_steps()) {
     runner.step();
     const runtime::LockstepSample& r = runner.last_sample();
@@ -107,10 +114,34 @@ RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions&
       }
     }
     samples.push_back(s);
+    station::CouplingSample q = s;
+    if (in != nullptr && r.t - std::floor(r.t / period) * period < in->start_s + kSettleS) {
+      q.intended_axis = station::kNoIntent;
+    }
+    settled.push_back(q);
+    if (trace.is_open()) {
+      const station::DecouplingStatus& d = runner.station().last_output().decoupling;
+      trace << s.t;
+      for (int i = 0; i < 6; ++i) trace << ',' << s.u_S[i];
+      trace << ',' << s.intended_axis;
+      for (int i = 0; i < 6; ++i) trace << ',' << d.command_weight[i];
+      for (int i = 0; i < 6; ++i) trace << ',' << d.level[i];
+      for (int i = 0; i < 6; ++i) trace << ',' << d.stiffening[i];
+      trace << '\n';
+    }
   }
 
   RunResult out;
   out.segments = station::segment_coupling(samples);
+  const std::vector<station::SegmentCoupling> ratios = station::segment_coupling(settled);
+  if (ratios.size() != out.segments.size()) {
+    throw std::runtime_error("coupling_eval: settled and whole segments do not pair up");
+  }
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    out.segments[i].ratio_all = ratios[i].ratio_all;
+    out.segments[i].ratio_same = ratios[i].ratio_same;
+    out.segments[i].ratio_cross = ratios[i].ratio_cross;
+  }
   for (int trial = 0; trial < scenario.trials; ++trial) {
     for (std::size_t idx = 0; idx < n_intents; ++idx) {
       const std::size_t k = static_cast<std::size_t>(trial) * n_intents + idx;

@@ -30,6 +30,11 @@ station::DecouplingParams decoupling_for(Method m);
 // target times the rate gain ([m/s] or [rad/s]): the plain method's steady state is ~0.86
 // (translation) and ~0.8 (rotation) of the target against the recentering spring.
 inline constexpr double kSpeedFraction = 0.7;
+// Off-axis ratios are taken from this long after each intent starts [s]: the lightly damped
+// handle (paper Table I admittance) still rings from the previous axis for about a second
+// after a 1 s gap, which a perfect operator would otherwise show as "coupling". Time to
+// speed is measured from the intent's start.
+inline constexpr double kSettleS = 1.0;
 
 struct DirectionResult {
   std::size_t intent = 0;  // index into the scenario's intents
@@ -48,6 +53,7 @@ struct RunOptions {
   sim::OperatorParams human = sim::paper_like_operator();
   std::uint64_t seed = 1;
   int trials = -1;  // > 0: overrides the scenario's trial count
+  std::string trace_csv;  // non-empty: per-step t, u, intent, aid weights to this file
 };
 
 // Throws std::runtime_error if the scenario cannot be loaded.

@@ -2,7 +2,7 @@
 // the omnidirectional scenario (single-axis holds, paper Fig. 4) and of the diagonal one
 // (multi-axis intents), with the paper-like coupled operator. Prints the table and writes
 // CSVs for plot_coupling.py.
-//   coupling_eval [--seeds N] [--trials N] [--out DIR] [--perfect]
+//   coupling_eval [--seeds N] [--trials N] [--out DIR] [--perfect] [--trace PREFIX]
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   int trials = 5;
   std::string out_dir = ".";
   bool perfect = false;
+  std::string trace;  // per-step CSV of the first omnidirectional run of each method
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc) {
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
       trials = std::atoi(argv[++i]);
     } else if (a == "--out" && i + 1 < argc) {
       out_dir = argv[++i];
+    } else if (a == "--trace" && i + 1 < argc) {
+      trace = argv[++i];
     } else if (a == "--perfect") {
       perfect = true;
     } else {
@@ -66,7 +69,9 @@ int main(int argc, char** argv) {
       o.human = perfect ? sim::perfect_operator() : sim::paper_like_operator();
       o.seed = static_cast<std::uint64_t>(seed);
       o.trials = trials;
+      if (!trace.empty() && seed == 1) o.trace_csv = trace + "_" + name(m) + ".csv";
       omni_runs.push_back(run(omni, m, o));
+      o.trace_csv.clear();
       diag_runs.push_back(run(diag, m, o));
       for (const auto& s : omni_runs.back().segments) {
         seg_csv << name(m) << ',' << seed << ',' << s.axis << ',' << s.t_start << ','

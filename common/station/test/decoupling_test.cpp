@@ -56,12 +56,12 @@ TEST(Decoupler, SnappingKeepsTheDominantSetWithHysteresis) {
   EXPECT_EQ(d.status().dominant_axis, 1);
   EXPECT_DOUBLE_EQ(out[1], 0.05);
   EXPECT_DOUBLE_EQ(out[2], 0.0);
-  // z rises to 50 % (between enter 0.4 and exit 0.6): still snapped (hysteresis).
-  out = run(d, u_of(0, 0.05, 0.025, 0, 0, 0), 0.5);
+  // z rises to 60 % (between enter 0.5 and exit 0.65): still snapped (hysteresis).
+  out = run(d, u_of(0, 0.05, 0.03, 0, 0, 0), 0.5);
   EXPECT_DOUBLE_EQ(out[2], 0.0);
   // ... above exit: released, and back in smoothly (weight rate 5 /s).
-  out = run(d, u_of(0, 0.05, 0.035, 0, 0, 0), 0.5);
-  EXPECT_DOUBLE_EQ(out[2], 0.035);
+  out = run(d, u_of(0, 0.05, 0.036, 0, 0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(out[2], 0.036);
   // A diagonal with a yaw: both kept, the small leak on x dropped.
   Decoupler diag(p);
   out = run(diag, u_of(0.01, 0.04, 0, 0, 0, 0.25), 0.5);
@@ -179,7 +179,7 @@ TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
   core.step(in);
   in.command = OperatorCommand::kNone;
   StationOutput out;
-  for (int k = 1; k <= 500; ++k) {
+  for (int k = 1; k <= 1500; ++k) {  // past adaptive.engage_after_s
     in.t = kDt * k;
     out = core.step(in);
   }
@@ -188,7 +188,7 @@ TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
   EXPECT_NEAR(out.tau_fb_M[0], -50 * 0.05, 1e-9);
   in.set_axis_lock = true;
   in.axis_lock = AxisLock::kX;
-  for (int k = 501; k <= 1000; ++k) {
+  for (int k = 1501; k <= 2000; ++k) {
     in.t = kDt * k;
     out = core.step(in);
     in.set_axis_lock = false;
