@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Figure of the decoupling evaluation: off-axis ratio per intended axis and method (mean and
 std over seeds x trials), on-axis time to speed, and the diagonal task's direction error.
 
-    plot_coupling.py DIR   (DIR holds coupling_segments.csv, coupling_directions.csv from
+    /usr/bin/python3 plot_coupling.py DIR   (the pyenv python3 lacks matplotlib; DIR holds coupling_segments.csv, coupling_directions.csv from
                             coupling_eval; writes DIR/coupling.png)
 """
 import csv
