@@ -2,6 +2,9 @@
 
 #include <time.h>
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -106,6 +109,17 @@ TrackReport track_report(const std::vector<Stamped<log::signals::ModeSignal>>& v
     prev_mode = m.value.mode;
   }
   return r;
+}
+
+TestDir::TestDir(const std::string& tag) : path_(testing::make_temp_dir(tag)) {}
+
+TestDir::~TestDir() {
+  if (::testing::Test::HasFailure()) {
+    std::printf("logs kept in %s\n", path_.c_str());
+    return;
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
 }
 
 std::string scenario_path(const std::string& name) {

@@ -123,6 +123,22 @@ double mean_over(const std::vector<Stamped<T>>& s, std::int64_t t0, std::int64_t
   return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
 }
 
+// A fresh temporary directory for one test's logs (~30 MB per pair run): removed when the
+// test passed, kept (and its path printed) when it failed, to look at.
+class TestDir {
+ public:
+  explicit TestDir(const std::string& tag);
+  ~TestDir();
+  TestDir(const TestDir&) = delete;
+  TestDir& operator=(const TestDir&) = delete;
+  const std::string& path() const { return path_; }
+  operator const std::string&() const { return path_; }  // NOLINT: reads like a path
+
+ private:
+  std::string path_;
+};
+inline std::string operator+(const TestDir& d, const char* rest) { return d.path() + rest; }
+
 // Scenario YAMLs of this suite (tests/integration/scenarios/<name>).
 std::string scenario_path(const std::string& name);
 

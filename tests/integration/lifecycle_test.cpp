@@ -32,7 +32,7 @@ class BadConfigExits : public ::testing::TestWithParam<BadConfig> {};
 
 TEST_P(BadConfigExits, WithCode2NamingWhatIsWrong) {
   const BadConfig& c = GetParam();
-  const std::string dir = testing::make_temp_dir("integ-badcfg");
+  const TestDir dir("integ-badcfg");
   const std::string deployed = testing::source_path(c.service == Service::kStation ? "deploy/config/station.yaml"
                                                                                     : "deploy/config/vehicle.yaml");
   ServiceRun run;
@@ -81,7 +81,7 @@ class StopCleanly : public ::testing::TestWithParam<StopSignals> {};
 
 TEST_P(StopCleanly, ExitCodeZeroSummaryAndCompleteLog) {
   const StopSignals& p = GetParam();
-  const std::string dir = testing::make_temp_dir("integ-stop");
+  const TestDir dir("integ-stop");
   ServiceRun vehicle_run;
   vehicle_run.vendor = "cyclonedds";
   vehicle_run.domain = p.domain;

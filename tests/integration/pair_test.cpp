@@ -46,9 +46,8 @@ struct PairRun {
   std::string station_log, vehicle_log;
 };
 
-PairRun run_pair(const Pair& p) {
+PairRun run_pair(const Pair& p, const std::string& dir) {
   PairRun r;
-  const std::string dir = testing::make_temp_dir("integ-pair");
   ServiceRun vehicle_run;
   vehicle_run.vendor = p.vehicle_vendor;
   vehicle_run.domain = p.domain;
@@ -80,7 +79,8 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
   // restarts the force transient. Such a run says nothing about the force; it is run once
   // more, and the second run is asserted whatever happens.
   for (int attempt = 1;; ++attempt) {
-    const PairRun run = run_pair(p);
+    const TestDir dir("integ-pair");
+    const PairRun run = run_pair(p, dir);
     ASSERT_EQ(run.station_rc, 0) << "station did not finish the scenario by itself:\n" << run.station_out;
     ASSERT_EQ(run.vehicle_rc, 0) << "vehicle did not stop cleanly on SIGTERM:\n" << run.vehicle_out;
 

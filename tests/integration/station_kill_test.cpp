@@ -33,7 +33,7 @@ Eigen::Vector3d position(const Pose& p) { return {p.p[0], p.p[1], p.p[2]}; }
 Eigen::Quaterniond rotation(const Pose& p) { return {p.q[0], p.q[1], p.q[2], p.q[3]}; }
 
 TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
-  const std::string dir = testing::make_temp_dir("integ-kill-station");
+  const TestDir dir("integ-kill-station");
   ServiceRun vehicle_run;
   vehicle_run.vendor = "cyclonedds";
   vehicle_run.domain = 64;

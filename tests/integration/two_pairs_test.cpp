@@ -17,7 +17,7 @@ using log::signals::ModeSignal;
 using log::signals::Pose;
 
 TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
-  const std::string dir = testing::make_temp_dir("integ-two-pairs");
+  const TestDir dir("integ-two-pairs");
   struct Side {
     ServiceRun station, vehicle;
     std::unique_ptr<ChildProcess> station_proc, vehicle_proc;

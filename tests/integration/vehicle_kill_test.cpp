@@ -32,7 +32,7 @@ double norm6(const Wrench& w) {
 }
 
 TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
-  const std::string dir = testing::make_temp_dir("integ-kill-vehicle");
+  const TestDir dir("integ-kill-vehicle");
   ServiceRun vehicle_run;
   vehicle_run.vendor = "fastdds";
   vehicle_run.domain = 66;
