@@ -1,8 +1,12 @@
 #include "transport/cyclonedds/cyclonedds_xml.hpp"
 
 #include <arpa/inet.h>
+#include <dlfcn.h>
+
+#include <dds/dds.h>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -21,12 +25,58 @@ void check_xml_safe(const std::string& field, const std::string& value) {
                                 " is not allowed in an address or interface name");
 }
 
+// Security documents go into element text; refuse XML metacharacters (and the comma that
+// separates configuration fragments) instead of escaping them.
+std::string file_uri(const std::string& field, const std::string& path) {
+  if (path.empty()) throw std::invalid_argument("dds: 'security." + field + "' is empty");
+  const auto bad = path.find_first_of("<>&\"',");
+  if (bad != std::string::npos)
+    throw std::invalid_argument("dds: 'security." + field + "' = '" + path + "': character '" +
+                                path[bad] + "' at offset " + std::to_string(bad) +
+                                " is not allowed in a security file path");
+  return "file:" + std::filesystem::absolute(path).lexically_normal().string();
+}
+
+void security_section(std::ostringstream& xml, const SecurityConfig& s) {
+  const auto library = [&xml](const char* plugin, const char* init, const char* fini) {
+    xml << "<Library path=\"" << security_plugin_path(plugin) << "\" initFunction=\"" << init
+        << "\" finalizeFunction=\"" << fini << "\"/>";
+  };
+  xml << "<Security><Authentication>";
+  library("dds_security_auth", "init_authentication", "finalize_authentication");
+  xml << "<IdentityCertificate>" << file_uri("identity_certificate", s.identity_certificate)
+      << "</IdentityCertificate><IdentityCA>" << file_uri("identity_ca", s.identity_ca)
+      << "</IdentityCA><PrivateKey>" << file_uri("private_key", s.private_key)
+      << "</PrivateKey></Authentication><AccessControl>";
+  library("dds_security_ac", "init_access_control", "finalize_access_control");
+  xml << "<PermissionsCA>" << file_uri("permissions_ca", s.permissions_ca)
+      << "</PermissionsCA><Governance>" << file_uri("governance", s.governance)
+      << "</Governance><Permissions>" << file_uri("permissions", s.permissions)
+      << "</Permissions></AccessControl><Cryptographic>";
+  library("dds_security_crypto", "init_crypto", "finalize_crypto");
+  xml << "</Cryptographic></Security>";
+}
+
 bool is_ip_address(const std::string& s) {
   unsigned char buf[16];
   return inet_pton(AF_INET, s.c_str(), buf) == 1 || inet_pton(AF_INET6, s.c_str(), buf) == 1;
 }
 
 }  // namespace
+
+std::string security_plugin_path(const std::string& plugin) {
+  const std::string file = "lib" + plugin + ".so";
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&dds_create_domain), &info) != 0 && info.dli_fname) {
+    const auto libdir = std::filesystem::path(info.dli_fname).parent_path();
+    std::error_code ec;
+    for (const auto& dir : {libdir / "libddsc0debian", libdir}) {
+      const auto candidate = dir / file;
+      if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+    }
+  }
+  return plugin;  // Cyclone's own lookup: dlopen("lib<plugin>.so") on the library path
+}
 
 int xmit_lossiness_permille(double p) {
   if (!(p >= 0.0 && p <= 1.0))
@@ -69,6 +119,7 @@ std::string domain_config(const ParticipantConfig& config) {
   xml << "<Internal><HeartbeatInterval>" << kDomainHeartbeatMs << " ms</HeartbeatInterval>";
   if (lossiness > 0) xml << "<Test><XmitLossiness>" << lossiness << "</XmitLossiness></Test>";
   xml << "</Internal><SharedMemory><Enable>false</Enable></SharedMemory>";
+  if (config.security.enabled) security_section(xml, config.security);
   xml << "</Domain></CycloneDDS>";
 
   std::string out = xml.str();

@@ -17,6 +17,10 @@
 //   * SharedMemory disabled explicitly: iceoryx silently turns off with a deadline QoS, so
 //     it must not be half-used.
 //   * wire_drop_probability -> Internal/Test/XmitLossiness (see xmit_lossiness_permille).
+//   * security.enabled: a <Security> section with the builtin Authentication (PKI-DH),
+//     AccessControl and Cryptographic plugins and absolute file: URIs of the documents.
+//     Debian installs the plugins outside the library path (libddsc0debian/), so each
+//     <Library> names its file (security_plugin_path).
 //   * config.cyclonedds_config is appended after ours (comma-separated list, later entries
 //     override earlier ones), so users can override any of the above.
 
@@ -36,6 +40,11 @@ inline constexpr int kDomainHeartbeatMs = 20;
 // a non-zero p below 0.0005 maps to 1 (0.1 %) rather than silently to "off".
 // Throws std::invalid_argument unless 0 <= p <= 1.
 int xmit_lossiness_permille(double probability);
+
+// Where the Cyclone security plugin `plugin` ("dds_security_auth", "dds_security_ac",
+// "dds_security_crypto") is: next to the loaded libddsc or in its Debian subfolder
+// libddsc0debian/; else `plugin` itself, left to Cyclone's default lookup.
+std::string security_plugin_path(const std::string& plugin);
 
 // The configuration string passed to dds_create_domain(). Throws std::invalid_argument
 // naming the offending field and value (e.g. a peer address with XML metacharacters).

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <random>
@@ -230,6 +231,39 @@ class WireLoss {
   std::mt19937_64 rng_;
 };
 
+// DDS Security: the builtin plugins of Fast DDS 2.9 (Debian builds them in), configured
+// through participant properties. Paths become "file://" + absolute path, so the working
+// directory of the service does not matter (Fast DDS 2.9 accepts no other URI form, not
+// even "file:/abs").
+void add_security(dds::DomainParticipantQos& q, const SecurityConfig& s) {
+  if (!s.enabled) return;
+  const auto uri = [](const std::string& field, const std::string& path) {
+    if (path.empty()) throw std::invalid_argument("fastdds: security '" + field + "' is empty");
+    return "file://" + std::filesystem::absolute(path).lexically_normal().string();
+  };
+  auto& props = q.properties().properties();
+  const auto set = [&props](const std::string& name, const std::string& value) {
+    props.emplace_back(name, value);
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set(auth + "identity_ca", uri("identity_ca", s.identity_ca));
+  set(auth + "identity_certificate", uri("identity_certificate", s.identity_certificate));
+  set(auth + "private_key", uri("private_key", s.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set(access + "permissions_ca", uri("permissions_ca", s.permissions_ca));
+  set(access + "governance", uri("governance", s.governance));
+  set(access + "permissions", uri("permissions", s.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+std::string security_hint(const ParticipantConfig& c) {
+  return c.security.enabled
+             ? " (DDS Security on: the vendor log above says which document or check failed)"
+             : "";
+}
+
 dds::DomainParticipantQos participant_qos(const ParticipantConfig& c) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos q = factory->get_default_participant_qos();
@@ -329,7 +363,8 @@ void set_intraprocess(bool on) {
 
 class Core {
  public:
-  explicit Core(const ParticipantConfig& c) : shared_memory_(c.shared_memory) {
+  explicit Core(const ParticipantConfig& c)
+      : shared_memory_(c.shared_memory), secure_(c.security.enabled) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     set_intraprocess(c.shared_memory);
     const auto domain = static_cast<dds::DomainId_t>(c.domain_id);
@@ -337,7 +372,18 @@ class Core {
       if (factory->load_XML_profiles_file(c.fastdds_profiles_file) != ReturnCode_t::RETCODE_OK)
         throw std::runtime_error("fastdds: cannot load XML profiles file '" +
                                  c.fastdds_profiles_file + "'");
-      if (c.fastdds_participant_profile.empty()) {
+      if (c.security.enabled) {
+        // The profile's QoS plus our security properties.
+        dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+        if (!c.fastdds_participant_profile.empty() &&
+            factory->get_participant_qos_from_profile(c.fastdds_participant_profile, qos) !=
+                ReturnCode_t::RETCODE_OK)
+          throw std::runtime_error("fastdds: no participant profile '" +
+                                   c.fastdds_participant_profile + "' in '" +
+                                   c.fastdds_profiles_file + "'");
+        add_security(qos, c.security);
+        participant_ = factory->create_participant(domain, qos, nullptr, dds::StatusMask::none());
+      } else if (c.fastdds_participant_profile.empty()) {
         participant_ = factory->create_participant(domain, factory->get_default_participant_qos(),
                                                    nullptr, dds::StatusMask::none());
       } else {
@@ -348,7 +394,7 @@ class Core {
         throw std::runtime_error("fastdds: cannot create participant on domain " +
                                  std::to_string(c.domain_id) + " from profile '" +
                                  c.fastdds_participant_profile + "' of '" +
-                                 c.fastdds_profiles_file + "'");
+                                 c.fastdds_profiles_file + "'" + security_hint(c));
     } else {
       if (!c.fastdds_participant_profile.empty())
         throw std::invalid_argument("fastdds: participant profile '" +
@@ -356,11 +402,12 @@ class Core {
                                     "' given without a profiles file");
       dds::DomainParticipantQos qos = participant_qos(c);
       qos.wire_protocol().participant_id = index_.value();
+      add_security(qos, c.security);
       participant_ = factory->create_participant(domain, qos, nullptr, dds::StatusMask::none());
       if (!participant_)
         throw std::runtime_error("fastdds: cannot create participant '" + c.name +
                                  "' on domain " + std::to_string(c.domain_id) +
-                                 (c.loopback_only ? " (loopback only)" : ""));
+                                 (c.loopback_only ? " (loopback only)" : "") + security_hint(c));
     }
     // No listeners and an empty mask above and here: on_data_available must reach the
     // DataReaderListener, not be consumed as on_data_on_readers by the subscriber.
@@ -381,6 +428,11 @@ class Core {
   dds::Publisher* publisher() const { return publisher_; }
   dds::Subscriber* subscriber() const { return subscriber_; }
   bool shared_memory() const { return shared_memory_; }
+  // Appended to entity-creation errors: with access control on, a refused DataWriter or
+  // DataReader is what a missing grant looks like.
+  std::string denial_hint() const {
+    return secure_ ? " (DDS Security on: is this topic granted in the permissions document?)" : "";
+  }
 
   // One Topic per name; a second entity on the same name reuses it (same type required).
   template <class Plain>
@@ -407,7 +459,7 @@ class Core {
                                                    nullptr, dds::StatusMask::none());
     if (!topic)
       throw std::runtime_error("fastdds: cannot create topic '" + name + "' of type '" +
-                               type_name + "'");
+                               type_name + "'" + denial_hint());
     topics_[name] = TopicUse{topic, 1};
     return topic;
   }
@@ -436,6 +488,7 @@ class Core {
   }
 
   bool shared_memory_;
+  bool secure_;
   ParticipantIndex index_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
@@ -558,7 +611,7 @@ class FastWriter final : public RawWriter {
     if (!writer_) {
       core_->release_topic(topic);
       throw std::runtime_error("fastdds: cannot create DataWriter on topic '" + topic +
-                               "' (qos: " + describe(qos) + ")");
+                               "' (qos: " + describe(qos) + ")" + core_->denial_hint());
     }
   }
   ~FastWriter() override {
@@ -599,7 +652,7 @@ class FastReader final : public RawReader {
     if (!reader_) {
       core_->release_topic(topic);
       throw std::runtime_error("fastdds: cannot create DataReader on topic '" + topic +
-                               "' (qos: " + describe(qos) + ")");
+                               "' (qos: " + describe(qos) + ")" + core_->denial_hint());
     }
   }
   ~FastReader() override {

@@ -1,0 +1,38 @@
+# DDS Security suite: credentials made at run time by deploy/security/make_security.sh, the
+# real services and an intruder/control peer (security_peer) over loopback, domains 40-59.
+# One executable; each ctest entry runs one gtest filter so the runs spread over cores.
+
+add_executable(security_peer security_peer.cpp)
+target_link_libraries(security_peer PRIVATE teleop::transport teleop::config)
+target_compile_options(security_peer PRIVATE ${TELEOP_WARNINGS})
+
+add_executable(security_test security_support.cpp security_config_test.cpp secure_pair_test.cpp)
+target_link_libraries(security_test PRIVATE teleop_integration_harness teleop::config teleop::transport
+                      GTest::gtest GTest::gtest_main Threads::Threads)
+target_compile_options(security_test PRIVATE ${TELEOP_WARNINGS})
+add_dependencies(security_test teleop-station teleop-vehicle security_peer)
+
+# security_add_test(<name> FILTER <gtest filter> [TIMEOUT s])
+function(security_add_test name)
+  cmake_parse_arguments(ARG "" "FILTER;TIMEOUT" "" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 90)
+  endif()
+  add_test(NAME ${name} COMMAND security_test --gtest_filter=${ARG_FILTER})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS security
+    ENVIRONMENT "TELEOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};TELEOP_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+# ~2 s: config section, Cyclone XML, a service refusing a missing document.
+security_add_test(security_config FILTER SecurityConfig.*:CycloneSecurityXml.*:SecureServiceConfig.*)
+# ~8 s each: a secure station/vehicle pair arms and teleoperates.
+foreach(pair fastdds_vehicle_fastdds cyclonedds_vehicle_cyclonedds cyclonedds_vehicle_fastdds)
+  security_add_test(security_pair_station_${pair} FILTER VendorPairs/SecurePair.*/station_${pair})
+endforeach()
+# ~7 s: the other mixed assignment hits a known vendor interop bug and never authenticates.
+security_add_test(security_pair_station_fastdds_vehicle_cyclonedds_known_failure
+                  FILTER SecurePairKnownInterop.*)
+# ~12 s each: four intruders beside a secure pair, then a control peer.
+foreach(v fastdds cyclonedds)
+  security_add_test(security_intruders_${v} FILTER Vendors/Intruders.*/${v})
+endforeach()

@@ -1,0 +1,245 @@
+// DDS Security end to end with the real services: "no one else can command the vehicle".
+//
+//   SecurePair:  teleop-station and teleop-vehicle with their own identities and grants
+//                (made at run time by make_security.sh) arm and teleoperate, per vendor pair.
+//   Intruders:   while a secure pair runs, security_peer processes try to publish References
+//                to the vehicle and to read its state: without security, with an identity
+//                from another CA, and with valid identities that lack the grant (observer,
+//                vehicle-2). None may match, and none of their samples (each carries its own
+//                anchor_id marker) may appear among the references the vehicle recorded.
+//                Then the same peer with the station's credentials must get through: the
+//                positive control that shows the vehicle would have seen an intruder.
+// Domains 41-49, one per test.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "harness.hpp"
+#include "security_support.hpp"
+
+namespace teleop::security_test {
+namespace {
+
+using namespace std::chrono_literals;
+using integration::ChildProcess;
+using integration::parse_counts;
+using integration::Service;
+using integration::ServiceRun;
+
+std::string peer_binary() { return testing::binary_path("tests/security/security_peer"); }
+
+struct SecureServices {
+  ServiceRun station, vehicle;
+};
+
+// Config files of a secure pair (station-1 / vehicle-1 of the trusted tree).
+SecureServices secure_services(const std::string& tag, const std::string& station_vendor,
+                               const std::string& vehicle_vendor, unsigned domain) {
+  const auto& cred = credentials();
+  const std::string base = cred.work_dir + "/" + tag;
+  SecureServices s;
+  s.vehicle.vendor = vehicle_vendor;
+  s.vehicle.domain = domain;
+  s.vehicle.config = base + "_vehicle.yaml";
+  s.vehicle.scenario = testing::source_path("tests/integration/scenarios/push_short.yaml");
+  s.vehicle.duration_s = 40;  // safety cap; the test stops it
+  s.vehicle.log = base + "_vehicle.mcap";
+  s.vehicle.output = base + "_vehicle.out";
+  s.station = s.vehicle;
+  s.station.vendor = station_vendor;
+  s.station.config = base + "_station.yaml";
+  s.station.duration_s = 6;  // authentication + arming, then a few seconds of approach
+  s.station.log = "";
+  s.station.output = base + "_station.out";
+  integration::write_text(s.vehicle.config,
+                          service_config_with("vehicle", security_section(cred.trusted_dir, "vehicle-1")));
+  integration::write_text(s.station.config,
+                          service_config_with("station", security_section(cred.trusted_dir, "station-1")));
+  return s;
+}
+
+// What the vehicle received: references by anchor id (intruders use markers >= kMarkerBase).
+constexpr std::uint32_t kMarkerBase = 0x5EC000;
+struct VehicleView {
+  std::map<std::string, double> reference;  // "vehicle: reference accepted=..."
+  std::map<std::uint32_t, std::size_t> received_by_marker;
+  std::size_t from_station = 0;
+  bool tracked = false;
+};
+
+VehicleView read_vehicle(const ServiceRun& vehicle, const std::string& output) {
+  VehicleView v;
+  v.reference = parse_counts(output, "vehicle: reference ");
+  integration::Recording rec(vehicle.log);
+  const auto& received = rec.channel<msgs::Reference>("teleop/v1/reference/received");
+  const auto& mode = rec.channel<log::signals::ModeSignal>("vehicle/mode");
+  rec.read();
+  for (const auto& r : received) {
+    if (r.value.anchor_id >= kMarkerBase)
+      ++v.received_by_marker[r.value.anchor_id];
+    else
+      ++v.from_station;
+  }
+  v.tracked = integration::first_track_ns(mode) >= 0;
+  return v;
+}
+
+// The pair teleoperated: the station armed and its references drove the vehicle into track.
+void expect_teleoperated(const std::string& station_out, const std::string& vehicle_out,
+                         const VehicleView& v) {
+  const auto refs = parse_counts(station_out, "station: references ");
+  const auto fb = parse_counts(station_out, "station: feedback ");
+  ASSERT_FALSE(refs.empty() || fb.empty() || v.reference.empty()) << station_out << vehicle_out;
+  EXPECT_GE(refs.at("arms"), 1) << station_out;
+  EXPECT_GT(v.reference.at("accepted"), 1000) << vehicle_out;  // > 1 s of 1 kHz references
+  EXPECT_EQ(integration::rejections(v.reference), 0) << vehicle_out;
+  EXPECT_GT(fb.at("accepted"), 1000) << station_out;
+  EXPECT_TRUE(v.tracked) << vehicle_out;
+  EXPECT_GT(v.from_station, 1000u);
+}
+
+struct PairCase {
+  std::string station, vehicle;
+  unsigned domain;
+};
+void PrintTo(const PairCase& p, std::ostream* os) {
+  *os << "station " << p.station << ", vehicle " << p.vehicle << ", domain " << p.domain;
+}
+std::string pair_name(const ::testing::TestParamInfo<PairCase>& p) {
+  return "station_" + p.param.station + "_vehicle_" + p.param.vehicle;
+}
+
+class SecurePair : public ::testing::TestWithParam<PairCase> {};
+
+TEST_P(SecurePair, Teleoperates) {
+  const auto& pc = GetParam();
+  const auto s = secure_services("pair_" + pc.station + "_" + pc.vehicle, pc.station, pc.vehicle, pc.domain);
+  auto vehicle = integration::start(Service::kVehicle, s.vehicle);
+  auto station = integration::start(Service::kStation, s.station);
+  EXPECT_EQ(station->wait(30s), 0) << station->output();
+  EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
+  const auto v = read_vehicle(s.vehicle, vehicle->output());
+  expect_teleoperated(station->output(), vehicle->output(), v);
+  EXPECT_TRUE(v.received_by_marker.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(VendorPairs, SecurePair,
+                         ::testing::Values(PairCase{"fastdds", "fastdds", 41},
+                                           PairCase{"cyclonedds", "cyclonedds", 42},
+                                           PairCase{"cyclonedds", "fastdds", 44}),
+                         pair_name);
+
+// Known vendor interop bug (Fast DDS issues #3802, Cyclone #1547, open for Fast DDS 2.9.1 /
+// Cyclone 0.10.2): when the Fast DDS participant initiates the PKI-DH handshake it offers
+// DH+MODP-2048-256 and sends its public key as raw big-endian bytes; Cyclone expects an
+// ASN.1 INTEGER and drops the handshake. Cyclone as initiator picks ECDH and all is well.
+// Which side initiates follows the participants' GUID order, and PKI-DH derives the GUID
+// prefix from the certificate subject, so it is fixed per identity pair: with station-1 on
+// Fast DDS and vehicle-1 on Cyclone, Fast DDS initiates and the pair never authenticates.
+// It fails closed (nothing is commanded). This test pins that; when it starts failing, the
+// vendors fixed it: move the case into VendorPairs above.
+TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
+  auto s = secure_services("pair_fastdds_cyclonedds", "fastdds", "cyclonedds", 43);
+  s.station.duration_s = 5;
+  auto vehicle = integration::start(Service::kVehicle, s.vehicle);
+  auto station = integration::start(Service::kStation, s.station);
+  EXPECT_EQ(station->wait(30s), 0) << station->output();
+  EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
+  const std::string vehicle_out = vehicle->output(), station_out = station->output();
+  const auto refs = parse_counts(station_out, "station: references ");
+  const auto ref_in = parse_counts(vehicle_out, "vehicle: reference ");
+  ASSERT_FALSE(refs.empty() || ref_in.empty()) << station_out << vehicle_out;
+  EXPECT_EQ(refs.at("arms"), 0) << station_out;
+  EXPECT_EQ(ref_in.at("accepted"), 0) << vehicle_out;
+  EXPECT_NE(vehicle_out.find("Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"),
+            std::string::npos)
+      << vehicle_out;
+}
+
+struct Intruder {
+  std::string name;
+  std::string section;   // dds.security section ("" = none)
+  bool expect_writer_refused;
+  std::uint32_t marker;
+  std::unique_ptr<ChildProcess> proc;
+};
+
+std::unique_ptr<ChildProcess> start_peer(const std::string& vendor, unsigned domain, const std::string& name,
+                                         const std::string& section, std::uint32_t marker, double duration_s) {
+  const auto& cred = credentials();
+  const std::string base = cred.work_dir + "/peer_" + vendor + "_" + name;
+  integration::write_text(base + ".yaml", peer_config(vendor, domain, name, section));
+  return std::make_unique<ChildProcess>(
+      peer_binary(),
+      std::vector<std::string>{"--config", base + ".yaml", "--vehicle-id", "1", "--duration",
+                               std::to_string(duration_s), "--marker", std::to_string(marker)},
+      base + ".out");
+}
+
+class Intruders : public ::testing::TestWithParam<PairCase> {};
+
+TEST_P(Intruders, NeverReachTheVehicle) {
+  const auto& pc = GetParam();
+  const auto& cred = credentials();
+  const auto s = secure_services("intruders_" + pc.vehicle, pc.station, pc.vehicle, pc.domain);
+  std::vector<Intruder> intruders;
+  intruders.push_back({"open", "", false, kMarkerBase + 1, nullptr});
+  intruders.push_back({"rogue-ca", security_section(cred.rogue_dir, "station-1"), false, kMarkerBase + 2, nullptr});
+  intruders.push_back({"observer", security_section(cred.trusted_dir, "observer"), true, kMarkerBase + 3, nullptr});
+  intruders.push_back({"vehicle-2", security_section(cred.trusted_dir, "vehicle-2"), true, kMarkerBase + 4, nullptr});
+
+  auto vehicle = integration::start(Service::kVehicle, s.vehicle);
+  auto station = integration::start(Service::kStation, s.station);
+  for (auto& i : intruders) i.proc = start_peer(pc.vehicle, pc.domain, i.name, i.section, i.marker, 6.0);
+  EXPECT_EQ(station->wait(30s), 0) << station->output();
+  for (auto& i : intruders) {
+    SCOPED_TRACE(i.name);
+    const int rc = i.proc->wait(30s);
+    const std::string out = i.proc->output();
+    if (i.expect_writer_refused) {
+      // Valid identity, no grant: the vendor refuses to create the writer at all.
+      EXPECT_EQ(rc, 4) << out;
+      EXPECT_NE(out.find("peer: reference writer refused:"), std::string::npos) << out;
+    } else {
+      // Its own participant and writer exist, but the secure vehicle never matches them,
+      // and it cannot read the vehicle's state either.
+      EXPECT_EQ(rc, 0) << out;
+      const auto ref = parse_counts(out, "peer: reference ");
+      const auto st = parse_counts(out, "peer: state ");
+      ASSERT_FALSE(ref.empty() || st.empty()) << out;
+      EXPECT_GT(ref.at("published"), 100) << out;
+      EXPECT_EQ(ref.at("matched_max"), 0) << out;
+      EXPECT_EQ(st.at("matched_max"), 0) << out;
+      EXPECT_EQ(st.at("received"), 0) << out;
+    }
+  }
+
+  // Positive control: the same program, the station's credentials, the same vehicle.
+  auto control = start_peer(pc.vehicle, pc.domain, "control-station-1",
+                            security_section(cred.trusted_dir, "station-1"), kMarkerBase + 9, 3.0);
+  EXPECT_EQ(control->wait(30s), 0) << control->output();
+  EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
+
+  const auto v = read_vehicle(s.vehicle, vehicle->output());
+  expect_teleoperated(station->output(), vehicle->output(), v);
+  for (const auto& i : intruders) EXPECT_EQ(v.received_by_marker.count(i.marker), 0u) << i.name;
+  const auto ctl = parse_counts(control->output(), "peer: reference ");
+  const auto ctl_state = parse_counts(control->output(), "peer: state ");
+  ASSERT_FALSE(ctl.empty() || ctl_state.empty()) << control->output();
+  EXPECT_GE(ctl.at("matched_max"), 1) << control->output();
+  EXPECT_GT(ctl_state.at("received"), 0) << control->output();
+  EXPECT_GT(v.received_by_marker.count(kMarkerBase + 9) ? v.received_by_marker.at(kMarkerBase + 9) : 0u, 50u) << "the control peer's references must reach the vehicle";
+  // Everything the vehicle accepted is in its log, and came from the station or the control.
+  std::size_t logged = v.from_station;
+  for (const auto& [marker, n] : v.received_by_marker) logged += n;
+  EXPECT_EQ(static_cast<double>(logged) + v.reference.at("queue_overflow"), v.reference.at("accepted"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, Intruders,
+                         ::testing::Values(PairCase{"fastdds", "fastdds", 45},
+                                           PairCase{"cyclonedds", "cyclonedds", 46}),
+                         [](const ::testing::TestParamInfo<PairCase>& p) { return p.param.vehicle; });
+
+}  // namespace
+}  // namespace teleop::security_test
