@@ -23,6 +23,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 vehicle_vendor="${vehicle_vendor:-$station_vendor}"
+# Debian's interpreter, which has python3-matplotlib (a python3 earlier on PATH may not).
+py=/usr/bin/python3
 
 bash "$here/deploy/setup.sh"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
@@ -39,7 +41,7 @@ export_channels() {  # log dir channel...
   local log="$1" dir="$2"; shift 2
   mkdir -p "$dir"
   for ch in "$@"; do
-    "$build/services/log/teleop-log" export "$log" --channel "$ch" --csv --out "$dir/${ch//\//_}.csv"
+    "$build/services/log/teleop-log" export "$log" --channel "$ch" --csv --every 10 --out "$dir/${ch//\//_}.csv"
   done
 }
 
@@ -75,9 +77,9 @@ start_pair push_and_slide deploy/scenarios/push_and_slide.yaml 2
 finish_pair 1 push_and_slide 2
 finish_pair 0 omnidirectional 1
 
-python3 deploy/plot/figures.py omni --vehicle-id 1 --station-dir "$out/omnidirectional/station" \
+"$py" deploy/plot/figures.py omni --vehicle-id 1 --station-dir "$out/omnidirectional/station" \
     --scenario deploy/scenarios/omnidirectional.yaml --out "$out/fig4_omnidirectional.png"
-python3 deploy/plot/figures.py slide --vehicle-id 2 --station-dir "$out/push_and_slide/station" \
+"$py" deploy/plot/figures.py slide --vehicle-id 2 --station-dir "$out/push_and_slide/station" \
     --vehicle-dir "$out/push_and_slide/vehicle" --scenario deploy/scenarios/push_and_slide.yaml \
     --out "$out/fig6_push_and_slide.png"
 

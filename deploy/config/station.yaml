@@ -7,6 +7,9 @@ station:
   duration_s: 0                 # 0: stop when the scenario ends; SIGINT/SIGTERM stop too
   scenario: deploy/scenarios/push_and_slide.yaml
   log: ""                       # MCAP file; "" = do not record
+  passivity:                    # time-domain passivity on the feedback port (delayed links)
+    mode: off                   # off | observe (energies only) | control
+    energy_reserve_J: 0.6
 
 realtime:
   rate_hz: 1000

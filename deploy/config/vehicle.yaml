@@ -8,6 +8,12 @@ vehicle:
   state_rate_hz: 50             # VehicleState rate (Feedback goes at the loop rate)
   reference_timeout_s: 0.1      # hold when the last valid reference is older (vehicle clock)
   extrapolate_reference: true   # move the last reference with its twist between samples
+  passivity:                    # time-domain passivity on the reference port (delayed links)
+    mode: off                   # off | observe (energies only) | control
+    energy_reserve_J: 0.6
+    drift_return_rate: 0.5      # [1/s] drift returned out of contact
+    drift_return_speed_max: 0.05
+    drift_return_max_wrench: 1.0
   impedance:                    # eq. (3), rendered; teleop-identify writes these keys
     M: [4.5, 4.5, 4.5, 0.3, 0.3, 0.3]            # [kg x3, kg m^2 x3]
     D: [26.833, 26.833, 26.833, 2.1909, 2.1909, 2.1909]  # [N s/m, N m s], damping ratio 1

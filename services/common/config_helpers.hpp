@@ -5,6 +5,7 @@
 
 #include "config/yaml_map.hpp"
 #include "math/lie.hpp"
+#include "passivity/tdpa.hpp"
 
 namespace teleop::service {
 
@@ -24,6 +25,31 @@ Eigen::Matrix<double, N, 1> get_positive_vec(const config::Map& m, const std::st
   for (int i = 0; i < N; ++i)
     m.check(key, v[i] > 0, v[i], "must be > 0 (entry " + std::to_string(i) + ")");
   return v;
+}
+
+// `<section>.passivity`: the time-domain passivity controller of that side (default off).
+//   passivity: {mode: off|observe|control, energy_reserve_J: 0.6,
+//               drift_return_rate: 0.5, drift_return_speed_max: 0.05,   # vehicle only
+//               drift_return_max_wrench: 1.0}
+inline passivity::PassivityParams load_passivity(const config::Map& section,
+                                                 passivity::PassivityParams p = {}) {
+  const auto m = section.optional_child("passivity");
+  if (!m) return p;
+  const auto mode = config::one_of(*m, "mode", m->get<std::string>("mode", passivity::to_string(p.mode)),
+                                   {"off", "observe", "control"});
+  p.mode = passivity::mode_from_string(mode, m->path("mode"));
+  p.energy_reserve_J = config::non_negative(*m, "energy_reserve_J", m->get<double>("energy_reserve_J", p.energy_reserve_J));
+  p.drift_return_rate = config::non_negative(*m, "drift_return_rate", m->get<double>("drift_return_rate", p.drift_return_rate));
+  p.drift_return_speed_max =
+      config::non_negative(*m, "drift_return_speed_max", m->get<double>("drift_return_speed_max", p.drift_return_speed_max));
+  p.drift_return_max_wrench =
+      config::non_negative(*m, "drift_return_max_wrench", m->get<double>("drift_return_max_wrench", p.drift_return_max_wrench));
+  try {
+    passivity::validate(p, m->path("").substr(0, m->path("").size() - 1));
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(section.display_name() + ": " + e.what());
+  }
+  return p;
 }
 
 }  // namespace teleop::service

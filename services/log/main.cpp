@@ -1,6 +1,6 @@
 // teleop-log: inspect, export and repair session recordings (MCAP) written by teleop_log.
 //   teleop-log info FILE
-//   teleop-log export FILE --channel NAME --csv [--out F]
+//   teleop-log export FILE --channel NAME --csv [--out F] [--every N]
 //   teleop-log recover FILE [--out F]
 // Exit codes: 0 ok, 1 bad file (message on stderr), 2 bad arguments.
 #include <cinttypes>
@@ -18,7 +18,7 @@ using namespace teleop::log;
 
 constexpr const char* kUsage =
     "usage: teleop-log info FILE\n"
-    "       teleop-log export FILE --channel NAME --csv [--out F]\n"
+    "       teleop-log export FILE --channel NAME --csv [--out F] [--every N]   (every Nth message)\n"
     "       teleop-log recover FILE [--out F]\n";
 
 struct BadArguments : std::runtime_error {
@@ -114,7 +114,8 @@ int info(const std::string& file) {
   return 0;
 }
 
-int export_csv(const std::string& file, const std::string& topic, const std::string& out_path) {
+int export_csv(const std::string& file, const std::string& topic, const std::string& out_path,
+               std::uint64_t every) {
   Reader reader(file);
   const FileSummary& s = reader.summary();
   const ChannelInfo* channel = nullptr;
@@ -141,7 +142,9 @@ int export_csv(const std::string& file, const std::string& topic, const std::str
     visit_fields(prototype, header);
     std::fprintf(out, "log_time_ns,publish_time_ns%s\n", header.line.c_str());
     CsvRow row{out};
+    std::uint64_t index = 0;
     reader.for_each<T>(topic, [&](const T& sample, const MessageView& m) {
+      if (index++ % every != 0) return;
       std::fprintf(out, "%" PRIu64 ",%" PRIu64, m.log_time_ns, m.publish_time_ns);
       visit_fields(sample, row);
       std::fputc('\n', out);
@@ -175,6 +178,7 @@ int run(int argc, char** argv) {
   const std::string command = args[0];
   std::string file, channel, out;
   bool csv = false;
+  std::uint64_t every = 1;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](const char* option) {
@@ -185,6 +189,13 @@ int run(int argc, char** argv) {
       channel = value("--channel");
     } else if (a == "--csv" && command == "export") {
       csv = true;
+    } else if (a == "--every" && command == "export") {
+      const std::string v = value("--every");
+      char* end = nullptr;
+      const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n == 0 || v[0] == '-')
+        throw BadArguments("export: --every '" + v + "' must be a whole number >= 1");
+      every = n;
     } else if (a == "--out" && (command == "export" || command == "recover")) {
       out = value("--out");
     } else if (!a.empty() && a[0] == '-') {
@@ -203,7 +214,7 @@ int run(int argc, char** argv) {
   if (command == "export") {
     if (channel.empty()) throw BadArguments("export: --channel NAME is required");
     if (!csv) throw BadArguments("export: --csv is required (the only format)");
-    return export_csv(file, channel, out);
+    return export_csv(file, channel, out, every);
   }
   return recover_file(file, out);
 }

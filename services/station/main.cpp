@@ -65,6 +65,8 @@ int run(const service::StationConfig& cfg) {
   const auto ch_fb_total = slog.channel<log::signals::Wrench>("station/feedback_total_M", {{"frame", "M"}});
   const auto ch_fb_ext = slog.channel<log::signals::Wrench>("station/feedback_interaction_M", {{"frame", "M"}});
   const auto ch_mode = slog.channel<log::signals::ModeSignal>("station/mode");
+  const auto ch_passivity = slog.channel<log::signals::Twist>(
+      "station/passivity", {{"fields", "power_W, observed_J, damping, dissipated_J, energy_in_J, energy_out_J"}});
   const auto ch_counters = slog.channel<log::signals::Counters>(
       "station/counters",
       {{"names", "feedback_accepted,feedback_rejected,state_accepted,state_rejected,feedback_deadline_missed,"
@@ -144,6 +146,11 @@ int run(const service::StationConfig& cfg) {
     slog.wrench(ch_fb_ext, now, out.fb.interaction_M);
     log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), out.reference.anchor_id};
     slog.record(ch_mode, mode, now, now);
+    if (cfg.core.passivity.mode != passivity::Mode::kOff)
+      slog.twist(ch_passivity, now,
+                 (math::Vec6() << out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
+                  out.passivity_port.dissipated_J, out.passivity_port.energy_in_J, out.passivity_port.energy_out_J)
+                     .finished());
     if (tick.index % 20 == 0) {
       log::signals::Counters c;
       c.stamp_ns = now;

@@ -13,6 +13,7 @@ StationConfig load_station_config(const CommandLine& cli) {
   c.feedback_qos = load_stream_qos(dds, "feedback", c.feedback_qos);
   c.state_qos = load_stream_qos(dds, "state", c.state_qos);
   c.core.vehicle_id = c.common.run.vehicle_id;
+  c.core.passivity = load_passivity(root.child("station"), c.core.passivity);
 
   if (const auto rc = root.optional_child("rate_control")) {
     auto& r = c.core.rate;

@@ -1,6 +1,6 @@
 #pragma once
 // deploy/config/station.yaml -> plain structs. Keys (all strict, see README):
-//   station:    vehicle_id, duration_s, scenario, log
+//   station:    vehicle_id, duration_s, scenario, log, passivity.{mode, energy_reserve_J}
 //   realtime:   rate_hz, fifo_priority, lock_memory, cpu
 //   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
 //   rate_control: v_max, w_max, v_ref_limit[3], w_ref_limit[3], a_ref_limit[3], alpha_ref_limit[3]

@@ -56,6 +56,8 @@ int run(const service::VehicleConfig& cfg) {
   const auto ch_error_twist = slog.channel<log::signals::Twist>(
       "vehicle/tracking_error_twist_S", {{"frame", "S"}, {"fields", "e_v[3] m/s, e_w[3] rad/s"}});
   const auto ch_mode = slog.channel<log::signals::ModeSignal>("vehicle/mode");
+  const auto ch_passivity = slog.channel<log::signals::Twist>(
+      "vehicle/passivity", {{"fields", "power_W, observed_J, damping, dissipated_J, energy_in_J, drift_m"}});
 
   msgs::Reference latest_ref;
   bool have_ref = false;
@@ -64,6 +66,7 @@ int run(const service::VehicleConfig& cfg) {
   std::uint64_t holds = 0;
   msgs::Mode last_mode = msgs::Mode::kHold;
   double max_contact_force = 0.0;
+  vehicle::VehicleOutput passivity_last;  // passivity totals of the last step, for the summary
   std::atomic<bool> done{false};
   const double t_start = runtime::monotonic_ns() * 1e-9;
   const auto state_every = static_cast<std::uint64_t>(
@@ -125,6 +128,16 @@ int run(const service::VehicleConfig& cfg) {
     slog.twist(ch_error_twist, now, out.error.twist());
     log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), core.anchor_id()};
     slog.record(ch_mode, mode, now, now);
+    if (cfg.core.passivity.mode != passivity::Mode::kOff) {
+      passivity_last.passivity_port = out.passivity_port;
+      passivity_last.passivity_drift = out.passivity_drift;
+    }
+    if (cfg.core.passivity.mode != passivity::Mode::kOff)
+      slog.twist(ch_passivity, now,
+                 (math::Vec6() << out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
+                  out.passivity_port.dissipated_J, out.passivity_port.energy_in_J,
+                  out.passivity_drift.drift_S.head<3>().norm())
+                     .finished());
 
     if (run_cfg.duration_s > 0 && t - t_start >= run_cfg.duration_s) done.store(true);
   });
@@ -145,6 +158,10 @@ int run(const service::VehicleConfig& cfg) {
               core.mode() == msgs::Mode::kTrack ? "track" : "hold", core.anchor_id(),
               static_cast<unsigned long long>(holds), static_cast<unsigned long long>(core.reference_timeouts()),
               static_cast<unsigned long long>(counted_deadlines), max_contact_force);
+  if (cfg.core.passivity.mode != passivity::Mode::kOff)
+    std::printf("vehicle: passivity dissipated=%.3f J max drift=%.3f m %.3f rad\n",
+                passivity_last.passivity_port.dissipated_J, passivity_last.passivity_drift.max_drift_m,
+                passivity_last.passivity_drift.max_drift_rad);
   std::printf("vehicle: feedback sent=%llu state sent=%llu\n",
               static_cast<unsigned long long>(feedback_out.published()),
               static_cast<unsigned long long>(state_out.published()));

@@ -20,6 +20,7 @@ VehicleConfig load_vehicle_config(const CommandLine& cli) {
   c.core.reference_timeout =
       config::positive(v, "reference_timeout_s", v.get<double>("reference_timeout_s", c.core.reference_timeout));
   c.core.extrapolate_reference = v.get<bool>("extrapolate_reference", c.core.extrapolate_reference);
+  c.core.passivity = load_passivity(v, c.core.passivity);
 
   auto& imp = c.core.impedance;
   if (const auto m = v.optional_child("impedance")) {

@@ -5,7 +5,9 @@
 //               impedance.{M[6], D[6], K[6]},  (eq. 3, rendered; identify writes these keys)
 //               control.{force_limit[3], torque_limit[3], external_wrench_feedforward},
 //               plant.{model (ideal_impedance | rigid_body), mass_kg, inertia[3], wrench_max[6]},
-//               ft_sensor.{noise_force_N, noise_torque_Nm, seed}
+//               ft_sensor.{noise_force_N, noise_torque_Nm, seed},
+//               passivity.{mode, energy_reserve_J, drift_return_rate, drift_return_speed_max,
+//                          drift_return_max_wrench}
 //   realtime:   rate_hz, fifo_priority, lock_memory, cpu
 //   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
 //   validation: reference.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
