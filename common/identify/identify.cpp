@@ -124,26 +124,40 @@ struct AxisSeries {
   std::vector<double> y_dot;  // derivative of the output state measured directly (impedance)
   std::vector<double> u;      // input at the samples
   std::vector<double> u_mid;  // input at k + 1/2 (for the step k -> k+1)
+  // Known kinematic offsets of the impedance model (empty = zero), see ImpedanceData:
+  // b enters de_p = e_v - b, c enters m (de_v + c) + d e_v + k e_p = u.
+  std::vector<double> b, b_mid, c, c_mid;
 };
 
-void fill_midpoints(AxisSeries& a, const std::vector<Segment>& segs) {
-  a.u_mid.assign(a.u.size(), 0.0);
+void midpoints_of(const std::vector<double>& u, std::vector<double>& mid,
+                  const std::vector<Segment>& segs) {
+  mid.assign(u.size(), 0.0);
   for (const auto& s : segs) {
     const std::size_t e = s.begin + s.len;
     for (std::size_t k = s.begin; k + 1 < e; ++k) {
       if (k > s.begin && k + 2 < e)
-        a.u_mid[k] = (-a.u[k - 1] + 9.0 * a.u[k] + 9.0 * a.u[k + 1] - a.u[k + 2]) / 16.0;
+        mid[k] = (-u[k - 1] + 9.0 * u[k] + 9.0 * u[k + 1] - u[k + 2]) / 16.0;
       else
-        a.u_mid[k] = 0.5 * (a.u[k] + a.u[k + 1]);
+        mid[k] = 0.5 * (u[k] + u[k + 1]);
     }
   }
 }
+
+void fill_midpoints(AxisSeries& a, const std::vector<Segment>& segs) {
+  midpoints_of(a.u, a.u_mid, segs);
+  if (!a.b.empty()) midpoints_of(a.b, a.b_mid, segs);
+  if (!a.c.empty()) midpoints_of(a.c, a.c_mid, segs);
+}
+
+// The inputs of one step: the force-like input u and the kinematic offsets b, c.
+constexpr int kInputs = 3;
 
 // State derivative of one axis through the shared model functions of eq. (2) and (3), with
 // the axis's parameters in slot `axis` and inert values elsewhere. NX = 1: x = v;
 // NX = 2: x = [e_p; e_v].
 template <int NX, class T>
-void derivative(int axis, const T* theta, const T* x, const T& u, T* dx) {
+void derivative(int axis, const T* theta, const T* x, const T* in_u, T* dx) {
+  const T& u = in_u[0];
   using V6 = math::Vec6T<T>;
   V6 M = V6::Ones(), D = V6::Zero(), in = V6::Zero();
   M(axis) = theta[0];
@@ -163,24 +177,24 @@ void derivative(int axis, const T* theta, const T* x, const T& u, T* dx) {
     e.e_R = pose.template tail<3>();
     e.e_v = twist.template head<3>();
     e.e_w = twist.template tail<3>();
-    dx[0] = x[1];
-    dx[1] = control::impedance_acceleration<T>(M, D, K, e, in)(axis);
+    dx[0] = x[1] - in_u[1];
+    dx[1] = control::impedance_acceleration<T>(M, D, K, e, in)(axis) - in_u[2];
   }
 }
 
 // The model is linear in (x, u), hence so is one RK4 step:
-//   x+ = Phi x + g0 u_k + gm u_{k+1/2} + g1 u_{k+1}.
+//   x+ = Phi x + sum over inputs j of g0_j u_j,k + gm_j u_j,k+1/2 + g1_j u_j,k+1.
 // Its coefficients are found once per evaluation by stepping basis vectors; the simulation
 // then costs one small affine map per sample instead of four model evaluations.
 template <int NX, class T>
 struct StepMap {
   T Phi[NX][NX];
-  T g0[NX], gm[NX], g1[NX];
+  T g0[kInputs][NX], gm[kInputs][NX], g1[kInputs][NX];
 };
 
 template <int NX, class T>
-void rk4_step(int axis, const T* theta, double h, const T* x, const T& u0, const T& um,
-              const T& u1, T* out) {
+void rk4_step(int axis, const T* theta, double h, const T* x, const T* u0, const T* um,
+              const T* u1, T* out) {
   T k1[NX], k2[NX], k3[NX], k4[NX], tmp[NX];
   derivative<NX>(axis, theta, x, u0, k1);
   for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(0.5 * h) * k1[i];
@@ -198,15 +212,20 @@ StepMap<NX, T> make_step_map(int axis, const T* theta, double h) {
   StepMap<NX, T> m;
   const T zero(0), one(1);
   T x[NX], out[NX];
+  T none[kInputs], unit[kInputs];
+  for (int j = 0; j < kInputs; ++j) none[j] = zero;
   for (int j = 0; j < NX; ++j) {
     for (int i = 0; i < NX; ++i) x[i] = (i == j) ? one : zero;
-    rk4_step<NX>(axis, theta, h, x, zero, zero, zero, out);
+    rk4_step<NX>(axis, theta, h, x, none, none, none, out);
     for (int i = 0; i < NX; ++i) m.Phi[i][j] = out[i];
   }
   for (int i = 0; i < NX; ++i) x[i] = zero;
-  rk4_step<NX>(axis, theta, h, x, one, zero, zero, m.g0);
-  rk4_step<NX>(axis, theta, h, x, zero, one, zero, m.gm);
-  rk4_step<NX>(axis, theta, h, x, zero, zero, one, m.g1);
+  for (int c = 0; c < kInputs; ++c) {
+    for (int j = 0; j < kInputs; ++j) unit[j] = (j == c) ? one : zero;
+    rk4_step<NX>(axis, theta, h, x, unit, none, none, m.g0[c]);
+    rk4_step<NX>(axis, theta, h, x, none, unit, none, m.gm[c]);
+    rk4_step<NX>(axis, theta, h, x, none, none, unit, m.g1[c]);
+  }
   return m;
 }
 
@@ -238,8 +257,18 @@ void decimate(const AxisSeries& a, const std::vector<Segment>& segs, std::size_t
       if (!a.y_dot.empty()) out.y_dot.push_back(a.y_dot[k]);
       out.u.push_back(a.u[k]);
       const std::size_t mid = k + factor / 2;
-      out.u_mid.push_back(j + 1 < d.len ? (factor % 2 == 0 ? a.u[mid] : 0.5 * (a.u[mid] + a.u[mid + 1]))
-                                        : 0.0);
+      auto coarse_mid = [&](const std::vector<double>& v) {
+        return j + 1 < d.len ? (factor % 2 == 0 ? v[mid] : 0.5 * (v[mid] + v[mid + 1])) : 0.0;
+      };
+      out.u_mid.push_back(coarse_mid(a.u));
+      if (!a.b.empty()) {
+        out.b.push_back(a.b[k]);
+        out.b_mid.push_back(coarse_mid(a.b));
+      }
+      if (!a.c.empty()) {
+        out.c.push_back(a.c[k]);
+        out.c_mid.push_back(coarse_mid(a.c));
+      }
     }
     out_segs.push_back(d);
   }
@@ -270,11 +299,18 @@ struct SegmentCost {
     const double* y = series_->y.data() + seg_.begin;
     const double* u = series_->u.data() + seg_.begin;
     const double* um = series_->u_mid.data() + seg_.begin;
+    const bool has_b = NX == 2 && !series_->b.empty(), has_c = NX == 2 && !series_->c.empty();
+    const double* b = has_b ? series_->b.data() + seg_.begin : nullptr;
+    const double* bm = has_b ? series_->b_mid.data() + seg_.begin : nullptr;
+    const double* c = has_c ? series_->c.data() + seg_.begin : nullptr;
+    const double* cm = has_c ? series_->c_mid.data() + seg_.begin : nullptr;
     for (std::size_t k = 0; k < seg_.len; ++k) {
       residuals[k] = huber_residual(T(y[k]) - x[0], delta_);
       if (k + 1 == seg_.len) break;
       for (int i = 0; i < NX; ++i) {
-        T acc = m.g0[i] * u[k] + m.gm[i] * um[k] + m.g1[i] * u[k + 1];
+        T acc = m.g0[0][i] * u[k] + m.gm[0][i] * um[k] + m.g1[0][i] * u[k + 1];
+        if (has_b) acc += m.g0[1][i] * b[k] + m.gm[1][i] * bm[k] + m.g1[1][i] * b[k + 1];
+        if (has_c) acc += m.g0[2][i] * c[k] + m.gm[2][i] * cm[k] + m.g1[2][i] * c[k + 1];
         for (int j = 0; j < NX; ++j) acc += m.Phi[i][j] * x[j];
         nx[i] = acc;
       }
@@ -369,6 +405,7 @@ std::array<double, NX + 1> equation_error_start(const AxisSeries& a,
     for (std::size_t k = seg.begin + s; k + s < seg.begin + seg.len; ++k) {
       Eigen::Matrix<double, P, 1> phi;
       phi(0) = (vel[k + s] - vel[k - s]) / (2.0 * s * dt);
+      if (NX == 2 && !a.c.empty()) phi(0) += a.c[k];
       phi(1) = vel[k];
       if constexpr (NX == 2) phi(2) = pos[k];
       phis.push_back(phi);
@@ -817,6 +854,8 @@ IdentificationResult identify_impedance(const ImpedanceData& data, const Options
   check_series(fn, "e_pose", data.e_pose, n);
   check_series(fn, "e_twist", data.e_twist, n);
   check_series(fn, "tau_ext", data.tau_ext, n);
+  if (!data.pose_rate_offset.empty()) check_series(fn, "pose_rate_offset", data.pose_rate_offset, n);
+  if (!data.twist_rate_offset.empty()) check_series(fn, "twist_rate_offset", data.twist_rate_offset, n);
   const auto segs = make_segments(fn, n, data.dt, data.breaks, options);
   std::vector<AxisSeries> axes(6);
   for (int i = 0; i < 6; ++i) {
@@ -827,6 +866,14 @@ IdentificationResult identify_impedance(const ImpedanceData& data, const Options
       axes[i].y[k] = data.e_pose[k](i);
       axes[i].y_dot[k] = data.e_twist[k](i);
       axes[i].u[k] = data.tau_ext[k](i);
+    }
+    if (!data.pose_rate_offset.empty()) {
+      axes[i].b.resize(n);
+      for (std::size_t k = 0; k < n; ++k) axes[i].b[k] = data.pose_rate_offset[k](i);
+    }
+    if (!data.twist_rate_offset.empty()) {
+      axes[i].c.resize(n);
+      for (std::size_t k = 0; k < n; ++k) axes[i].c[k] = data.twist_rate_offset[k](i);
     }
     fill_midpoints(axes[i], segs);
   }

@@ -45,6 +45,15 @@ struct ImpedanceData {
   std::vector<Vec6> e_twist;       // [e_v; e_w] of eq. (6),(7) in S [m/s; rad/s]
   std::vector<Vec6> tau_ext;       // external wrench at the CoM in S [N; N m]
   std::vector<std::size_t> breaks; // as in AdmittanceData
+  // Optional known kinematic offsets (empty = zero). Eq. (3) holds with the vehicle's own
+  // accelerations [a; alpha] in S, which differ from the error's rate when the reference
+  // accelerates or the body rotates; per axis the model is then
+  //   de_p = e_v - b,   m (de_v + c) + d e_v + k e_p = tau_ext,
+  // with c = [a; alpha] - d/dt [e_v; e_w] (mostly the reference's acceleration seen in S)
+  // [m/s^2; rad/s^2] and b = [e_v; e_w] - d/dt [e_p; e_R] (mostly w x e_p) [m/s; rad/s].
+  // Without c, a reference that accelerates is an unmodelled input and biases the fit.
+  std::vector<Vec6> pose_rate_offset;   // b
+  std::vector<Vec6> twist_rate_offset;  // c
 };
 
 enum class Side { kAdmittance, kImpedance };

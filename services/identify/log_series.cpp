@@ -1,0 +1,501 @@
+#include "log_series.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "log/reader.hpp"
+#include "log/signals.hpp"
+
+namespace teleop::identify_tool {
+namespace {
+
+using math::Mat3;
+namespace sig = log::signals;
+
+constexpr const char* kHandleTwist = "station/handle_twist_H";
+constexpr const char* kHumanWrench = "station/human_wrench_H";
+constexpr const char* kFeedbackTotal = "station/feedback_total_M";
+constexpr const char* kHandlePose = "station/handle_pose_M";
+constexpr const char* kErrorPose = "vehicle/tracking_error_pose_S";
+constexpr const char* kErrorTwist = "vehicle/tracking_error_twist_S";
+constexpr const char* kContact = "vehicle/contact_wrench_S";
+constexpr const char* kVehicleTwist = "vehicle/twist";
+constexpr const char* kVehiclePose = "vehicle/pose_W";
+constexpr const char* kVehicleMode = "vehicle/mode";
+
+std::string fmt(double v, int precision = 3) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(precision) << v;
+  return os.str();
+}
+
+Vec6 vec6(const std::array<double, 6>& a) { return Eigen::Map<const Vec6>(a.data()); }
+
+Mat3 rotation(const sig::Pose& p) {
+  const Eigen::Quaterniond q(p.q[0], p.q[1], p.q[2], p.q[3]);
+  return q.normalized().toRotationMatrix();
+}
+
+// Samples of one channel by stamp, in file order.
+template <class T>
+struct Stream {
+  std::vector<std::int64_t> stamp;
+  std::vector<T> value;
+  std::unordered_map<std::int64_t, std::size_t> index;
+  void add(std::int64_t s, const T& v) {
+    index.emplace(s, value.size());
+    stamp.push_back(s);
+    value.push_back(v);
+  }
+};
+
+struct RawLog {
+  std::string path;
+  bool torn = false;
+  std::uint64_t valid_end = 0, file_size = 0;
+  std::map<std::string, std::size_t> counts;
+};
+
+// One pass over the file, decoding only the topics asked for. T is the decoded type of
+// every topic of the group: the dispatcher stores into streams[topic].
+template <class Visit>
+RawLog read_log(const std::string& path, Visit&& visit) {
+  RawLog raw;
+  raw.path = path;
+  log::Reader reader(path);
+  reader.for_each_message([&](const log::MessageView& m) {
+    visit(m);
+    ++raw.counts[m.channel.topic];
+  });
+  const auto& s = reader.summary();
+  raw.torn = s.torn_tail;
+  raw.valid_end = s.valid_end;
+  raw.file_size = s.file_size;
+  return raw;
+}
+
+void require_channels(const std::string& path, const LogInfo& info,
+                      const std::vector<std::string>& need, const char* side,
+                      const char* other_side, bool is_other) {
+  std::vector<std::string> missing;
+  for (const auto& c : need)
+    if (std::find(info.topics.begin(), info.topics.end(), c) == info.topics.end()) missing.push_back(c);
+  if (missing.empty()) return;
+  std::ostringstream os;
+  os << path << ": not a " << side << " log: missing channel";
+  if (missing.size() > 1) os << "s";
+  for (std::size_t i = 0; i < missing.size(); ++i) os << (i ? ", '" : " '") << missing[i] << "'";
+  if (is_other) os << " (it is a " << other_side << " log)";
+  throw std::runtime_error(os.str());
+}
+
+std::string torn_note(const RawLog& raw) {
+  return raw.path + ": torn tail (recording cut off): using the valid first " +
+         std::to_string(raw.valid_end) + " of " + std::to_string(raw.file_size) +
+         " bytes; 'teleop-log recover' rewrites it as a complete file";
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// One run onto the uniform grid tau_0 + j dt. States (sampled at the ticks) are linearly
+// interpolated. Inputs are what acts over each tick interval (piecewise constant, as the
+// devices integrate them): their running integral is resampled and differenced, so every
+// grid interval gets the exact mean input over it whatever the loop's jitter (interpolating
+// the values themselves would weight a long tick like a short one). The library wants input
+// values at the samples and interpolates between them; the mean of the two grid intervals
+// around a sample is the value whose interpolation gives back the interval means (no
+// half-sample lag). Samples j = 1 .. m-2 are returned.
+struct Resampled {
+  std::vector<double> tau;
+  std::vector<std::vector<Vec6>> states, inputs;
+};
+Resampled resample(const std::vector<double>& tau, const std::vector<const std::vector<Vec6>*>& states,
+                   const std::vector<const std::vector<Vec6>*>& inputs, double dt) {
+  Resampled out;
+  out.states.resize(states.size());
+  out.inputs.resize(inputs.size());
+  const std::size_t n = tau.size();
+  if (n < 4) return out;
+  const auto m = static_cast<std::size_t>(std::floor((tau.back() - tau.front()) / dt + 1e-9)) + 1;
+  if (m < 4) return out;
+  // Running integrals at the ticks.
+  std::vector<std::vector<Vec6>> C(inputs.size(), std::vector<Vec6>(n, Vec6::Zero()));
+  for (std::size_t c = 0; c < inputs.size(); ++c)
+    for (std::size_t k = 0; k + 1 < n; ++k) C[c][k + 1] = C[c][k] + (tau[k + 1] - tau[k]) * (*inputs[c])[k];
+  std::vector<std::vector<Vec6>> grid_state(states.size()), grid_C(inputs.size());
+  std::size_t i = 0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const double t = tau.front() + j * dt;
+    while (i + 2 < n && tau[i + 1] < t) ++i;
+    const double span = tau[i + 1] - tau[i];
+    const double w = span > 0 ? std::clamp((t - tau[i]) / span, 0.0, 1.0) : 0.0;
+    for (std::size_t c = 0; c < states.size(); ++c)
+      grid_state[c].push_back((1.0 - w) * (*states[c])[i] + w * (*states[c])[i + 1]);
+    for (std::size_t c = 0; c < inputs.size(); ++c)
+      grid_C[c].push_back(C[c][i] + (t - tau[i]) * (*inputs[c])[std::min(i, n - 2)]);
+  }
+  for (std::size_t j = 1; j + 1 < m; ++j) {
+    out.tau.push_back(tau.front() + j * dt);
+    for (std::size_t c = 0; c < states.size(); ++c) out.states[c].push_back(grid_state[c][j]);
+    for (std::size_t c = 0; c < inputs.size(); ++c) {
+      const Vec6 before = (grid_C[c][j] - grid_C[c][j - 1]) / dt, after = (grid_C[c][j + 1] - grid_C[c][j]) / dt;
+      out.inputs[c].push_back(0.5 * (before + after));
+    }
+  }
+  return out;
+}
+
+void add_timing(TimingInfo& ti, const std::vector<std::int64_t>& stamps, double stall_s) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k < stamps.size(); ++k) d.push_back((stamps[k] - stamps[k - 1]) * 1e-9);
+  const double med = median_of(d);
+  ti.ticks += stamps.size();
+  if (ti.median_dt == 0.0) ti.median_dt = med;
+  for (double x : d) {
+    ti.max_dt = std::max(ti.max_dt, x);
+    if (x > 1.5 * med) ++ti.late_ticks;
+    if (x > stall_s) ++ti.stalls;
+  }
+}
+
+std::string timing_note(const std::string& side, const TimingInfo& ti, double dt) {
+  std::ostringstream os;
+  os << side << ": " << ti.ticks << " ticks, median interval " << fmt(ti.median_dt * 1e3) << " ms (fit dt "
+     << fmt(dt * 1e3) << " ms), max " << fmt(ti.max_dt * 1e3) << " ms, " << ti.late_ticks
+     << " late (> 1.5 median), " << ti.stalls << " stall(s) cut";
+  return os.str();
+}
+
+// Tick intervals (stamps) of all logs of one side, for the common resampling period.
+double choose_dt(const std::vector<std::vector<std::int64_t>>& all, double requested) {
+  if (requested > 0) return requested;
+  std::vector<double> d;
+  for (const auto& s : all)
+    for (std::size_t k = 1; k < s.size(); ++k) d.push_back((s[k] - s[k - 1]) * 1e-9);
+  const double med = median_of(d);
+  // The loop rate is configured in Hz; the median of a jittery loop is a few us off it.
+  return med > 0 ? std::round(med * 1e5) / 1e5 : 0.0;
+}
+
+// Per-axis RMS of a series (what excites each axis), for the notes.
+std::string rms_note(const std::string& what, const std::vector<Vec6>& a, const std::vector<Vec6>* b = nullptr) {
+  Vec6 sum = Vec6::Zero();
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const Vec6 v = b ? Vec6(a[k] + (*b)[k]) : a[k];
+    sum += v.cwiseProduct(v);
+  }
+  const Vec6 rms = (sum / std::max<std::size_t>(1, a.size())).cwiseSqrt();
+  std::ostringstream os;
+  os << what << " RMS per axis [x y z roll pitch yaw]:";
+  for (int i = 0; i < 6; ++i) os << " " << std::setprecision(3) << rms(i);
+  return os.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& haptic_channels() {
+  static const std::vector<std::string> c{kHandleTwist, kHumanWrench, kFeedbackTotal, kHandlePose};
+  return c;
+}
+const std::vector<std::string>& vehicle_channels() {
+  static const std::vector<std::string> c{kErrorPose, kErrorTwist, kContact, kVehicleTwist, kVehiclePose,
+                                          kVehicleMode};
+  return c;
+}
+
+LogInfo inspect_log(const std::string& path) {
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
+    std::fclose(f);
+  }
+  LogInfo info;
+  info.path = path;
+  log::Reader reader(path);
+  const auto& s = reader.summary();
+  for (const auto& c : s.channels)
+    if (c.message_count > 0) info.topics.push_back(c.topic);
+  info.torn_tail = s.torn_tail;
+  info.valid_end = s.valid_end;
+  info.file_size = s.file_size;
+  auto has_all = [&](const std::vector<std::string>& need) {
+    for (const auto& n : need)
+      if (std::find(info.topics.begin(), info.topics.end(), n) == info.topics.end()) return false;
+    return true;
+  };
+  info.station = has_all(haptic_channels());
+  info.vehicle = has_all(vehicle_channels());
+  return info;
+}
+
+HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOptions& opt) {
+  struct Tick {
+    double t;
+    Vec6 V, tau_H, fb_M;
+    Mat3 R;
+  };
+  std::vector<std::vector<Tick>> logs;
+  std::vector<std::vector<std::int64_t>> stamps;
+  HapticSeries out;
+  for (const auto& path : paths) {
+    const LogInfo info = inspect_log(path);
+    require_channels(path, info, haptic_channels(), "station (haptic side)", "vehicle", info.vehicle);
+    Stream<sig::Twist> twist;
+    Stream<sig::Wrench> human, fb;
+    Stream<sig::Pose> pose;
+    const RawLog raw = read_log(path, [&](const log::MessageView& m) {
+      const std::string& topic = m.channel.topic;
+      if (topic == kHandleTwist) {
+        const auto v = m.decode<sig::Twist>();
+        twist.add(v.stamp_ns, v);
+      } else if (topic == kHumanWrench) {
+        const auto v = m.decode<sig::Wrench>();
+        human.add(v.stamp_ns, v);
+      } else if (topic == kFeedbackTotal) {
+        const auto v = m.decode<sig::Wrench>();
+        fb.add(v.stamp_ns, v);
+      } else if (topic == kHandlePose) {
+        const auto v = m.decode<sig::Pose>();
+        pose.add(v.stamp_ns, v);
+      }
+    });
+    if (raw.torn) out.notes.push_back(torn_note(raw));
+    // Ticks with every channel present (a torn tail may cut the last tick half-way).
+    std::vector<Tick> ticks;
+    std::vector<std::int64_t> st;
+    for (std::size_t k = 0; k < twist.value.size(); ++k) {
+      const std::int64_t s = twist.stamp[k];
+      auto h = human.index.find(s), f = fb.index.find(s), p = pose.index.find(s);
+      if (h == human.index.end() || f == fb.index.end() || p == pose.index.end()) continue;
+      if (!st.empty() && s <= st.back()) continue;  // never step back in time
+      ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(human.value[h->second].wrench),
+                       vec6(fb.value[f->second].wrench), rotation(pose.value[p->second])});
+      st.push_back(s);
+    }
+    if (ticks.size() < 4)
+      throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
+                               " complete station ticks (handle twist + human wrench + feedback + "
+                               "handle pose); nothing to identify");
+    add_timing(out.timing, st, opt.stall_s);
+    logs.push_back(std::move(ticks));
+    stamps.push_back(std::move(st));
+  }
+  const double dt = choose_dt(stamps, opt.dt);
+  out.data.dt = dt;
+  double t_offset = 0.0;
+  std::size_t dropped = 0;
+  double dropped_s = 0.0;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    const auto& ticks = logs[l];
+    const double t_log0 = ticks.front().t;
+    // Runs between stalls: a stalled loop integrated an interval with stale inputs.
+    std::size_t a = 0;
+    for (std::size_t e = 1; e <= ticks.size(); ++e) {
+      if (e < ticks.size() && ticks[e].t - ticks[e - 1].t <= opt.stall_s) continue;
+      // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1}; over the interval into
+      // sample k+1 the device integrated the feedback of tick k and the human wrench the
+      // step produced, logged at tick k+1 (implicit in the velocity, so the interval's input
+      // is the one at its end, which the interval mean represents to O(dt^2)).
+      std::vector<double> tau;
+      std::vector<Vec6> V, tH, tF;
+      for (std::size_t k = a + 1; k < e; ++k) {
+        tau.push_back(ticks[k - 1].t);
+        V.push_back(ticks[k].V);
+        if (k + 1 < e) {
+          const Mat3 Rt = ticks[k].R.transpose();
+          Vec6 fb_H;
+          fb_H << Rt * ticks[k].fb_M.head<3>(), Rt * ticks[k].fb_M.tail<3>();
+          tH.push_back(ticks[k + 1].tau_H);
+          tF.push_back(fb_H);
+        }
+      }
+      const Resampled r = resample(tau, {&V}, {&tH, &tF}, dt);
+      const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
+      if (len >= opt.min_run_s) {
+        if (!out.data.V_H.empty()) out.data.breaks.push_back(out.data.V_H.size());
+        for (std::size_t j = 0; j < r.tau.size(); ++j) {
+          out.t.push_back(t_offset + r.tau[j] - t_log0);
+          out.data.V_H.push_back(r.states[0][j]);
+          out.data.tau_H.push_back(r.inputs[0][j]);
+          out.data.tau_fb.push_back(r.inputs[1][j]);
+        }
+      } else if (!tau.empty()) {
+        ++dropped;
+        dropped_s += len;
+      }
+      a = e;
+    }
+    t_offset += ticks.back().t - t_log0 + 1.0;
+  }
+  if (dropped)
+    out.notes.push_back("haptic: dropped " + std::to_string(dropped) + " run(s) between stalls shorter than " +
+                        fmt(opt.min_run_s, 1) + " s (" + fmt(dropped_s, 2) + " s in all)");
+  out.notes.push_back(timing_note("haptic", out.timing, dt));
+  out.notes.push_back(rms_note("haptic: input tau_H + tau_fb [N; N m]", out.data.tau_H, &out.data.tau_fb));
+  if (out.data.V_H.empty())
+    throw std::runtime_error("haptic: no run of at least " + fmt(opt.min_run_s, 1) + " s without a stall in the logs");
+  return out;
+}
+
+VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOptions& opt) {
+  struct Tick {
+    double t;
+    Vec6 e_pose, e_twist, tau_ext, twist;  // twist: [v in W; w in S]
+    Mat3 R;
+    bool track;
+  };
+  std::vector<std::vector<Tick>> logs;
+  std::vector<std::vector<std::int64_t>> stamps;
+  VehicleSeries out;
+  for (const auto& path : paths) {
+    const LogInfo info = inspect_log(path);
+    require_channels(path, info, vehicle_channels(), "vehicle", "station", info.station);
+    Stream<sig::Twist> ep, et, tw;
+    Stream<sig::Wrench> contact;
+    Stream<sig::Pose> pose;
+    Stream<sig::ModeSignal> mode;
+    const RawLog raw = read_log(path, [&](const log::MessageView& m) {
+      const std::string& topic = m.channel.topic;
+      if (topic == kErrorPose) {
+        const auto v = m.decode<sig::Twist>();
+        ep.add(v.stamp_ns, v);
+      } else if (topic == kErrorTwist) {
+        const auto v = m.decode<sig::Twist>();
+        et.add(v.stamp_ns, v);
+      } else if (topic == kVehicleTwist) {
+        const auto v = m.decode<sig::Twist>();
+        tw.add(v.stamp_ns, v);
+      } else if (topic == kContact) {
+        const auto v = m.decode<sig::Wrench>();
+        contact.add(v.stamp_ns, v);
+      } else if (topic == kVehiclePose) {
+        const auto v = m.decode<sig::Pose>();
+        pose.add(v.stamp_ns, v);
+      } else if (topic == kVehicleMode) {
+        const auto v = m.decode<sig::ModeSignal>();
+        mode.add(v.stamp_ns, v);
+      }
+    });
+    if (raw.torn) out.notes.push_back(torn_note(raw));
+    std::vector<Tick> ticks;
+    std::vector<std::int64_t> st;
+    for (std::size_t k = 0; k < ep.value.size(); ++k) {
+      const std::int64_t s = ep.stamp[k];
+      auto a = et.index.find(s), b = tw.index.find(s), c = contact.index.find(s), p = pose.index.find(s),
+           md = mode.index.find(s);
+      if (a == et.index.end() || b == tw.index.end() || c == contact.index.end() || p == pose.index.end() ||
+          md == mode.index.end())
+        continue;
+      if (!st.empty() && s <= st.back()) continue;
+      ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(et.value[a->second].twist),
+                       vec6(contact.value[c->second].wrench), vec6(tw.value[b->second].twist),
+                       rotation(pose.value[p->second]), mode.value[md->second].mode == 1});
+      st.push_back(s);
+    }
+    if (ticks.size() < 4)
+      throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
+                               " complete vehicle ticks; nothing to identify");
+    add_timing(out.timing, st, opt.stall_s);
+    logs.push_back(std::move(ticks));
+    stamps.push_back(std::move(st));
+  }
+  const double dt = choose_dt(stamps, opt.dt);
+  out.data.dt = dt;
+  double t_offset = 0.0, track_s = 0.0, hold_s = 0.0;
+  std::size_t dropped = 0;
+  double dropped_s = 0.0;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    const auto& ticks = logs[l];
+    const double t_log0 = ticks.front().t;
+    for (std::size_t k = 1; k < ticks.size(); ++k)
+      (ticks[k].track ? track_s : hold_s) += ticks[k].t - ticks[k - 1].t;
+    // Runs: consecutive track-mode ticks without a stall. The mode of tick k decides the
+    // error that drives the step k -> k+1, so a sample needs track at k and k+1.
+    std::size_t a = 0;
+    while (a < ticks.size()) {
+      if (!ticks[a].track) {
+        ++a;
+        continue;
+      }
+      std::size_t e = a + 1;
+      while (e < ticks.size() && ticks[e].track && ticks[e].t - ticks[e - 1].t <= opt.stall_s) ++e;
+      // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1} (the first interval of a
+      // run may follow a stall or a hold: it is skipped). The step k -> k+1 lasts the tick
+      // interval before it and is explicit: the error and the external wrench of tick k act
+      // over it. The kinematic offsets are defined per step so that, with the logged states,
+      //   e_v(k+1) - e_v(k) = h ((tau_ext - D e_v - K e_p)(k) / M - c),
+      //   e_p(k+1) - e_p(k) = h ((e_v(k) + e_v(k+1)) / 2 - b).
+      std::vector<double> tau;
+      std::vector<Vec6> ep, et, tx, bb, cc;
+      for (std::size_t k = a + 1; k < e; ++k) {
+        tau.push_back(ticks[k - 1].t);
+        ep.push_back(ticks[k].e_pose);
+        et.push_back(ticks[k].e_twist);
+        if (k + 1 == e) break;
+        const double h = ticks[k].t - ticks[k - 1].t;
+        const Tick& x = ticks[k];
+        const Tick& y = ticks[k + 1];
+        Vec6 acc_S;  // the vehicle's own acceleration [a; alpha] in S
+        acc_S << x.R.transpose() * (y.twist.head<3>() - x.twist.head<3>()) / h,
+            (y.twist.tail<3>() - x.twist.tail<3>()) / h;
+        tx.push_back(x.tau_ext);
+        cc.push_back(acc_S - (y.e_twist - x.e_twist) / h);
+        bb.push_back(0.5 * (x.e_twist + y.e_twist) - (y.e_pose - x.e_pose) / h);
+      }
+      const Resampled r = resample(tau, {&ep, &et}, {&tx, &bb, &cc}, dt);
+      const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
+      if (len >= opt.min_run_s) {
+        if (!out.data.e_pose.empty()) out.data.breaks.push_back(out.data.e_pose.size());
+        for (std::size_t j = 0; j < r.tau.size(); ++j) {
+          out.t.push_back(t_offset + r.tau[j] - t_log0);
+          out.data.e_pose.push_back(r.states[0][j]);
+          out.data.e_twist.push_back(r.states[1][j]);
+          out.data.tau_ext.push_back(r.inputs[0][j]);
+          if (opt.kinematic_offsets) {
+            out.data.pose_rate_offset.push_back(r.inputs[1][j]);
+            out.data.twist_rate_offset.push_back(r.inputs[2][j]);
+          }
+        }
+        out.track_samples += r.tau.size();
+      } else if (e > a + 1) {
+        ++dropped;
+        dropped_s += len;
+      }
+      a = e;
+    }
+    t_offset += ticks.back().t - t_log0 + 1.0;
+  }
+  out.hold_samples = static_cast<std::size_t>(std::llround(hold_s / dt));
+  out.notes.push_back("vehicle: track mode " + fmt(track_s, 1) + " s, hold " + fmt(hold_s, 1) +
+                      " s (hold spans are not used)");
+  if (dropped)
+    out.notes.push_back("vehicle: dropped " + std::to_string(dropped) + " track run(s) shorter than " +
+                        fmt(opt.min_run_s, 1) + " s (" + fmt(dropped_s, 2) + " s in all)");
+  out.notes.push_back(timing_note("vehicle", out.timing, dt));
+  {
+    std::size_t contact = 0;
+    for (const auto& w : out.data.tau_ext) contact += w.head<3>().norm() > 0.5 ? 1 : 0;
+    out.notes.push_back(rms_note("vehicle: input tau_ext [N; N m]", out.data.tau_ext) + "; |f| > 0.5 N on " +
+                        fmt(100.0 * contact / std::max<std::size_t>(1, out.data.tau_ext.size()), 1) +
+                        " % of the samples");
+    if (!out.data.twist_rate_offset.empty())
+      out.notes.push_back(rms_note("vehicle: reference acceleration offset c [m/s^2; rad/s^2]",
+                                   out.data.twist_rate_offset));
+  }
+  if (out.data.e_pose.empty())
+    throw std::runtime_error("vehicle: no track-mode run of at least " + fmt(opt.min_run_s, 1) +
+                             " s in the logs (track " + fmt(track_s, 1) + " s, hold " + fmt(hold_s, 1) +
+                             " s): was the vehicle armed?");
+  return out;
+}
+
+}  // namespace teleop::identify_tool

@@ -1,0 +1,542 @@
+#include "tool.hpp"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "identify/identify.hpp"
+#include "log_series.hpp"
+
+namespace teleop::identify_tool {
+namespace {
+
+using identify::AxisResult;
+using identify::IdentificationResult;
+using identify::ParameterEstimate;
+using identify::Side;
+
+constexpr const char* kAxes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+struct BadArguments : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Cli {
+  std::vector<std::string> logs;
+  SideChoice side = SideChoice::kAuto;
+  std::string out, figure, csv, python;
+  std::vector<std::string> compare;
+  double segment_s = 3.0;
+  int bootstrap = 25;
+  int threads = 2;
+  double dt = 0.0;
+  bool quiet = false;
+  bool kinematic_offsets = true;
+};
+
+double number(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x))
+    throw BadArguments("'" + opt + "' = '" + v + "' is not a number");
+  return x;
+}
+
+int integer(const std::string& opt, const std::string& v) {
+  const double x = number(opt, v);
+  if (x != std::floor(x) || std::abs(x) > 1e6) throw BadArguments("'" + opt + "' = '" + v + "' is not an integer");
+  return static_cast<int>(x);
+}
+
+Cli parse(const std::vector<std::string>& args, bool& help) {
+  Cli c;
+  help = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw BadArguments("'" + a + "' needs a value");
+      return args[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      help = true;
+    } else if (a == "--side") {
+      const std::string& v = value();
+      if (v == "auto") c.side = SideChoice::kAuto;
+      else if (v == "haptic") c.side = SideChoice::kHaptic;
+      else if (v == "vehicle") c.side = SideChoice::kVehicle;
+      else if (v == "both") c.side = SideChoice::kBoth;
+      else throw BadArguments("'--side' = '" + v + "' must be one of: auto, haptic, vehicle, both");
+    } else if (a == "--out") {
+      c.out = value();
+    } else if (a == "--figure") {
+      c.figure = value();
+    } else if (a == "--csv") {
+      c.csv = value();
+    } else if (a == "--python") {
+      c.python = value();
+    } else if (a == "--compare") {
+      c.compare.push_back(value());
+    } else if (a == "--segment") {
+      c.segment_s = number(a, value());
+      if (!(c.segment_s >= 0.5 && c.segment_s <= 60)) throw BadArguments("'--segment' must be in [0.5, 60] s");
+    } else if (a == "--bootstrap") {
+      c.bootstrap = integer(a, value());
+      if (c.bootstrap < 0 || c.bootstrap == 1) throw BadArguments("'--bootstrap' must be 0 (off) or >= 2");
+    } else if (a == "--threads") {
+      c.threads = integer(a, value());
+      if (c.threads < 1 || c.threads > 64) throw BadArguments("'--threads' must be in 1..64");
+    } else if (a == "--dt") {
+      c.dt = number(a, value());
+      if (!(c.dt > 0 && c.dt <= 0.1)) throw BadArguments("'--dt' must be in (0, 0.1] s");
+    } else if (a == "--quiet") {
+      c.quiet = true;
+    } else if (a == "--no-kinematic-offsets") {
+      c.kinematic_offsets = false;
+    } else if (!a.empty() && a[0] == '-') {
+      throw BadArguments("unknown option '" + a + "'");
+    } else {
+      c.logs.push_back(a);
+    }
+  }
+  if (!help && c.logs.empty()) throw BadArguments("no log given (teleop-identify [options] LOG.mcap...)");
+  return c;
+}
+
+// Configured values to compare with, from station / vehicle configs (any file with the keys).
+struct Reference {
+  std::optional<identify::Vec6> M_adm, D_adm, M_v, D_v, K_v;
+};
+
+identify::Vec6 read_vec6(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsSequence() || n.size() != 6) throw std::runtime_error(file + ": '" + key + "' must be a list of 6 numbers");
+  identify::Vec6 v;
+  for (int i = 0; i < 6; ++i) v(i) = n[i].as<double>();
+  return v;
+}
+
+void load_reference(const std::string& file, Reference& ref) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file + ": cannot read as YAML: " + e.what());
+  }
+  bool any = false;
+  if (root["haptic"] && root["haptic"]["admittance"]) {
+    const YAML::Node a = root["haptic"]["admittance"];
+    if (a["M"]) ref.M_adm = read_vec6(a["M"], file, "haptic.admittance.M");
+    if (a["D"]) ref.D_adm = read_vec6(a["D"], file, "haptic.admittance.D");
+    any = true;
+  }
+  if (root["vehicle"] && root["vehicle"]["impedance"]) {
+    const YAML::Node a = root["vehicle"]["impedance"];
+    if (a["M"]) ref.M_v = read_vec6(a["M"], file, "vehicle.impedance.M");
+    if (a["D"]) ref.D_v = read_vec6(a["D"], file, "vehicle.impedance.D");
+    if (a["K"]) ref.K_v = read_vec6(a["K"], file, "vehicle.impedance.K");
+    any = true;
+  }
+  if (!any)
+    throw std::runtime_error(file + ": has neither 'haptic.admittance' nor 'vehicle.impedance' to compare with");
+}
+
+// Progress on stderr: one updating line on a terminal, a line per axis otherwise.
+class ProgressPrinter {
+ public:
+  ProgressPrinter(std::ostream& err, bool quiet) : err_(err), quiet_(quiet), tty_(isatty(2) != 0) {}
+  void operator()(const identify::Progress& p) {
+    if (quiet_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    const bool new_axis = p.axis != last_axis_ || p.side != last_side_ || p.bootstrap != last_boot_;
+    if (!new_axis && now - last_ < std::chrono::milliseconds(tty_ ? 100 : 1000)) return;
+    last_ = now;
+    last_axis_ = p.axis;
+    last_side_ = p.side;
+    last_boot_ = p.bootstrap;
+    std::ostringstream os;
+    os << "identify: " << (p.side == Side::kImpedance ? "vehicle" : "haptic ") << " axis " << std::setw(5)
+       << kAxes[p.axis] << (p.bootstrap ? "  bootstrap replicate " + std::to_string(p.replicate + 1) : "  fit")
+       << "  iteration " << p.iteration << "  cost " << std::scientific << std::setprecision(3) << p.cost;
+    if (tty_) {
+      err_ << "\r" << std::left << std::setw(90) << os.str() << std::right << std::flush;
+    } else if (new_axis) {
+      err_ << os.str() << "\n";
+    }
+  }
+  void done() {
+    if (!quiet_ && tty_) err_ << "\r" << std::string(90, ' ') << "\r" << std::flush;
+  }
+
+ private:
+  std::ostream& err_;
+  bool quiet_, tty_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_{};
+  int last_axis_ = -1;
+  Side last_side_ = Side::kAdmittance;
+  bool last_boot_ = false;
+};
+
+std::string cell(double v, int w = 10) {
+  std::ostringstream os;
+  os << std::setw(w) << std::setprecision(5) << v;
+  return os.str();
+}
+
+void print_table(std::ostream& out, const IdentificationResult& r, const Reference& ref) {
+  const bool imp = r.side == Side::kImpedance;
+  out << (imp ? "vehicle impedance, eq. (3)  [M: kg | kg m^2, D: N s/m | N m s/rad, K: N/m | N m/rad]"
+              : "haptic admittance, eq. (2)  [M: kg | kg m^2, D: N s/m | N m s/rad]")
+      << "\n  95 % interval: " << (r.bootstrap_used ? "segment bootstrap" : "covariance") << "\n";
+  out << "  axis   par      value    std err       ci95 low  ci95 high   configured   error %   nrmse\n";
+  for (int i = 0; i < 6; ++i) {
+    const AxisResult& a = r.axes[i];
+    if (!a.identifiable) {
+      out << "  " << std::left << std::setw(6) << kAxes[i] << std::right << " " << a.reason << "\n";
+      continue;
+    }
+    const char* names[3] = {"M", "D", "K"};
+    const ParameterEstimate* est[3] = {&a.M, &a.D, &a.K};
+    const std::optional<identify::Vec6>* cfg[3] = {imp ? &ref.M_v : &ref.M_adm, imp ? &ref.D_v : &ref.D_adm,
+                                                   &ref.K_v};
+    for (int p = 0; p < (imp ? 3 : 2); ++p) {
+      out << "  " << std::left << std::setw(6) << (p == 0 ? kAxes[i] : "") << std::right << " " << names[p] << " "
+          << cell(est[p]->value) << " " << cell(est[p]->std_error) << "     " << cell(est[p]->ci95_low) << " "
+          << cell(est[p]->ci95_high);
+      if (cfg[p]->has_value()) {
+        const double c = (**cfg[p])(i);
+        out << "   " << cell(c) << "   " << std::setw(7) << std::fixed << std::setprecision(2)
+            << 100.0 * (est[p]->value - c) / c << std::defaultfloat;
+      } else {
+        out << "   " << std::setw(10) << "-" << "   " << std::setw(7) << "-";
+      }
+      if (p == 0) out << "   " << std::setprecision(4) << a.nrmse;
+      out << "\n";
+    }
+  }
+  out << "  fit time " << std::fixed << std::setprecision(2) << r.fit_seconds << " s (axes summed, bootstrap excluded)\n"
+      << std::defaultfloat;
+}
+
+// Simulates the identified model per segment from the measured initial state (the fit's own
+// output-error view), for the figure. RK4 with the input linearly interpolated at the midpoint.
+std::vector<identify::Vec6> simulate_haptic(const HapticSeries& s, const IdentificationResult& r, double seg_s) {
+  const auto& d = s.data;
+  const std::size_t n = d.V_H.size(), seg = static_cast<std::size_t>(std::llround(seg_s / d.dt));
+  std::vector<identify::Vec6> y(n, identify::Vec6::Constant(std::nan("")));
+  std::vector<std::size_t> starts = d.breaks;
+  for (int i = 0; i < 6; ++i) {
+    if (!r.axes[i].identifiable) continue;
+    const double m = r.axes[i].M.value, dd = r.axes[i].D.value;
+    auto f = [&](double v, double u) { return (u - dd * v) / m; };
+    double v = 0.0;
+    std::size_t next_break = 0, since = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool brk = k == 0 || (next_break < starts.size() && starts[next_break] == k) || since >= seg;
+      if (next_break < starts.size() && starts[next_break] == k) ++next_break;
+      if (brk) {
+        v = d.V_H[k](i);
+        since = 0;
+      }
+      y[k](i) = v;
+      ++since;
+      if (k + 1 < n) {
+        const double u0 = d.tau_H[k](i) + d.tau_fb[k](i), u1 = d.tau_H[k + 1](i) + d.tau_fb[k + 1](i);
+        const double um = 0.5 * (u0 + u1), h = d.dt;
+        const double k1 = f(v, u0), k2 = f(v + 0.5 * h * k1, um), k3 = f(v + 0.5 * h * k2, um),
+                     k4 = f(v + h * k3, u1);
+        v += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+    }
+  }
+  return y;
+}
+
+std::vector<identify::Vec6> simulate_vehicle(const VehicleSeries& s, const IdentificationResult& r, double seg_s) {
+  const auto& d = s.data;
+  const std::size_t n = d.e_pose.size(), seg = static_cast<std::size_t>(std::llround(seg_s / d.dt));
+  const bool off = !d.twist_rate_offset.empty();
+  std::vector<identify::Vec6> y(n, identify::Vec6::Constant(std::nan("")));
+  for (int i = 0; i < 6; ++i) {
+    if (!r.axes[i].identifiable) continue;
+    const double m = r.axes[i].M.value, dd = r.axes[i].D.value, kk = r.axes[i].K.value;
+    auto in = [&](std::size_t k, int which) {
+      if (which == 0) return d.tau_ext[k](i);
+      if (!off) return 0.0;
+      return which == 1 ? d.pose_rate_offset[k](i) : d.twist_rate_offset[k](i);
+    };
+    auto f = [&](const Eigen::Vector2d& x, double u, double b, double c) {
+      return Eigen::Vector2d(x(1) - b, (u - dd * x(1) - kk * x(0)) / m - c);
+    };
+    Eigen::Vector2d x = Eigen::Vector2d::Zero();
+    std::size_t next_break = 0, since = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool at_break = next_break < d.breaks.size() && d.breaks[next_break] == k;
+      if (at_break) ++next_break;
+      if (k == 0 || at_break || since >= seg) {
+        x << d.e_pose[k](i), d.e_twist[k](i);
+        since = 0;
+      }
+      y[k](i) = x(0);
+      ++since;
+      if (k + 1 < n) {
+        const double h = d.dt;
+        double u[3], um[3], u1[3];
+        for (int w = 0; w < 3; ++w) {
+          u[w] = in(k, w);
+          u1[w] = in(k + 1, w);
+          um[w] = 0.5 * (u[w] + u1[w]);
+        }
+        const Eigen::Vector2d k1 = f(x, u[0], u[1], u[2]), k2 = f(x + 0.5 * h * k1, um[0], um[1], um[2]),
+                              k3 = f(x + 0.5 * h * k2, um[0], um[1], um[2]), k4 = f(x + h * k3, u1[0], u1[1], u1[2]);
+        x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+    }
+  }
+  return y;
+}
+
+// CSV: side, t, axis values measured and simulated (one row per sample, decimated to <= 2 kHz / 4).
+void write_csv(const std::string& path, const HapticSeries* hs, const std::vector<identify::Vec6>* hy,
+               const VehicleSeries* vs, const std::vector<identify::Vec6>* vy) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  f << "side,t_s";
+  for (const char* a : kAxes) f << ",meas_" << a << ",sim_" << a;
+  f << "\n" << std::setprecision(7);
+  auto rows = [&](const char* side, const std::vector<double>& t, const std::vector<identify::Vec6>& meas,
+                  const std::vector<identify::Vec6>& sim, double dt) {
+    const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(0.004 / dt)));
+    for (std::size_t k = 0; k < t.size(); k += step) {
+      f << side << "," << t[k];
+      for (int i = 0; i < 6; ++i) f << "," << meas[k](i) << "," << sim[k](i);
+      f << "\n";
+    }
+  };
+  if (hs) rows("haptic", hs->t, hs->data.V_H, *hy, hs->data.dt);
+  if (vs) rows("vehicle", vs->t, vs->data.e_pose, *vy, vs->data.dt);
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string plot_script() {
+  // Installed beside the binary, or in the source tree (build tree runs).
+  const char* env = std::getenv("TELEOP_IDENTIFY_PLOT");
+  if (env && *env) return env;
+#ifdef TELEOP_IDENTIFY_PLOT_SCRIPT
+  return TELEOP_IDENTIFY_PLOT_SCRIPT;
+#else
+  return "plot_fit.py";
+#endif
+}
+
+}  // namespace
+
+std::string usage() {
+  return "teleop-identify: identify the rendered haptic admittance (eq. 2: M_adm, D_adm) and the\n"
+         "vehicle impedance (eq. 3: M_v, D_v, K_v) from recorded station and/or vehicle logs.\n\n"
+         "  teleop-identify [options] LOG.mcap [LOG.mcap ...]\n\n"
+         "  --side S          auto (default: from the channels of each log) | haptic | vehicle | both\n"
+         "  --out FILE.yaml   identified values under the config keys haptic.admittance.{M,D} and\n"
+         "                    vehicle.impedance.{M,D,K} (only sides whose six axes are identified)\n"
+         "  --figure FILE.png measured vs simulated response per axis (python3 + matplotlib)\n"
+         "  --csv FILE.csv    the same data as CSV (written next to the figure if not given)\n"
+         "  --compare FILE    a station/vehicle config whose values to show beside the identified ones\n"
+         "  --segment S       simulated segment length [s] (3)\n"
+         "  --bootstrap N     segment bootstrap replicates for the 95 % interval (25; 0 = covariance)\n"
+         "  --threads N       worker threads, axes in parallel (2)\n"
+         "  --dt S            resampling period [s] (default: the median loop period)\n"
+         "  --no-kinematic-offsets  vehicle: fit eq. (3) on the error rates alone (shows the bias of\n"
+         "                    ignoring the reference's acceleration)\n"
+         "  --python EXE      interpreter for the figure (default: /usr/bin/python3, then python3)\n"
+         "  --quiet           no progress on stderr\n\n"
+         "Several logs are joined without a segment across a join; the vehicle side uses track-mode\n"
+         "spans only. A torn log (recording cut off) is used up to its last complete record.\n"
+         "Exit codes: 0 ok, 2 bad arguments, 1 bad or insufficient data (missing, wrong side, too\n"
+         "short, an axis not excited / not identifiable).\n";
+}
+
+int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  Cli cli;
+  try {
+    bool help = false;
+    cli = parse(args, help);
+    if (help) {
+      out << usage();
+      return kExitOk;
+    }
+  } catch (const BadArguments& e) {
+    err << "teleop-identify: " << e.what() << "\n(see teleop-identify --help)\n";
+    return kExitBadArguments;
+  }
+
+  Reference ref;
+  try {
+    for (const auto& c : cli.compare) load_reference(c, ref);
+  } catch (const std::exception& e) {
+    err << "teleop-identify: --compare: " << e.what() << "\n";
+    return kExitBadArguments;
+  }
+
+  std::optional<HapticSeries> hs;
+  std::optional<VehicleSeries> vs;
+  try {
+    // Which logs feed which side.
+    std::vector<std::string> haptic_logs, vehicle_logs;
+    for (const auto& path : cli.logs) {
+      const LogInfo info = inspect_log(path);
+      const bool want_h = cli.side == SideChoice::kHaptic || cli.side == SideChoice::kBoth;
+      const bool want_v = cli.side == SideChoice::kVehicle || cli.side == SideChoice::kBoth;
+      if (cli.side == SideChoice::kAuto) {
+        if (!info.station && !info.vehicle) {
+          std::string list;
+          for (const auto& c : haptic_channels()) list += " " + c;
+          std::string vlist;
+          for (const auto& c : vehicle_channels()) vlist += " " + c;
+          throw std::runtime_error(path + ": neither a station log (needs" + list + ") nor a vehicle log (needs" +
+                                   vlist + ")");
+        }
+        if (info.station) haptic_logs.push_back(path);
+        if (info.vehicle) vehicle_logs.push_back(path);
+      } else if (cli.side == SideChoice::kBoth) {
+        // Each log feeds the side it holds; a log with neither is named by the loaders.
+        if (info.station) haptic_logs.push_back(path);
+        if (info.vehicle) vehicle_logs.push_back(path);
+        if (!info.station && !info.vehicle) haptic_logs.push_back(path);
+      } else {
+        if (want_h) haptic_logs.push_back(path);
+        if (want_v) vehicle_logs.push_back(path);
+      }
+    }
+    if (cli.side == SideChoice::kBoth && (haptic_logs.empty() || vehicle_logs.empty()))
+      throw std::runtime_error(std::string("--side both: no ") + (haptic_logs.empty() ? "station" : "vehicle") +
+                               " log among the inputs");
+    LoadOptions lo;
+    lo.dt = cli.dt;
+    lo.min_run_s = cli.segment_s;
+    lo.kinematic_offsets = cli.kinematic_offsets;
+    if (!haptic_logs.empty()) hs = load_haptic(haptic_logs, lo);
+    if (!vehicle_logs.empty()) vs = load_vehicle(vehicle_logs, lo);
+  } catch (const std::exception& e) {
+    err << "teleop-identify: " << e.what() << "\n";
+    return kExitBadData;
+  }
+  if (hs)
+    for (const auto& n : hs->notes) err << "teleop-identify: note: " << n << "\n";
+  if (vs)
+    for (const auto& n : vs->notes) err << "teleop-identify: note: " << n << "\n";
+
+  ProgressPrinter progress(err, cli.quiet);
+  identify::Options opt;
+  opt.segment_seconds = cli.segment_s;
+  opt.bootstrap_samples = cli.bootstrap;
+  opt.num_threads = cli.threads;
+  opt.progress = [&](const identify::Progress& p) { progress(p); };
+  // The F/T sensor and a still handle leave noise on an unexcited axis: an input that small
+  // relative to the noise is refused up front (the library also refuses on Fisher information).
+  std::optional<IdentificationResult> hr, vr;
+  bool complete = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    if (hs) hr = identify::identify_admittance(hs->data, opt);
+  } catch (const std::invalid_argument& e) {
+    progress.done();
+    err << "teleop-identify: haptic side (" << hs->data.V_H.size() << " samples, " << std::fixed
+        << std::setprecision(1) << hs->data.V_H.size() * hs->data.dt << " s): " << e.what() << "\n";
+    return kExitBadData;
+  }
+  try {
+    if (vs) vr = identify::identify_impedance(vs->data, opt);
+  } catch (const std::invalid_argument& e) {
+    progress.done();
+    err << "teleop-identify: vehicle side (" << vs->data.e_pose.size() << " track-mode samples, " << std::fixed
+        << std::setprecision(1) << vs->data.e_pose.size() * vs->data.dt << " s): " << e.what() << "\n";
+    return kExitBadData;
+  }
+  progress.done();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (hr) {
+    print_table(out, *hr, ref);
+    if (!hr->all_identifiable()) complete = false;
+  }
+  if (vr) {
+    print_table(out, *vr, ref);
+    if (!vr->all_identifiable()) complete = false;
+  }
+  out << "identification wall time " << std::fixed << std::setprecision(2) << wall << " s"
+      << (cli.bootstrap > 0 ? " (with bootstrap)" : "") << "\n" << std::defaultfloat;
+
+  int code = complete ? kExitOk : kExitBadData;
+  if (!cli.out.empty()) {
+    std::string text;
+    std::vector<std::string> refused;
+    for (const auto* r : {hr ? &*hr : nullptr, vr ? &*vr : nullptr}) {
+      if (!r) continue;
+      try {
+        text += identify::to_yaml(*r);
+      } catch (const std::exception& e) {
+        refused.push_back(e.what());
+      }
+    }
+    for (const auto& m : refused) err << "teleop-identify: " << cli.out << ": " << m << "\n";
+    if (!text.empty()) {
+      std::ofstream f(cli.out);
+      f << text;
+      if (!f) {
+        err << "teleop-identify: cannot write '" << cli.out << "'\n";
+        return kExitBadData;
+      }
+      out << "wrote " << cli.out << "\n";
+    }
+  }
+
+  if (!cli.figure.empty() || !cli.csv.empty()) {
+    try {
+      std::vector<identify::Vec6> hy, vy;
+      if (hr) hy = simulate_haptic(*hs, *hr, cli.segment_s);
+      if (vr) vy = simulate_vehicle(*vs, *vr, cli.segment_s);
+      std::string csv = cli.csv;
+      if (csv.empty()) csv = cli.figure + ".csv";
+      write_csv(csv, hr ? &*hs : nullptr, hr ? &hy : nullptr, vr ? &*vs : nullptr, vr ? &vy : nullptr);
+      out << "wrote " << csv << "\n";
+      if (!cli.figure.empty()) {
+        std::string py = cli.python;
+        if (py.empty()) py = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+        const std::string cmd = shell_quote(py) + " " + shell_quote(plot_script()) + " " + shell_quote(csv) + " " +
+                                shell_quote(cli.figure);
+        const int rc = std::system(cmd.c_str());
+        if (rc != 0) {
+          err << "teleop-identify: figure: '" << cmd << "' failed (exit " << rc
+              << "); the data is in " << csv << "\n";
+          if (code == kExitOk) code = kExitBadData;
+        } else {
+          out << "wrote " << cli.figure << "\n";
+        }
+      }
+    } catch (const std::exception& e) {
+      err << "teleop-identify: " << e.what() << "\n";
+      return kExitBadData;
+    }
+  }
+  if (!complete) err << "teleop-identify: some axes are not identifiable (see the table): exit 1\n";
+  return code;
+}
+
+}  // namespace teleop::identify_tool
