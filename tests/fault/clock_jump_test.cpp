@@ -26,7 +26,8 @@ class ClockJump : public ::testing::TestWithParam<JumpCase> {};
 
 TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const JumpCase& c = GetParam();
-  const std::string dir = testing::make_temp_dir(std::string("fault-jump-") + c.name);
+  const TestDir test_dir(std::string("fault-jump-") + c.name);
+  const std::string& dir = test_dir.path();
   ServiceRun vehicle_run;
   vehicle_run.vendor = c.vehicle_vendor;
   vehicle_run.domain = c.domain;
@@ -85,12 +86,13 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   // A hold is legitimate only after a real silence on the vehicle's clock (a loaded 2-core
   // machine can deschedule a process for > 100 ms); a jump alone must never cause one.
   EXPECT_EQ(report.unexplained_holds, 0);
-  if (report.max_reference_gap_ms <= 100.0)
+  if (report.max_reference_gap_ms <= 100.0) {
     EXPECT_EQ(report.hold, 0u) << "the watchdog tripped on a stamp jump (watchdog holds " << report.watchdog_holds
                                << ")";
-  else
+  } else {
     std::printf("[figures] a real %.1f ms stall happened: %d watchdog hold(s) are the right answer to it\n",
                 report.max_reference_gap_ms, report.watchdog_holds);
+  }
 
   // No missed timeout: the hold after the silence.
   const std::size_t hold_at = find_switch(mode, kTrack, kHold, t_last_publish - 5 * kMs);

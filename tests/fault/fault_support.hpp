@@ -24,6 +24,7 @@ using integration::Recording;
 using integration::Service;
 using integration::ServiceRun;
 using integration::Stamped;
+using integration::TestDir;
 using log::signals::ModeSignal;
 using log::signals::Pose;
 using log::signals::Wrench;

@@ -17,7 +17,8 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(KillRestart, Station) {
-  const std::string dir = testing::make_temp_dir("fault-kill-station");
+  const TestDir test_dir("fault-kill-station");
+  const std::string& dir = test_dir.path();
   ServiceRun vehicle_run;
   vehicle_run.vendor = "cyclonedds";
   vehicle_run.domain = 22;
@@ -90,7 +91,8 @@ TEST(KillRestart, Station) {
 }
 
 TEST(KillRestart, Vehicle) {
-  const std::string dir = testing::make_temp_dir("fault-kill-vehicle");
+  const TestDir test_dir("fault-kill-vehicle");
+  const std::string& dir = test_dir.path();
   ServiceRun station_run;
   station_run.vendor = "cyclonedds";
   station_run.domain = 23;

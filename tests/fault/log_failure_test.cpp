@@ -29,7 +29,8 @@ std::string expand(std::string s, const std::string& dir) {
 }
 
 void run_case(const LogCase& c) {
-  const std::string dir = testing::make_temp_dir(std::string("fault-log-") + c.name);
+  const TestDir test_dir(std::string("fault-log-") + c.name);
+  const std::string& dir = test_dir.path();
   integration::write_text(dir + "/a_file", "not a directory\n");
   ServiceRun vehicle_run;
   vehicle_run.vendor = "fastdds";

@@ -32,7 +32,8 @@ constexpr int kFollowers = 10;   // well-formed samples for vehicle 77 after eac
 
 TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   const MalformedCase& c = GetParam();
-  const std::string dir = testing::make_temp_dir(std::string("fault-malformed-") + c.name);
+  const TestDir test_dir(std::string("fault-malformed-") + c.name);
+  const std::string& dir = test_dir.path();
   const std::string vehicle_yaml = integration::replace_once(
       integration::read_text(deploy_config(Service::kVehicle)),
       "reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}",

@@ -32,7 +32,8 @@ class LinkOutage : public ::testing::TestWithParam<OutageCase> {};
 
 TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const OutageCase& c = GetParam();
-  const std::string dir = testing::make_temp_dir(std::string("fault-") + c.name);
+  const TestDir test_dir(std::string("fault-") + c.name);
+  const std::string& dir = test_dir.path();
   ServiceRun vehicle_run;
   vehicle_run.vendor = c.vehicle_vendor;
   vehicle_run.domain = c.domain;

@@ -55,7 +55,8 @@ TEST(RecordingKill, EveryFlushedRecordSurvivesAndRecovers) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);
     const int kill_after_ms = std::uniform_int_distribution<int>(150, 1500)(rng);
-    const std::string dir = testing::make_temp_dir("fault-reckill-" + std::to_string(seed));
+    const TestDir test_dir("fault-reckill-" + std::to_string(seed));
+    const std::string& dir = test_dir.path();
     const std::string file = dir + "/counter.mcap";
     testing::ChildProcess writer(record_writer_binary(), {file, "--rate-hz", "2000", "--seconds", "30"},
                                  dir + "/writer.out");
@@ -106,7 +107,8 @@ TEST(RecordingKill, VehicleLogHasNoGapAndRecovers) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);
     const int kill_after_ms = std::uniform_int_distribution<int>(1000, 2500)(rng);
-    const std::string dir = testing::make_temp_dir("fault-vehkill-" + std::to_string(seed));
+    const TestDir test_dir("fault-vehkill-" + std::to_string(seed));
+    const std::string& dir = test_dir.path();
     ServiceRun run;
     run.vendor = seed % 2 ? "fastdds" : "cyclonedds";
     run.domain = 29;

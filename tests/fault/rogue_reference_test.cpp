@@ -22,7 +22,8 @@ bool same_content(const msgs::Reference& a, const msgs::Reference& b) {
 }
 
 TEST(RogueReferences, NoneAppliedAllCounted) {
-  const std::string dir = testing::make_temp_dir("fault-rogue");
+  const TestDir test_dir("fault-rogue");
+  const std::string& dir = test_dir.path();
   ServiceRun vehicle_run;
   vehicle_run.vendor = "cyclonedds";
   vehicle_run.domain = 26;
@@ -125,9 +126,11 @@ TEST(RogueReferences, NoneAppliedAllCounted) {
   EXPECT_EQ(report.unexplained_holds, 0);
   EXPECT_EQ(report.commanded_holds, 0) << "a rogue hold was applied";
   EXPECT_LT(max_step_m, 0.005) << "the tracked reference stepped";
-  for (std::size_t i = 0; i < mode.size(); ++i)
-    if (mode[i].log_ns >= rogue_start && mode[i].log_ns <= rogue_end)
+  for (std::size_t i = 0; i < mode.size(); ++i) {
+    if (mode[i].log_ns >= rogue_start && mode[i].log_ns <= rogue_end) {
       ASSERT_LT(mode[i].value.anchor_id, 100u) << "the rogue's anchor was taken";
+    }
+  }
 }
 
 }  // namespace
