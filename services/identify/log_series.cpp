@@ -67,6 +67,11 @@ template <class Visit>
 RawLog read_log(const std::string& path, Visit&& visit) {
   RawLog raw;
   raw.path = path;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
+    std::fclose(f);
+  }
   log::Reader reader(path);
   reader.for_each_message([&](const log::MessageView& m) {
     visit(m);
@@ -79,15 +84,20 @@ RawLog read_log(const std::string& path, Visit&& visit) {
   return raw;
 }
 
-void require_channels(const std::string& path, const LogInfo& info,
-                      const std::vector<std::string>& need, const char* side,
-                      const char* other_side, bool is_other) {
+void require_channels(const RawLog& raw, const std::vector<std::string>& need,
+                      const std::vector<std::string>& other, const char* side, const char* other_side) {
+  auto has = [&](const std::string& c) {
+    const auto it = raw.counts.find(c);
+    return it != raw.counts.end() && it->second > 0;
+  };
   std::vector<std::string> missing;
   for (const auto& c : need)
-    if (std::find(info.topics.begin(), info.topics.end(), c) == info.topics.end()) missing.push_back(c);
+    if (!has(c)) missing.push_back(c);
   if (missing.empty()) return;
+  bool is_other = true;
+  for (const auto& c : other) is_other = is_other && has(c);
   std::ostringstream os;
-  os << path << ": not a " << side << " log: missing channel";
+  os << raw.path << ": not a " << side << " log: missing channel";
   if (missing.size() > 1) os << "s";
   for (std::size_t i = 0; i < missing.size(); ++i) os << (i ? ", '" : " '") << missing[i] << "'";
   if (is_other) os << " (it is a " << other_side << " log)";
@@ -247,8 +257,6 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
   std::vector<std::vector<std::int64_t>> stamps;
   HapticSeries out;
   for (const auto& path : paths) {
-    const LogInfo info = inspect_log(path);
-    require_channels(path, info, haptic_channels(), "station (haptic side)", "vehicle", info.vehicle);
     Stream<sig::Twist> twist;
     Stream<sig::Wrench> human, fb;
     Stream<sig::Pose> pose;
@@ -268,6 +276,7 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
         pose.add(v.stamp_ns, v);
       }
     });
+    require_channels(raw, haptic_channels(), vehicle_channels(), "station (haptic side)", "vehicle");
     if (raw.torn) out.notes.push_back(torn_note(raw));
     // Ticks with every channel present (a torn tail may cut the last tick half-way).
     std::vector<Tick> ticks;
@@ -357,8 +366,6 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
   std::vector<std::vector<std::int64_t>> stamps;
   VehicleSeries out;
   for (const auto& path : paths) {
-    const LogInfo info = inspect_log(path);
-    require_channels(path, info, vehicle_channels(), "vehicle", "station", info.station);
     Stream<sig::Twist> ep, et, tw;
     Stream<sig::Wrench> contact;
     Stream<sig::Pose> pose;
@@ -385,6 +392,7 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
         mode.add(v.stamp_ns, v);
       }
     });
+    require_channels(raw, vehicle_channels(), haptic_channels(), "vehicle", "station");
     if (raw.torn) out.notes.push_back(torn_note(raw));
     std::vector<Tick> ticks;
     std::vector<std::int64_t> st;
