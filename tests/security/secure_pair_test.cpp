@@ -49,7 +49,7 @@ SecureServices secure_services(const std::string& tag, const std::string& statio
   s.station = s.vehicle;
   s.station.vendor = station_vendor;
   s.station.config = base + "_station.yaml";
-  s.station.duration_s = 6;  // authentication + arming, then a few seconds of approach
+  s.station.duration_s = 4.5;  // authentication + arming (< 2 s), then the approach
   s.station.log = "";
   s.station.output = base + "_station.out";
   integration::write_text(s.vehicle.config,
@@ -141,7 +141,7 @@ INSTANTIATE_TEST_SUITE_P(VendorPairs, SecurePair,
 // vendors fixed it: move the case into VendorPairs above.
 TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
   auto s = secure_services("pair_fastdds_cyclonedds", "fastdds", "cyclonedds", 43);
-  s.station.duration_s = 5;
+  s.station.duration_s = 4;
   auto vehicle = integration::start(Service::kVehicle, s.vehicle);
   auto station = integration::start(Service::kStation, s.station);
   EXPECT_EQ(station->wait(30s), 0) << station->output();
@@ -185,13 +185,13 @@ TEST_P(Intruders, NeverReachTheVehicle) {
   const auto s = secure_services("intruders_" + pc.vehicle, pc.station, pc.vehicle, pc.domain);
   std::vector<Intruder> intruders;
   intruders.push_back({"open", "", false, kMarkerBase + 1, nullptr});
-  intruders.push_back({"rogue-ca", security_section(cred.rogue_dir, "station-1"), false, kMarkerBase + 2, nullptr});
+  intruders.push_back({"rogue-ca", security_section(cred.rogue_dir(), "station-1"), false, kMarkerBase + 2, nullptr});
   intruders.push_back({"observer", security_section(cred.trusted_dir, "observer"), true, kMarkerBase + 3, nullptr});
   intruders.push_back({"vehicle-2", security_section(cred.trusted_dir, "vehicle-2"), true, kMarkerBase + 4, nullptr});
 
   auto vehicle = integration::start(Service::kVehicle, s.vehicle);
   auto station = integration::start(Service::kStation, s.station);
-  for (auto& i : intruders) i.proc = start_peer(pc.vehicle, pc.domain, i.name, i.section, i.marker, 6.0);
+  for (auto& i : intruders) i.proc = start_peer(pc.vehicle, pc.domain, i.name, i.section, i.marker, 4.5);
   EXPECT_EQ(station->wait(30s), 0) << station->output();
   for (auto& i : intruders) {
     SCOPED_TRACE(i.name);
@@ -217,7 +217,7 @@ TEST_P(Intruders, NeverReachTheVehicle) {
 
   // Positive control: the same program, the station's credentials, the same vehicle.
   auto control = start_peer(pc.vehicle, pc.domain, "control-station-1",
-                            security_section(cred.trusted_dir, "station-1"), kMarkerBase + 9, 3.0);
+                            security_section(cred.trusted_dir, "station-1"), kMarkerBase + 9, 2.0);
   EXPECT_EQ(control->wait(30s), 0) << control->output();
   EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
 

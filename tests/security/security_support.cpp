@@ -30,12 +30,20 @@ const Credentials& credentials() {
     Credentials x;
     x.work_dir = testing::make_temp_dir("security");
     x.trusted_dir = x.work_dir + "/trusted";
-    x.rogue_dir = x.work_dir + "/rogue";
     make_tree(x.trusted_dir, "teleop");
-    make_tree(x.rogue_dir, "rogue");
     return x;
   }();
   return c;
+}
+
+// Only the intruder tests need it: a few seconds of openssl saved everywhere else.
+const std::string& Credentials::rogue_dir() const {
+  static const std::string dir = [this] {
+    const std::string d = work_dir + "/rogue";
+    make_tree(d, "rogue");
+    return d;
+  }();
+  return dir;
 }
 
 std::string security_section(const std::string& tree, const std::string& name) {

@@ -7,13 +7,13 @@
 
 namespace teleop::security_test {
 
-// Two independent trees in one temporary folder, made once per test process:
-//   trusted(): CA "teleop", identities station-1/2, vehicle-1/2, observer
-//   rogue():   CA "rogue", the same identity names, signed by a CA nobody trusts
+// Credential trees in one temporary folder per test process, each made on first use:
+//   trusted_dir: CA "teleop", identities station-1/2, vehicle-1/2, observer
+//   rogue_dir(): CA "rogue", the same identity names, signed by a CA nobody trusts
 struct Credentials {
   std::string trusted_dir;
-  std::string rogue_dir;
   std::string work_dir;  // for the tests' config files and logs
+  const std::string& rogue_dir() const;
 };
 const Credentials& credentials();
 
