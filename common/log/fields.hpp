@@ -61,6 +61,8 @@ void visit_fields(S& s, V& v) {
   v("references_rejected", s.references_rejected);
   v("reference_timeouts", s.reference_timeouts);
   v("deadline_missed", s.deadline_missed);
+  v("p_ref_W", s.p_ref_W);
+  v("q_W_Sref", s.q_W_Sref);
 }
 
 template <class S, class V, IfStruct<S, msgs::Ping> = 0>

@@ -55,8 +55,8 @@ struct ChannelId {
 
 class Recorder {
  public:
-  // Largest encoded sample a ring slot holds (VehicleState is the largest type, ~220 B).
-  static constexpr std::size_t kSlotPayload = 256;
+  // Largest encoded sample a ring slot holds (VehicleState is the largest type, 276 B).
+  static constexpr std::size_t kSlotPayload = 320;
 
   // Creates/truncates `path`, writes the MCAP header and starts the writer thread.
   // Throws std::runtime_error naming the path and the errno text if it cannot be opened,

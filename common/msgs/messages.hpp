@@ -52,6 +52,8 @@ struct VehicleState {
   std::uint64_t references_rejected = 0;
   std::uint64_t reference_timeouts = 0;
   std::uint64_t deadline_missed = 0;
+  std::array<double, 3> p_ref_W{};           // [m] in W
+  std::array<double, 4> q_W_Sref{1, 0, 0, 0};  // [w,x,y,z], Sref -> W
 };
 
 struct Ping {
@@ -81,7 +83,8 @@ inline bool operator==(const VehicleState& a, const VehicleState& b) {
          a.w_S == b.w_S && a.wrench_ext_S == b.wrench_ext_S && a.mode == b.mode &&
          a.anchor_id == b.anchor_id && a.references_valid == b.references_valid &&
          a.references_rejected == b.references_rejected &&
-         a.reference_timeouts == b.reference_timeouts && a.deadline_missed == b.deadline_missed;
+         a.reference_timeouts == b.reference_timeouts && a.deadline_missed == b.deadline_missed &&
+         a.p_ref_W == b.p_ref_W && a.q_W_Sref == b.q_W_Sref;
 }
 inline bool operator==(const Ping& a, const Ping& b) {
   return a.header == b.header && a.echo_sequence == b.echo_sequence &&

@@ -85,11 +85,12 @@ Verdict check(const msgs::Feedback& f, std::uint32_t vehicle_id, const FeedbackL
 Verdict check(const msgs::VehicleState& s, std::uint32_t vehicle_id, const StateLimits& l) {
   if (s.header.vehicle_id != vehicle_id) return Verdict::kWrongVehicle;
   if (!finite(s.p_W_S) || !finite(s.q_W_S) || !finite(s.v_W) || !finite(s.w_S) ||
-      !finite(s.wrench_ext_S))
+      !finite(s.wrench_ext_S) || !finite(s.p_ref_W) || !finite(s.q_W_Sref))
     return Verdict::kNonFinite;
   if (!valid_mode(s.mode)) return Verdict::kBadMode;
-  if (!unit(s.q_W_S, l.quaternion_norm_tolerance)) return Verdict::kBadQuaternion;
-  if (!within(s.p_W_S, 0, 3, l.position_abs_max_m) || !within(s.v_W, 0, 3, l.linear_speed_max_mps) ||
+  if (!unit(s.q_W_S, l.quaternion_norm_tolerance) || !unit(s.q_W_Sref, l.quaternion_norm_tolerance))
+    return Verdict::kBadQuaternion;
+  if (!within(s.p_W_S, 0, 3, l.position_abs_max_m) || !within(s.p_ref_W, 0, 3, l.position_abs_max_m) || !within(s.v_W, 0, 3, l.linear_speed_max_mps) ||
       !within(s.w_S, 0, 3, l.angular_speed_max_radps))
     return Verdict::kOutOfRange;
   return Verdict::kAccepted;

@@ -7,10 +7,13 @@ namespace {
 
 bool finite_pose(const SE3& X) { return X.R.allFinite() && X.p.allFinite(); }
 
-SE3 pose_of(const msgs::VehicleState& vs) {
+// The reference pose the vehicle reports it holds: anchoring there, not at the pose it has
+// reached, keeps the vehicle's reference continuous across a re-arm (the vehicle may still
+// be settling onto its hold pose).
+SE3 reference_pose_of(const msgs::VehicleState& vs) {
   SE3 X;
-  X.p = math::Vec3(vs.p_W_S[0], vs.p_W_S[1], vs.p_W_S[2]);
-  X.R = math::quat_from_wxyz(vs.q_W_S).normalized().toRotationMatrix();
+  X.p = math::Vec3(vs.p_ref_W[0], vs.p_ref_W[1], vs.p_ref_W[2]);
+  X.R = math::quat_from_wxyz(vs.q_W_Sref).normalized().toRotationMatrix();
   return X;
 }
 
@@ -27,7 +30,7 @@ void StationCore::arm(const msgs::VehicleState& vs) {
   state_.vehicle_confirmed = false;
   state_.anchor_id = (vs.anchor_id > state_.anchor_id ? vs.anchor_id : state_.anchor_id) + 1;
   state_.ref = control::ReferenceState{};
-  state_.ref.X_WSref = pose_of(vs);
+  state_.ref.X_WSref = reference_pose_of(vs);
   decoupler_.reset_intent();
 }
 

@@ -5,7 +5,7 @@
 // same object runs under the real-time runner (DDS) and the lockstep runner (virtual time).
 //
 // Arming: an arm request is latched until a VehicleState is available; arming anchors
-// X_WSref at the vehicle's reported pose (no jump) with a fresh anchor_id (greater than any
+// X_WSref at the reference pose the vehicle reports it holds (no jump) with a fresh anchor_id (greater than any
 // the vehicle reported, so a restarted station never reuses an anchor the vehicle holds as
 // stale). Once the vehicle has confirmed tracking our anchor, a VehicleState in hold means
 // it stopped on its own (e.g. its reference watchdog): the station disarms and must be

@@ -136,6 +136,8 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
     vs.w_S[i] = x.w_S[i];
   }
   math::quat_to_wxyz(math::Quat(x.X_WS.R).normalized(), vs.q_W_S);
+  for (int i = 0; i < 3; ++i) vs.p_ref_W[i] = out.X_WSref.p[i];
+  math::quat_to_wxyz(math::Quat(out.X_WSref.R).normalized(), vs.q_W_Sref);
   for (int i = 0; i < 6; ++i) vs.wrench_ext_S[i] = wrench_ext[i];
   vs.mode = state_.mode;
   vs.anchor_id = state_.anchor_id;

@@ -55,6 +55,11 @@ haptic:
     seed: 1
   auto_arm: true                # the simulated operator presses "arm" when disarmed
 
+decoupling:                     # aids against cross-axis coupling (all off = the paper's method)
+  adaptive: {enabled: false}    # stiffen recentering on non-dominant axes while one dominates
+  snap: {enabled: false, enter_ratio: 0.5, exit_ratio: 0.65}  # dominant-axis snapping
+  lock: {enabled: false, initial: free}   # axis locks: free | translation_only | rotation_only | x..yaw
+
 validation:                     # received samples outside these are rejected and counted
   feedback: {force_abs_max_N: 200, torque_abs_max_Nm: 100}
   state: {position_abs_max_m: 1000, linear_speed_max_mps: 20, angular_speed_max_radps: 20}

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <thread>
 
-#include "coupling_meter.hpp"
 #include "devices/simulated_haptic_device.hpp"
 #include "runtime/dds_bridge.hpp"
 #include "link_summary.hpp"
@@ -74,7 +73,6 @@ int run(const service::StationConfig& cfg) {
 
   // Shared with the main thread after the loop stops (joined): plain members are fine.
   runtime::MicrosHistogram rtt_us;
-  service::CouplingMeter coupling;
   msgs::Feedback latest_fb;
   msgs::VehicleState latest_state;
   bool have_fb = false, have_state = false;
@@ -113,6 +111,7 @@ int run(const service::StationConfig& cfg) {
     in.feedback_received_t = fb_received_t;
     in.vehicle_state = have_state ? &latest_state : nullptr;
     in.command = to_command(device.button(t));
+    in.intended_axis = device.intended_axis(t);  // the simulated operator's intent (ground truth)
     const station::StationOutput& out = core.step(in);
 
     device.write(t, out.tau_fb_M);
@@ -126,15 +125,7 @@ int run(const service::StationConfig& cfg) {
       const double f = Eigen::Map<const math::Vec3>(latest_fb.wrench_ext_S.data()).norm();
       if (f > max_contact_force) max_contact_force = f;
     }
-    const int axis = device.intended_axis(t);
-    if (core.armed()) {
-      math::Vec6 u;
-      for (int i = 0; i < 3; ++i) {
-        u[i] = out.reference.v_ref_S[i];
-        u[3 + i] = out.reference.w_ref_S[i];
-      }
-      coupling.add(axis, u);
-    }
+    const int axis = in.intended_axis;
 
     const std::int64_t now = tick.now_ns;
     slog.record(ch_ref, out.reference, now, out.reference.header.stamp_ns);
@@ -193,9 +184,11 @@ int run(const service::StationConfig& cfg) {
               static_cast<unsigned long long>(arms),
               static_cast<unsigned long long>(feedback_in.events().deadline_missed.load()), max_contact_force);
   static const char* kAxes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  std::printf("station: off-axis coupling ratio per intended axis:");
+  const auto& coupling = core.coupling().summary();
+  std::printf("station: off-axis coupling ratio per intended axis (mean over segments):");
   for (int a = 0; a < 6; ++a)
-    if (coupling.samples(a)) std::printf(" %s=%.3f", kAxes[a], coupling.ratio(a));
+    if (coupling.axis(a).segments) std::printf(" %s=%.3f", kAxes[a], coupling.axis(a).ratio_all_mean);
+  std::printf(" | mean=%.3f", coupling.mean_ratio_all());
   std::printf("\nstation: link reference %s\n", service::link_summary(reference_out.link_counters()).c_str());
   std::printf("station: %s\n", slog.status().c_str());
   return service::kExitOk;

@@ -54,6 +54,28 @@ StationConfig load_station_config(const CommandLine& cli) {
     }
     c.haptic.auto_arm = h->get<bool>("auto_arm", c.haptic.auto_arm);
   }
+  if (const auto d = root.optional_child("decoupling")) {
+    auto& p = c.core.decoupling;
+    if (const auto a = d->optional_child("adaptive")) {
+      p.adaptive.enabled = a->get<bool>("enabled", p.adaptive.enabled);
+      p.adaptive.K_extra = get_vec<6>(*a, "K_extra", p.adaptive.K_extra);
+      p.adaptive.D_extra = get_vec<6>(*a, "D_extra", p.adaptive.D_extra);
+    }
+    if (const auto s = d->optional_child("snap")) {
+      p.snap.enabled = s->get<bool>("enabled", p.snap.enabled);
+      p.snap.enter_ratio = config::in_range(*s, "enter_ratio", s->get<double>("enter_ratio", p.snap.enter_ratio), 0.0, 1.0);
+      p.snap.exit_ratio = config::in_range(*s, "exit_ratio", s->get<double>("exit_ratio", p.snap.exit_ratio), 0.0, 1.0);
+      s->check("exit_ratio", p.snap.exit_ratio > p.snap.enter_ratio, p.snap.exit_ratio,
+               "must be > decoupling.snap.enter_ratio");
+    }
+    if (const auto l = d->optional_child("lock")) {
+      p.lock.enabled = l->get<bool>("enabled", p.lock.enabled);
+      const auto initial = config::one_of(*l, "initial", l->get<std::string>("initial", "free"),
+                                          {"free", "translation_only", "rotation_only", "x", "y", "z",
+                                           "roll", "pitch", "yaw"});
+      station::axis_lock_from_string(initial.c_str(), &p.lock.initial);  // one_of checked the name
+    }
+  }
   if (const auto v = root.optional_child("validation")) {
     if (const auto f = v->optional_child("feedback")) {
       auto& l = c.feedback_limits;

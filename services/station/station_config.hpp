@@ -8,6 +8,8 @@
 //               ramp_start_s, timeout_s
 //   haptic:     backend (simulated), admittance.M[6], admittance.D[6],
 //               operator.model (paper_like | perfect), operator.seed, auto_arm
+//   decoupling: adaptive.{enabled, K_extra[6], D_extra[6]}, snap.{enabled, enter_ratio, exit_ratio},
+//               lock.{enabled, initial (free|translation_only|rotation_only|x|y|z|roll|pitch|yaw)}
 //   validation: feedback.{force_abs_max_N, torque_abs_max_Nm},
 //               state.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
 //   link:       impair.reference.{...}, release_priority (see link_config.hpp)

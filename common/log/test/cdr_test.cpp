@@ -99,7 +99,7 @@ TEST(Cdr, ReferenceModeIsUint8ThenAlignedUint32) {
   EXPECT_EQ(b[4 + 128], 1);
   EXPECT_EQ(b[4 + 132], 0x0D);
   EXPECT_EQ(b[4 + 135], 0x0A);
-  EXPECT_EQ(cdr::encoded_size<msgs::VehicleState>(), 4u + 216u);
+  EXPECT_EQ(cdr::encoded_size<msgs::VehicleState>(), 4u + 272u);
 }
 
 TEST(Cdr, EncodeRefusesATooSmallBuffer) {

@@ -16,6 +16,8 @@ msgs::VehicleState vehicle_at(const Vec3& p, const Vec3& rotvec, msgs::Mode mode
   msgs::VehicleState vs;
   for (int i = 0; i < 3; ++i) vs.p_W_S[i] = p[i];
   math::quat_to_wxyz(math::Quat(exp_so3(rotvec)), vs.q_W_S);
+  vs.p_ref_W = vs.p_W_S;  // settled: holding exactly where it is
+  vs.q_W_Sref = vs.q_W_S;
   vs.mode = mode;
   vs.anchor_id = anchor;
   return vs;
@@ -222,6 +224,29 @@ TEST(StationCore, NonFiniteHandlePoseFreezesAndRendersNothing) {
   EXPECT_TRUE(out.tau_fb_M.isZero(0.0));
   EXPECT_TRUE(p_of(out.reference).isApprox(Vec3(1, 1, 1)));
   EXPECT_TRUE(p_of(out.reference).allFinite());
+}
+
+}  // namespace
+}  // namespace teleop::station
+
+namespace teleop::station {
+namespace {
+
+// The vehicle may still be settling onto its hold pose when a station arms: anchoring at
+// the pose it holds (not the one it has reached) keeps its reference continuous.
+TEST(StationCore, ArmingAnchorsAtTheHeldReferenceNotTheMeasuredPose) {
+  StationCore core;
+  msgs::VehicleState vs = vehicle_at(Vec3(1.0, 2.0, 3.0), Vec3::Zero(), msgs::Mode::kHold, 0);
+  vs.p_ref_W = {1.01, 2.0, 3.0};  // 1 cm ahead of where the vehicle is
+  math::quat_to_wxyz(math::Quat(exp_so3(Vec3(0, 0, 0.02))), vs.q_W_Sref);
+  StationInput in;
+  in.t = 1.0;
+  in.vehicle_state = &vs;
+  in.command = OperatorCommand::kArm;
+  const StationOutput& out = core.step(in);
+  ASSERT_TRUE(core.armed());
+  EXPECT_NEAR((p_of(out.reference) - Vec3(1.01, 2.0, 3.0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(out.reference.q_W_Sref[3], std::sin(0.01), 1e-9);
 }
 
 }  // namespace

@@ -88,6 +88,8 @@ inline void to_dds(const msgs::VehicleState& in, teleop_msgs_VehicleState& out) 
   out.references_rejected = in.references_rejected;
   out.reference_timeouts = in.reference_timeouts;
   out.deadline_missed = in.deadline_missed;
+  copy_to(in.p_ref_W, out.p_ref_W);
+  copy_to(in.q_W_Sref, out.q_W_Sref);
 }
 inline void from_dds(const teleop_msgs_VehicleState& in, msgs::VehicleState& out) {
   from_dds(in.header, out.header);
@@ -102,6 +104,8 @@ inline void from_dds(const teleop_msgs_VehicleState& in, msgs::VehicleState& out
   out.references_rejected = in.references_rejected;
   out.reference_timeouts = in.reference_timeouts;
   out.deadline_missed = in.deadline_missed;
+  copy_from(in.p_ref_W, out.p_ref_W);
+  copy_from(in.q_W_Sref, out.q_W_Sref);
 }
 
 inline void to_dds(const msgs::Ping& in, teleop_msgs_Ping& out) {

@@ -62,6 +62,8 @@ void to_dds(const msgs::VehicleState& in, teleop_msgs::VehicleState& out) {
   out.references_rejected(in.references_rejected);
   out.reference_timeouts(in.reference_timeouts);
   out.deadline_missed(in.deadline_missed);
+  out.p_ref_W() = in.p_ref_W;
+  out.q_W_Sref() = in.q_W_Sref;
 }
 
 void to_dds(const msgs::Ping& in, teleop_msgs::Ping& out) {
@@ -104,6 +106,8 @@ void from_dds(const teleop_msgs::VehicleState& in, msgs::VehicleState& out) {
   out.references_rejected = in.references_rejected();
   out.reference_timeouts = in.reference_timeouts();
   out.deadline_missed = in.deadline_missed();
+  out.p_ref_W = in.p_ref_W();
+  out.q_W_Sref = in.q_W_Sref();
 }
 
 void from_dds(const teleop_msgs::Ping& in, msgs::Ping& out) {
