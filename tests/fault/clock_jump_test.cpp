@@ -49,8 +49,6 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const auto p2 = integration::parse_counts(out, "fake-station: phase2 ");
   ASSERT_FALSE(p0.empty() || p1.empty() || p2.empty()) << out;
   const auto t_first = static_cast<std::int64_t>(p0.at("start_ns"));
-  const auto t_jump_up = static_cast<std::int64_t>(p1.at("start_ns"));
-  const auto t_jump_down = static_cast<std::int64_t>(p2.at("start_ns"));
   const auto t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
 
   Recording vlog(vehicle_run.log);
@@ -58,14 +56,28 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
   vlog.read();
 
-  // The jumps were real: stamp - receive time per phase.
+  // The jumps were real: stamp - receive time per phase (phases by sequence number: every
+  // publish of the sender numbers one sample).
+  const auto end0 = static_cast<std::uint64_t>(p0.at("published"));
+  const auto end1 = end0 + static_cast<std::uint64_t>(p1.at("published"));
   double skew_s[3] = {0, 0, 0};
   std::size_t n[3] = {0, 0, 0};
-  for (const auto& r : received) {
-    const int k = r.log_ns < t_jump_up ? 0 : r.log_ns < t_jump_down ? 1 : 2;
+  int gap_phase = -1;
+  double gap_ms = 0;
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    const auto& r = received[i];
+    const std::uint64_t seq = r.value.header.sequence_number;
+    const int k = seq <= end0 ? 0 : seq <= end1 ? 1 : 2;
     skew_s[k] += (r.value.header.stamp_ns - r.log_ns) * 1e-9;
     ++n[k];
+    if (i > 0 && (r.log_ns - received[i - 1].log_ns) * 1e-6 > gap_ms) {
+      gap_ms = (r.log_ns - received[i - 1].log_ns) * 1e-6;
+      gap_phase = k;
+    }
   }
+  std::printf("[figures] clock jump (%s): largest receive gap %.1f ms, in phase %d; sender re-armed %s times\n",
+              c.name, gap_ms, gap_phase,
+              std::to_string(integration::parse_counts(out, "fake-station: stopped").at("rearms")).c_str());
   for (int k = 0; k < 3; ++k) skew_s[k] = n[k] ? skew_s[k] / n[k] : 0;
   std::printf("[figures] clock jump (%s): stamp - receive time per phase %.3f s, %+.1f s, %+.1f s (%zu, %zu, %zu "
               "references)\n",

@@ -21,6 +21,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -160,7 +161,8 @@ int clock_jump(const Options& o, transport::Participant& participant) {
   r.q_W_Sref = vs.q_W_S;
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = vs.anchor_id + 1;
-  std::uint64_t sequence = 0;
+  std::uint64_t sequence = 0, rearms = 0;
+  bool confirmed = false;
   constexpr std::int64_t kPeriodNs = 1000000;
   std::int64_t next = monotonic_ns();
   for (std::size_t k = 0; k < o.phases.size(); ++k) {
@@ -175,6 +177,19 @@ int clock_jump(const Options& o, transport::Participant& participant) {
       next += kPeriodNs;
       const std::int64_t now = monotonic_ns();
       if (now >= end) break;
+      // Like a real station: re-arm (new anchor at the vehicle's pose) if the vehicle held after
+      // tracking us, which it rightly does when this machine stalls us for > 100 ms.
+      msgs::VehicleState st;
+      while (state_sub->take(st)) {
+        if (st.mode == msgs::Mode::kTrack && st.anchor_id == r.anchor_id) confirmed = true;
+        if (confirmed && st.mode == msgs::Mode::kHold) {
+          r.p_ref_W = st.p_W_S;
+          r.q_W_Sref = st.q_W_S;
+          r.anchor_id = std::max(r.anchor_id, st.anchor_id) + 1;
+          confirmed = false;
+          ++rearms;
+        }
+      }
       r.header.sequence_number = ++sequence;
       r.header.stamp_ns = now + offset_ns;
       if (pub->publish(r)) ++published;
@@ -184,8 +199,9 @@ int clock_jump(const Options& o, transport::Participant& participant) {
                 ph.offset_s, static_cast<long long>(start), static_cast<long long>(last_ns),
                 static_cast<unsigned long long>(published));
   }
-  std::printf("fake-station: stopped publishing at_ns=%lld anchor=%u sequence=%llu\n",
-              static_cast<long long>(monotonic_ns()), r.anchor_id, static_cast<unsigned long long>(sequence));
+  std::printf("fake-station: stopped publishing at_ns=%lld anchor=%u sequence=%llu rearms=%llu\n",
+              static_cast<long long>(monotonic_ns()), r.anchor_id, static_cast<unsigned long long>(sequence),
+              static_cast<unsigned long long>(rearms));
   std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::duration<double>(o.linger_s));
   return 0;

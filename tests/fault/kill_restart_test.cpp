@@ -163,21 +163,31 @@ TEST(KillRestart, Vehicle) {
   Recording vlog(restart_run.log);
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
   const auto& ref_pose = vlog.channel<Pose>("vehicle/reference_pose_W");
+  const auto& pose = vlog.channel<Pose>("vehicle/pose_W");
   vlog.read();
   ASSERT_EQ(mode.size(), ref_pose.size());
   ASSERT_FALSE(mode.empty());
-  const std::size_t rearm_at = find_switch(mode, kHold, kTrack);
-  ASSERT_GT(rearm_at, 0u) << "the restarted vehicle was never armed\n" << station->output() << restarted->output();
-  const RearmFigures r = rearm_figures(ref_pose, 0, rearm_at);
+  // The new vehicle starts in hold where it stands; the first track cycle may be its very first
+  // cycle (a reference already waiting), so the held pose is its measured start pose then.
+  std::size_t arm_at = 0;
+  while (arm_at < mode.size() && mode[arm_at].value.mode != kTrack) ++arm_at;
+  ASSERT_LT(arm_at, mode.size()) << "the restarted vehicle was never armed\n" << station->output()
+                                 << restarted->output();
+  const Pose& held = arm_at > 0 ? ref_pose[arm_at - 1].value : pose.front().value;
+  const double jump_m = (position(ref_pose[arm_at].value) - position(held)).norm();
+  double jump10_m = 0;
+  for (std::size_t i = arm_at; i < ref_pose.size() && ref_pose[i].log_ns < ref_pose[arm_at].log_ns + 10 * kMs; ++i)
+    jump10_m = std::max(jump10_m, (position(ref_pose[i].value) - position(held)).norm());
   std::size_t tracked_after = 0;
-  for (std::size_t i = rearm_at; i < mode.size(); ++i) tracked_after += mode[i].value.mode == kTrack;
-  std::printf("[figures] vehicle restart: armed %.0f ms after the restart, anchor %u -> %u, jump %.3f mm (max "
-              "%.3f mm over 10 ms), %zu track cycles\n",
-              (mode[rearm_at].log_ns - t_restart) * 1e-6, old_anchor, mode[rearm_at].value.anchor_id, r.jump_m * 1e3,
-              r.jump10_m * 1e3, tracked_after);
-  EXPECT_GT(mode[rearm_at].value.anchor_id, old_anchor) << "re-armed on an anchor the old vehicle used";
-  EXPECT_LT(r.jump_m, 0.01);
-  EXPECT_LT(r.jump10_m, 0.01);
+  for (std::size_t i = arm_at; i < mode.size(); ++i) tracked_after += mode[i].value.mode == kTrack;
+  std::printf("[figures] vehicle restart: armed %.0f ms after the restart (cycle %zu of its log), anchor %u -> %u, "
+              "reference jump %.3f mm from its held pose (max %.3f mm over 10 ms), %zu track cycles\n",
+              (mode[arm_at].log_ns - t_restart) * 1e-6, arm_at, old_anchor, mode[arm_at].value.anchor_id,
+              jump_m * 1e3, jump10_m * 1e3, tracked_after);
+  EXPECT_GT(mode[arm_at].value.anchor_id, old_anchor)
+      << "the restarted vehicle took the dead vehicle's session (its anchor and reference)";
+  EXPECT_LT(jump_m, 0.01) << "the restarted vehicle's reference jumped at arming";
+  EXPECT_LT(jump10_m, 0.01);
   EXPECT_GT(tracked_after, 1000u);
 }
 

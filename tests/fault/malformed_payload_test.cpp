@@ -89,11 +89,13 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   EXPECT_EQ(integration::rejections(counts), counts.at("wrong_vehicle")) << out;
   if (std::string(c.vehicle_vendor) == "fastdds") {
     // Fast DDS reports the failed deserializations (kSampleRejected); the summary must too.
-    ASSERT_TRUE(counts.count("vendor_rejected"))
+    EXPECT_TRUE(counts.count("vendor_rejected"))
         << "the vehicle's summary does not say that it dropped malformed samples (want 'vendor_rejected=N' on "
            "the 'vehicle: reference' line)\n"
         << out;
-    EXPECT_GE(counts.at("vendor_rejected"), 1) << out;
+    if (counts.count("vendor_rejected")) {
+      EXPECT_GE(counts.at("vendor_rejected"), 1) << out;
+    }
   }
 
   Recording vlog(vehicle_run.log);
