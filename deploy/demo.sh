@@ -87,7 +87,7 @@ echo
 echo "==== demo summary ($(( $(date +%s) - start )) s of runs) ===="
 for name in omnidirectional push_and_slide; do
   echo "-- $name"
-  grep -E "^station: (off-axis|rtt_us|loop|feedback|references)" "$out/$name/station.txt" || true
-  grep -E "^vehicle: (loop|reference|mode)" "$out/$name/vehicle.txt" || true
+  grep -E "^station: (off-axis|rtt_us|loop|feedback|references|resources)" "$out/$name/station.txt" || true
+  grep -E "^vehicle: (loop|reference|mode|resources)" "$out/$name/vehicle.txt" || true
 done
 echo "figures: $out/fig4_omnidirectional.png $out/fig6_push_and_slide.png"

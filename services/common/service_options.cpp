@@ -1,7 +1,9 @@
 #include "service_options.hpp"
 
 #include <signal.h>
+#include <sys/resource.h>
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace teleop::service {
@@ -19,6 +21,17 @@ void install_stop_handler() {
 }
 
 bool stop_requested() { return g_stop.load(); }
+
+std::string resource_summary(double wall_s) {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const double cpu = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+                     1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "cpu=%.1f s (%.1f %% of one core over %.1f s) peak_rss=%.1f MB", cpu,
+                wall_s > 0 ? 100.0 * cpu / wall_s : 0.0, wall_s, static_cast<double>(u.ru_maxrss) / 1024.0);
+  return buf;
+}
 
 CommandLine parse_command_line(int argc, char** argv) {
   CommandLine c;

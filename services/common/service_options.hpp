@@ -58,6 +58,10 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
 transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
                                const transport::Qos& defaults);
 
+// "cpu=12.3 s (4.1 % of one core over 300.0 s) peak_rss=18.2 MB": the process's own
+// resource use, printed in each service's exit summary.
+std::string resource_summary(double wall_s);
+
 // SIGINT/SIGTERM set this flag; nothing else happens in the handler.
 void install_stop_handler();
 bool stop_requested();

@@ -190,6 +190,8 @@ int run(const service::StationConfig& cfg) {
     if (coupling.axis(a).segments) std::printf(" %s=%.3f", kAxes[a], coupling.axis(a).ratio_all_mean);
   std::printf(" | mean=%.3f", coupling.mean_ratio_all());
   std::printf("\nstation: link reference %s\n", service::link_summary(reference_out.link_counters()).c_str());
+  std::printf("station: resources %s\n",
+              service::resource_summary(runtime::monotonic_ns() * 1e-9 - t_start).c_str());
   std::printf("station: %s\n", slog.status().c_str());
   return service::kExitOk;
 }

@@ -166,6 +166,8 @@ int run(const service::VehicleConfig& cfg) {
               static_cast<unsigned long long>(feedback_out.published()),
               static_cast<unsigned long long>(state_out.published()));
   std::printf("vehicle: link feedback %s\n", service::link_summary(feedback_out.link_counters()).c_str());
+  std::printf("vehicle: resources %s\n",
+              service::resource_summary(runtime::monotonic_ns() * 1e-9 - t_start).c_str());
   std::printf("vehicle: %s\n", slog.status().c_str());
   return service::kExitOk;
 }
