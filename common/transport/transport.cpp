@@ -59,7 +59,11 @@ std::unique_ptr<Participant> make_participant(const ParticipantConfig& config) {
   switch (config.vendor) {
     case Vendor::kFastDds: return make_fastdds_participant(config);
     case Vendor::kCycloneDds: return make_cyclonedds_participant(config);
-    case Vendor::kInProc: return make_inproc_participant(config);
+    case Vendor::kInProc:
+      // Never silently drop security (e.g. `--vendor inproc` over a secure config).
+      if (config.security.enabled)
+        throw std::invalid_argument("dds: security is enabled but vendor inproc has no DDS Security");
+      return make_inproc_participant(config);
   }
   throw std::invalid_argument("dds: unknown vendor");
 }

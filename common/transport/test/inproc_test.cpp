@@ -108,6 +108,17 @@ TEST(Qos, ValidationNamesThePolicy) {
   }
 }
 
+TEST(InProc, RefusesASecureConfig) {
+  ParticipantConfig c = inproc(7);
+  c.security.enabled = true;
+  try {
+    make_participant(c);
+    FAIL() << "security silently dropped";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "dds: security is enabled but vendor inproc has no DDS Security");
+  }
+}
+
 TEST(Vendor, ParsesAndRejects) {
   EXPECT_EQ(vendor_from_string("cyclonedds"), Vendor::kCycloneDds);
   try {
