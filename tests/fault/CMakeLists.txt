@@ -2,7 +2,7 @@
 # processes over real DDS (loopback), one fault each, asserting the safe state and the
 # counters. DDS domains 20..39, one per case. One executable; each ctest entry runs one gtest
 # filter so the cases spread over cores; timing-sensitive ones are RUN_SERIAL. Label "fault".
-# The whole label takes ~2.5 min on 2 cores (see the README's fault section for figures).
+# The whole label takes ~1.7 min on 2 cores (measured: 100 s with ctest -j2).
 
 # A station impostor on the neutral transport API: clock-jumping stamps, rogue References.
 add_executable(fault_fake_station fake_station.cpp)
@@ -48,8 +48,8 @@ fault_add_test(fault_outage_5s FILTER Outages/LinkOutage.*/outage_5s RUN_SERIAL)
 fault_add_test(fault_kill_station FILTER KillRestart.Station RUN_SERIAL)
 fault_add_test(fault_kill_vehicle FILTER KillRestart.Vehicle RUN_SERIAL)
 # ~6 s each: the sender's stamps jump by +-1 h, then it goes silent.
-fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump.*/vehicle_fastdds RUN_SERIAL)
-fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump.*/vehicle_cyclonedds RUN_SERIAL)
+fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump/ClockJump.*/vehicle_fastdds RUN_SERIAL)
+fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump/ClockJump.*/vehicle_cyclonedds RUN_SERIAL)
 # ~8 s: a second writer sends invalid References during a session.
 fault_add_test(fault_rogue_references FILTER RogueReferences.*)
 # ~8 s each: malformed payloads at a running vehicle, per vendor.

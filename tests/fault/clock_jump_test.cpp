@@ -75,9 +75,8 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
       gap_phase = k;
     }
   }
-  std::printf("[figures] clock jump (%s): largest receive gap %.1f ms, in phase %d; sender re-armed %s times\n",
-              c.name, gap_ms, gap_phase,
-              std::to_string(integration::parse_counts(out, "fake-station: stopped").at("rearms")).c_str());
+  std::printf("[figures] clock jump (%s): largest receive gap %.1f ms, in phase %d; sender re-armed %.0f times\n",
+              c.name, gap_ms, gap_phase, integration::parse_counts(out, "fake-station: stopped").at("rearms"));
   for (int k = 0; k < 3; ++k) skew_s[k] = n[k] ? skew_s[k] / n[k] : 0;
   std::printf("[figures] clock jump (%s): stamp - receive time per phase %.3f s, %+.1f s, %+.1f s (%zu, %zu, %zu "
               "references)\n",

@@ -63,8 +63,12 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto fb_link = integration::parse_counts(vehicle->output(), "vehicle: link feedback ");
   std::printf("[figures] %s: link dropped_outage reference=%.0f feedback=%.0f (1 kHz x %.3f s = %.0f)\n", c.name,
               ref_link.at("dropped_outage"), fb_link.at("dropped_outage"), c.duration_s, c.duration_s * 1000);
-  EXPECT_NEAR(ref_link.at("dropped_outage"), c.duration_s * 1000, c.duration_s * 1000 * 0.2 + 5);
-  EXPECT_NEAR(fb_link.at("dropped_outage"), c.duration_s * 1000, c.duration_s * 1000 * 0.2 + 5);
+  // At most one sample per 1 kHz cycle of the outage; fewer when the sender's loop stalled
+  // (it skips missed cycles), so only a loose lower bound.
+  for (const double dropped : {ref_link.at("dropped_outage"), fb_link.at("dropped_outage")}) {
+    EXPECT_LE(dropped, c.duration_s * 1000 + 5);
+    EXPECT_GE(dropped, c.duration_s * 1000 * 0.5);
+  }
   EXPECT_EQ(ref_link.at("dropped_loss"), 0);
 
   // --- reference outage, vehicle side ---
