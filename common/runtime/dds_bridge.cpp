@@ -17,7 +17,11 @@ void EventCounters::count(const transport::Event& e) {
       sample_lost.fetch_add(static_cast<std::uint64_t>(std::max(1, e.total_count_change)),
                             std::memory_order_relaxed);
       break;
-    case EventKind::kSampleRejected: sample_rejected.fetch_add(1, std::memory_order_relaxed); break;
+    case EventKind::kSampleRejected:
+      // Per sample: one event may report several (total_count_change).
+      sample_rejected.fetch_add(static_cast<std::uint64_t>(std::max(1, e.total_count_change)),
+                                std::memory_order_relaxed);
+      break;
     case EventKind::kPublicationMatched:
     case EventKind::kSubscriptionMatched: matched.store(e.current_count, std::memory_order_relaxed); break;
     case EventKind::kDataAvailable: break;

@@ -97,7 +97,8 @@ class Inbox {
       s += (i ? " " : "") + std::string(safety::to_string(static_cast<safety::Verdict>(i))) + "=" +
            std::to_string(by_verdict_[i].load());
     }
-    return s + " queue_overflow=" + std::to_string(overflow());
+    return s + " queue_overflow=" + std::to_string(overflow()) +
+           " vendor_rejected=" + std::to_string(events_.sample_rejected.load());
   }
 
  private:

@@ -100,6 +100,17 @@ const StationOutput& StationCore::step(const StationInput& in) {
     }
   }
 
+  // Until the vehicle tracks our anchor, each new VehicleState puts the reference back on the
+  // pose the vehicle holds: what is integrated while nobody follows it would become a jump
+  // when the vehicle arms on it (after a long reference outage, or with a restarted vehicle).
+  if (in.vehicle_state != nullptr) {
+    const msgs::VehicleState& vs = *in.vehicle_state;
+    if (state_.armed && !state_.vehicle_confirmed && vs.anchor_id != state_.anchor_id &&
+        vs.header.sequence_number != state_.last_state_sequence)
+      state_.ref.X_WSref = reference_pose_of(vs);
+    state_.last_state_sequence = vs.header.sequence_number;
+  }
+
   // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
   if (input_ok && dt > 0.0) {
     const Twist command = decouple(in, control::rate_control_command(params_.rate, in.X_MH), dt);

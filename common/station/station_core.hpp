@@ -114,6 +114,7 @@ class StationCore {
     bool armed = false;
     bool arm_pending = false;
     bool vehicle_confirmed = false;  // vehicle reported track with our anchor
+    std::uint64_t last_state_sequence = 0;  // of the last VehicleState seen
     std::uint32_t anchor_id = 0;
     std::uint64_t sequence = 0;
     double last_t = 0.0;

@@ -48,7 +48,14 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
     }
   } else if (ref != nullptr && ref->mode == msgs::Mode::kTrack &&
              ref_age <= params_.reference_timeout) {
-    if (ref->anchor_id != state_.anchor_id && ref->anchor_id != 0) {
+    const math::Vec3 p_ref(ref->p_ref_W[0], ref->p_ref_W[1], ref->p_ref_W[2]);
+    const math::Mat3 R_ref = math::quat_from_wxyz(ref->q_W_Sref).normalized().toRotationMatrix();
+    const bool near_hold =
+        (p_ref - state_.X_WS_hold.p).norm() <= params_.arm_max_offset_m &&
+        math::log_so3<double>(state_.X_WS_hold.R.transpose() * R_ref).norm() <= params_.arm_max_offset_rad;
+    if (ref->anchor_id != state_.anchor_id && ref->anchor_id != 0 && !near_hold) {
+      out.status = VehicleStatus::kAnchorTooFar;
+    } else if (ref->anchor_id != state_.anchor_id && ref->anchor_id != 0) {
       state_.mode = msgs::Mode::kTrack;
       state_.anchor_id = ref->anchor_id;
     } else {

@@ -31,6 +31,11 @@ struct VehicleParams {
   control::ImpedanceParams impedance;
   double reference_timeout = 0.1;    // [s] age of the last valid reference that forces hold
   bool extrapolate_reference = true;  // move the held reference with its twist
+  // Leaving hold needs a reference that starts where the vehicle holds: a new anchor farther
+  // than this from the held pose is refused (e.g. a restarted vehicle receiving the
+  // references of a station still armed on the previous session).
+  double arm_max_offset_m = 0.05;    // [m]
+  double arm_max_offset_rad = 0.1;   // [rad]
   // Passivity controller on the reference port (passivity/tdpa.hpp); default off.
   passivity::PassivityParams passivity;
 };
@@ -46,6 +51,7 @@ enum class VehicleStatus : std::uint8_t {
   kOk = 0,
   kReferenceTimeout,   // this step the watchdog dropped track -> hold
   kStaleAnchorIgnored, // a track reference with the old anchor was ignored (hold kept)
+  kAnchorTooFar,       // a new anchor far from the held pose was refused (hold kept)
   kSaturated,          // the control wrench hit a limit
   kInvalidInput,       // non-finite measurement: zero-twist hold wrench on the last good data
 };

@@ -27,6 +27,34 @@ VehicleInput at(double t, const Vec3& p) {
   return in;
 }
 
+// These references start far from the hold pose on purpose; the arming-distance rule has
+// its own test below.
+VehicleParams wide_arming() {
+  VehicleParams p;
+  p.arm_max_offset_m = 10.0;
+  p.arm_max_offset_rad = 3.2;
+  return p;
+}
+
+TEST(VehicleCore, RefusesANewAnchorFarFromTheHeldPose) {
+  VehicleCore core;
+  core.step(at(0.0, Vec3::Zero()));
+  msgs::Reference far = track_ref(1, Vec3(0.39, 0, 0), 1);  // a previous session's reference
+  VehicleInput in = at(0.001, Vec3::Zero());
+  in.reference = &far;
+  in.reference_received_t = 0.001;
+  const VehicleOutput& refused = core.step(in);
+  EXPECT_EQ(refused.mode, msgs::Mode::kHold);
+  EXPECT_EQ(refused.status, VehicleStatus::kAnchorTooFar);
+  EXPECT_TRUE(refused.X_WSref.p.isZero());
+  msgs::Reference near = track_ref(2, Vec3(0.001, 0, 0), 2);  // re-anchored where we hold
+  in = at(0.002, Vec3::Zero());
+  in.reference = &near;
+  in.reference_received_t = 0.002;
+  EXPECT_EQ(core.step(in).mode, msgs::Mode::kTrack);
+  EXPECT_EQ(core.anchor_id(), 2u);
+}
+
 TEST(VehicleCore, StartsInHoldAtTheMeasuredPoseWithGravityCompensation) {
   VehicleCore core;
   const VehicleOutput& out = core.step(at(0.0, Vec3(1, 2, 3)));
@@ -42,7 +70,7 @@ TEST(VehicleCore, StartsInHoldAtTheMeasuredPoseWithGravityCompensation) {
 }
 
 TEST(VehicleCore, TracksANewAnchorAndExtrapolatesAHeldReference) {
-  VehicleCore core;
+  VehicleCore core(wide_arming());  // about anchors, not the arming distance
   core.step(at(0.0, Vec3::Zero()));
   msgs::Reference r = track_ref(1, Vec3(0.5, 0, 0), 1);
   r.v_ref_S = {0.2, 0, 0};
@@ -59,7 +87,7 @@ TEST(VehicleCore, TracksANewAnchorAndExtrapolatesAHeldReference) {
 }
 
 TEST(VehicleCore, WatchdogHoldsAndIgnoresTheStaleAnchorUntilRearm) {
-  VehicleCore core;
+  VehicleCore core(wide_arming());  // about anchors, not the arming distance
   msgs::Reference r = track_ref(1, Vec3(0.3, 0, 0), 1);
   VehicleInput in = at(0.0, Vec3::Zero());
   in.reference = &r;
@@ -112,7 +140,7 @@ TEST(VehicleCore, NoReferenceWhileTrackingIsATimeout) {
 }
 
 TEST(VehicleCore, HoldReferenceCapturesThePoseAtThatMoment) {
-  VehicleCore core;
+  VehicleCore core(wide_arming());  // about anchors, not the arming distance
   msgs::Reference r = track_ref(1, Vec3(1, 0, 0), 1);
   VehicleInput in = at(0.0, Vec3::Zero());
   in.reference = &r;

@@ -81,9 +81,10 @@ TEST_F(Cli, ExportCsvHasOneColumnPerField) {
   EXPECT_EQ(header,
             "log_time_ns,publish_time_ns,header.vehicle_id,header.sequence_number,"
             "header.stamp_ns,wrench_ext_S[0],wrench_ext_S[1],wrench_ext_S[2],wrench_ext_S[3],"
-            "wrench_ext_S[4],wrench_ext_S[5],in_contact,echo_sequence,echo_stamp_ns,echo_held_ns");
-  EXPECT_EQ(row1, "1000000000,7,2,1,100,0.5,0,0,0,0,-1,0,0,0,0");
-  EXPECT_EQ(row2, "2000000000,7,2,2,200,1,0,0,0,0,-1,1,0,0,0");
+            "wrench_ext_S[4],wrench_ext_S[5],in_contact,echo_sequence,echo_stamp_ns,echo_held_ns,"
+            "passivity_energy_J");
+  EXPECT_EQ(row1, "1000000000,7,2,1,100,0.5,0,0,0,0,-1,0,0,0,0,0");
+  EXPECT_EQ(row2, "2000000000,7,2,2,200,1,0,0,0,0,-1,1,0,0,0,0");
   const CliRun m = run("export " + file_ + " --channel vehicle/mode --csv");
   ASSERT_EQ(m.code, 0) << m.out;
   EXPECT_EQ(m.out, "log_time_ns,publish_time_ns,stamp_ns,mode,anchor_id\n1500000000,8,5,1,9\n");
