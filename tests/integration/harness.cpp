@@ -57,7 +57,9 @@ std::map<std::string, double> parse_counts(const std::string& output, const std:
 double rejections(const std::map<std::string, double>& counts) {
   double n = 0;
   for (const auto& [k, v] : counts)
-    if (k != "accepted" && k != "queue_overflow") n += v;
+    // Validation verdicts only: queue overflows and the vendor's own drops of undecodable
+    // payloads (vendor_rejected) are counted on their own.
+    if (k != "accepted" && k != "queue_overflow" && k != "vendor_rejected") n += v;
   return n;
 }
 
