@@ -73,13 +73,19 @@ int rules(const msgs::Feedback& f, const safety::FeedbackLimits& l) {
 int rules(const msgs::VehicleState& s, const safety::StateLimits& l) {
   if (s.header.vehicle_id != kVehicleId || !all_finite(s.p_W_S) || !all_finite(s.q_W_S) ||
       !all_finite(s.v_W) || !all_finite(s.w_S) || !all_finite(s.wrench_ext_S) ||
+      !all_finite(s.p_ref_W) || !all_finite(s.q_W_Sref) ||
       !mode_ok(s.mode) || !all_within(s.p_W_S, 0, 3, l.position_abs_max_m) ||
+      !all_within(s.p_ref_W, 0, 3, l.position_abs_max_m) ||
       !all_within(s.v_W, 0, 3, l.linear_speed_max_mps) ||
       !all_within(s.w_S, 0, 3, l.angular_speed_max_radps))
     return 0;
+  // Both quaternions (measured attitude and held reference attitude) must be unit.
   const double e = std::fabs(norm4(s.q_W_S) - 1.0);
-  if (std::fabs(e - l.quaternion_norm_tolerance) < kNormSlack) return -1;
-  return e <= l.quaternion_norm_tolerance;
+  const double e_ref = std::fabs(norm4(s.q_W_Sref) - 1.0);
+  if (std::fabs(e - l.quaternion_norm_tolerance) < kNormSlack ||
+      std::fabs(e_ref - l.quaternion_norm_tolerance) < kNormSlack)
+    return -1;
+  return e <= l.quaternion_norm_tolerance && e_ref <= l.quaternion_norm_tolerance;
 }
 
 template <class T>
