@@ -17,6 +17,5 @@ echo "test.sh: build done in $(( $(date +%s) - start )) s"
 command -v fastdds >/dev/null 2>&1 && fastdds shm clean >/dev/null 2>&1 || true
 
 cd "$build"
-# Tests labelled known_issue document an open bug and are run on demand (`ctest -L known_issue`).
-ctest --output-on-failure -j "$jobs" --timeout 300 -LE known_issue "$@"
+ctest --output-on-failure -j "$jobs" --timeout 300 "$@"
 echo "test.sh: total $(( $(date +%s) - start )) s"

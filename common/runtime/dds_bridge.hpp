@@ -51,9 +51,13 @@ class Inbox {
  public:
   using Validator = safety::Validator<T, Limits>;
 
+  // `writer_handover_ns`: safety::WriterSession (a second writer is heard only after the
+  // session writer has been silent that long).
   Inbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
-        std::uint32_t vehicle_id, const Limits& limits, std::size_t queue_capacity = 256)
-      : validator_(vehicle_id, limits), queue_(queue_capacity) {
+        std::uint32_t vehicle_id, const Limits& limits,
+        std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs,
+        std::size_t queue_capacity = 256)
+      : validator_(vehicle_id, limits, writer_handover_ns), queue_(queue_capacity) {
     subscriber_ = participant.create_subscriber<T>(topic, qos, [this](const transport::Event& e) {
       events_.count(e);
       if (e.kind == transport::EventKind::kDataAvailable) on_data();
@@ -90,6 +94,8 @@ class Inbox {
     return by_verdict_[static_cast<std::size_t>(v)].load(std::memory_order_relaxed);
   }
   std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }
+  // Writers that held this stream's session so far (1 if undisturbed, +1 per handover).
+  std::uint64_t writer_sessions() const { return writer_sessions_.load(std::memory_order_relaxed); }
   const EventCounters& events() const { return events_; }
   std::string summary() const {
     std::string s;
@@ -109,10 +115,12 @@ class Inbox {
     Received<T> r;
     transport::SampleInfo info;
     while (subscriber_->take(r.sample, &info)) {
-      const safety::Verdict v = validator_.validate(r.sample, info.writer_id);
+      const std::int64_t now_ns = monotonic_ns();
+      const safety::Verdict v = validator_.validate(r.sample, info.writer_id, now_ns);
       by_verdict_[static_cast<std::size_t>(v)].fetch_add(1, std::memory_order_relaxed);
+      writer_sessions_.store(validator_.session().sessions(), std::memory_order_relaxed);
       if (v != safety::Verdict::kAccepted) continue;
-      r.received_ns = monotonic_ns();
+      r.received_ns = now_ns;
       r.writer_id = info.writer_id;
       if (!queue_.push(r)) overflow_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -122,6 +130,7 @@ class Inbox {
   SpscQueue<Received<T>> queue_;
   std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(safety::Verdict::kCount)> by_verdict_{};
   std::atomic<std::uint64_t> overflow_{0};
+  std::atomic<std::uint64_t> writer_sessions_{0};
   EventCounters events_;
   std::atomic<bool> ready_{false};
   std::mutex take_mutex_;

@@ -37,6 +37,7 @@ const char* to_string(Verdict v) {
     case Verdict::kBadQuaternion: return "bad_quaternion";
     case Verdict::kBadMode: return "bad_mode";
     case Verdict::kStaleSequence: return "stale_sequence";
+    case Verdict::kForeignWriter: return "foreign_writer";
     case Verdict::kCount: break;
   }
   return "unknown";
@@ -114,5 +115,14 @@ bool SequenceTracker::accept(std::uint64_t writer_id, std::uint64_t sequence) {
 }
 
 void SequenceTracker::reset() { entries_ = {}; }
+
+bool WriterSession::admit(std::uint64_t writer_id, std::int64_t now_ns) {
+  if (bound_ && writer_id != writer_id_ && now_ns - last_heard_ns_ <= handover_after_ns_) return false;
+  if (!bound_ || writer_id != writer_id_) ++sessions_;
+  bound_ = true;
+  writer_id_ = writer_id;
+  last_heard_ns_ = now_ns;
+  return true;
+}
 
 }  // namespace teleop::safety

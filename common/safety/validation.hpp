@@ -2,9 +2,11 @@
 // Validation of every received sample before it may reach a controller or a device.
 //
 // A sample is accepted only if it is for our vehicle id, every number is finite, it is
-// within the configured limits, and its sequence number is newer than the last accepted one
-// from the same writer. A rejected sample is counted by reason and dropped: nothing of it is
-// applied. Stamps are the sender's clock and are never compared with ours here; freshness is
+// within the configured limits, its sequence number is newer than the last one seen from the
+// same writer, and it comes from the stream's session writer (WriterSession below: one writer
+// at a time commands a stream; another is heard only after the first has been silent longer
+// than the receiver's watchdog). A rejected sample is counted by reason and dropped: nothing
+// of it is applied. Stamps are the sender's clock and are never compared with ours here; freshness is
 // the receiver's watchdog business (its own steady clock), so a sender whose clock jumps can
 // neither fake freshness nor cause a false timeout.
 
@@ -23,7 +25,8 @@ enum class Verdict : std::uint8_t {
   kOutOfRange,
   kBadQuaternion,
   kBadMode,
-  kStaleSequence,  // sequence <= last accepted from this writer (duplicate or old)
+  kStaleSequence,  // sequence <= last seen from this writer (duplicate or old)
+  kForeignWriter,  // valid, but not from the session writer while that one is alive
   kCount
 };
 
@@ -81,26 +84,65 @@ class SequenceTracker {
   std::uint64_t clock_ = 0;
 };
 
-// Content check, then sequence check; counts the verdict. The sequence is only recorded
-// for samples whose content passed.
+// Which writer commands a stream. The first writer with a valid sample becomes the session
+// writer; a valid sample of any other writer is refused while the session writer has been
+// heard within `handover_after_ns` (receiver's steady clock). After that silence the next
+// valid writer takes the session over: a restarted peer (new process, new writer) resumes,
+// and a second writer on the domain (a rogue, or a second station for the same vehicle id)
+// can never interleave its samples with a live session. The handover time must exceed the
+// receiver's watchdog, so the receiver is already in its safe state (vehicle: hold, which
+// needs a re-arm at the held pose to leave) when a new writer is first heard.
+//
+// On an open DDS domain a writer's identity is not authenticated; DDS Security
+// (deploy/security) is what keeps strangers off the domain. This binding keeps the
+// receiver's behaviour well defined when several writers do reach it.
+class WriterSession {
+ public:
+  static constexpr std::int64_t kDefaultHandoverNs = 250000000;  // 0.25 s
+
+  explicit WriterSession(std::int64_t handover_after_ns = kDefaultHandoverNs)
+      : handover_after_ns_(handover_after_ns) {}
+  // True if `writer_id` may command the stream now (and then it is, or becomes, the session
+  // writer, heard at `now_ns`).
+  bool admit(std::uint64_t writer_id, std::int64_t now_ns);
+  // Writers that held the session so far (1 for an undisturbed session, +1 per handover).
+  std::uint64_t sessions() const { return sessions_; }
+  std::int64_t handover_after_ns() const { return handover_after_ns_; }
+
+ private:
+  std::int64_t handover_after_ns_;
+  bool bound_ = false;
+  std::uint64_t writer_id_ = 0;
+  std::int64_t last_heard_ns_ = 0;
+  std::uint64_t sessions_ = 0;
+};
+
+// Content check, then sequence check, then the writer session; counts the verdict. The
+// sequence is recorded for every sample whose content passed (a foreign writer's duplicates
+// are stale too); only accepted samples keep the session writer alive.
 template <class T, class Limits>
 class Validator {
  public:
-  Validator(std::uint32_t vehicle_id, const Limits& limits)
-      : vehicle_id_(vehicle_id), limits_(limits) {}
-  Verdict validate(const T& sample, std::uint64_t writer_id) {
+  Validator(std::uint32_t vehicle_id, const Limits& limits,
+            std::int64_t handover_after_ns = WriterSession::kDefaultHandoverNs)
+      : vehicle_id_(vehicle_id), limits_(limits), session_(handover_after_ns) {}
+  // `now_ns`: the receiver's steady clock when the sample was taken.
+  Verdict validate(const T& sample, std::uint64_t writer_id, std::int64_t now_ns) {
     Verdict v = check(sample, vehicle_id_, limits_);
     if (v == Verdict::kAccepted && !sequences_.accept(writer_id, sample.header.sequence_number))
       v = Verdict::kStaleSequence;
+    if (v == Verdict::kAccepted && !session_.admit(writer_id, now_ns)) v = Verdict::kForeignWriter;
     counters_.count(v);
     return v;
   }
   const RejectCounters& counters() const { return counters_; }
+  const WriterSession& session() const { return session_; }
 
  private:
   std::uint32_t vehicle_id_;
   Limits limits_;
   SequenceTracker sequences_;
+  WriterSession session_;
   RejectCounters counters_;
 };
 

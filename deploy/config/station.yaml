@@ -61,5 +61,6 @@ decoupling:                     # aids against cross-axis coupling (all off = th
   lock: {enabled: false, initial: free}   # axis locks: free | translation_only | rotation_only | x..yaw
 
 validation:                     # received samples outside these are rejected and counted
+  writer_handover_s: 0.25        # a second writer is heard only after the session writer was silent this long (> feedback.timeout_s)
   feedback: {force_abs_max_N: 200, torque_abs_max_Nm: 100}
   state: {position_abs_max_m: 1000, linear_speed_max_mps: 20, angular_speed_max_radps: 20}

@@ -57,5 +57,6 @@ haptic:
   auto_arm: true                # the simulated operator presses "arm" when disarmed
 
 validation:                     # received samples outside these are rejected and counted
+  writer_handover_s: 0.25        # a second writer is heard only after the session writer was silent this long (> feedback.timeout_s)
   feedback: {force_abs_max_N: 200, torque_abs_max_Nm: 100}
   state: {position_abs_max_m: 1000, linear_speed_max_mps: 20, angular_speed_max_radps: 20}

@@ -45,5 +45,6 @@ dds:
     feedback: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}
     state: {reliability: reliable, history: keep_last, depth: 4, heartbeat_ms: 20}
 
-validation:
+validation:                     # received samples outside these are rejected and counted
+  writer_handover_s: 0.25        # a second writer is heard only after the session writer was silent this long (> reference_timeout_s)
   reference: {position_abs_max_m: 1000, linear_speed_max_mps: 2, angular_speed_max_radps: 2}

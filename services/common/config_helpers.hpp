@@ -1,11 +1,15 @@
 #pragma once
 // Eigen vectors from strict config lists, so every service reads gains the same way.
 
+#include <cmath>
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "config/yaml_map.hpp"
 #include "math/lie.hpp"
 #include "passivity/tdpa.hpp"
+#include "safety/validation.hpp"
 
 namespace teleop::service {
 
@@ -50,6 +54,24 @@ inline passivity::PassivityParams load_passivity(const config::Map& section,
     throw config::ConfigError(section.display_name() + ": " + e.what());
   }
   return p;
+}
+
+// `validation.writer_handover_s` (safety::WriterSession): how long the session writer of an
+// incoming stream must be silent before another writer is heard. Must exceed the watchdog
+// timeout of that stream (`watchdog_key` = `watchdog_s`), so the receiver is in its safe
+// state before a new writer can command it. Returns nanoseconds.
+inline std::int64_t load_writer_handover(const std::optional<config::Map>& validation, double watchdog_s,
+                                         const std::string& watchdog_key) {
+  double s = static_cast<double>(safety::WriterSession::kDefaultHandoverNs) * 1e-9;
+  if (validation) {
+    s = config::positive(*validation, "writer_handover_s", validation->get<double>("writer_handover_s", s));
+    validation->check("writer_handover_s", s > watchdog_s && s <= 60.0, s,
+                      "must be > " + watchdog_key + " (" + std::to_string(watchdog_s) + " s) and <= 60 s");
+  } else if (s <= watchdog_s) {
+    throw config::ConfigError("validation.writer_handover_s (default " + std::to_string(s) + " s) must be > " +
+                              watchdog_key + " (" + std::to_string(watchdog_s) + " s): set it");
+  }
+  return static_cast<std::int64_t>(std::llround(s * 1e9));
 }
 
 }  // namespace teleop::service

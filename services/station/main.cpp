@@ -42,9 +42,11 @@ int run(const service::StationConfig& cfg) {
                                                  cfg.reference_qos, bell, cfg.link.for_stream("reference"),
                                                  {cfg.link.release_priority});
   runtime::Inbox<msgs::Feedback, safety::FeedbackLimits> feedback_in(
-      *participant, transport::topic_name(id, "feedback"), cfg.feedback_qos, id, cfg.feedback_limits);
+      *participant, transport::topic_name(id, "feedback"), cfg.feedback_qos, id, cfg.feedback_limits,
+      cfg.writer_handover_ns);
   runtime::Inbox<msgs::VehicleState, safety::StateLimits> state_in(
-      *participant, transport::topic_name(id, "vehicle_state"), cfg.state_qos, id, cfg.state_limits);
+      *participant, transport::topic_name(id, "vehicle_state"), cfg.state_qos, id, cfg.state_limits,
+      cfg.writer_handover_ns);
   runtime::PublisherThread publisher(bell);
   publisher.add(reference_out);
 
@@ -179,6 +181,9 @@ int run(const service::StationConfig& cfg) {
               rtt_us.percentile(0.99), rtt_us.max());
   std::printf("station: feedback %s\n", feedback_in.summary().c_str());
   std::printf("station: state %s\n", state_in.summary().c_str());
+  std::printf("station: writer sessions feedback=%llu state=%llu\n",
+              static_cast<unsigned long long>(feedback_in.writer_sessions()),
+              static_cast<unsigned long long>(state_in.writer_sessions()));
   std::printf("station: references sent=%llu, arms=%llu, feedback deadline_missed=%llu, max |f_contact|=%.2f N\n",
               static_cast<unsigned long long>(reference_out.published()),
               static_cast<unsigned long long>(arms),

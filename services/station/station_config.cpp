@@ -76,7 +76,9 @@ StationConfig load_station_config(const CommandLine& cli) {
       station::axis_lock_from_string(initial.c_str(), &p.lock.initial);  // one_of checked the name
     }
   }
-  if (const auto v = root.optional_child("validation")) {
+  const auto val = root.optional_child("validation");
+  c.writer_handover_ns = load_writer_handover(val, c.core.feedback_timeout, "feedback.timeout_s");
+  if (const auto& v = val) {
     if (const auto f = v->optional_child("feedback")) {
       auto& l = c.feedback_limits;
       l.force_abs_max_N = config::positive(*f, "force_abs_max_N", f->get<double>("force_abs_max_N", l.force_abs_max_N));

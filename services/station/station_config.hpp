@@ -32,6 +32,7 @@ struct StationConfig {
   devices::SimulatedHapticConfig haptic;
   safety::FeedbackLimits feedback_limits;
   safety::StateLimits state_limits;
+  std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs;  // validation.writer_handover_s
   sim::Scenario scenario;  // what the simulated operator does
   LinkConfig link;         // impairment of the outgoing reference stream
 };

@@ -34,7 +34,8 @@ int run(const service::VehicleConfig& cfg) {
                                                 cfg.state_qos, bell, cfg.link.for_stream("vehicle_state"),
                                                 {cfg.link.release_priority});
   runtime::Inbox<msgs::Reference, safety::ReferenceLimits> reference_in(
-      *participant, transport::topic_name(id, "reference"), cfg.reference_qos, id, cfg.reference_limits);
+      *participant, transport::topic_name(id, "reference"), cfg.reference_qos, id, cfg.reference_limits,
+      cfg.writer_handover_ns);
   runtime::PublisherThread publisher(bell);
   publisher.add(feedback_out);
   publisher.add(state_out);
@@ -153,6 +154,8 @@ int run(const service::VehicleConfig& cfg) {
 
   std::printf("vehicle: loop %s\n", loop.stats().summary().c_str());
   std::printf("vehicle: reference %s\n", reference_in.summary().c_str());
+  std::printf("vehicle: writer sessions reference=%llu\n",
+              static_cast<unsigned long long>(reference_in.writer_sessions()));
   std::printf("vehicle: mode=%s anchor=%u holds=%llu reference_timeouts=%llu deadline_missed=%llu "
               "max |f_contact|=%.2f N\n",
               core.mode() == msgs::Mode::kTrack ? "track" : "hold", core.anchor_id(),

@@ -57,7 +57,9 @@ VehicleConfig load_vehicle_config(const CommandLine& cli) {
         config::non_negative(*m, "noise_torque_Nm", m->get<double>("noise_torque_Nm", ft.noise_torque_Nm));
     ft.seed = m->get<std::uint64_t>("seed", ft.seed);
   }
-  if (const auto val = root.optional_child("validation")) {
+  const auto val = root.optional_child("validation");
+  c.writer_handover_ns = load_writer_handover(val, c.core.reference_timeout, "vehicle.reference_timeout_s");
+  if (val) {
     if (const auto r = val->optional_child("reference")) {
       auto& l = c.reference_limits;
       l.position_abs_max_m =

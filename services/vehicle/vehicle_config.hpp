@@ -30,6 +30,7 @@ struct VehicleConfig {
   vehicle::VehicleParams core;
   devices::SimulatedVehicleConfig platform;
   safety::ReferenceLimits reference_limits;
+  std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs;  // validation.writer_handover_s
   LinkConfig link;  // impairment of the outgoing feedback and vehicle_state streams
 };
 

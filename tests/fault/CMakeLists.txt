@@ -50,14 +50,9 @@ fault_add_test(fault_kill_vehicle FILTER KillRestart.Vehicle RUN_SERIAL)
 # ~6 s each: the sender's stamps jump by +-1 h, then it goes silent.
 fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump/ClockJump.*/vehicle_fastdds RUN_SERIAL)
 fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump/ClockJump.*/vehicle_cyclonedds RUN_SERIAL)
-# ~8 s: a second writer sends invalid References during a session.
-fault_add_test(fault_rogue_references FILTER RogueReferences.*)
-# Known issue, kept out of deploy/test.sh (which runs `ctest -LE known_issue`) until fixed:
-# a rogue writer's first content-valid Reference is accepted by design (a restarted station is
-# a new writer), and on a loaded machine part of the rogue's burst is sent before it has
-# matched, so the counts and "none applied" assertions fail intermittently (2 foreign
-# references applied, 81 of 150 counted, in one clean CI run). Run it with `ctest -L fault`.
-set_tests_properties(fault_rogue_references PROPERTIES LABELS "fault;known_issue")
+# ~8 s each: a second writer sends valid and invalid References during a session.
+fault_add_test(fault_rogue_vehicle_cyclonedds FILTER Rogue/RogueReferences.*/vehicle_cyclonedds)
+fault_add_test(fault_rogue_vehicle_fastdds FILTER Rogue/RogueReferences.*/vehicle_fastdds)
 # ~8 s each: malformed payloads at a running vehicle, per vendor.
 fault_add_test(fault_malformed_vehicle_fastdds FILTER Malformed/MalformedPayload.*/vehicle_fastdds)
 fault_add_test(fault_malformed_vehicle_cyclonedds FILTER Malformed/MalformedPayload.*/vehicle_cyclonedds)

@@ -5,11 +5,11 @@
 //               valid track References at 1 kHz whose stamp_ns is its steady clock plus a
 //               per-phase offset (e.g. 0, +1 h, -1 h), then stops publishing (and stays
 //               alive for --linger-s) so the vehicle's own watchdog has to catch the silence.
-//   rogue       a second writer beside a running legit station: mirrors one legit Reference
-//               under its own high sequence number (a new writer's first valid sample is
-//               accepted by design; mirroring makes it harmless), then publishes non-finite,
-//               huge, wrong-vehicle, bad-quaternion, stale-sequence and duplicated References
-//               whose content, if applied, would move the vehicle by 0.5 m.
+//   rogue       a second writer beside a running legit station: once matched with the
+//               vehicle's reader, publishes rounds of valid, non-finite, huge, wrong-vehicle,
+//               bad-quaternion, stale-sequence and duplicated References whose content, if
+//               applied, would move the vehicle by 0.5 m. The valid ones carry the session's
+//               own anchor id: the most dangerous sample a stranger can send on an open domain.
 //
 //   fault_fake_station --vendor V --domain N [--vehicle-id 1] --mode clock-jump
 //                      [--phases 0:1.5,3600:1.5,-3600:1.5] [--linger-s 1] [--wait-s 10]
@@ -228,86 +228,82 @@ int rogue(const Options& o, transport::Participant& participant) {
                  o.wait_s);
     return 3;
   }
+  // Our writer also matches our own participant's reader: the vehicle's makes two. Then a
+  // margin for the vehicle's side of the discovery (its reader matching our writer).
   const std::int64_t wait_match_until = monotonic_ns() + static_cast<std::int64_t>(o.wait_s * 1e9);
-  while (pub->matched_count() < 1 && monotonic_ns() < wait_match_until) std::this_thread::sleep_for(5ms);
-  // Our writer is matched with its own participant's reader too: wait for the vehicle (2).
+  while (pub->matched_count() < 2 && monotonic_ns() < wait_match_until) std::this_thread::sleep_for(5ms);
+  if (pub->matched_count() < 2) {
+    std::fprintf(stderr, "fault_fake_station: the vehicle's Reference reader did not match within %.1f s\n",
+                 o.wait_s);
+    return 3;
+  }
   std::this_thread::sleep_for(300ms);
   msgs::Reference s;
-  while (sub->take(s))
-    if (legit(s)) legit_ref = s;
   const std::int64_t t_start = monotonic_ns();
 
-  std::uint64_t mirror = 0, non_finite = 0, out_of_range = 0, wrong_vehicle = 0, bad_quaternion = 0, stale = 0,
+  std::uint64_t valid = 0, non_finite = 0, out_of_range = 0, wrong_vehicle = 0, bad_quaternion = 0, stale = 0,
                 duplicate = 0;
-  // The harmless first samples of this writer, three in case best effort loses one: every
-  // later valid-content sample is numbered below the first of them (stale) or equal to it
-  // (a duplicate, or stale if a later mirror arrived), so none can be accepted.
-  for (std::uint64_t k = 0; k < 3; ++k) {
-    while (sub->take(s))
-      if (legit(s)) legit_ref = s;
-    msgs::Reference m = legit_ref;
-    m.header.sequence_number = kRogueSequence + k;
-    if (pub->publish(m)) ++mirror;
-    std::this_thread::sleep_for(2ms);
-  }
-
   const auto period_ns = static_cast<std::int64_t>(1e9 / o.rate_hz);
   std::int64_t next = monotonic_ns() + period_ns;
-  std::uint64_t up = kRogueSequence + 2;  // content-rejected samples: sequence is not looked at
-  std::uint64_t down = kRogueSequence;    // stale: below the first accepted one
+  std::uint64_t up = kRogueSequence;  // valid samples, and content-rejected ones (not tracked)
+  std::uint64_t down = kRogueSequence;  // stale: below this writer's first valid sample
   for (int round = 0; round < o.rounds; ++round) {
     while (sub->take(s))
       if (legit(s)) legit_ref = s;
-    // What the rogue wants applied: the legit reference 0.5 m off, moving at 1.5 m/s (in range).
+    // What the rogue wants applied: the legit reference 0.5 m off, moving at 1.5 m/s (in range),
+    // under the session's anchor (no re-arm needed).
     msgs::Reference evil = legit_ref;
     evil.p_ref_W[0] += 0.5;
     evil.v_ref_S = {1.5, 0.0, 0.0};
-    evil.anchor_id = legit_ref.anchor_id + 100;
-    for (int kind = 0; kind < 6; ++kind) {
+    for (int kind = 0; kind < 7; ++kind) {
       sleep_until_ns(next);
       next += period_ns;
       msgs::Reference x = evil;
       x.header.stamp_ns = monotonic_ns();
       std::uint64_t* counter = nullptr;
       switch (kind) {
-        case 0:
+        case 0:  // first of each round, so the stale and duplicate ones follow a seen sequence
+          x.header.sequence_number = ++up;
+          counter = &valid;
+          break;
+        case 1:
           x.header.sequence_number = ++up;
           x.p_ref_W[round % 3] = (round % 2) ? std::numeric_limits<double>::quiet_NaN()
                                              : std::numeric_limits<double>::infinity();
           counter = &non_finite;
           break;
-        case 1:
+        case 2:
           x.header.sequence_number = ++up;
           if (round % 2) x.p_ref_W[0] = 1e6;
           else x.v_ref_S[1] = 50.0;
           counter = &out_of_range;
           break;
-        case 2:
+        case 3:
           x.header.sequence_number = ++up;
           x.header.vehicle_id = o.vehicle_id + 1;
           counter = &wrong_vehicle;
           break;
-        case 3:
+        case 4:
           x.header.sequence_number = ++up;
           x.q_W_Sref = {2.0, 0.0, 0.0, 0.0};
           counter = &bad_quaternion;
           break;
-        case 4:
+        case 5:
           x.header.sequence_number = --down;
           counter = &stale;
           break;
-        case 5:
-          x.header.sequence_number = kRogueSequence;
+        case 6:
+          x.header.sequence_number = kRogueSequence + 1;  // the first valid one's number
           counter = &duplicate;
           break;
       }
       if (pub->publish(x)) ++*counter;
     }
   }
-  std::printf("fake-station: rogue start_ns=%lld end_ns=%lld mirror=%llu non_finite=%llu out_of_range=%llu "
+  std::printf("fake-station: rogue start_ns=%lld end_ns=%lld valid=%llu non_finite=%llu out_of_range=%llu "
               "wrong_vehicle=%llu bad_quaternion=%llu stale=%llu duplicate=%llu\n",
               static_cast<long long>(t_start), static_cast<long long>(monotonic_ns()),
-              static_cast<unsigned long long>(mirror), static_cast<unsigned long long>(non_finite),
+              static_cast<unsigned long long>(valid), static_cast<unsigned long long>(non_finite),
               static_cast<unsigned long long>(out_of_range), static_cast<unsigned long long>(wrong_vehicle),
               static_cast<unsigned long long>(bad_quaternion), static_cast<unsigned long long>(stale),
               static_cast<unsigned long long>(duplicate));

@@ -85,9 +85,13 @@ TEST(KillRestart, Station) {
   EXPECT_LT(r.jump_deg, 1.0);
   EXPECT_LT(r.jump10_m, 0.01);
   EXPECT_GT(tracked_after, 1000u);
-  // The new writer numbers from 1 again and is accepted (a new writer's first valid sample).
+  // The new writer numbers from 1 again and takes the session over: the old one is silent
+  // (safety::WriterSession), so nothing of it is refused.
   const auto counts = integration::parse_counts(vehicle->output(), "vehicle: reference ");
   EXPECT_EQ(integration::rejections(counts), 0) << vehicle->output();
+  const auto sessions = integration::parse_counts(vehicle->output(), "vehicle: writer sessions ");
+  ASSERT_FALSE(sessions.empty()) << vehicle->output();
+  EXPECT_EQ(sessions.at("reference"), 2) << "the old and the restarted station";
 }
 
 TEST(KillRestart, Vehicle) {
@@ -189,6 +193,13 @@ TEST(KillRestart, Vehicle) {
   EXPECT_LT(jump_m, 0.01) << "the restarted vehicle's reference jumped at arming";
   EXPECT_LT(jump10_m, 0.01);
   EXPECT_GT(tracked_after, 1000u);
+  // The station's streams changed writer once each, without refusing the restarted vehicle.
+  const auto sessions = integration::parse_counts(station->output(), "station: writer sessions ");
+  ASSERT_FALSE(sessions.empty()) << station->output();
+  EXPECT_EQ(sessions.at("feedback"), 2) << station->output();
+  EXPECT_EQ(sessions.at("state"), 2) << station->output();
+  for (const char* stream : {"station: feedback ", "station: state "})
+    EXPECT_EQ(integration::parse_counts(station->output(), stream).at("foreign_writer"), 0) << stream;
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // A rogue participant on the session's domain (fault_fake_station --mode rogue, a second
-// Reference writer beside the legit station) sends non-finite, huge, wrong-vehicle,
+// Reference writer beside the legit station) sends valid, non-finite, huge, wrong-vehicle,
 // bad-quaternion, stale-sequence and duplicated References whose content would move the
-// vehicle 0.5 m and make it race at 1.5 m/s. None may be applied: every reference the
-// vehicle accepted is one the legit station sent (same content), its tracked reference
-// never steps, and every rogue sample is counted under its verdict in the vehicle's summary.
+// vehicle 0.5 m and make it race at 1.5 m/s; the valid ones carry the session's own anchor.
+// None may be applied: every reference the vehicle accepted is one the legit station sent
+// (same sequence, same content), its tracked reference never steps, the session kept its one
+// writer, and every rogue sample is counted under its verdict in the vehicle's summary
+// (valid content from a second writer: foreign_writer, see safety::WriterSession).
 #include <cstdio>
 #include <thread>
 
@@ -14,35 +16,47 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr std::uint64_t kRogueSequence = 1000000000000ULL;  // fake_station.cpp
-
-bool same_content(const msgs::Reference& a, const msgs::Reference& b) {
-  return a.header.vehicle_id == b.header.vehicle_id && a.p_ref_W == b.p_ref_W && a.q_W_Sref == b.q_W_Sref &&
-         a.v_ref_S == b.v_ref_S && a.w_ref_S == b.w_ref_S && a.mode == b.mode && a.anchor_id == b.anchor_id;
+// "<who>: recording to <path>: N samples, M dropped" at exit -> M (-1 if missing).
+double recorder_dropped(const std::string& output) {
+  const std::size_t at = output.rfind(" dropped");
+  const std::size_t comma = output.rfind("samples, ", at);
+  if (at == std::string::npos || comma == std::string::npos) return -1;
+  return std::stod(output.substr(comma + 9, at - comma - 9));
 }
 
-TEST(RogueReferences, NoneAppliedAllCounted) {
-  const TestDir test_dir("fault-rogue");
+// The vehicle on one vendor; the legit station and the rogue on the other.
+struct RogueCase {
+  const char* name;
+  const char* vehicle_vendor;
+  const char* other_vendor;
+  unsigned domain;
+};
+
+class RogueReferences : public ::testing::TestWithParam<RogueCase> {};
+
+TEST_P(RogueReferences, NoneAppliedAllCounted) {
+  const RogueCase& c = GetParam();
+  const TestDir test_dir(std::string("fault-rogue-") + c.name);
   const std::string& dir = test_dir.path();
   ServiceRun vehicle_run;
-  vehicle_run.vendor = "cyclonedds";
-  vehicle_run.domain = 26;
+  vehicle_run.vendor = c.vehicle_vendor;
+  vehicle_run.domain = c.domain;
   vehicle_run.scenario = fault_scenario("push_early.yaml");
   vehicle_run.duration_s = 8;
   vehicle_run.log = dir + "/vehicle.mcap";
   vehicle_run.output = dir + "/vehicle.out";
   ServiceRun station_run = vehicle_run;
-  station_run.vendor = "fastdds";
+  station_run.vendor = c.other_vendor;
   station_run.duration_s = 7;
   station_run.log = dir + "/station.mcap";
   station_run.output = dir + "/station.out";
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
   std::this_thread::sleep_for(1500ms);
-  // 150 rounds of the six kinds at 600 samples/s: ~1.5 s of attack while the vehicle moves.
+  // 150 rounds of the seven kinds at 700 samples/s: ~1.5 s of attack while the vehicle moves.
   testing::ChildProcess rogue(fake_station_binary(),
-                              {"--vendor", "fastdds", "--domain", std::to_string(vehicle_run.domain), "--mode",
-                               "rogue", "--rounds", "150", "--rate-hz", "600"},
+                              {"--vendor", c.other_vendor, "--domain", std::to_string(vehicle_run.domain), "--mode",
+                               "rogue", "--rounds", "150", "--rate-hz", "700"},
                               dir + "/rogue.out");
   ASSERT_EQ(rogue.wait(20s), 0) << rogue.output();
   ASSERT_EQ(station->wait(20s), 0) << station->output();
@@ -52,22 +66,26 @@ TEST(RogueReferences, NoneAppliedAllCounted) {
   ASSERT_FALSE(sent.empty()) << rogue.output();
   const auto got = integration::parse_counts(vehicle->output(), "vehicle: reference ");
   ASSERT_FALSE(got.empty()) << vehicle->output();
-  std::printf("[figures] rogue sent mirror=%.0f non_finite=%.0f out_of_range=%.0f wrong_vehicle=%.0f "
-              "bad_quaternion=%.0f stale=%.0f duplicate=%.0f; vehicle counted accepted=%.0f non_finite=%.0f "
-              "out_of_range=%.0f wrong_vehicle=%.0f bad_quaternion=%.0f stale_sequence=%.0f queue_overflow=%.0f\n",
-              sent.at("mirror"), sent.at("non_finite"), sent.at("out_of_range"), sent.at("wrong_vehicle"),
+  const auto sessions = integration::parse_counts(vehicle->output(), "vehicle: writer sessions ");
+  ASSERT_FALSE(sessions.empty()) << vehicle->output();
+  std::printf("[figures] rogue sent valid=%.0f non_finite=%.0f out_of_range=%.0f wrong_vehicle=%.0f "
+              "bad_quaternion=%.0f stale=%.0f duplicate=%.0f; vehicle counted accepted=%.0f foreign_writer=%.0f "
+              "non_finite=%.0f out_of_range=%.0f wrong_vehicle=%.0f bad_quaternion=%.0f stale_sequence=%.0f "
+              "queue_overflow=%.0f; writer sessions %.0f\n",
+              sent.at("valid"), sent.at("non_finite"), sent.at("out_of_range"), sent.at("wrong_vehicle"),
               sent.at("bad_quaternion"), sent.at("stale"), sent.at("duplicate"), got.at("accepted"),
-              got.at("non_finite"), got.at("out_of_range"), got.at("wrong_vehicle"), got.at("bad_quaternion"),
-              got.at("stale_sequence"), got.at("queue_overflow"));
+              got.at("foreign_writer"), got.at("non_finite"), got.at("out_of_range"), got.at("wrong_vehicle"),
+              got.at("bad_quaternion"), got.at("stale_sequence"), got.at("queue_overflow"), sessions.at("reference"));
   // Every kind counted under its own verdict. Best effort with KEEP_LAST 1 (one instance for
   // both writers) may overwrite a sample before the listener takes it: >= 95 %, never more
   // than was sent (the legit station sends none of these).
   const std::pair<const char*, double> expected[] = {
+      {"foreign_writer", sent.at("valid")},
       {"non_finite", sent.at("non_finite")},
       {"out_of_range", sent.at("out_of_range")},
       {"wrong_vehicle", sent.at("wrong_vehicle")},
       {"bad_quaternion", sent.at("bad_quaternion")},
-      // The mirrors are accepted (increasing); the duplicates repeat the first mirror's number.
+      // Sequences are tracked per writer: the rogue's own old and repeated numbers are stale.
       {"stale_sequence", sent.at("stale") + sent.at("duplicate")}};
   for (const auto& [verdict, n] : expected) {
     EXPECT_GE(got.at(verdict), 0.95 * n) << verdict;
@@ -75,6 +93,7 @@ TEST(RogueReferences, NoneAppliedAllCounted) {
   }
   EXPECT_EQ(got.at("bad_mode"), 0);
   EXPECT_EQ(got.at("queue_overflow"), 0);
+  EXPECT_EQ(sessions.at("reference"), 1) << "the session changed writer";
 
   // None applied: every accepted reference is one the legit station sent.
   Recording slog(station_run.log);
@@ -89,28 +108,26 @@ TEST(RogueReferences, NoneAppliedAllCounted) {
   for (const auto& s : ref_sent) by_sequence[s.value.header.sequence_number] = &s.value;
   // The station's last act, a hold reference offered after its loop stopped, is not logged.
   const std::uint64_t final_hold = by_sequence.empty() ? 0 : by_sequence.rbegin()->first + 1;
-  std::size_t legit = 0, mirrors = 0, foreign = 0;
+  std::size_t legit = 0, foreign = 0;
   for (const auto& r : received) {
     const msgs::Reference& v = r.value;
-    if (v.header.sequence_number < kRogueSequence) {
-      const auto it = by_sequence.find(v.header.sequence_number);
-      if ((it != by_sequence.end() && *it->second == v) ||
-          (v.header.sequence_number == final_hold && v.mode == msgs::Mode::kHold))
-        ++legit;
-      else
-        ++foreign;
-    } else {
-      // The rogue's first samples mirror legit ones (accepted by design: a new writer).
-      bool found = false;
-      for (auto it = ref_sent.rbegin(); it != ref_sent.rend() && !found; ++it) found = same_content(it->value, v);
-      (found ? mirrors : foreign)++;
-    }
+    const auto it = by_sequence.find(v.header.sequence_number);
+    if ((it != by_sequence.end() && *it->second == v) ||
+        (v.header.sequence_number == final_hold && v.mode == msgs::Mode::kHold))
+      ++legit;
+    else
+      ++foreign;
   }
-  std::printf("[figures] vehicle accepted %zu legit references, %zu rogue mirrors of legit ones, %zu foreign\n",
-              legit, mirrors, foreign);
+  std::printf("[figures] vehicle accepted %zu legit references, %zu foreign\n", legit, foreign);
   EXPECT_EQ(foreign, 0u) << "a rogue reference reached the controller";
-  EXPECT_LE(mirrors, 3u);
   EXPECT_GT(legit, 4000u);
+  // Every accepted reference is in the log, unless the recorder said it dropped samples (its
+  // ring fills when this machine starves the writer thread).
+  const double logged = static_cast<double>(received.size()) + got.at("queue_overflow");
+  const double dropped = recorder_dropped(vehicle->output());
+  ASSERT_GE(dropped, 0) << vehicle->output();
+  EXPECT_LE(logged, got.at("accepted"));
+  EXPECT_GE(logged + dropped, got.at("accepted")) << "the log lacks accepted references";
 
   // The tracked reference never stepped: legit references move < 1 mm per cycle at 1 m/s.
   const auto rogue_start = static_cast<std::int64_t>(sent.at("start_ns"));
@@ -131,12 +148,12 @@ TEST(RogueReferences, NoneAppliedAllCounted) {
   EXPECT_EQ(report.unexplained_holds, 0);
   EXPECT_EQ(report.commanded_holds, 0) << "a rogue hold was applied";
   EXPECT_LT(max_step_m, 0.005) << "the tracked reference stepped";
-  for (std::size_t i = 0; i < mode.size(); ++i) {
-    if (mode[i].log_ns >= rogue_start && mode[i].log_ns <= rogue_end) {
-      ASSERT_LT(mode[i].value.anchor_id, 100u) << "the rogue's anchor was taken";
-    }
-  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Rogue, RogueReferences,
+                         ::testing::Values(RogueCase{"vehicle_cyclonedds", "cyclonedds", "fastdds", 26},
+                                           RogueCase{"vehicle_fastdds", "fastdds", "cyclonedds", 33}),
+                         [](const ::testing::TestParamInfo<RogueCase>& i) { return std::string(i.param.name); });
 
 }  // namespace
 }  // namespace teleop::fault

@@ -4,15 +4,18 @@
 // Input: byte 0 picks the message type (bits 0-1: Reference, Feedback, VehicleState, Ping)
 // and the mode (bit 2):
 //   single   (bit 2 = 0): the rest is one payload of any length;
-//   sequence (bit 2 = 1): the rest is records [writer id (1 byte, 0..7)][payload of the
-//            type's encoded size], fed in order into one Validator.
+//   sequence (bit 2 = 1): the rest is records [record byte][payload of the type's encoded
+//            size], fed in order into one Validator. Record byte: bits 0-2 the writer id
+//            (0..7), bits 3-7 the time since the previous record in steps of 20 ms.
 // Oracles besides the sanitizers:
 //   * decode either succeeds or fails with a non-empty message naming a payload byte offset;
 //   * a decoded sample re-encodes to a payload that decodes to the same bytes again;
 //   * safety::check accepts a sample exactly when the documented rules hold (vehicle id,
 //     every floating-point field finite, mode 0/1, unit quaternion, per-axis limits);
 //   * the Validator accepts a content-valid sample exactly when its sequence is newer than
-//     the last accepted from that writer, and its counters add up.
+//     the last seen from that writer and the writer holds the session (safety::WriterSession:
+//     the session writer, or any writer once the session writer has been silent longer than
+//     the handover time); stale first, then foreign_writer; its counters add up.
 
 #include <array>
 #include <cstddef>
@@ -135,7 +138,8 @@ void check_single(const std::uint8_t* data, std::size_t size) {
   if constexpr (Checked<T>::value) {
     const typename Checked<T>::Limits limits{};
     const Verdict v = safety::check(sample, kVehicleId, limits);
-    if (static_cast<int>(v) < 0 || v >= Verdict::kCount || v == Verdict::kStaleSequence)
+    if (static_cast<int>(v) < 0 || v >= Verdict::kCount || v == Verdict::kStaleSequence ||
+        v == Verdict::kForeignWriter)
       finding("check returned verdict %d", static_cast<int>(v));
     const int expected = rules(sample, limits);
     if (expected == 1 && v != Verdict::kAccepted)
@@ -149,33 +153,45 @@ template <class T>
 void check_sequence(const std::uint8_t* data, std::size_t size) {
   if constexpr (Checked<T>::value) {
     const typename Checked<T>::Limits limits{};
-    safety::Validator<T, typename Checked<T>::Limits> validator(kVehicleId, limits);
+    constexpr std::int64_t kStepNs = 20000000;       // record byte bits 3-7
+    constexpr std::int64_t kHandoverNs = 250000000;  // not a multiple of the step
+    safety::Validator<T, typename Checked<T>::Limits> validator(kVehicleId, limits, kHandoverNs);
     const std::size_t payload = log::cdr::encoded_size<T>();
     std::array<bool, 8> seen{};
     std::array<std::uint64_t, 8> last{};
+    bool bound = false;
+    std::uint8_t session_writer = 0;
+    std::int64_t now = 0, heard = 0;
     safety::RejectCounters expected;
     std::uint64_t validated = 0;
     for (std::size_t at = 0; at + 1 + payload <= size; at += 1 + payload) {
       const std::uint8_t writer = data[at] & 7u;
+      now += static_cast<std::int64_t>(data[at] >> 3) * kStepNs;
       T sample{};
       if (!decode_checked(data + at + 1, payload, sample)) continue;
       const Verdict content = safety::check(sample, kVehicleId, limits);
-      const Verdict v = validator.validate(sample, writer);
+      const Verdict v = validator.validate(sample, writer, now);
       ++validated;
       const std::uint64_t seq = sample.header.sequence_number;
       if (content != Verdict::kAccepted) {
         if (v != content) finding("validate gave %s, check gave %s", safety::to_string(v), safety::to_string(content));
       } else {
         const bool newer = !seen[writer] || seq > last[writer];
-        if (newer != (v == Verdict::kAccepted))
-          finding("writer %u sequence %llu after %llu: validate said %s", writer,
-                  static_cast<unsigned long long>(seq), static_cast<unsigned long long>(last[writer]),
-                  safety::to_string(v));
+        const bool admitted = !bound || writer == session_writer || now - heard > kHandoverNs;
+        const Verdict want = !newer ? Verdict::kStaleSequence : admitted ? Verdict::kAccepted : Verdict::kForeignWriter;
+        if (v != want)
+          finding("writer %u sequence %llu after %llu (session writer %u heard %lld ns ago): validate said %s, "
+                  "not %s",
+                  writer, static_cast<unsigned long long>(seq), static_cast<unsigned long long>(last[writer]),
+                  session_writer, static_cast<long long>(now - heard), safety::to_string(v), safety::to_string(want));
         if (newer) {
           seen[writer] = true;
           last[writer] = seq;
-        } else if (v != Verdict::kStaleSequence) {
-          finding("an old sequence was rejected as %s, not stale_sequence", safety::to_string(v));
+        }
+        if (want == Verdict::kAccepted) {
+          bound = true;
+          session_writer = writer;
+          heard = now;
         }
       }
       expected.count(v);

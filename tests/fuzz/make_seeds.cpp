@@ -110,9 +110,11 @@ void sample_seeds(const fs::path& cdr_dir, const fs::path& dds_dir, std::uint8_t
     write_file(cdr_dir / file, seed);
     write_file(dds_dir / file, seed);
   }
-  // Sequence mode: writers 0 and 1 interleaved, with a duplicate and an old sequence.
+  // Sequence mode: writers 0 and 1 interleaved, with a duplicate and an old sequence, then a
+  // silence of 15 x 20 ms = 300 ms (record byte bits 3-7) after which writer 1 takes over.
   Bytes seq{static_cast<std::uint8_t>(type | 4u)};
-  const std::pair<std::uint8_t, std::uint64_t> order[] = {{0, 1}, {1, 1}, {0, 2}, {0, 2}, {1, 5}, {1, 4}, {0, 3}};
+  const std::pair<std::uint8_t, std::uint64_t> order[] = {{0, 1}, {1, 1}, {0, 2}, {0, 2}, {1, 5},
+                                                          {1, 4}, {0, 3}, {15u << 3 | 1u, 6}, {0, 4}};
   for (const auto& [writer, n] : order) {
     seq.push_back(writer);
     const Bytes p = encode(make(n));

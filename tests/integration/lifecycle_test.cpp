@@ -61,6 +61,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"vehicle_out_of_range", Service::kVehicle, "reference_timeout_s: 0.1", "reference_timeout_s: -0.1",
                   "", "reference_timeout_s"},
         BadConfig{"vehicle_missing_scenario", Service::kVehicle, "", "", kMissingScenario, kMissingScenario},
+        // A writer handover faster than the watchdog would let a second writer in before hold.
+        BadConfig{"vehicle_handover_below_watchdog", Service::kVehicle, "writer_handover_s: 0.25",
+                  "writer_handover_s: 0.05", "", "'validation.writer_handover_s' = 0.05 must be > vehicle.reference_timeout_s"},
         BadConfig{"station_unknown_key", Service::kStation, "  v_max: 1.0", "  v_max: 1.0\n  vmax: 1.0", "", "vmax"},
         BadConfig{"station_out_of_range", Service::kStation, "fifo_priority: 0", "fifo_priority: 120", "",
                   "fifo_priority"},

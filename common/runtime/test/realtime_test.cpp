@@ -64,8 +64,11 @@ TEST(SpscQueue, TransfersEverythingAcrossThreads) {
       if (q.push(i)) ++i;
   });
   std::uint64_t expected = 0, v;
-  while (expected < kN)
-    if (q.pop(v)) ASSERT_EQ(v, expected++);
+  while (expected < kN) {
+    if (q.pop(v)) {
+      ASSERT_EQ(v, expected++);
+    }
+  }
   producer.join();
 }
 

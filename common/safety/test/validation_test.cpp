@@ -61,28 +61,67 @@ TEST(Validation, FeedbackLimitsApplyToForceAndTorqueSeparately) {
   EXPECT_EQ(check(f, 1, lim), Verdict::kNonFinite);
 }
 
+constexpr std::int64_t kMs = 1000000;
+
 TEST(Validation, SequenceMustIncreasePerWriter) {
   ReferenceValidator v(3, ReferenceLimits{});
-  EXPECT_EQ(v.validate(good_reference(5), 100), Verdict::kAccepted);
-  EXPECT_EQ(v.validate(good_reference(5), 100), Verdict::kStaleSequence);  // duplicate
-  EXPECT_EQ(v.validate(good_reference(4), 100), Verdict::kStaleSequence);  // old
-  EXPECT_EQ(v.validate(good_reference(6), 100), Verdict::kAccepted);
-  // A restarted peer is a new writer and starts again at 1.
-  EXPECT_EQ(v.validate(good_reference(1), 200), Verdict::kAccepted);
+  EXPECT_EQ(v.validate(good_reference(5), 100, 0), Verdict::kAccepted);
+  EXPECT_EQ(v.validate(good_reference(5), 100, 1 * kMs), Verdict::kStaleSequence);  // duplicate
+  EXPECT_EQ(v.validate(good_reference(4), 100, 2 * kMs), Verdict::kStaleSequence);  // old
+  EXPECT_EQ(v.validate(good_reference(6), 100, 3 * kMs), Verdict::kAccepted);
+  // A restarted peer is a new writer and starts again at 1, once the old one has gone silent.
+  EXPECT_EQ(v.validate(good_reference(1), 200, 300 * kMs), Verdict::kAccepted);
   EXPECT_EQ(v.counters().accepted(), 3u);
   EXPECT_EQ(v.counters().rejected(), 2u);
+  EXPECT_EQ(v.session().sessions(), 2u);
   EXPECT_EQ(v.counters().summary(),
             "accepted=3 wrong_vehicle=0 non_finite=0 out_of_range=0 bad_quaternion=0 bad_mode=0 "
-            "stale_sequence=2");
+            "stale_sequence=2 foreign_writer=0");
 }
 
 TEST(Validation, RejectedContentDoesNotAdvanceTheSequence) {
   ReferenceValidator v(3, ReferenceLimits{});
   auto bad = good_reference(100);
   bad.v_ref_S[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(v.validate(bad, 1), Verdict::kNonFinite);
+  EXPECT_EQ(v.validate(bad, 1, 0), Verdict::kNonFinite);
   // Had the bad sample's sequence been remembered, this would be refused as stale.
-  EXPECT_EQ(v.validate(good_reference(2), 1), Verdict::kAccepted);
+  EXPECT_EQ(v.validate(good_reference(2), 1, kMs), Verdict::kAccepted);
+}
+
+TEST(Validation, ASecondWriterIsRefusedWhileTheSessionWriterIsAlive) {
+  ReferenceValidator v(3, ReferenceLimits{}, 250 * kMs);
+  EXPECT_EQ(v.validate(good_reference(10), 1, 0), Verdict::kAccepted);  // writer 1 holds the session
+  // Writer 2, valid content and a higher sequence, interleaved with writer 1 at 1 kHz: refused.
+  for (int k = 1; k <= 400; ++k) {
+    EXPECT_EQ(v.validate(good_reference(1000 + k), 2, k * kMs), Verdict::kForeignWriter) << k;
+    EXPECT_EQ(v.validate(good_reference(10 + k), 1, k * kMs), Verdict::kAccepted) << k;
+  }
+  // Its duplicates are stale first (sequence is tracked per writer), not foreign.
+  EXPECT_EQ(v.validate(good_reference(1400), 2, 401 * kMs), Verdict::kStaleSequence);
+  // Content is checked before the writer: a foreign writer's bad sample is counted by content.
+  auto nan = good_reference(5000);
+  nan.p_ref_W[1] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(v.validate(nan, 2, 402 * kMs), Verdict::kNonFinite);
+  // Rejected samples of the session writer do not keep the session alive; only accepted ones.
+  EXPECT_EQ(v.validate(good_reference(410), 1, 500 * kMs), Verdict::kStaleSequence);
+  // Writer 1 was last accepted at 400 ms: at 650 ms (exactly 250 ms) it still holds ...
+  EXPECT_EQ(v.validate(good_reference(5001), 2, 650 * kMs), Verdict::kForeignWriter);
+  // ... and 1 ns later writer 2 takes the session over; now writer 1 is the foreign one.
+  EXPECT_EQ(v.validate(good_reference(5002), 2, 650 * kMs + 1), Verdict::kAccepted);
+  EXPECT_EQ(v.validate(good_reference(411), 1, 651 * kMs), Verdict::kForeignWriter);
+  EXPECT_EQ(v.session().sessions(), 2u);
+  EXPECT_EQ(v.counters().by_verdict[static_cast<std::size_t>(Verdict::kForeignWriter)], 402u);
+}
+
+TEST(Validation, TheSessionWriterResumesAfterAnySilence) {
+  // An outage of the session's own writer is no handover: it is admitted again afterwards.
+  WriterSession s(100 * kMs);
+  EXPECT_TRUE(s.admit(7, 0));
+  EXPECT_TRUE(s.admit(7, 5000 * kMs));
+  EXPECT_EQ(s.sessions(), 1u);
+  EXPECT_FALSE(s.admit(8, 5100 * kMs));
+  EXPECT_TRUE(s.admit(8, 5100 * kMs + 1));
+  EXPECT_EQ(s.sessions(), 2u);
 }
 
 TEST(Validation, TrackerRecyclesTheLeastRecentlyUsedWriter) {
