@@ -4,10 +4,10 @@
 # filter so the cases spread over cores; timing-sensitive ones are RUN_SERIAL. Label "fault".
 # The whole label takes ~1.7 min on 2 cores (measured: 100 s with ctest -j2).
 
-# A station impostor on the neutral transport API: clock-jumping stamps, rogue References.
-add_executable(fault_fake_station fake_station.cpp)
-target_link_libraries(fault_fake_station PRIVATE teleop::transport)
-target_compile_options(fault_fake_station PRIVATE ${TELEOP_WARNINGS})
+# A station or vehicle impostor on the neutral transport API: clock-jumping stamps, rogue References.
+add_executable(fault_fake_peer fake_peer.cpp)
+target_link_libraries(fault_fake_peer PRIVATE teleop::transport)
+target_compile_options(fault_fake_peer PRIVATE ${TELEOP_WARNINGS})
 
 # Records a counter and announces every flush, to be SIGKILLed at random times.
 add_executable(fault_record_writer record_writer.cpp)
@@ -20,11 +20,11 @@ target_include_directories(fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fault_test PRIVATE teleop_integration_harness GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_options(fault_test PRIVATE ${TELEOP_WARNINGS})
 target_compile_definitions(fault_test PRIVATE
-  FAULT_FAKE_STATION="$<TARGET_FILE:fault_fake_station>"
+  FAULT_FAKE_PEER="$<TARGET_FILE:fault_fake_peer>"
   FAULT_RECORD_WRITER="$<TARGET_FILE:fault_record_writer>"
   FAULT_ROGUE_WRITER="$<TARGET_FILE:dds_rogue_writer>"
   FAULT_TELEOP_LOG="$<TARGET_FILE:teleop-log>")
-add_dependencies(fault_test teleop-station teleop-vehicle teleop-log dds_rogue_writer fault_fake_station
+add_dependencies(fault_test teleop-station teleop-vehicle teleop-log dds_rogue_writer fault_fake_peer
                  fault_record_writer)
 
 # fault_add_test(<name> FILTER <gtest filter> [TIMEOUT s] [RUN_SERIAL])
@@ -48,8 +48,11 @@ fault_add_test(fault_outage_5s FILTER Outages/LinkOutage.*/outage_5s RUN_SERIAL)
 fault_add_test(fault_kill_station FILTER KillRestart.Station RUN_SERIAL)
 fault_add_test(fault_kill_vehicle FILTER KillRestart.Vehicle RUN_SERIAL)
 # ~6 s each: the sender's stamps jump by +-1 h, then it goes silent.
-fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump/ClockJump.*/vehicle_fastdds RUN_SERIAL)
-fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump/ClockJump.*/vehicle_cyclonedds RUN_SERIAL)
+fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump/ClockJump.WatchdogUsesItsOwnClock/receiver_fastdds RUN_SERIAL)
+fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump/ClockJump.WatchdogUsesItsOwnClock/receiver_cyclonedds RUN_SERIAL)
+# ~5 s each: the same at the station's feedback watchdog (a vehicle impostor's stamps jump).
+fault_add_test(fault_clock_jump_station_fastdds FILTER ClockJump/ClockJump.StationFeedbackWatchdogUsesItsOwnClock/receiver_fastdds RUN_SERIAL)
+fault_add_test(fault_clock_jump_station_cyclonedds FILTER ClockJump/ClockJump.StationFeedbackWatchdogUsesItsOwnClock/receiver_cyclonedds RUN_SERIAL)
 # ~8 s each: a second writer sends valid and invalid References during a session.
 fault_add_test(fault_rogue_vehicle_cyclonedds FILTER Rogue/RogueReferences.*/vehicle_cyclonedds)
 fault_add_test(fault_rogue_vehicle_fastdds FILTER Rogue/RogueReferences.*/vehicle_fastdds)

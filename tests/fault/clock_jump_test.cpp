@@ -1,4 +1,4 @@
-// A sender whose stamps jump by +1 h and then -1 h (fault_fake_station --mode clock-jump: 1 s
+// A sender whose stamps jump by +1 h and then -1 h (fault_fake_peer --mode station-clock-jump: 1 s
 // of true stamps, 1 s at +1 h, 1 s at -1 h, then silence). The vehicle's watchdog runs on its
 // own steady clock (receive times), so:
 //  * no false trip: it tracks through both jumps without a single hold or timeout;
@@ -6,6 +6,7 @@
 //    period of the last reference, although the last stamps claim to be an hour old (or an
 //    hour in the future).
 #include <cstdio>
+#include <limits>
 #include <thread>
 
 #include "fault_support.hpp"
@@ -17,7 +18,7 @@ using namespace std::chrono_literals;
 
 struct JumpCase {
   const char* name;
-  const char* vehicle_vendor;
+  const char* receiver_vendor;  // the service under test
   const char* sender_vendor;
   std::uint32_t domain;
 };
@@ -29,16 +30,16 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const TestDir test_dir(std::string("fault-jump-") + c.name);
   const std::string& dir = test_dir.path();
   ServiceRun vehicle_run;
-  vehicle_run.vendor = c.vehicle_vendor;
+  vehicle_run.vendor = c.receiver_vendor;
   vehicle_run.domain = c.domain;
   vehicle_run.scenario = fault_scenario("push_early.yaml");
   vehicle_run.duration_s = 30;  // cap; stopped by the test
   vehicle_run.log = dir + "/vehicle.mcap";
   vehicle_run.output = dir + "/vehicle.out";
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
-  testing::ChildProcess sender(fake_station_binary(),
+  testing::ChildProcess sender(fake_peer_binary(),
                                {"--vendor", c.sender_vendor, "--domain", std::to_string(c.domain), "--mode",
-                                "clock-jump", "--phases", "0:1.0,3600:1.0,-3600:1.0", "--linger-s", "0.8"},
+                                "station-clock-jump", "--phases", "0:1.0,3600:1.0,-3600:1.0", "--linger-s", "0.8"},
                                dir + "/sender.out");
   ASSERT_EQ(sender.wait(30s), 0) << sender.output();
   ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
@@ -122,9 +123,113 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   EXPECT_EQ(status.at("reference_timeouts"), 1 + report.watchdog_holds) << vehicle->output();
 }
 
+// The same on the station's side (fault_fake_peer --mode vehicle-clock-jump: a vehicle
+// impostor in contact whose Feedback and VehicleState stamps jump by +1 h and -1 h, then
+// silence). The station's feedback watchdog runs on receive times, so:
+//  * no false trip: the interaction wrench never fades to zero while feedback flows;
+//  * no missed timeout: after the silence it ramps to zero within feedback.timeout_s + one
+//    period of the last Feedback.
+TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
+  const JumpCase& c = GetParam();
+  const TestDir test_dir(std::string("fault-jump-station-") + c.name);
+  const std::string& dir = test_dir.path();
+  ServiceRun station_run;
+  station_run.vendor = c.receiver_vendor;
+  station_run.domain = c.domain + 10;
+  station_run.scenario = fault_scenario("push_early.yaml");
+  station_run.duration_s = 30;  // cap; stopped by the test
+  station_run.log = dir + "/station.mcap";
+  station_run.output = dir + "/station.out";
+  auto station = integration::start(Service::kStation, station_run);
+  testing::ChildProcess sender(fake_peer_binary(),
+                               {"--vendor", c.sender_vendor, "--domain", std::to_string(station_run.domain),
+                                "--mode", "vehicle-clock-jump", "--phases", "0:1.0,3600:1.0,-3600:1.0",
+                                "--linger-s", "0.8"},
+                               dir + "/sender.out");
+  ASSERT_EQ(sender.wait(30s), 0) << sender.output();
+  ASSERT_EQ(station->stop(), 0) << station->output();
+
+  const std::string out = sender.output();
+  const auto p0 = integration::parse_counts(out, "fake-vehicle: phase0 ");
+  const auto p1 = integration::parse_counts(out, "fake-vehicle: phase1 ");
+  const auto p2 = integration::parse_counts(out, "fake-vehicle: phase2 ");
+  ASSERT_FALSE(p0.empty() || p1.empty() || p2.empty()) << out;
+  const auto t_first = static_cast<std::int64_t>(p0.at("start_ns"));
+  const auto t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
+
+  Recording slog(station_run.log);
+  const auto& feedback = slog.channel<msgs::Feedback>("teleop/v1/feedback/received");
+  const auto& interaction = slog.channel<Wrench>("station/feedback_interaction_M");
+  slog.read();
+  ASSERT_FALSE(feedback.empty()) << station->output();
+
+  // The jumps were real (phases by sequence number: the sender numbers every publish).
+  const auto end0 = static_cast<std::uint64_t>(p0.at("published"));
+  const auto end1 = end0 + static_cast<std::uint64_t>(p1.at("published"));
+  double skew_s[3] = {0, 0, 0};
+  std::size_t n[3] = {0, 0, 0};
+  std::int64_t max_gap_ns = 0;
+  for (std::size_t i = 0; i < feedback.size(); ++i) {
+    const std::uint64_t seq = feedback[i].value.header.sequence_number;
+    const int k = seq <= end0 ? 0 : seq <= end1 ? 1 : 2;
+    skew_s[k] += (feedback[i].value.header.stamp_ns - feedback[i].log_ns) * 1e-9;
+    ++n[k];
+    if (i > 0) max_gap_ns = std::max(max_gap_ns, feedback[i].log_ns - feedback[i - 1].log_ns);
+  }
+  for (int k = 0; k < 3; ++k) skew_s[k] = n[k] ? skew_s[k] / n[k] : 0;
+  std::printf("[figures] station clock jump (%s): feedback stamp - receive time per phase %.3f s, %+.1f s, %+.1f s "
+              "(%zu, %zu, %zu samples), largest receive gap %.1f ms\n",
+              c.name, skew_s[0], skew_s[1], skew_s[2], n[0], n[1], n[2], max_gap_ns * 1e-6);
+  EXPECT_NEAR(skew_s[0], 0.0, 0.05);
+  EXPECT_NEAR(skew_s[1], 3600.0, 0.05);
+  EXPECT_NEAR(skew_s[2], -3600.0, 0.05);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(n[k], 800u) << "phase " << k << " mostly lost";
+
+  // No false trip: from 50 ms after the first received Feedback to the last one, the
+  // interaction wrench is never zero (a stamp an hour old or ahead would zero or freeze it).
+  const std::int64_t t_from = feedback.front().log_ns + 50 * kMs;
+  const std::int64_t t_last_fb = feedback.back().log_ns;
+  EXPECT_LT(feedback.front().log_ns, t_first + 500 * kMs);
+  std::size_t ticks = 0, zero_ticks = 0;
+  double min_N = std::numeric_limits<double>::infinity();
+  for (const auto& w : interaction) {
+    if (w.log_ns < t_from || w.log_ns > t_last_fb) continue;
+    ++ticks;
+    const double f = norm6(w.value.wrench);
+    min_N = std::min(min_N, f);
+    zero_ticks += f == 0.0;
+  }
+  std::printf("[figures] station clock jump (%s): %zu ticks while the stamps jumped, %zu with zero interaction "
+              "feedback, smallest %.3f N\n",
+              c.name, ticks, zero_ticks, min_N);
+  EXPECT_GT(ticks, 2500u);
+  if (max_gap_ns < kFeedbackTimeoutNs) {
+    EXPECT_EQ(zero_ticks, 0u) << "the feedback watchdog tripped on a stamp jump";
+  } else {
+    std::printf("[figures] a real %.1f ms stall happened: a fade to zero is the right answer to it\n",
+                max_gap_ns * 1e-6);
+  }
+
+  // No missed timeout: the fade after the silence, although the last stamps claim -1 h.
+  EXPECT_LE(t_last_fb, t_last_publish + 20 * kMs);
+  const FadeFigures f = fade_figures(interaction, t_last_fb, std::numeric_limits<std::int64_t>::max());
+  std::printf("[figures] station clock jump (%s): sender silent, stamps -1 h: interaction %.2f N -> 0 at %.3f ms "
+              "after the last Feedback (ramp: %s)\n",
+              c.name, f.before_N, f.zero_after_ns * 1e-6, f.gradual ? "yes" : "no");
+  EXPECT_GT(f.before_N, 1.0);
+  ASSERT_GE(f.zero_after_ns, 0) << "the station kept rendering a silent vehicle's feedback";
+  EXPECT_GE(f.zero_after_ns, kFeedbackTimeoutNs - kPeriodNs) << "zero before the timeout";
+  EXPECT_LE(f.zero_after_ns, kFeedbackTimeoutNs + 2 * kPeriodNs);
+  EXPECT_TRUE(f.gradual);
+  EXPECT_EQ(f.after_max_N, 0.0);
+
+  const auto counts = integration::parse_counts(station->output(), "station: feedback ");
+  EXPECT_EQ(integration::rejections(counts), 0) << station->output();
+}
+
 INSTANTIATE_TEST_SUITE_P(ClockJump, ClockJump,
-                         ::testing::Values(JumpCase{"vehicle_fastdds", "fastdds", "cyclonedds", 24},
-                                           JumpCase{"vehicle_cyclonedds", "cyclonedds", "fastdds", 25}),
+                         ::testing::Values(JumpCase{"receiver_fastdds", "fastdds", "cyclonedds", 24},
+                                           JumpCase{"receiver_cyclonedds", "cyclonedds", "fastdds", 25}),
                          [](const ::testing::TestParamInfo<JumpCase>& i) { return std::string(i.param.name); });
 
 }  // namespace

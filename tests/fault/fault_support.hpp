@@ -42,7 +42,7 @@ constexpr std::int64_t kPeerLossBoundNs = 200 * kMs;
 inline std::string fault_scenario(const std::string& name) {
   return testing::source_path("tests/fault/scenarios/" + name);
 }
-inline std::string fake_station_binary() { return FAULT_FAKE_STATION; }
+inline std::string fake_peer_binary() { return FAULT_FAKE_PEER; }
 inline std::string record_writer_binary() { return FAULT_RECORD_WRITER; }
 inline std::string rogue_writer_binary() { return FAULT_ROGUE_WRITER; }
 inline std::string teleop_log_binary() { return FAULT_TELEOP_LOG; }

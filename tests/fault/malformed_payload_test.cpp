@@ -6,9 +6,9 @@
 // the well-formed followers are counted as wrong_vehicle (so the reader still works after
 // the garbage) and, where the vendor reports it, the malformed ones as vendor rejections.
 //
-// The rogue writer offers no deadline, which the services' 5 ms reference deadline would
-// refuse at matching (incompatible QoS, a defence by accident): the vehicle's test config
-// requests none (dds.qos.reference.deadline_ms: 0) so that the payloads really arrive.
+// The vehicle runs its deployed config (5 ms reference deadline); the rogue offers the same
+// deadline (--deadline-ms 5), else the vendors would refuse the match as incompatible QoS and
+// the payloads would never arrive.
 #include <cstdio>
 #include <thread>
 
@@ -34,21 +34,14 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   const MalformedCase& c = GetParam();
   const TestDir test_dir(std::string("fault-malformed-") + c.name);
   const std::string& dir = test_dir.path();
-  const std::string vehicle_yaml = integration::replace_once(
-      integration::read_text(deploy_config(Service::kVehicle)),
-      "reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}",
-      "reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}");
   ServiceRun vehicle_run;
   vehicle_run.vendor = c.vehicle_vendor;
   vehicle_run.domain = c.domain;
-  vehicle_run.config = dir + "/vehicle.yaml";
-  integration::write_text(vehicle_run.config, vehicle_yaml);
   vehicle_run.scenario = fault_scenario("push_early.yaml");
   vehicle_run.duration_s = 10;
   vehicle_run.log = dir + "/vehicle.mcap";
   vehicle_run.output = dir + "/vehicle.out";
   ServiceRun station_run = vehicle_run;
-  station_run.config = "";
   station_run.vendor = c.vehicle_vendor;
   station_run.duration_s = 9;
   station_run.log = "";
@@ -64,8 +57,8 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
     testing::ChildProcess rogue(rogue_writer_binary(),
                                 {"--domain", std::to_string(c.domain), "--topic", "teleop/v1/reference", "--mode",
                                  modes[k], "--count", std::to_string(kMalformed), "--valid-after",
-                                 std::to_string(kFollowers), "--best-effort", "--type-name",
-                                 "teleop_msgs::Reference"},
+                                 std::to_string(kFollowers), "--best-effort", "--deadline-ms", "5",
+                                 "--type-name", "teleop_msgs::Reference"},
                                 dir + "/rogue-" + modes[k] + ".out");
     ASSERT_EQ(rogue.wait(30s), 0) << rogue.output();
     ASSERT_TRUE(vehicle->running()) << "the vehicle died of " << modes[k] << " payloads\n" << vehicle->output();

@@ -1,4 +1,4 @@
-// A rogue participant on the session's domain (fault_fake_station --mode rogue, a second
+// A rogue participant on the session's domain (fault_fake_peer --mode rogue-station, a second
 // Reference writer beside the legit station) sends valid, non-finite, huge, wrong-vehicle,
 // bad-quaternion, stale-sequence and duplicated References whose content would move the
 // vehicle 0.5 m and make it race at 1.5 m/s; the valid ones carry the session's own anchor.
@@ -54,9 +54,9 @@ TEST_P(RogueReferences, NoneAppliedAllCounted) {
   auto station = integration::start(Service::kStation, station_run);
   std::this_thread::sleep_for(1500ms);
   // 150 rounds of the seven kinds at 700 samples/s: ~1.5 s of attack while the vehicle moves.
-  testing::ChildProcess rogue(fake_station_binary(),
+  testing::ChildProcess rogue(fake_peer_binary(),
                               {"--vendor", c.other_vendor, "--domain", std::to_string(vehicle_run.domain), "--mode",
-                               "rogue", "--rounds", "150", "--rate-hz", "700"},
+                               "rogue-station", "--rounds", "150", "--rate-hz", "700"},
                               dir + "/rogue.out");
   ASSERT_EQ(rogue.wait(20s), 0) << rogue.output();
   ASSERT_EQ(station->wait(20s), 0) << station->output();

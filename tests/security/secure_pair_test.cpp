@@ -14,6 +14,7 @@
 
 #include <map>
 #include <set>
+#include <thread>
 
 #include "harness.hpp"
 #include "security_support.hpp"
@@ -215,7 +216,10 @@ TEST_P(Intruders, NeverReachTheVehicle) {
     }
   }
 
-  // Positive control: the same program, the station's credentials, the same vehicle.
+  // Positive control: the same program, the station's credentials, the same vehicle. It is a
+  // second writer of References: the vehicle hears it once the station's writer has been
+  // silent for the writer handover (validation.writer_handover_s, 0.25 s), so wait that out.
+  std::this_thread::sleep_for(400ms);
   auto control = start_peer(pc.vehicle, pc.domain, "control-station-1",
                             security_section(cred.trusted_dir, "station-1"), kMarkerBase + 9, 2.0);
   EXPECT_EQ(control->wait(30s), 0) << control->output();

@@ -4,7 +4,7 @@
 //
 //   dds_rogue_writer --domain N --topic T --mode bad-encapsulation|truncated|garbage
 //                    --count K [--valid-after V] [--type-name teleop_msgs::Reference]
-//                    [--best-effort] [--match-timeout-ms 10000] [--seed S]
+//                    [--best-effort] [--deadline-ms D] [--match-timeout-ms 10000] [--seed S]
 //
 // Modes (the type is always written as raw bytes; the payload starts with the 4-byte CDR
 // encapsulation header):
@@ -95,7 +95,7 @@ void usage() {
   std::fprintf(stderr,
                "usage: dds_rogue_writer --domain N --topic T "
                "--mode bad-encapsulation|truncated|garbage --count K [--valid-after V]\n"
-               "       [--type-name NAME] [--best-effort] [--match-timeout-ms MS] [--seed S]\n");
+               "       [--type-name NAME] [--best-effort] [--deadline-ms D] [--match-timeout-ms MS] [--seed S]\n");
 }
 
 class MatchListener final : public fdds::DataWriterListener {};
@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
   long valid_after = 0;
   bool reliable = true;
   long match_timeout_ms = 10000;
+  long deadline_ms = 0;  // offered deadline, 0 = none (a reader requesting one would not match)
   unsigned seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -131,6 +132,7 @@ int main(int argc, char** argv) {
       else if (a == "--type-name") type_name = value("--type-name");
       else if (a == "--best-effort") reliable = false;
       else if (a == "--match-timeout-ms") match_timeout_ms = std::stol(value("--match-timeout-ms"));
+      else if (a == "--deadline-ms") deadline_ms = std::stol(value("--deadline-ms"));
       else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(value("--seed")));
       else {
         std::fprintf(stderr, "dds_rogue_writer: unknown argument '%s'\n", a.c_str());
@@ -142,7 +144,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (domain < 0 || domain > 232 || topic_name.empty() || count < 0 || valid_after < 0 ||
+  if (domain < 0 || domain > 232 || topic_name.empty() || count < 0 || valid_after < 0 || deadline_ms < 0 ||
       (mode != "bad-encapsulation" && mode != "truncated" && mode != "garbage")) {
     std::fprintf(stderr, "dds_rogue_writer: need --domain 0..232, --topic, a valid --mode\n");
     usage();
@@ -202,6 +204,9 @@ int main(int argc, char** argv) {
     wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50000000);
     wq.data_sharing().off();
+    if (deadline_ms > 0)
+      wq.deadline().period = eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(deadline_ms / 1000),
+                                                            static_cast<std::uint32_t>((deadline_ms % 1000) * 1000000));
     writer = publisher->create_datawriter(topic, wq, &listener, fdds::StatusMask::all());
     if (!writer) {
       std::fprintf(stderr, "dds_rogue_writer: cannot create DataWriter on '%s'\n",

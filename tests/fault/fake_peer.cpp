@@ -1,23 +1,29 @@
-// fault_fake_station: a station impostor for the fault suite, written against the neutral
-// transport API (teleop::transport) only, so it runs on either vendor. Two modes:
+// fault_fake_peer: a station or vehicle impostor for the fault suite, written against the
+// neutral transport API (teleop::transport) only, so it runs on either vendor. Modes:
 //
-//   clock-jump  the only station of a vehicle: anchors at the vehicle's state, then publishes
-//               valid track References at 1 kHz whose stamp_ns is its steady clock plus a
-//               per-phase offset (e.g. 0, +1 h, -1 h), then stops publishing (and stays
-//               alive for --linger-s) so the vehicle's own watchdog has to catch the silence.
-//   rogue       a second writer beside a running legit station: once matched with the
+//   station-clock-jump  the only station of a vehicle: anchors at the vehicle's state, then
+//               publishes valid track References at 1 kHz whose stamp_ns is its steady clock
+//               plus a per-phase offset (e.g. 0, +1 h, -1 h), then stops publishing (and
+//               stays alive for --linger-s) so the vehicle's own watchdog has to catch the
+//               silence.
+//   vehicle-clock-jump  the only vehicle of a station: a perfect tracker that starts in hold,
+//               arms on the station's first track Reference with a new anchor, follows its
+//               pose, and publishes Feedback (in contact, a constant 4 N push) at 1 kHz and
+//               VehicleState at 50 Hz with the same jumping stamps, then goes silent like the
+//               station impostor, so the station's feedback watchdog has to catch it.
+//   rogue-station  a second writer beside a running legit station: once matched with the
 //               vehicle's reader, publishes rounds of valid, non-finite, huge, wrong-vehicle,
 //               bad-quaternion, stale-sequence and duplicated References whose content, if
 //               applied, would move the vehicle by 0.5 m. The valid ones carry the session's
 //               own anchor id: the most dangerous sample a stranger can send on an open domain.
 //
-//   fault_fake_station --vendor V --domain N [--vehicle-id 1] --mode clock-jump
-//                      [--phases 0:1.5,3600:1.5,-3600:1.5] [--linger-s 1] [--wait-s 10]
-//   fault_fake_station --vendor V --domain N [--vehicle-id 1] --mode rogue
-//                      [--rounds 100] [--rate-hz 500] [--wait-s 10]
+//   fault_fake_peer --vendor V --domain N [--vehicle-id 1] --mode station-clock-jump|vehicle-clock-jump
+//                   [--phases 0:1.5,3600:1.5,-3600:1.5] [--linger-s 1] [--wait-s 10]
+//   fault_fake_peer --vendor V --domain N [--vehicle-id 1] --mode rogue-station
+//                   [--rounds 100] [--rate-hz 500] [--wait-s 10]
 //
-// Prints "fake-station: key=value ..." lines (CLOCK_MONOTONIC ns, counts) for the tests.
-// Exit status: 0 ok, 2 bad usage, 3 no peer in time, 4 setup failure.
+// Prints "fake-station: key=value ..." / "fake-vehicle: ..." lines (CLOCK_MONOTONIC ns,
+// counts) for the tests. Exit status: 0 ok, 2 bad usage, 3 no peer in time, 4 setup failure.
 
 #include <time.h>
 
@@ -118,8 +124,9 @@ Options parse(int argc, char** argv) {
     else if (k == "--rate-hz") o.rate_hz = number(k, value());
     else throw std::invalid_argument("unknown option '" + k + "'");
   }
-  if (o.mode != "clock-jump" && o.mode != "rogue")
-    throw std::invalid_argument("--mode '" + o.mode + "' must be clock-jump or rogue");
+  if (o.mode != "station-clock-jump" && o.mode != "vehicle-clock-jump" && o.mode != "rogue-station")
+    throw std::invalid_argument("--mode '" + o.mode +
+                                "' must be station-clock-jump, vehicle-clock-jump or rogue-station");
   if (o.rate_hz <= 0 || o.rate_hz > 10000) throw std::invalid_argument("--rate-hz must be in (0, 10000]");
   if (o.rounds < 1) throw std::invalid_argument("--rounds must be >= 1");
   return o;
@@ -143,7 +150,37 @@ bool wait_for(transport::Subscriber<T>& sub, T& out, double wait_s, bool (*wante
   return false;
 }
 
-int clock_jump(const Options& o, transport::Participant& participant) {
+// Calls `tick(now_ns, offset_ns)` at 1 kHz (absolute deadlines) through the phases; `tick`
+// returns true if it published. One line per phase: "<who>: phase<k> offset_s=.. start_ns=..
+// last_publish_ns=.. published=..".
+template <class Tick>
+void run_phases(const char* who, const std::vector<Phase>& phases, Tick&& tick) {
+  constexpr std::int64_t kPeriodNs = 1000000;
+  std::int64_t next = monotonic_ns();
+  for (std::size_t k = 0; k < phases.size(); ++k) {
+    const Phase& ph = phases[k];
+    const auto offset_ns = static_cast<std::int64_t>(std::llround(ph.offset_s * 1e9));
+    const std::int64_t start = monotonic_ns();
+    const std::int64_t end = start + static_cast<std::int64_t>(ph.duration_s * 1e9);
+    std::uint64_t published = 0;
+    std::int64_t last_ns = start;
+    while (true) {
+      sleep_until_ns(next);
+      next += kPeriodNs;
+      const std::int64_t now = monotonic_ns();
+      if (now >= end) break;
+      if (tick(now, offset_ns)) {
+        ++published;
+        last_ns = now;
+      }
+    }
+    std::printf("%s: phase%zu offset_s=%.0f start_ns=%lld last_publish_ns=%lld published=%llu\n", who, k,
+                ph.offset_s, static_cast<long long>(start), static_cast<long long>(last_ns),
+                static_cast<unsigned long long>(published));
+  }
+}
+
+int station_clock_jump(const Options& o, transport::Participant& participant) {
   auto state_sub = participant.create_subscriber<msgs::VehicleState>(
       transport::topic_name(o.vehicle_id, "vehicle_state"), transport::state_qos(), [](const transport::Event&) {});
   auto pub = participant.create_publisher<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
@@ -151,7 +188,7 @@ int clock_jump(const Options& o, transport::Participant& participant) {
                                                            [](const transport::Event&) {});
   msgs::VehicleState vs;
   if (!wait_for<msgs::VehicleState>(*state_sub, vs, o.wait_s, [](const msgs::VehicleState&) { return true; })) {
-    std::fprintf(stderr, "fault_fake_station: no VehicleState within %.1f s\n", o.wait_s);
+    std::fprintf(stderr, "fault_fake_peer: no VehicleState within %.1f s\n", o.wait_s);
     return 3;
   }
   // Anchored where the vehicle is, like a real station's arm: a valid, harmless reference.
@@ -163,45 +200,97 @@ int clock_jump(const Options& o, transport::Participant& participant) {
   r.anchor_id = vs.anchor_id + 1;
   std::uint64_t sequence = 0, rearms = 0;
   bool confirmed = false;
-  constexpr std::int64_t kPeriodNs = 1000000;
-  std::int64_t next = monotonic_ns();
-  for (std::size_t k = 0; k < o.phases.size(); ++k) {
-    const Phase& ph = o.phases[k];
-    const auto offset_ns = static_cast<std::int64_t>(std::llround(ph.offset_s * 1e9));
-    const std::int64_t start = monotonic_ns();
-    const std::int64_t end = start + static_cast<std::int64_t>(ph.duration_s * 1e9);
-    std::uint64_t published = 0;
-    std::int64_t last_ns = start;
-    while (true) {
-      sleep_until_ns(next);
-      next += kPeriodNs;
-      const std::int64_t now = monotonic_ns();
-      if (now >= end) break;
-      // Like a real station: re-arm (new anchor at the vehicle's pose) if the vehicle held after
-      // tracking us, which it rightly does when this machine stalls us for > 100 ms.
-      msgs::VehicleState st;
-      while (state_sub->take(st)) {
-        if (st.mode == msgs::Mode::kTrack && st.anchor_id == r.anchor_id) confirmed = true;
-        if (confirmed && st.mode == msgs::Mode::kHold) {
-          r.p_ref_W = st.p_W_S;
-          r.q_W_Sref = st.q_W_S;
-          r.anchor_id = std::max(r.anchor_id, st.anchor_id) + 1;
-          confirmed = false;
-          ++rearms;
-        }
+  run_phases("fake-station", o.phases, [&](std::int64_t now, std::int64_t offset_ns) {
+    // Like a real station: re-arm (new anchor at the vehicle's pose) if the vehicle held after
+    // tracking us, which it rightly does when this machine stalls us for > 100 ms.
+    msgs::VehicleState st;
+    while (state_sub->take(st)) {
+      if (st.mode == msgs::Mode::kTrack && st.anchor_id == r.anchor_id) confirmed = true;
+      if (confirmed && st.mode == msgs::Mode::kHold) {
+        r.p_ref_W = st.p_W_S;
+        r.q_W_Sref = st.q_W_S;
+        r.anchor_id = std::max(r.anchor_id, st.anchor_id) + 1;
+        confirmed = false;
+        ++rearms;
       }
-      r.header.sequence_number = ++sequence;
-      r.header.stamp_ns = now + offset_ns;
-      if (pub->publish(r)) ++published;
-      last_ns = now;
     }
-    std::printf("fake-station: phase%zu offset_s=%.0f start_ns=%lld last_publish_ns=%lld published=%llu\n", k,
-                ph.offset_s, static_cast<long long>(start), static_cast<long long>(last_ns),
-                static_cast<unsigned long long>(published));
-  }
+    r.header.sequence_number = ++sequence;
+    r.header.stamp_ns = now + offset_ns;
+    return pub->publish(r);
+  });
   std::printf("fake-station: stopped publishing at_ns=%lld anchor=%u sequence=%llu rearms=%llu\n",
               static_cast<long long>(monotonic_ns()), r.anchor_id, static_cast<unsigned long long>(sequence),
               static_cast<unsigned long long>(rearms));
+  std::fflush(stdout);
+  std::this_thread::sleep_for(std::chrono::duration<double>(o.linger_s));
+  return 0;
+}
+
+int vehicle_clock_jump(const Options& o, transport::Participant& participant) {
+  auto ref_sub = participant.create_subscriber<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
+                                                                transport::high_rate_qos(),
+                                                                [](const transport::Event&) {});
+  auto fb_pub = participant.create_publisher<msgs::Feedback>(transport::topic_name(o.vehicle_id, "feedback"),
+                                                             transport::high_rate_qos(),
+                                                             [](const transport::Event&) {});
+  auto state_pub = participant.create_publisher<msgs::VehicleState>(
+      transport::topic_name(o.vehicle_id, "vehicle_state"), transport::state_qos(), [](const transport::Event&) {});
+  // Hold at a fixed pose until a station is there (its References flow before it arms).
+  msgs::VehicleState st;
+  st.header.vehicle_id = o.vehicle_id;
+  st.p_W_S = {0.0, 0.0, 1.0};
+  st.p_ref_W = st.p_W_S;
+  msgs::Reference r;
+  if (!wait_for<msgs::Reference>(*ref_sub, r, o.wait_s, [](const msgs::Reference&) { return true; })) {
+    std::fprintf(stderr, "fault_fake_peer: no Reference within %.1f s\n", o.wait_s);
+    return 3;
+  }
+  msgs::Feedback fb;
+  fb.header.vehicle_id = o.vehicle_id;
+  fb.wrench_ext_S = {-4.0, 0.0, 0.0, 0.0, 0.0, 0.0};  // the wall pushes back along -x_S [N]
+  fb.in_contact = true;
+  std::uint64_t fb_sequence = 0, st_sequence = 0, arms = 0;
+  std::int64_t last_state_ns = 0;
+  std::int64_t last_ref_rx_ns = monotonic_ns();
+  run_phases("fake-vehicle", o.phases, [&](std::int64_t now, std::int64_t offset_ns) {
+    msgs::Reference in;
+    while (ref_sub->take(in)) {
+      if (in.header.vehicle_id != o.vehicle_id) continue;
+      r = in;
+      last_ref_rx_ns = now;
+      // Arm on a new anchor (the station anchors at our held pose); hold on a hold reference.
+      if (in.mode == msgs::Mode::kTrack && in.anchor_id > st.anchor_id) {
+        st.anchor_id = in.anchor_id;
+        st.mode = msgs::Mode::kTrack;
+        ++arms;
+      } else if (in.mode == msgs::Mode::kHold) {
+        st.mode = msgs::Mode::kHold;
+      }
+    }
+    if (st.mode == msgs::Mode::kTrack && r.anchor_id == st.anchor_id) {  // a perfect tracker
+      st.p_W_S = r.p_ref_W;
+      st.q_W_S = r.q_W_Sref;
+      st.p_ref_W = r.p_ref_W;
+      st.q_W_Sref = r.q_W_Sref;
+    }
+    fb.header.sequence_number = ++fb_sequence;
+    fb.header.stamp_ns = now + offset_ns;
+    fb.echo_sequence = r.header.sequence_number;
+    fb.echo_stamp_ns = r.header.stamp_ns;
+    fb.echo_held_ns = now - last_ref_rx_ns;
+    const bool sent = fb_pub->publish(fb);
+    if (now - last_state_ns >= 20000000) {  // 50 Hz
+      st.header.sequence_number = ++st_sequence;
+      st.header.stamp_ns = now + offset_ns;
+      st.wrench_ext_S = fb.wrench_ext_S;
+      state_pub->publish(st);
+      last_state_ns = now;
+    }
+    return sent;
+  });
+  std::printf("fake-vehicle: stopped publishing at_ns=%lld anchor=%u feedback_sequence=%llu arms=%llu\n",
+              static_cast<long long>(monotonic_ns()), st.anchor_id, static_cast<unsigned long long>(fb_sequence),
+              static_cast<unsigned long long>(arms));
   std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::duration<double>(o.linger_s));
   return 0;
@@ -215,7 +304,7 @@ bool legit(const msgs::Reference& r) {
          r.mode == msgs::Mode::kTrack;
 }
 
-int rogue(const Options& o, transport::Participant& participant) {
+int rogue_station(const Options& o, transport::Participant& participant) {
   auto sub = participant.create_subscriber<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
                                                             transport::high_rate_qos(),
                                                             [](const transport::Event&) {});
@@ -224,7 +313,7 @@ int rogue(const Options& o, transport::Participant& participant) {
                                                            [](const transport::Event&) {});
   msgs::Reference legit_ref;
   if (!wait_for<msgs::Reference>(*sub, legit_ref, o.wait_s, legit)) {
-    std::fprintf(stderr, "fault_fake_station: no tracking Reference from a legit station within %.1f s\n",
+    std::fprintf(stderr, "fault_fake_peer: no tracking Reference from a legit station within %.1f s\n",
                  o.wait_s);
     return 3;
   }
@@ -233,7 +322,7 @@ int rogue(const Options& o, transport::Participant& participant) {
   const std::int64_t wait_match_until = monotonic_ns() + static_cast<std::int64_t>(o.wait_s * 1e9);
   while (pub->matched_count() < 2 && monotonic_ns() < wait_match_until) std::this_thread::sleep_for(5ms);
   if (pub->matched_count() < 2) {
-    std::fprintf(stderr, "fault_fake_station: the vehicle's Reference reader did not match within %.1f s\n",
+    std::fprintf(stderr, "fault_fake_peer: the vehicle's Reference reader did not match within %.1f s\n",
                  o.wait_s);
     return 3;
   }
@@ -320,19 +409,21 @@ int main(int argc, char** argv) {
   try {
     o = parse(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fault_fake_station: %s\n", e.what());
+    std::fprintf(stderr, "fault_fake_peer: %s\n", e.what());
     return 2;
   }
   try {
     transport::ParticipantConfig pc;
     pc.vendor = transport::vendor_from_string(o.vendor);
     pc.domain_id = o.domain;
-    pc.name = "fault_fake_station";
+    pc.name = "fault_fake_peer";
     pc.loopback_only = true;
     auto participant = transport::make_participant(pc);
-    return o.mode == "clock-jump" ? clock_jump(o, *participant) : rogue(o, *participant);
+    if (o.mode == "station-clock-jump") return station_clock_jump(o, *participant);
+    if (o.mode == "vehicle-clock-jump") return vehicle_clock_jump(o, *participant);
+    return rogue_station(o, *participant);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fault_fake_station: %s\n", e.what());
+    std::fprintf(stderr, "fault_fake_peer: %s\n", e.what());
     return 4;
   }
 }
