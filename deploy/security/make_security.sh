@@ -16,9 +16,9 @@
 #
 # Rules (DESIGN.md §3, topics teleop/v<id>/...):
 #   station-<id>: publishes teleop/v<id>/reference; subscribes teleop/v<id>/feedback and
-#                 teleop/v<id>/vehicle_state.
+#                 teleop/v<id>/vehicle_state. Also teleop-linkcheck's ping (publish) / pong.
 #   vehicle-<id>: publishes teleop/v<id>/feedback and teleop/v<id>/vehicle_state; subscribes
-#                 teleop/v<id>/reference.
+#                 teleop/v<id>/reference. Also teleop-linkcheck's pong (publish) / ping.
 #   observer:     a valid identity that may only subscribe to teleop/v*/vehicle_state (a
 #                 ground monitor); it can never command anything.
 # Everything not granted is denied (<default>DENY</default>), and the governance makes every
@@ -193,9 +193,12 @@ sign_smime "$out/governance.xml" "$out/governance.p7s"
 
 for id in $vehicles; do
   make_identity "station-$id"
-  write_grant "station-$id" "teleop/v$id/reference" "teleop/v$id/feedback teleop/v$id/vehicle_state"
+  # ping/pong: teleop-linkcheck between the two machines (station pings, vehicle answers).
+  write_grant "station-$id" "teleop/v$id/reference teleop/v$id/ping" \
+    "teleop/v$id/feedback teleop/v$id/vehicle_state teleop/v$id/pong"
   make_identity "vehicle-$id"
-  write_grant "vehicle-$id" "teleop/v$id/feedback teleop/v$id/vehicle_state" "teleop/v$id/reference"
+  write_grant "vehicle-$id" "teleop/v$id/feedback teleop/v$id/vehicle_state teleop/v$id/pong" \
+    "teleop/v$id/reference teleop/v$id/ping"
 done
 make_identity observer
 write_grant observer "" "teleop/v*/vehicle_state"

@@ -6,6 +6,11 @@
 //
 // The ping side prints RTT percentiles in microseconds (and a CSV of samples with --csv).
 // RTT is measured on the pinger's own steady clock: no clock synchronisation is needed.
+//
+// On a secure domain give each side its service's config (`--config`, only its `dds:`
+// section is read, security included): the station's identity pings, the vehicle's answers
+// (deploy/security/make_security.sh grants station-<id> teleop/v<id>/ping and vehicle-<id>
+// teleop/v<id>/pong), with --id <id>.
 #include <signal.h>
 #include <time.h>
 
@@ -20,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "config/dds_config.hpp"
 #include "stats/percentiles.hpp"
 #include "transport/transport.hpp"
 
@@ -65,6 +71,9 @@ struct Options {
 };
 
 const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
+  --config FILE                        take the participant from FILE's dds: section (a
+                                       service config; security included); the options
+                                       below override it
   --vendor fastdds|cyclonedds|inproc   DDS vendor of this side (default fastdds)
   --domain N                           DDS domain id (default 0)
   --loopback                           loopback-only profile (127.0.0.1, unicast discovery)
@@ -96,6 +105,13 @@ void split_list(const std::string& csv, std::vector<std::string>& out) {
 
 bool parse(int argc, char** argv, Options& o) {
   o.dds.name = "linkcheck";
+  // The config file first, whatever its position, so that the other options override it.
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::string(argv[i]) != "--config") continue;
+    const config::Map root = config::Map::load_file(argv[i + 1]);
+    o.dds = config::load_participant(root.child("dds"));  // only dds: is ours to read
+    o.dds.name = "linkcheck";
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto value = [&]() -> std::string {
@@ -105,7 +121,8 @@ bool parse(int argc, char** argv, Options& o) {
     if (k == "--help" || k == "-h") {
       std::fputs(kUsage, stdout);
       std::exit(0);
-    } else if (k == "--role") o.role = value();
+    } else if (k == "--config") value();  // read above
+    else if (k == "--role") o.role = value();
     else if (k == "--vendor") o.dds.vendor = transport::vendor_from_string(value());
     else if (k == "--domain") o.dds.domain_id = static_cast<std::uint32_t>(std::stoul(value()));
     else if (k == "--loopback") o.dds.loopback_only = true;

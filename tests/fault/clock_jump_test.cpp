@@ -25,6 +25,76 @@ struct JumpCase {
 
 class ClockJump : public ::testing::TestWithParam<JumpCase> {};
 
+constexpr const char* kPhases = "0:1.0,3600:1.0,-3600:1.0";  // true stamps, +1 h, -1 h [s:s]
+
+// Runs fault_fake_peer in `mode` (1 s per phase, then silence for 0.8 s) and reads its
+// phase lines ("<who>: phase<k> ..."). Phases are told apart by sequence number: the
+// impostor numbers every publish of the jumping stream.
+struct Sender {
+  std::string output;
+  std::int64_t t_first = 0;         // start of phase 0 [ns, CLOCK_MONOTONIC]
+  std::int64_t t_last_publish = 0;  // last publish before the silence
+  std::uint64_t end0 = 0, end1 = 0;  // last sequence number of phases 0 and 1
+  bool ok = false;
+};
+Sender run_sender(const JumpCase& c, unsigned domain, const char* mode, const char* who, const std::string& dir) {
+  Sender s;
+  testing::ChildProcess sender(fake_peer_binary(),
+                               {"--vendor", c.sender_vendor, "--domain", std::to_string(domain), "--mode", mode,
+                                "--phases", kPhases, "--linger-s", "0.8"},
+                               dir + "/sender.out");
+  const int rc = sender.wait(30s);
+  s.output = sender.output();
+  const std::string prefix = std::string(who) + ": phase";
+  const auto p0 = integration::parse_counts(s.output, prefix + "0 ");
+  const auto p1 = integration::parse_counts(s.output, prefix + "1 ");
+  const auto p2 = integration::parse_counts(s.output, prefix + "2 ");
+  if (rc != 0 || p0.empty() || p1.empty() || p2.empty()) return s;
+  s.t_first = static_cast<std::int64_t>(p0.at("start_ns"));
+  s.t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
+  s.end0 = static_cast<std::uint64_t>(p0.at("published"));
+  s.end1 = s.end0 + static_cast<std::uint64_t>(p1.at("published"));
+  s.ok = true;
+  return s;
+}
+
+// What the receiver's log says of the jumping stream: mean stamp - receive time per phase,
+// samples per phase, and the largest gap between receive times (and its phase).
+struct Skews {
+  double skew_s[3] = {0, 0, 0};
+  std::size_t n[3] = {0, 0, 0};
+  std::int64_t max_gap_ns = 0;
+  int gap_phase = -1;
+};
+template <class T>
+Skews skews(const std::vector<Stamped<T>>& received, const Sender& s) {
+  Skews k;
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    const std::uint64_t seq = received[i].value.header.sequence_number;
+    const int p = seq <= s.end0 ? 0 : seq <= s.end1 ? 1 : 2;
+    k.skew_s[p] += (received[i].value.header.stamp_ns - received[i].log_ns) * 1e-9;
+    ++k.n[p];
+    if (i > 0 && received[i].log_ns - received[i - 1].log_ns > k.max_gap_ns) {
+      k.max_gap_ns = received[i].log_ns - received[i - 1].log_ns;
+      k.gap_phase = p;
+    }
+  }
+  for (int p = 0; p < 3; ++p) k.skew_s[p] = k.n[p] ? k.skew_s[p] / k.n[p] : 0;
+  return k;
+}
+
+// The jumps were real, and most samples of each phase arrived.
+void expect_jumps(const Skews& k, const char* what, const char* name) {
+  std::printf("[figures] %s (%s): stamp - receive time per phase %.3f s, %+.1f s, %+.1f s (%zu, %zu, %zu samples), "
+              "largest receive gap %.1f ms in phase %d\n",
+              what, name, k.skew_s[0], k.skew_s[1], k.skew_s[2], k.n[0], k.n[1], k.n[2], k.max_gap_ns * 1e-6,
+              k.gap_phase);
+  EXPECT_NEAR(k.skew_s[0], 0.0, 0.05);
+  EXPECT_NEAR(k.skew_s[1], 3600.0, 0.05);
+  EXPECT_NEAR(k.skew_s[2], -3600.0, 0.05);
+  for (int p = 0; p < 3; ++p) EXPECT_GT(k.n[p], 800u) << "phase " << p << " mostly lost";
+}
+
 TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const JumpCase& c = GetParam();
   const TestDir test_dir(std::string("fault-jump-") + c.name);
@@ -37,55 +107,18 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   vehicle_run.log = dir + "/vehicle.mcap";
   vehicle_run.output = dir + "/vehicle.out";
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
-  testing::ChildProcess sender(fake_peer_binary(),
-                               {"--vendor", c.sender_vendor, "--domain", std::to_string(c.domain), "--mode",
-                                "station-clock-jump", "--phases", "0:1.0,3600:1.0,-3600:1.0", "--linger-s", "0.8"},
-                               dir + "/sender.out");
-  ASSERT_EQ(sender.wait(30s), 0) << sender.output();
+  const Sender sender = run_sender(c, c.domain, "station-clock-jump", "fake-station", dir);
+  ASSERT_TRUE(sender.ok) << sender.output;
   ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
-
-  const std::string out = sender.output();
-  const auto p0 = integration::parse_counts(out, "fake-station: phase0 ");
-  const auto p1 = integration::parse_counts(out, "fake-station: phase1 ");
-  const auto p2 = integration::parse_counts(out, "fake-station: phase2 ");
-  ASSERT_FALSE(p0.empty() || p1.empty() || p2.empty()) << out;
-  const auto t_first = static_cast<std::int64_t>(p0.at("start_ns"));
-  const auto t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
+  const std::int64_t t_first = sender.t_first, t_last_publish = sender.t_last_publish;
 
   Recording vlog(vehicle_run.log);
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
   vlog.read();
-
-  // The jumps were real: stamp - receive time per phase (phases by sequence number: every
-  // publish of the sender numbers one sample).
-  const auto end0 = static_cast<std::uint64_t>(p0.at("published"));
-  const auto end1 = end0 + static_cast<std::uint64_t>(p1.at("published"));
-  double skew_s[3] = {0, 0, 0};
-  std::size_t n[3] = {0, 0, 0};
-  int gap_phase = -1;
-  double gap_ms = 0;
-  for (std::size_t i = 0; i < received.size(); ++i) {
-    const auto& r = received[i];
-    const std::uint64_t seq = r.value.header.sequence_number;
-    const int k = seq <= end0 ? 0 : seq <= end1 ? 1 : 2;
-    skew_s[k] += (r.value.header.stamp_ns - r.log_ns) * 1e-9;
-    ++n[k];
-    if (i > 0 && (r.log_ns - received[i - 1].log_ns) * 1e-6 > gap_ms) {
-      gap_ms = (r.log_ns - received[i - 1].log_ns) * 1e-6;
-      gap_phase = k;
-    }
-  }
-  std::printf("[figures] clock jump (%s): largest receive gap %.1f ms, in phase %d; sender re-armed %.0f times\n",
-              c.name, gap_ms, gap_phase, integration::parse_counts(out, "fake-station: stopped").at("rearms"));
-  for (int k = 0; k < 3; ++k) skew_s[k] = n[k] ? skew_s[k] / n[k] : 0;
-  std::printf("[figures] clock jump (%s): stamp - receive time per phase %.3f s, %+.1f s, %+.1f s (%zu, %zu, %zu "
-              "references)\n",
-              c.name, skew_s[0], skew_s[1], skew_s[2], n[0], n[1], n[2]);
-  EXPECT_NEAR(skew_s[0], 0.0, 0.05);
-  EXPECT_NEAR(skew_s[1], 3600.0, 0.05);
-  EXPECT_NEAR(skew_s[2], -3600.0, 0.05);
-  for (int k = 0; k < 3; ++k) EXPECT_GT(n[k], 800u) << "phase " << k << " mostly lost";
+  std::printf("[figures] clock jump (%s): sender re-armed %.0f times\n", c.name,
+              integration::parse_counts(sender.output, "fake-station: stopped").at("rearms"));
+  expect_jumps(skews(received, sender), "clock jump", c.name);
 
   // No false trip: track from shortly after the first reference to the last, no hold between.
   const std::int64_t t_track = integration::first_track_ns(mode);
@@ -141,49 +174,19 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
   station_run.log = dir + "/station.mcap";
   station_run.output = dir + "/station.out";
   auto station = integration::start(Service::kStation, station_run);
-  testing::ChildProcess sender(fake_peer_binary(),
-                               {"--vendor", c.sender_vendor, "--domain", std::to_string(station_run.domain),
-                                "--mode", "vehicle-clock-jump", "--phases", "0:1.0,3600:1.0,-3600:1.0",
-                                "--linger-s", "0.8"},
-                               dir + "/sender.out");
-  ASSERT_EQ(sender.wait(30s), 0) << sender.output();
+  const Sender sender = run_sender(c, station_run.domain, "vehicle-clock-jump", "fake-vehicle", dir);
+  ASSERT_TRUE(sender.ok) << sender.output;
   ASSERT_EQ(station->stop(), 0) << station->output();
-
-  const std::string out = sender.output();
-  const auto p0 = integration::parse_counts(out, "fake-vehicle: phase0 ");
-  const auto p1 = integration::parse_counts(out, "fake-vehicle: phase1 ");
-  const auto p2 = integration::parse_counts(out, "fake-vehicle: phase2 ");
-  ASSERT_FALSE(p0.empty() || p1.empty() || p2.empty()) << out;
-  const auto t_first = static_cast<std::int64_t>(p0.at("start_ns"));
-  const auto t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
+  const std::int64_t t_first = sender.t_first, t_last_publish = sender.t_last_publish;
 
   Recording slog(station_run.log);
   const auto& feedback = slog.channel<msgs::Feedback>("teleop/v1/feedback/received");
   const auto& interaction = slog.channel<Wrench>("station/feedback_interaction_M");
   slog.read();
   ASSERT_FALSE(feedback.empty()) << station->output();
-
-  // The jumps were real (phases by sequence number: the sender numbers every publish).
-  const auto end0 = static_cast<std::uint64_t>(p0.at("published"));
-  const auto end1 = end0 + static_cast<std::uint64_t>(p1.at("published"));
-  double skew_s[3] = {0, 0, 0};
-  std::size_t n[3] = {0, 0, 0};
-  std::int64_t max_gap_ns = 0;
-  for (std::size_t i = 0; i < feedback.size(); ++i) {
-    const std::uint64_t seq = feedback[i].value.header.sequence_number;
-    const int k = seq <= end0 ? 0 : seq <= end1 ? 1 : 2;
-    skew_s[k] += (feedback[i].value.header.stamp_ns - feedback[i].log_ns) * 1e-9;
-    ++n[k];
-    if (i > 0) max_gap_ns = std::max(max_gap_ns, feedback[i].log_ns - feedback[i - 1].log_ns);
-  }
-  for (int k = 0; k < 3; ++k) skew_s[k] = n[k] ? skew_s[k] / n[k] : 0;
-  std::printf("[figures] station clock jump (%s): feedback stamp - receive time per phase %.3f s, %+.1f s, %+.1f s "
-              "(%zu, %zu, %zu samples), largest receive gap %.1f ms\n",
-              c.name, skew_s[0], skew_s[1], skew_s[2], n[0], n[1], n[2], max_gap_ns * 1e-6);
-  EXPECT_NEAR(skew_s[0], 0.0, 0.05);
-  EXPECT_NEAR(skew_s[1], 3600.0, 0.05);
-  EXPECT_NEAR(skew_s[2], -3600.0, 0.05);
-  for (int k = 0; k < 3; ++k) EXPECT_GT(n[k], 800u) << "phase " << k << " mostly lost";
+  const Skews k = skews(feedback, sender);
+  expect_jumps(k, "station clock jump", c.name);
+  const std::int64_t max_gap_ns = k.max_gap_ns;
 
   // No false trip: from 50 ms after the first received Feedback to the last one, the
   // interaction wrench is never zero (a stamp an hour old or ahead would zero or freeze it).

@@ -10,7 +10,7 @@ add_executable(security_test security_support.cpp security_config_test.cpp secur
 target_link_libraries(security_test PRIVATE teleop_integration_harness teleop::config teleop::transport
                       GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_options(security_test PRIVATE ${TELEOP_WARNINGS})
-add_dependencies(security_test teleop-station teleop-vehicle security_peer)
+add_dependencies(security_test teleop-station teleop-vehicle teleop-linkcheck security_peer)
 
 # security_add_test(<name> FILTER <gtest filter> [TIMEOUT s])
 function(security_add_test name)
@@ -35,4 +35,8 @@ security_add_test(security_pair_station_fastdds_vehicle_cyclonedds_known_failure
 # ~12 s each: four intruders beside a secure pair, then a control peer.
 foreach(v fastdds cyclonedds)
   security_add_test(security_intruders_${v} FILTER Vendors/Intruders.*/${v})
+endforeach()
+# ~4 s each: teleop-linkcheck between the station's and the vehicle's identities.
+foreach(v fastdds cyclonedds)
+  security_add_test(security_linkcheck_${v} FILTER Vendors/SecureLinkcheck.*/${v})
 endforeach()

@@ -12,6 +12,7 @@
 // Domains 41-49, one per test.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <map>
 #include <set>
 #include <thread>
@@ -244,6 +245,61 @@ INSTANTIATE_TEST_SUITE_P(Vendors, Intruders,
                          ::testing::Values(PairCase{"fastdds", "fastdds", 45},
                                            PairCase{"cyclonedds", "cyclonedds", 46}),
                          [](const ::testing::TestParamInfo<PairCase>& p) { return p.param.vehicle; });
+
+// teleop-linkcheck on a secure domain, each side on its service's config (only dds: is read):
+// the station's identity pings, the vehicle's answers; the observer identity has no grant
+// for the ping topic and is refused its writer.
+struct LinkcheckCase {
+  const char* vendor;
+  unsigned domain;
+};
+
+class SecureLinkcheck : public ::testing::TestWithParam<LinkcheckCase> {};
+
+TEST_P(SecureLinkcheck, StationPingsVehicleAnswersObserverRefused) {
+  const auto& c = GetParam();
+  const auto& cred = credentials();
+  const std::string base = cred.work_dir + "/linkcheck_" + c.vendor;
+  const std::string linkcheck = testing::binary_path("services/linkcheck/teleop-linkcheck");
+  integration::write_text(base + "_vehicle.yaml",
+                          service_config_with("vehicle", security_section(cred.trusted_dir, "vehicle-1")));
+  integration::write_text(base + "_station.yaml",
+                          service_config_with("station", security_section(cred.trusted_dir, "station-1")));
+  integration::write_text(base + "_observer.yaml",
+                          peer_config(c.vendor, c.domain, "observer", security_section(cred.trusted_dir, "observer")));
+  const std::vector<std::string> common = {"--vendor", c.vendor, "--domain", std::to_string(c.domain), "--id", "1"};
+  auto args = [&](const std::string& config, std::vector<std::string> extra) {
+    std::vector<std::string> a = {"--config", config};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ChildProcess pong(linkcheck, args(base + "_vehicle.yaml", {"--role", "pong"}), base + "_pong.out");
+  ChildProcess ping(linkcheck,
+                    args(base + "_station.yaml", {"--role", "ping", "--rate", "500", "--warmup", "0.5", "--duration", "2"}),
+                    base + "_ping.out");
+  ChildProcess observer(linkcheck, args(base + "_observer.yaml", {"--role", "ping", "--duration", "1"}),
+                        base + "_observer.out");
+  EXPECT_EQ(ping.wait(60s), 0) << ping.output();
+  const int observer_rc = observer.wait(60s);
+  pong.signal(SIGINT);
+  EXPECT_EQ(pong.wait(10s), 0) << pong.output();
+
+  const auto result = parse_counts(ping.output(), "RESULT ");
+  ASSERT_FALSE(result.empty()) << ping.output();
+  std::printf("[figures] secure linkcheck (%s): RTT p50 %.1f us, p99 %.1f us over %.0f pongs\n", c.vendor,
+              result.at("p50"), result.at("p99"), result.at("n"));
+  EXPECT_GT(result.at("n"), 500) << ping.output();  // 2 s at 500 Hz, most of them back
+  EXPECT_NE(pong.output().find("answered"), std::string::npos) << pong.output();
+  // The observer may read vehicle states only: no ping writer for it.
+  EXPECT_EQ(observer_rc, 1) << observer.output();
+  EXPECT_NE(observer.output().find("teleop/v1/ping"), std::string::npos) << observer.output();
+  EXPECT_EQ(observer.output().find("RESULT"), std::string::npos) << observer.output();
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SecureLinkcheck,
+                         ::testing::Values(LinkcheckCase{"fastdds", 47}, LinkcheckCase{"cyclonedds", 48}),
+                         [](const ::testing::TestParamInfo<LinkcheckCase>& p) { return std::string(p.param.vendor); });
 
 }  // namespace
 }  // namespace teleop::security_test
