@@ -99,13 +99,7 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const JumpCase& c = GetParam();
   const TestDir test_dir(std::string("fault-jump-") + c.name);
   const std::string& dir = test_dir.path();
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = c.receiver_vendor;
-  vehicle_run.domain = c.domain;
-  vehicle_run.scenario = fault_scenario("push_early.yaml");
-  vehicle_run.duration_s = 30;  // cap; stopped by the test
-  vehicle_run.log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
+  const ServiceRun vehicle_run = fault_run(c.receiver_vendor, c.domain, 30, dir, "vehicle");
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   const Sender sender = run_sender(c, c.domain, "station-clock-jump", "fake-station", dir);
   ASSERT_TRUE(sender.ok) << sender.output;
@@ -166,13 +160,7 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
   const JumpCase& c = GetParam();
   const TestDir test_dir(std::string("fault-jump-station-") + c.name);
   const std::string& dir = test_dir.path();
-  ServiceRun station_run;
-  station_run.vendor = c.receiver_vendor;
-  station_run.domain = c.domain + 10;
-  station_run.scenario = fault_scenario("push_early.yaml");
-  station_run.duration_s = 30;  // cap; stopped by the test
-  station_run.log = dir + "/station.mcap";
-  station_run.output = dir + "/station.out";
+  const ServiceRun station_run = fault_run(c.receiver_vendor, c.domain + 10, 30, dir, "station");
   auto station = integration::start(Service::kStation, station_run);
   const Sender sender = run_sender(c, station_run.domain, "vehicle-clock-jump", "fake-vehicle", dir);
   ASSERT_TRUE(sender.ok) << sender.output;

@@ -60,6 +60,21 @@ inline std::string config_with(Service s, const std::string& dir, const std::str
   return path;
 }
 
+// A service of a fault case: `vendor` on `domain` with the suite's push_early scenario for
+// `duration_s` (a cap where the test stops it), writing `<dir>/<name>.out` and, if `record`,
+// `<dir>/<name>.mcap`.
+inline ServiceRun fault_run(const std::string& vendor, std::uint32_t domain, double duration_s, const std::string& dir,
+                            const std::string& name, bool record = true) {
+  ServiceRun run;
+  run.vendor = vendor;
+  run.domain = domain;
+  run.scenario = fault_scenario("push_early.yaml");
+  run.duration_s = duration_s;
+  run.log = record ? dir + "/" + name + ".mcap" : "";
+  run.output = dir + "/" + name + ".out";
+  return run;
+}
+
 // A `link:` section that takes `stream` down for [start_s, start_s + duration_s) after the
 // publisher's creation, and changes nothing else.
 inline std::string outage_yaml(const std::string& stream, double start_s, double duration_s) {

@@ -19,22 +19,9 @@ using namespace std::chrono_literals;
 TEST(KillRestart, Station) {
   const TestDir test_dir("fault-kill-station");
   const std::string& dir = test_dir.path();
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = "cyclonedds";
-  vehicle_run.domain = 22;
-  vehicle_run.scenario = fault_scenario("push_early.yaml");
-  vehicle_run.duration_s = 40;  // cap; stopped by the test
-  vehicle_run.log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
-  ServiceRun station_run = vehicle_run;
-  station_run.vendor = "fastdds";
-  station_run.duration_s = 30;
-  station_run.log = dir + "/station1.mcap";
-  station_run.output = dir + "/station1.out";
-  ServiceRun restart_run = station_run;
-  restart_run.duration_s = 4;
-  restart_run.log = "";
-  restart_run.output = dir + "/station2.out";
+  const ServiceRun vehicle_run = fault_run("cyclonedds", 22, 40, dir, "vehicle");
+  const ServiceRun station_run = fault_run("fastdds", 22, 30, dir, "station1");
+  const ServiceRun restart_run = fault_run("fastdds", 22, 4, dir, "station2", false);
 
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
@@ -97,22 +84,9 @@ TEST(KillRestart, Station) {
 TEST(KillRestart, Vehicle) {
   const TestDir test_dir("fault-kill-vehicle");
   const std::string& dir = test_dir.path();
-  ServiceRun station_run;
-  station_run.vendor = "cyclonedds";
-  station_run.domain = 23;
-  station_run.scenario = fault_scenario("push_early.yaml");
-  station_run.duration_s = 13;
-  station_run.log = dir + "/station.mcap";
-  station_run.output = dir + "/station.out";
-  ServiceRun vehicle_run = station_run;
-  vehicle_run.vendor = "fastdds";
-  vehicle_run.duration_s = 30;
-  vehicle_run.log = "";
-  vehicle_run.output = dir + "/vehicle1.out";
-  ServiceRun restart_run = vehicle_run;
-  restart_run.duration_s = 8;
-  restart_run.log = dir + "/vehicle2.mcap";
-  restart_run.output = dir + "/vehicle2.out";
+  const ServiceRun station_run = fault_run("cyclonedds", 23, 13, dir, "station");
+  const ServiceRun vehicle_run = fault_run("fastdds", 23, 30, dir, "vehicle1", false);
+  const ServiceRun restart_run = fault_run("fastdds", 23, 8, dir, "vehicle2");
 
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);

@@ -34,20 +34,10 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const OutageCase& c = GetParam();
   const TestDir test_dir(std::string("fault-") + c.name);
   const std::string& dir = test_dir.path();
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = c.vehicle_vendor;
-  vehicle_run.domain = c.domain;
-  vehicle_run.scenario = fault_scenario("push_early.yaml");
-  vehicle_run.duration_s = c.run_s + 1.0;
-  vehicle_run.log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
+  ServiceRun vehicle_run = fault_run(c.vehicle_vendor, c.domain, c.run_s + 1.0, dir, "vehicle");
   vehicle_run.config = config_with(Service::kVehicle, dir, "vehicle.yaml",
                                    outage_yaml("feedback", c.feedback_at_s, c.duration_s));
-  ServiceRun station_run = vehicle_run;
-  station_run.vendor = c.station_vendor;
-  station_run.duration_s = c.run_s;
-  station_run.log = dir + "/station.mcap";
-  station_run.output = dir + "/station.out";
+  ServiceRun station_run = fault_run(c.station_vendor, c.domain, c.run_s, dir, "station");
   station_run.config = config_with(Service::kStation, dir, "station.yaml",
                                    outage_yaml("reference", c.reference_at_s, c.duration_s));
 

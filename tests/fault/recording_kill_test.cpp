@@ -109,13 +109,7 @@ TEST(RecordingKill, VehicleLogHasNoGapAndRecovers) {
     const int kill_after_ms = std::uniform_int_distribution<int>(1000, 2500)(rng);
     const TestDir test_dir("fault-vehkill-" + std::to_string(seed));
     const std::string& dir = test_dir.path();
-    ServiceRun run;
-    run.vendor = seed % 2 ? "fastdds" : "cyclonedds";
-    run.domain = 29;
-    run.scenario = fault_scenario("push_early.yaml");
-    run.duration_s = 30;
-    run.log = dir + "/vehicle.mcap";
-    run.output = dir + "/vehicle.out";
+    const ServiceRun run = fault_run(seed % 2 ? "fastdds" : "cyclonedds", 29, 30, dir, "vehicle");
     auto vehicle = integration::start(Service::kVehicle, run);
     std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms));
     ASSERT_TRUE(vehicle->running()) << vehicle->output();
