@@ -87,6 +87,9 @@ Reader::Reader(std::string path) : path_(std::move(path)) {
     const int err = errno;
     throw std::runtime_error(path_ + ": cannot open: " + std::strerror(err));
   }
+  // A pass reads the records in file order: a large stdio buffer and no seek between
+  // consecutive reads (read_at) make that a few big reads instead of two syscalls a record.
+  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
   if (fseeko(file_, 0, SEEK_END) != 0) {
     std::fclose(file_);
     throw std::runtime_error(path_ + ": cannot seek: " + std::strerror(errno));
@@ -155,8 +158,14 @@ bool Reader::read_at(std::uint64_t offset, void* out, std::size_t size) {
     if (size > 0) std::memcpy(out, memory_ + offset, size);
     return true;
   }
-  if (fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) return false;
-  return std::fread(out, 1, size, file_) == size;
+  if (offset != file_pos_) {
+    file_pos_ = kUnknownPos;
+    if (fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) return false;
+    file_pos_ = offset;
+  }
+  const std::size_t got = std::fread(out, 1, size, file_);
+  file_pos_ = got == size ? file_pos_ + size : kUnknownPos;
+  return got == size;
 }
 
 bool Reader::zeros_from(std::uint64_t offset) {

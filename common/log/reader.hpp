@@ -132,6 +132,8 @@ class Reader {
 
   std::string path_;
   std::FILE* file_ = nullptr;
+  static constexpr std::uint64_t kUnknownPos = ~std::uint64_t{0};
+  std::uint64_t file_pos_ = kUnknownPos;  // where file_ stands, if known (skips the seek)
   const std::uint8_t* memory_ = nullptr;  // set instead of file_ for an in-memory image
   FileSummary summary_;
   bool scanned_ = false;
