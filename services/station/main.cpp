@@ -165,11 +165,14 @@ int run(const service::StationConfig& cfg) {
   std::fflush(stdout);
   while (!done.load() && !service::stop_requested()) std::this_thread::sleep_for(5ms);
   loop.stop();
-  // Leave the vehicle in hold before going: one last hold reference.
+  // Leave the vehicle in hold before going: one last hold reference, logged like the others
+  // (the loop thread, the recorder's producer, has stopped: this thread takes over).
   station::StationInput last;
   last.t = runtime::monotonic_ns() * 1e-9;
   last.command = station::OperatorCommand::kDisarm;
-  reference_out.offer(core.step(last).reference);
+  const msgs::Reference& hold = core.step(last).reference;
+  reference_out.offer(hold);
+  slog.record(ch_ref, hold, runtime::monotonic_ns(), hold.header.stamp_ns);
   std::this_thread::sleep_for(20ms);
   publisher.stop();
   slog.close();

@@ -96,14 +96,11 @@ TEST_P(RogueReferences, NoneAppliedAllCounted) {
   vlog.read();
   std::map<std::uint64_t, const msgs::Reference*> by_sequence;
   for (const auto& s : ref_sent) by_sequence[s.value.header.sequence_number] = &s.value;
-  // The station's last act, a hold reference offered after its loop stopped, is not logged.
-  const std::uint64_t final_hold = by_sequence.empty() ? 0 : by_sequence.rbegin()->first + 1;
   std::size_t legit = 0, foreign = 0;
   for (const auto& r : received) {
     const msgs::Reference& v = r.value;
     const auto it = by_sequence.find(v.header.sequence_number);
-    if ((it != by_sequence.end() && *it->second == v) ||
-        (v.header.sequence_number == final_hold && v.mode == msgs::Mode::kHold))
+    if (it != by_sequence.end() && *it->second == v)
       ++legit;
     else
       ++foreign;

@@ -188,8 +188,7 @@ for stream, sender, sender_out, receiver_name in [("reference", "station", sout,
     lo, hi = min(recv_set), max(recv_set)
     window = [s for s in sent if lo <= s <= hi]
     missing = len([s for s in window if s not in recv_set])
-    # The station's last act, a hold reference after its loop stopped, is sent but not logged.
-    foreign = len(recv_set - sent_set - {max(sent) + 1})
+    foreign = len(recv_set - sent_set)
     dropped = link.get("dropped_loss", 0) + link.get("dropped_outage", 0)
     offered = link.get("offered", 0)
     mailbox = max(len(sent) - offered, 0)  # logged by the 1 kHz thread, never given to the link layer
