@@ -6,6 +6,7 @@ teleop_add_library(runtime
               teleop::sim teleop::msgs Threads::Threads)
 if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(runtime_realtime_test SOURCES test/realtime_test.cpp LIBS teleop::runtime)
+  teleop_add_gtest(runtime_inbox_test SOURCES test/inbox_test.cpp LIBS teleop::runtime)
   teleop_add_gtest(lockstep_test
     SOURCES test/lockstep_test.cpp
     LIBS teleop::runtime LABELS integration TIMEOUT 300)
