@@ -74,4 +74,12 @@ struct ParticipantConfig {
   SecurityConfig security;
 };
 
+// The in-process transport on `domain` (unit tests, benchmarks): no sockets, no discovery.
+inline ParticipantConfig inproc_config(std::uint32_t domain) {
+  ParticipantConfig c;
+  c.vendor = Vendor::kInProc;
+  c.domain_id = domain;
+  return c;
+}
+
 }  // namespace teleop::transport

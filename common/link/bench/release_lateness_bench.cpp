@@ -86,10 +86,7 @@ int main(int argc, char** argv) {
 
   model_cost();
 
-  transport::ParticipantConfig pc;
-  pc.vendor = transport::Vendor::kInProc;
-  pc.domain_id = 200;
-  auto participant = transport::make_participant(pc);
+  auto participant = transport::make_participant(transport::inproc_config(200));
 
   std::vector<TimeNs> release_ns(n, 0), published_ns(n, 0), arrived_ns(n, 0);
   std::atomic<transport::Subscriber<msgs::Reference>*> sub_ptr{nullptr};

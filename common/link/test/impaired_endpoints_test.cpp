@@ -19,13 +19,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-transport::ParticipantConfig inproc(std::uint32_t domain) {
-  transport::ParticipantConfig c;
-  c.vendor = transport::Vendor::kInProc;
-  c.domain_id = domain;
-  return c;
-}
-
 msgs::Reference reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = {3, seq, monotonic_now_ns()};
@@ -41,7 +34,7 @@ transport::Qos deep_qos() {
 }
 
 TEST(ImpairedPublisher, DisabledForwardsSynchronously) {
-  auto p = transport::make_participant(inproc(40));
+  auto p = transport::make_participant(transport::inproc_config(40));
   auto sub = p->create_subscriber<msgs::Reference>("t", deep_qos());
   ImpairmentConfig c;
   c.enabled = false;
@@ -67,7 +60,7 @@ struct Arrival {
 };
 
 TEST(ImpairedPublisher, DeliversWithTheConfiguredDelayAt1kHz) {
-  auto p = transport::make_participant(inproc(41));
+  auto p = transport::make_participant(transport::inproc_config(41));
   std::mutex mutex;
   std::vector<Arrival> arrivals;
   arrivals.reserve(400);
@@ -123,7 +116,7 @@ TEST(ImpairedPublisher, DeliversWithTheConfiguredDelayAt1kHz) {
 }
 
 TEST(ImpairedPublisher, LossAndDuplicationReachTheSubscriber) {
-  auto p = transport::make_participant(inproc(42));
+  auto p = transport::make_participant(transport::inproc_config(42));
   auto sub = p->create_subscriber<msgs::Reference>("t", deep_qos());
   ImpairmentConfig c;
   c.enabled = true;
@@ -148,7 +141,7 @@ TEST(ImpairedPublisher, LossAndDuplicationReachTheSubscriber) {
 }
 
 TEST(ImpairedPublisher, DestructionWithSamplesInFlightJoinsPromptly) {
-  auto p = transport::make_participant(inproc(43));
+  auto p = transport::make_participant(transport::inproc_config(43));
   auto sub = p->create_subscriber<msgs::Reference>("t", deep_qos());
   ImpairmentConfig c;
   c.enabled = true;
@@ -165,7 +158,7 @@ TEST(ImpairedPublisher, DestructionWithSamplesInFlightJoinsPromptly) {
 }
 
 TEST(ImpairedPublisher, OneReleaseThreadHandlesEarlierDeadline) {
-  auto p = transport::make_participant(inproc(44));
+  auto p = transport::make_participant(transport::inproc_config(44));
   auto sub = p->create_subscriber<msgs::Reference>("t", deep_qos());
   // Trace: first sample 2 s, second 10 ms. The thread sleeping for the first must wake for
   // the second.
@@ -196,7 +189,7 @@ TEST(ImpairedPublisher, OneReleaseThreadHandlesEarlierDeadline) {
 }
 
 TEST(ImpairedPublisher, RejectsBadPriorityAndConfigAtSetup) {
-  auto p = transport::make_participant(inproc(46));
+  auto p = transport::make_participant(transport::inproc_config(46));
   ImpairmentConfig c;
   c.enabled = true;
   try {
@@ -212,7 +205,7 @@ TEST(ImpairedPublisher, RejectsBadPriorityAndConfigAtSetup) {
 }
 
 TEST(ImpairedSubscriber, HoldsSamplesUntilDue) {
-  auto p = transport::make_participant(inproc(45));
+  auto p = transport::make_participant(transport::inproc_config(45));
   ImpairmentConfig c;
   c.enabled = true;
   c.delay_s = 0.030;

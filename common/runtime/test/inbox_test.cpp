@@ -14,13 +14,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-transport::ParticipantConfig inproc(std::uint32_t domain) {
-  transport::ParticipantConfig c;
-  c.vendor = transport::Vendor::kInProc;
-  c.domain_id = domain;
-  return c;
-}
-
 msgs::Reference reference(std::uint64_t seq, std::uint32_t anchor) {
   msgs::Reference r;
   r.header = {1, seq, 0};
@@ -37,9 +30,9 @@ std::vector<std::uint32_t> drained_anchors(Inbox<msgs::Reference, safety::Refere
 }
 
 TEST(Inbox, ASecondWriterReachesNothingUntilTheSessionWriterFallsSilent) {
-  auto vehicle = transport::make_participant(inproc(11));
-  auto station = transport::make_participant(inproc(11));
-  auto stranger = transport::make_participant(inproc(11));
+  auto vehicle = transport::make_participant(transport::inproc_config(11));
+  auto station = transport::make_participant(transport::inproc_config(11));
+  auto stranger = transport::make_participant(transport::inproc_config(11));
   constexpr std::int64_t kHandoverNs = 300'000'000;  // 300 ms: far above any stall of this loop
   Inbox<msgs::Reference, safety::ReferenceLimits> inbox(*vehicle, "teleop/v1/reference",
                                                         transport::high_rate_qos(), 1, {}, kHandoverNs);

@@ -7,13 +7,6 @@
 namespace teleop::transport {
 namespace {
 
-ParticipantConfig inproc(std::uint32_t domain) {
-  ParticipantConfig c;
-  c.vendor = Vendor::kInProc;
-  c.domain_id = domain;
-  return c;
-}
-
 msgs::Reference sample_reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = {7, seq, 123456789};
@@ -27,8 +20,8 @@ msgs::Reference sample_reference(std::uint64_t seq) {
 }
 
 TEST(InProc, DeliversSampleFieldByField) {
-  auto a = make_participant(inproc(1));
-  auto b = make_participant(inproc(1));
+  auto a = make_participant(inproc_config(1));
+  auto b = make_participant(inproc_config(1));
   auto sub = b->create_subscriber<msgs::Reference>("t", high_rate_qos());
   auto pub = a->create_publisher<msgs::Reference>("t", high_rate_qos());
   EXPECT_EQ(pub->matched_count(), 1);
@@ -45,8 +38,8 @@ TEST(InProc, DeliversSampleFieldByField) {
 }
 
 TEST(InProc, DomainsAndTopicsDoNotCross) {
-  auto a = make_participant(inproc(2));
-  auto b = make_participant(inproc(3));
+  auto a = make_participant(inproc_config(2));
+  auto b = make_participant(inproc_config(3));
   auto sub_other_domain = b->create_subscriber<msgs::Reference>("t", high_rate_qos());
   auto sub_other_topic = a->create_subscriber<msgs::Reference>("u", high_rate_qos());
   auto pub = a->create_publisher<msgs::Reference>("t", high_rate_qos());
@@ -57,7 +50,7 @@ TEST(InProc, DomainsAndTopicsDoNotCross) {
 }
 
 TEST(InProc, KeepLastDepthHonoured) {
-  auto p = make_participant(inproc(4));
+  auto p = make_participant(inproc_config(4));
   Qos q = state_qos();
   q.depth = 3;
   auto sub = p->create_subscriber<msgs::Reference>("t", q);
@@ -70,7 +63,7 @@ TEST(InProc, KeepLastDepthHonoured) {
 }
 
 TEST(InProc, ReliableReaderRefusesBestEffortWriter) {
-  auto p = make_participant(inproc(5));
+  auto p = make_participant(inproc_config(5));
   std::atomic<int> incompatible{0};
   auto on_event = [&](const Event& e) {
     if (e.kind == EventKind::kIncompatibleQos) ++incompatible;
@@ -85,7 +78,7 @@ TEST(InProc, ReliableReaderRefusesBestEffortWriter) {
 }
 
 TEST(InProc, TransientLocalReachesLateJoiner) {
-  auto p = make_participant(inproc(6));
+  auto p = make_participant(inproc_config(6));
   Qos q = state_qos();
   q.durability = Durability::kTransientLocal;
   q.depth = 2;
@@ -109,7 +102,7 @@ TEST(Qos, ValidationNamesThePolicy) {
 }
 
 TEST(InProc, RefusesASecureConfig) {
-  ParticipantConfig c = inproc(7);
+  ParticipantConfig c = inproc_config(7);
   c.security.enabled = true;
   try {
     make_participant(c);
