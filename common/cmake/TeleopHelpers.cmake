@@ -23,15 +23,18 @@ function(teleop_add_library module)
   add_library(teleop::${module} ALIAS ${target})
 endfunction()
 
-# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL])
-function(teleop_add_gtest name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
-  target_compile_options(${name} PRIVATE ${TELEOP_WARNINGS})
-  add_test(NAME ${name} COMMAND ${name})
+# teleop_add_gtest_case(<name> <executable> [FILTER <gtest filter>] [LABELS ...] [TIMEOUT s]
+#                       [RUN_SERIAL]): a ctest entry running <executable> (one gtest filter of
+# it, so the cases of one process-spawning program spread over cores). Default timeout 90 s.
+function(teleop_add_gtest_case name executable)
+  cmake_parse_arguments(ARG "RUN_SERIAL" "FILTER;TIMEOUT" "LABELS" ${ARGN})
+  if(ARG_FILTER)
+    add_test(NAME ${name} COMMAND ${executable} --gtest_filter=${ARG_FILTER})
+  else()
+    add_test(NAME ${name} COMMAND ${executable})
+  endif()
   if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 120)
+    set(ARG_TIMEOUT 90)
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT}
     ENVIRONMENT "TELEOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};TELEOP_BINARY_DIR=${PROJECT_BINARY_DIR}")
@@ -41,6 +44,23 @@ function(teleop_add_gtest name)
   if(ARG_RUN_SERIAL)
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
+endfunction()
+
+# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL]):
+# a gtest executable and its ctest entry (default timeout 120 s).
+function(teleop_add_gtest name)
+  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_options(${name} PRIVATE ${TELEOP_WARNINGS})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  set(serial "")
+  if(ARG_RUN_SERIAL)
+    set(serial RUN_SERIAL)
+  endif()
+  teleop_add_gtest_case(${name} ${name} TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABELS} ${serial})
 endfunction()
 
 # teleop_add_benchmark(<name> SOURCES ... [LIBS ...]): a program, never a test.

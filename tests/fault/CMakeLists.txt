@@ -29,16 +29,7 @@ add_dependencies(fault_test teleop-station teleop-vehicle teleop-log dds_rogue_w
 
 # fault_add_test(<name> FILTER <gtest filter> [TIMEOUT s] [RUN_SERIAL])
 function(fault_add_test name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "FILTER;TIMEOUT" "" ${ARGN})
-  if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 90)
-  endif()
-  add_test(NAME ${name} COMMAND fault_test --gtest_filter=${ARG_FILTER})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS fault
-    ENVIRONMENT "TELEOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};TELEOP_BINARY_DIR=${PROJECT_BINARY_DIR}")
-  if(ARG_RUN_SERIAL)
-    set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
-  endif()
+  teleop_add_gtest_case(${name} fault_test LABELS fault ${ARGN})
 endfunction()
 
 # Watchdog and fade timings (100 ms bounds): RUN_SERIAL. ~10 s and ~18 s.

@@ -17,16 +17,7 @@ add_dependencies(integration_test teleop-station teleop-vehicle)
 
 # integration_add_test(<name> FILTER <gtest filter> [TIMEOUT s] [RUN_SERIAL])
 function(integration_add_test name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "FILTER;TIMEOUT" "" ${ARGN})
-  if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 90)
-  endif()
-  add_test(NAME ${name} COMMAND integration_test --gtest_filter=${ARG_FILTER})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS integration
-    ENVIRONMENT "TELEOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};TELEOP_BINARY_DIR=${PROJECT_BINARY_DIR}")
-  if(ARG_RUN_SERIAL)
-    set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
-  endif()
+  teleop_add_gtest_case(${name} integration_test LABELS integration ${ARGN})
 endfunction()
 
 # Timing-sensitive runs (steady contact force, 100 ms watchdogs, log flush bound) are

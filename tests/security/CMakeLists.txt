@@ -14,13 +14,7 @@ add_dependencies(security_test teleop-station teleop-vehicle teleop-linkcheck se
 
 # security_add_test(<name> FILTER <gtest filter> [TIMEOUT s])
 function(security_add_test name)
-  cmake_parse_arguments(ARG "" "FILTER;TIMEOUT" "" ${ARGN})
-  if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 90)
-  endif()
-  add_test(NAME ${name} COMMAND security_test --gtest_filter=${ARG_FILTER})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS security
-    ENVIRONMENT "TELEOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};TELEOP_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  teleop_add_gtest_case(${name} security_test LABELS security ${ARGN})
 endfunction()
 
 # ~2 s: config section, Cyclone XML, a service refusing a missing document.
