@@ -65,14 +65,7 @@ inline std::string config_with(Service s, const std::string& dir, const std::str
 // `<dir>/<name>.mcap`.
 inline ServiceRun fault_run(const std::string& vendor, std::uint32_t domain, double duration_s, const std::string& dir,
                             const std::string& name, bool record = true) {
-  ServiceRun run;
-  run.vendor = vendor;
-  run.domain = domain;
-  run.scenario = fault_scenario("push_early.yaml");
-  run.duration_s = duration_s;
-  run.log = record ? dir + "/" + name + ".mcap" : "";
-  run.output = dir + "/" + name + ".out";
-  return run;
+  return integration::service_run(vendor, domain, fault_scenario("push_early.yaml"), duration_s, dir, name, record);
 }
 
 // A `link:` section that takes `stream` down for [start_s, start_s + duration_s) after the

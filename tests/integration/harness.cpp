@@ -30,6 +30,18 @@ std::vector<std::string> service_args(Service s, const ServiceRun& run) {
   return a;
 }
 
+ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const std::string& scenario,
+                       double duration_s, const std::string& dir, const std::string& name, bool record) {
+  ServiceRun run;
+  run.vendor = vendor;
+  run.domain = domain;
+  run.scenario = scenario;
+  run.duration_s = duration_s;
+  run.log = record ? dir + "/" + name + ".mcap" : "";
+  run.output = dir + "/" + name + ".out";
+  return run;
+}
+
 std::unique_ptr<ChildProcess> start(Service s, const ServiceRun& run) {
   return std::make_unique<ChildProcess>(service_binary(s), service_args(s, run), run.output);
 }

@@ -41,6 +41,10 @@ enum class Service { kStation, kVehicle };
 std::string service_binary(Service s);
 std::vector<std::string> service_args(Service s, const ServiceRun& run);
 std::unique_ptr<ChildProcess> start(Service s, const ServiceRun& run);
+// `vendor` on `domain` with `scenario` for `duration_s` (0 = not passed), writing
+// `<dir>/<name>.out` and, if `record`, `<dir>/<name>.mcap`; the deployed config.
+ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const std::string& scenario,
+                       double duration_s, const std::string& dir, const std::string& name, bool record = true);
 
 // CLOCK_MONOTONIC [ns], the clock the services stamp their logs with.
 std::int64_t monotonic_ns();

@@ -85,17 +85,9 @@ class StopCleanly : public ::testing::TestWithParam<StopSignals> {};
 TEST_P(StopCleanly, ExitCodeZeroSummaryAndCompleteLog) {
   const StopSignals& p = GetParam();
   const TestDir dir("integ-stop");
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = "cyclonedds";
-  vehicle_run.domain = p.domain;
-  vehicle_run.scenario = scenario_path("push_short.yaml");
-  vehicle_run.duration_s = 30;  // safety caps: the signals must come first
-  vehicle_run.log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
-  ServiceRun station_run = vehicle_run;
-  station_run.vendor = "fastdds";
-  station_run.log = dir + "/station.mcap";
-  station_run.output = dir + "/station.out";
+  // 30 s: safety caps, the signals must come first.
+  const ServiceRun vehicle_run = service_run("cyclonedds", p.domain, scenario_path("push_short.yaml"), 30, dir, "vehicle");
+  const ServiceRun station_run = service_run("fastdds", p.domain, scenario_path("push_short.yaml"), 30, dir, "station");
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
   std::this_thread::sleep_for(3500ms);  // armed and tracking by now

@@ -48,18 +48,12 @@ struct PairRun {
 
 PairRun run_pair(const Pair& p, const std::string& dir) {
   PairRun r;
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = p.vehicle_vendor;
-  vehicle_run.domain = p.domain;
-  vehicle_run.scenario = scenario_path("push_short.yaml");
-  vehicle_run.duration_s = 60;  // a safety cap only: the test stops it
-  vehicle_run.log = r.vehicle_log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
-  ServiceRun station_run = vehicle_run;
-  station_run.vendor = p.station_vendor;
-  station_run.duration_s = 0;  // exits 1 s after the scenario
-  station_run.log = r.station_log = dir + "/station.mcap";
-  station_run.output = dir + "/station.out";
+  const std::string scenario = scenario_path("push_short.yaml");
+  // 60 s: a safety cap only, the test stops the vehicle; the station exits 1 s after the scenario.
+  const ServiceRun vehicle_run = service_run(p.vehicle_vendor, p.domain, scenario, 60, dir, "vehicle");
+  const ServiceRun station_run = service_run(p.station_vendor, p.domain, scenario, 0, dir, "station");
+  r.vehicle_log = vehicle_run.log;
+  r.station_log = station_run.log;
 
   const auto t0 = std::chrono::steady_clock::now();
   auto vehicle = start(Service::kVehicle, vehicle_run);

@@ -34,22 +34,11 @@ Eigen::Quaterniond rotation(const Pose& p) { return {p.q[0], p.q[1], p.q[2], p.q
 
 TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
   const TestDir dir("integ-kill-station");
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = "cyclonedds";
-  vehicle_run.domain = 64;
-  vehicle_run.scenario = scenario_path("push_short.yaml");
-  vehicle_run.duration_s = 40;  // safety cap; stopped by the test
-  vehicle_run.log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
-  ServiceRun station_run = vehicle_run;
-  station_run.vendor = "fastdds";  // mixed, so the restart also crosses vendors
-  station_run.duration_s = 30;
-  station_run.log = dir + "/station1.mcap";
-  station_run.output = dir + "/station1.out";
-  ServiceRun restart_run = station_run;
-  restart_run.duration_s = 3;
-  restart_run.log = dir + "/station2.mcap";
-  restart_run.output = dir + "/station2.out";
+  const std::string scenario = scenario_path("push_short.yaml");
+  const ServiceRun vehicle_run = service_run("cyclonedds", 64, scenario, 40, dir, "vehicle");  // cap; stopped
+  // The station on the other vendor, so the restart also crosses vendors.
+  const ServiceRun station_run = service_run("fastdds", 64, scenario, 30, dir, "station1");
+  const ServiceRun restart_run = service_run("fastdds", 64, scenario, 3, dir, "station2");
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);

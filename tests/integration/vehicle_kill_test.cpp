@@ -33,18 +33,9 @@ double norm6(const Wrench& w) {
 
 TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
   const TestDir dir("integ-kill-vehicle");
-  ServiceRun vehicle_run;
-  vehicle_run.vendor = "fastdds";
-  vehicle_run.domain = 66;
-  vehicle_run.scenario = scenario_path("push_short.yaml");
-  vehicle_run.duration_s = 40;
-  vehicle_run.log = dir + "/vehicle.mcap";
-  vehicle_run.output = dir + "/vehicle.out";
-  ServiceRun station_run = vehicle_run;
-  station_run.vendor = "cyclonedds";
-  station_run.duration_s = 40;
-  station_run.log = dir + "/station.mcap";
-  station_run.output = dir + "/station.out";
+  const std::string scenario = scenario_path("push_short.yaml");
+  const ServiceRun vehicle_run = service_run("fastdds", 66, scenario, 40, dir, "vehicle");
+  const ServiceRun station_run = service_run("cyclonedds", 66, scenario, 40, dir, "station");
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
