@@ -1,10 +1,14 @@
 #pragma once
 // The vehicle's platform interface: what a flight-controller bridge (state estimate + F/T
 // sensor in, wrench or reference command out) implements, and what the simulated OMAV +
-// contact world + F/T sensor implement here. Called from the 1 kHz thread: read() first,
-// write() last; neither may block, allocate or throw.
+// contact world + F/T sensor implement. Backends are chosen by config (`platform.backend`,
+// devices/registry.hpp). Called from the 1 kHz thread only: read() first, write() last;
+// neither may block, allocate or throw.
+
+#include <optional>
 
 #include "control/models.hpp"
+#include "devices/haptic_device.hpp"  // DeviceReport
 #include "math/lie.hpp"
 
 namespace teleop::devices {
@@ -18,7 +22,8 @@ struct PlatformReading {
   Vec3 v_W = Vec3::Zero();             // CoM velocity in W [m/s]
   Vec3 w_S = Vec3::Zero();             // angular rate in S [rad/s]
   Wrench wrench_ext_S = Wrench::Zero();  // F/T reading moved to the CoM, in S [N; N m]
-  bool in_contact = false;             // contact detector (|f| above a threshold on hardware)
+  bool in_contact = false;             // contact detector (|f| above a threshold)
+  // false: the state estimate or the F/T sensor is faulty; the vehicle core holds.
   bool ok = true;
 };
 
@@ -32,13 +37,20 @@ struct PlatformCommand {
   Vec3 w_ref_S = Vec3::Zero();  // [rad/s] in Sref
 };
 
+// Ground truth a simulator knows and hardware does not (telemetry and test suites only).
+struct PlatformTruth {
+  bool in_contact = false;
+  Wrench contact_wrench_S = Wrench::Zero();  // true contact wrench at the CoM, in S [N; N m]
+  Vec3 tip_force_W = Vec3::Zero();           // true force of the wall on the tip, in W [N]
+};
+
 class VehiclePlatform {
  public:
   virtual ~VehiclePlatform() = default;
   virtual PlatformReading read(double t) = 0;  // t: vehicle steady clock [s]
   virtual void write(double t, const PlatformCommand& command) = 0;
-  // Ground truth for telemetry (simulation only): the true tool-tip force in W [N].
-  virtual Vec3 true_tip_force_W() const { return Vec3::Zero(); }
+  virtual std::optional<PlatformTruth> truth() const { return std::nullopt; }
+  virtual DeviceReport report() const = 0;
 };
 
 }  // namespace teleop::devices
