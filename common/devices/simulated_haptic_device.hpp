@@ -29,6 +29,7 @@ class SimulatedHapticDevice final : public HapticDevice {
   void write(double t, const Wrench& tau_fb_M) override;
   DeviceButton button(double t) override;
   int intended_axis(double t) const override;
+  DeviceReport report() const override { return {"simulated", true, {}, 0}; }
 
   // The station tells the device (its status light) whether it is armed: the operator's
   // scenario clock starts at the first arming.

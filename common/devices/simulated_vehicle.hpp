@@ -28,7 +28,10 @@ class SimulatedVehicle final : public VehiclePlatform {
 
   PlatformReading read(double t) override;
   void write(double t, const PlatformCommand& command) override;
-  Vec3 true_tip_force_W() const override { return contact_.f_tip_W; }
+  std::optional<PlatformTruth> truth() const override {
+    return PlatformTruth{contact_.in_contact, contact_.tau_ext_S, contact_.f_tip_W};
+  }
+  DeviceReport report() const override { return {"simulated", true, {}, 0}; }
 
   const sim::OmavState& state() const { return omav_.state(); }
   const sim::ContactResult& last_contact() const { return contact_; }
