@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -16,13 +17,38 @@ struct Map::Impl {
   std::string file;    // display name
   std::string prefix;  // "dds." etc.
   mutable std::vector<std::string> used;
+  mutable std::vector<std::string> asked;  // every key a loader looked for, present or not
+  // Layered configs: dotted path -> the overlay file that set it (absent: `file`).
+  std::shared_ptr<const std::map<std::string, std::string>> origins;
   mutable std::map<std::string, std::shared_ptr<Impl>> children;  // key -> child (maps)
   mutable std::map<std::string, std::vector<std::shared_ptr<Impl>>> lists;
 
-  void mark(const std::string& key) const {
-    for (const auto& k : used)
+  void mark(const std::string& key) const { add_once(used, key); }
+  void ask(const std::string& key) const { add_once(asked, key); }
+  static void add_once(std::vector<std::string>& keys, const std::string& key) {
+    for (const auto& k : keys)
       if (k == key) return;
-    used.push_back(key);
+    keys.push_back(key);
+  }
+  // The file the value at `full_path` came from: the nearest overlay that set it or a parent.
+  const std::string& file_of(std::string full_path) const {
+    if (origins) {
+      for (;;) {
+        if (auto it = origins->find(full_path); it != origins->end()) return it->second;
+        const auto dot = full_path.find_last_of('.');
+        if (dot == std::string::npos) break;
+        full_path.resize(dot);
+      }
+    }
+    return file;
+  }
+  std::shared_ptr<Impl> make_child(const YAML::Node& n, const std::string& child_prefix) const {
+    auto c = std::make_shared<Impl>();
+    c->node = n;
+    c->file = file;
+    c->prefix = child_prefix;
+    c->origins = origins;
+    return c;
   }
 };
 
@@ -38,6 +64,32 @@ std::string scalar_text(const YAML::Node& n) {
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "null";
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The candidate closest to `key` if it is close enough to be a typo, else "".
+std::string closest(const std::string& key, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(key, c);
+    if (c != key && d < best_d) best = c, best_d = d;
+  }
+  return best;
 }
 
 std::string quoted(const YAML::Node& n) {
@@ -82,8 +134,21 @@ std::string Map::path(const std::string& key) const { return impl_->prefix + key
 
 void Map::fail(const std::string& key, const std::string& value_text,
                const std::string& rule) const {
-  throw ConfigError(impl_->file + ": '" + path(key) + "' = " + value_text + " " + rule);
+  throw ConfigError(impl_->file_of(path(key)) + ": '" + path(key) + "' = " + value_text + " " + rule);
 }
+
+namespace {
+
+[[noreturn]] void missing(const Map::Impl& m, const std::string& key) {
+  std::vector<std::string> unread;
+  for (const auto& kv : m.node)
+    if (kv.first.IsScalar()) unread.push_back(kv.first.Scalar());
+  const std::string near = closest(key, unread);
+  throw ConfigError(m.file + ": missing required key '" + m.prefix + key + "'" +
+                    (near.empty() ? "" : " (there is an unknown key '" + m.prefix + near + "': a typo?)"));
+}
+
+}  // namespace
 
 void Map::check(const std::string& key, bool ok, double value, const std::string& rule) const {
   if (!ok) fail(key, format_number(value), rule);
@@ -95,6 +160,7 @@ void Map::check(const std::string& key, bool ok, const std::string& value,
 }
 
 bool Map::has(const std::string& key) const {
+  impl_->ask(key);
   const YAML::Node n = impl_->node[key];
   return n.IsDefined();
 }
@@ -212,9 +278,9 @@ const char* rule_of() {
 
 template <class T>
 T Map::required(const std::string& key) const {
+  impl_->ask(key);
   const YAML::Node n = impl_->node[key];
-  if (!n.IsDefined() || n.IsNull())
-    throw ConfigError(impl_->file + ": missing required key '" + path(key) + "'");
+  if (!n.IsDefined() || n.IsNull()) missing(*impl_, key);
   impl_->mark(key);
   T out{};
   if (!Decoder<T>::decode(n, out)) fail(key, quoted(n), rule_of<T>());
@@ -223,6 +289,7 @@ T Map::required(const std::string& key) const {
 
 template <class T>
 T Map::get(const std::string& key, const T& default_value) const {
+  impl_->ask(key);
   const YAML::Node n = impl_->node[key];
   if (!n.IsDefined()) return default_value;
   impl_->mark(key);
@@ -261,22 +328,18 @@ std::vector<double> Map::get_vector(const std::string& key,
 }
 
 Map Map::child(const std::string& key) const {
+  impl_->ask(key);
   const YAML::Node n = impl_->node[key];
-  if (!n.IsDefined() || n.IsNull())
-    throw ConfigError(impl_->file + ": missing required key '" + path(key) + "'");
+  if (!n.IsDefined() || n.IsNull()) missing(*impl_, key);
   if (!n.IsMap()) fail(key, quoted(n), "must be a mapping");
   impl_->mark(key);
   auto& slot = impl_->children[key];
-  if (!slot) {
-    slot = std::make_shared<Impl>();
-    slot->node = n;
-    slot->file = impl_->file;
-    slot->prefix = path(key) + ".";
-  }
+  if (!slot) slot = impl_->make_child(n, path(key) + ".");
   return Map(slot);
 }
 
 std::optional<Map> Map::optional_child(const std::string& key) const {
+  impl_->ask(key);
   const YAML::Node n = impl_->node[key];
   if (!n.IsDefined()) return std::nullopt;
   if (n.IsNull()) {
@@ -287,9 +350,9 @@ std::optional<Map> Map::optional_child(const std::string& key) const {
 }
 
 std::vector<Map> Map::list(const std::string& key) const {
+  impl_->ask(key);
   const YAML::Node n = impl_->node[key];
-  if (!n.IsDefined() || n.IsNull())
-    throw ConfigError(impl_->file + ": missing required key '" + path(key) + "'");
+  if (!n.IsDefined() || n.IsNull()) missing(*impl_, key);
   if (!n.IsSequence()) fail(key, quoted(n), "must be a list");
   impl_->mark(key);
   auto& slots = impl_->lists[key];
@@ -299,13 +362,9 @@ std::vector<Map> Map::list(const std::string& key) const {
       const YAML::Node item = *it;
       const std::string name = path(key) + "[" + std::to_string(i++) + "]";
       if (!item.IsMap())
-        throw ConfigError(impl_->file + ": '" + name + "' = " + quoted(item) +
+        throw ConfigError(impl_->file_of(name) + ": '" + name + "' = " + quoted(item) +
                           " must be a mapping");
-      auto slot = std::make_shared<Impl>();
-      slot->node = YAML::Node(item);
-      slot->file = impl_->file;
-      slot->prefix = name + ".";
-      slots.push_back(slot);
+      slots.push_back(impl_->make_child(YAML::Node(item), name + "."));
     }
   }
   std::vector<Map> out;
@@ -314,6 +373,7 @@ std::vector<Map> Map::list(const std::string& key) const {
 }
 
 std::vector<Map> Map::optional_list(const std::string& key) const {
+  impl_->ask(key);
   if (!impl_->node[key].IsDefined()) return {};
   return list(key);
 }
@@ -328,11 +388,90 @@ void Map::finish() const {
     const std::string key = kv.first.Scalar();
     bool read = false;
     for (const auto& k : impl_->used) read = read || k == key;
-    if (!read) throw ConfigError(impl_->file + ": unknown key '" + path(key) + "'");
+    if (!read) {
+      const std::string near = closest(key, impl_->asked);
+      throw ConfigError(impl_->file_of(path(key)) + ": unknown key '" + path(key) + "'" +
+                        (near.empty() ? "" : " (did you mean '" + path(near) + "'?)"));
+    }
     if (auto it = impl_->children.find(key); it != impl_->children.end()) Map(it->second).finish();
     if (auto it = impl_->lists.find(key); it != impl_->lists.end())
       for (const auto& item : it->second) Map(item).finish();
   }
+}
+
+std::string Map::yaml_text(const std::string& key) const {
+  impl_->ask(key);
+  const YAML::Node n = impl_->node[key];
+  if (!n.IsDefined()) return "";
+  impl_->mark(key);
+  YAML::Emitter out;
+  out << n;
+  return out.c_str();
+}
+
+void Map::ignore(const std::string& key) const { impl_->mark(key); }
+
+namespace {
+
+void flatten_into(const YAML::Node& n, const std::string& path,
+                  std::vector<std::pair<std::string, std::string>>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) flatten_into(kv.second, (path.empty() ? "" : path + ".") + kv.first.Scalar(), out);
+    return;
+  }
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  out.emplace_back(path, e.c_str());
+}
+
+// Overlays `over` onto `base` in place, recording in `origins` every path `file` set.
+void merge(YAML::Node base, const YAML::Node& over, const std::string& prefix, const std::string& file,
+           std::map<std::string, std::string>& origins) {
+  for (const auto& kv : over) {
+    if (!kv.first.IsScalar()) throw ConfigError(file + ": keys must be plain names");
+    const std::string key = kv.first.Scalar();
+    const std::string path = prefix + key;
+    YAML::Node target = base[key];
+    if (target.IsDefined() && target.IsMap() && kv.second.IsMap()) {
+      merge(target, kv.second, path + ".", file, origins);
+      continue;
+    }
+    base[key] = YAML::Clone(kv.second);
+    origins[path] = file;
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> Map::flatten() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::string root = impl_->prefix.empty() ? "" : impl_->prefix.substr(0, impl_->prefix.size() - 1);
+  flatten_into(impl_->node, root, out);
+  return out;
+}
+
+Map Map::from_layers(const std::vector<std::pair<std::string, std::string>>& name_and_yaml) {
+  if (name_and_yaml.empty()) throw ConfigError("no config file given");
+  Map base = from_string(name_and_yaml[0].second, name_and_yaml[0].first);
+  auto origins = std::make_shared<std::map<std::string, std::string>>();
+  for (std::size_t i = 1; i < name_and_yaml.size(); ++i) {
+    const Map over = from_string(name_and_yaml[i].second, name_and_yaml[i].first);
+    merge(base.impl_->node, over.impl_->node, "", name_and_yaml[i].first, *origins);
+  }
+  base.impl_->origins = origins;
+  return base;
+}
+
+Map Map::load_files(const std::vector<std::string>& paths) {
+  std::vector<std::pair<std::string, std::string>> layers;
+  for (const auto& p : paths) {
+    std::ifstream in(p);
+    if (!in) throw ConfigError(p + ": cannot open config file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    layers.emplace_back(base_name(p), ss.str());
+  }
+  return from_layers(layers);
 }
 
 std::string one_of(const Map& m, const std::string& key, const std::string& value,

@@ -18,6 +18,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace teleop::config {
@@ -31,6 +32,12 @@ class Map {
  public:
   // `display_name` prefixes every message (usually the file's base name).
   static Map load_file(const std::string& path);
+  // Layered configs: `paths[0]` is the base, each later file overrides what it names (mappings
+  // merge key by key, scalars and lists are replaced). Every message names the file a value
+  // came from; an overlay key that no loader reads fails at finish() like any unknown key.
+  static Map load_files(const std::vector<std::string>& paths);
+  // The same for texts (display names given), e.g. a base file plus a suite's named overrides.
+  static Map from_layers(const std::vector<std::pair<std::string, std::string>>& name_and_yaml);
   static Map from_string(const std::string& yaml, const std::string& display_name);
 
   // Supported T: bool, int, std::int64_t, std::uint32_t, std::uint64_t, double, std::string,
@@ -44,6 +51,13 @@ class Map {
   std::vector<double> get_vector(const std::string& key, const std::vector<double>& default_value) const;
 
   bool has(const std::string& key) const;
+  // The subtree under `key` as YAML text (a driver's own config passed through); marks it read.
+  std::string yaml_text(const std::string& key) const;
+  // Marks `key` read without looking inside (the section of a backend that is not selected).
+  void ignore(const std::string& key) const;
+  // Every scalar or list under this map as (dotted path, text), in file order; for comparing
+  // the parameters a run used with a deployed file.
+  std::vector<std::pair<std::string, std::string>> flatten() const;
   // Nested mappings; child().finish() is covered by the root's finish().
   Map child(const std::string& key) const;
   std::optional<Map> optional_child(const std::string& key) const;
@@ -52,7 +66,8 @@ class Map {
   // Fails unless the key is absent or a list; with it, the same as list().
   std::vector<Map> optional_list(const std::string& key) const;
 
-  // Throws ConfigError for the first key that was never read (depth first, file order).
+  // Throws ConfigError for the first key that was never read (depth first, file order),
+  // suggesting the closest key the loader asked for ("did you mean 'vehicle_id'?").
   void finish() const;
 
   // Rule helpers: fail with "<file>: '<path>' = <value> <rule>" when !ok.

@@ -11,7 +11,8 @@
 //     plugin: {path: driver.so, call_budget_us: 200, config: {...}}
 //
 // Sections of the backends that are not selected are allowed (a base file may document
-// them; an overlay switches the backend) and not read.
+// them; an overlay switches the backend) and not read. Relative paths in a section resolve
+// against the working directory.
 
 #include <functional>
 #include <memory>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "config/yaml_map.hpp"
+#include "control/impedance.hpp"
 #include "devices/haptic_device.hpp"
 #include "devices/vehicle_platform.hpp"
 
@@ -35,8 +37,11 @@ class DeviceError : public std::runtime_error {
 // What a backend may need besides its own section.
 struct BackendContext {
   double rate_hz = 1000.0;               // the loop rate read()/write() are called at [Hz]
-  std::string config_dir;                // relative paths in the section resolve against it
-  std::optional<std::string> scenario;   // --scenario override (simulated backends only)
+  std::optional<std::string> scenario;   // --scenario override (simulated haptic backend only)
+  std::optional<std::string> world;      // --world override (simulated platform backend only)
+  // Vehicle side: the impedance the controller renders and its plant model; the simulated
+  // platform's ideal-impedance plant renders exactly this, and its rigid body has this mass.
+  control::ImpedanceParams vehicle_impedance;
 };
 
 template <class Device>

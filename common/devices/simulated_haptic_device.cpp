@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "config/vectors.hpp"
+
 namespace teleop::devices {
 
 SimulatedHapticDevice::SimulatedHapticDevice(SimulatedHapticConfig config, sim::Scenario scenario)
@@ -59,9 +61,42 @@ int SimulatedHapticDevice::intended_axis(double t) const {
   return ts >= 0 ? sim::intended_axis(operator_.scenario(), ts) : -1;
 }
 
-void SimulatedHapticDevice::notify_armed(double t, bool armed) {
+bool SimulatedHapticDevice::finished(double t) const {
+  return scenario_start_t_ && scenario_time(t) >= sim::total_duration_s(operator_.scenario()) + config_.linger_s;
+}
+
+void SimulatedHapticDevice::on_armed(double t, bool armed) {
   armed_ = armed;
   if (armed && !scenario_start_t_) scenario_start_t_ = t;
+}
+
+std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, const std::optional<config::Map>& own,
+                                                    const BackendContext& ctx) {
+  SimulatedHapticConfig c;
+  if (const auto adm = device.optional_child("admittance")) {
+    c.admittance.M_adm = config::get_positive_vec<6>(*adm, "M", c.admittance.M_adm);
+    c.admittance.D_adm = config::get_positive_vec<6>(*adm, "D", c.admittance.D_adm);
+  }
+  std::string scenario_path = ctx.scenario.value_or("");
+  if (own) {
+    if (const auto op = own->optional_child("operator")) {
+      const auto model = config::one_of(*op, "model", op->get<std::string>("model", "paper_like"), {"paper_like", "perfect"});
+      c.human = model == "perfect" ? sim::perfect_operator() : sim::paper_like_operator();
+      c.human.seed = op->get<std::uint64_t>("seed", c.human.seed);
+    }
+    c.auto_arm = own->get<bool>("auto_arm", c.auto_arm);
+    c.linger_s = config::non_negative(*own, "linger_s", own->get<double>("linger_s", c.linger_s));
+    const std::string from_file = own->get<std::string>("scenario", "");
+    if (scenario_path.empty()) scenario_path = from_file;
+  }
+  if (scenario_path.empty())
+    throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario "
+                              "('haptic.simulated.scenario' or --scenario)");
+  try {
+    return std::make_unique<SimulatedHapticDevice>(c, sim::load_scenario(scenario_path));
+  } catch (const std::runtime_error& e) {
+    throw config::ConfigError(e.what());
+  }
 }
 
 }  // namespace teleop::devices

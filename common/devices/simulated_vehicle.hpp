@@ -3,10 +3,22 @@
 // core's wrench), a planar wall with friction at the tip of the 0.6 m rod, and a noisy F/T
 // sensor whose reading is moved to the CoM (eq. 12), behind the VehiclePlatform interface a
 // flight-controller bridge would implement.
+//
+//   platform:
+//     backend: simulated
+//     simulated:
+//       world: deploy/worlds/whiteboard.yaml   # wall, tool, start pose (--world overrides)
+//       plant: {model: ideal_impedance, wrench_max: [30, 30, 30, 5, 5, 5]}  # | rigid_body
+//       ft_sensor: {noise_force_N: 0.05, noise_torque_Nm: 0.005, seed: 2}
+//       contact_threshold_N: 1.0
+//
+// The plant's mass and inertia are the vehicle's (vehicle.model); the ideal-impedance plant
+// renders exactly the impedance the controller is tuned for (vehicle.impedance).
 
 #include <optional>
 
-#include "devices/vehicle_platform.hpp"
+#include "devices/registry.hpp"
+#include "sim/world.hpp"
 #include "sim/contact.hpp"
 #include "sim/ft_sensor.hpp"
 #include "sim/omav.hpp"
@@ -15,9 +27,7 @@ namespace teleop::devices {
 
 struct SimulatedVehicleConfig {
   sim::OmavParams omav;
-  sim::OmavState initial;
-  std::optional<sim::WallParams> wall;  // none: free flight
-  sim::ToolParams tool;
+  sim::World world;  // wall (none: free flight), tool, start pose
   sim::FtSensorParams ft;
   double contact_threshold_N = 1.0;  // |f| at the CoM above which in_contact is reported
 };
@@ -44,5 +54,10 @@ class SimulatedVehicle final : public VehiclePlatform {
   double last_write_t_ = 0.0;
   bool has_last_write_ = false;
 };
+
+// The `simulated` platform backend (devices/registry.hpp).
+std::unique_ptr<VehiclePlatform> make_simulated_platform(const config::Map& device,
+                                                         const std::optional<config::Map>& own,
+                                                         const BackendContext& ctx);
 
 }  // namespace teleop::devices

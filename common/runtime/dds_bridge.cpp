@@ -28,6 +28,14 @@ void EventCounters::count(const transport::Event& e) {
   }
 }
 
+std::string InboxCounts::summary() const {
+  std::string s;
+  for (std::size_t i = 0; i < by_verdict.size(); ++i)
+    s += (i ? " " : "") + std::string(safety::to_string(static_cast<safety::Verdict>(i))) + "=" +
+         std::to_string(by_verdict[i]);
+  return s + " queue_overflow=" + std::to_string(queue_overflow) + " vendor_rejected=" + std::to_string(vendor_rejected);
+}
+
 bool Doorbell::wait(std::int64_t timeout_ns) {
   timespec ts;
   clock_gettime(CLOCK_REALTIME, &ts);  // sem_timedwait takes CLOCK_REALTIME

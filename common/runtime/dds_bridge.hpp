@@ -1,11 +1,11 @@
 #pragma once
 // The boundary between DDS threads and the 1 kHz thread of a service.
 //
-//   Inbox<T>:  subscriber whose listener (vendor thread) takes every sample, validates it
-//              (safety::Validator) and queues the accepted ones with their receive time on
-//              this process's steady clock. Rejected samples never leave the listener: they
-//              are counted by verdict. The 1 kHz thread drains the queue each cycle.
-//   Outbox<T>: single-slot mailbox the 1 kHz thread fills (never blocks); the
+//   Inbox<T>:  an InPort (runtime/ports.hpp) whose ReceivePath is fed by the subscriber's
+//              listener (vendor thread) with the receive time on this process's steady
+//              clock. Rejected samples never leave the listener: they are counted by verdict.
+//              The 1 kHz thread drains the queue each cycle.
+//   Outbox<T>: an OutPort: single-slot mailbox the 1 kHz thread fills (never blocks); the
 //              PublisherThread publishes the newest value. The 1 kHz thread never calls DDS.
 
 #include <semaphore.h>
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "link/impaired_publisher.hpp"
+#include "runtime/ports.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "runtime/spsc_queue.hpp"
 #include "runtime/triple_buffer.hpp"
@@ -28,36 +29,16 @@
 
 namespace teleop::runtime {
 
-template <class T>
-struct Received {
-  T sample;
-  std::int64_t received_ns = 0;  // steady clock of this process [ns]
-  std::uint64_t writer_id = 0;
-};
-
-// DDS events of one entity, readable from any thread.
-struct EventCounters {
-  std::atomic<std::uint64_t> deadline_missed{0};
-  std::atomic<std::uint64_t> liveliness_changed{0};
-  std::atomic<std::uint64_t> incompatible_qos{0};
-  std::atomic<std::uint64_t> sample_lost{0};
-  std::atomic<std::uint64_t> sample_rejected{0};  // by the vendor (e.g. malformed payload)
-  std::atomic<std::int32_t> matched{0};
-  void count(const transport::Event& e);
-};
-
 template <class T, class Limits>
-class Inbox {
+class Inbox final : public InPort<T> {
  public:
-  using Validator = safety::Validator<T, Limits>;
-
   // `writer_handover_ns`: safety::WriterSession (a second writer is heard only after the
   // session writer has been silent that long).
   Inbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
         std::uint32_t vehicle_id, const Limits& limits,
         std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs,
         std::size_t queue_capacity = 256)
-      : validator_(vehicle_id, limits, writer_handover_ns), queue_(queue_capacity) {
+      : path_(vehicle_id, limits, writer_handover_ns, queue_capacity) {
     subscriber_ = participant.create_subscriber<T>(topic, qos, [this](const transport::Event& e) {
       events_.count(e);
       if (e.kind == transport::EventKind::kDataAvailable) on_data();
@@ -65,72 +46,41 @@ class Inbox {
     ready_.store(true, std::memory_order_release);
     on_data();  // anything that arrived before ready_
   }
-  ~Inbox() {
+  ~Inbox() override {
     ready_.store(false);
     std::lock_guard<std::mutex> lock(take_mutex_);
     subscriber_.reset();
   }
 
-  // 1 kHz thread: calls f(const Received<T>&) for each accepted sample in arrival order.
+  bool pop(Received<T>& out) override { return path_.pop(out); }
+  InboxCounts counts() const override {
+    InboxCounts c = path_.counts();
+    c.deadline_missed = events_.deadline_missed.load(std::memory_order_relaxed);
+    c.vendor_rejected = events_.sample_rejected.load(std::memory_order_relaxed);
+    return c;
+  }
+  // Calls f(const Received<T>&) for each accepted sample in arrival order.
   template <class F>
   std::size_t drain(F&& f) {
     std::size_t n = 0;
-    Received<T> r;
-    while (queue_.pop(r)) {
-      f(r);
-      ++n;
-    }
+    for (Received<T> r; pop(r); ++n) f(r);
     return n;
   }
-
-  // Any thread.
-  std::uint64_t accepted() const { return by_verdict_[0].load(std::memory_order_relaxed); }
-  std::uint64_t rejected() const {
-    std::uint64_t n = 0;
-    for (std::size_t i = 1; i < by_verdict_.size(); ++i) n += by_verdict_[i].load(std::memory_order_relaxed);
-    return n;
-  }
-  std::uint64_t rejected(safety::Verdict v) const {
-    return by_verdict_[static_cast<std::size_t>(v)].load(std::memory_order_relaxed);
-  }
-  std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }
-  // Writers that held this stream's session so far (1 if undisturbed, +1 per handover).
-  std::uint64_t writer_sessions() const { return writer_sessions_.load(std::memory_order_relaxed); }
+  std::uint64_t rejected(safety::Verdict v) const { return counts().rejected(v); }
+  std::uint64_t writer_sessions() const { return counts().writer_sessions; }
   const EventCounters& events() const { return events_; }
-  std::string summary() const {
-    std::string s;
-    for (std::size_t i = 0; i < by_verdict_.size(); ++i) {
-      s += (i ? " " : "") + std::string(safety::to_string(static_cast<safety::Verdict>(i))) + "=" +
-           std::to_string(by_verdict_[i].load());
-    }
-    return s + " queue_overflow=" + std::to_string(overflow()) +
-           " vendor_rejected=" + std::to_string(events_.sample_rejected.load());
-  }
 
  private:
   void on_data() {
     if (!ready_.load(std::memory_order_acquire)) return;
     std::lock_guard<std::mutex> lock(take_mutex_);  // one taker, even if two vendor threads call
     if (!subscriber_) return;
-    Received<T> r;
+    T sample;
     transport::SampleInfo info;
-    while (subscriber_->take(r.sample, &info)) {
-      const std::int64_t now_ns = monotonic_ns();
-      const safety::Verdict v = validator_.validate(r.sample, info.writer_id, now_ns);
-      by_verdict_[static_cast<std::size_t>(v)].fetch_add(1, std::memory_order_relaxed);
-      writer_sessions_.store(validator_.session().sessions(), std::memory_order_relaxed);
-      if (v != safety::Verdict::kAccepted) continue;
-      r.received_ns = now_ns;
-      r.writer_id = info.writer_id;
-      if (!queue_.push(r)) overflow_.fetch_add(1, std::memory_order_relaxed);
-    }
+    while (subscriber_->take(sample, &info)) path_.receive(sample, info.writer_id, monotonic_ns());
   }
 
-  Validator validator_;  // listener thread only
-  SpscQueue<Received<T>> queue_;
-  std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(safety::Verdict::kCount)> by_verdict_{};
-  std::atomic<std::uint64_t> overflow_{0};
-  std::atomic<std::uint64_t> writer_sessions_{0};
+  ReceivePath<T, Limits> path_;
   EventCounters events_;
   std::atomic<bool> ready_{false};
   std::mutex take_mutex_;
@@ -157,7 +107,7 @@ class OutboxBase {
 };
 
 template <class T>
-class Outbox final : public OutboxBase {
+class Outbox final : public OutboxBase, public OutPort<T> {
  public:
   // `impairment` (the link layer, off by default) is applied on this sending side: the
   // publisher thread hands samples to it and its release thread publishes them when due.
@@ -172,7 +122,7 @@ class Outbox final : public OutboxBase {
     publisher_ = std::move(impaired);
   }
   // 1 kHz thread.
-  void offer(const T& sample) {
+  void offer(const T& sample) override {
     slot_.write(sample);
     bell_.ring();
   }
@@ -183,12 +133,12 @@ class Outbox final : public OutboxBase {
       else failed_.fetch_add(1, std::memory_order_relaxed);
     }
   }
-  std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
+  std::uint64_t published() const override { return published_.load(std::memory_order_relaxed); }
   std::uint64_t offered() const { return slot_.writes(); }
   std::uint64_t failed() const { return failed_.load(std::memory_order_relaxed); }
   const EventCounters& events() const { return events_; }
   std::int32_t matched() const { return publisher_->matched_count(); }
-  link::ImpairmentCounters link_counters() const { return impaired_->counters(); }
+  link::ImpairmentCounters link_counters() const override { return impaired_->counters(); }
 
  private:
   Doorbell& bell_;

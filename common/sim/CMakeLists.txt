@@ -1,8 +1,8 @@
 # Simulated devices behind the interfaces a hardware driver would implement: scenario-driven
 # operator, admittance haptic arm, OMAV plant, contact world, F/T sensor. Seeded, deterministic.
 teleop_add_library(sim
-  SOURCES scenario.cpp operator.cpp haptic_arm.cpp omav.cpp contact.cpp ft_sensor.cpp
-  PUBLIC_DEPS teleop::math teleop::control
+  SOURCES scenario.cpp world.cpp operator.cpp haptic_arm.cpp omav.cpp contact.cpp ft_sensor.cpp
+  PUBLIC_DEPS teleop::math teleop::control teleop::config
   PRIVATE_DEPS yaml-cpp)
 
 if(TELEOP_BUILD_TESTS)

@@ -268,35 +268,9 @@ Intent parse_intent(const Reader& r, const YAML::Node& n, const std::string& p,
   return in;
 }
 
-WallParams parse_wall(const Reader& r, const YAML::Node& n, const std::string& p) {
-  r.mapping(n, p);
-  r.only_keys(n, p,
-              {"normal_W", "point_W", "stiffness_N_per_m", "damping_Ns_per_m", "mu_coulomb",
-               "viscous_Ns_per_m", "slip_speed_eps_mps"});
-  WallParams w;
-  const std::string k_n = Reader::path(p, "normal_W");
-  const YAML::Node n_n = r.require(n, p, "normal_W");
-  w.normal_W = r.vector<3>(n_n, k_n);
-  if (std::abs(w.normal_W.norm() - 1.0) > 1e-6) r.fail(k_n, n_n, "must be a unit vector");
-  w.normal_W.normalize();
-  w.point_W = r.vector<3>(r.require(n, p, "point_W"), Reader::path(p, "point_W"));
-  w.stiffness_N_per_m =
-      r.positive(r.require(n, p, "stiffness_N_per_m"), Reader::path(p, "stiffness_N_per_m"));
-  w.damping_Ns_per_m =
-      r.non_negative(r.require(n, p, "damping_Ns_per_m"), Reader::path(p, "damping_Ns_per_m"));
-  w.mu_coulomb = r.non_negative(r.require(n, p, "mu_coulomb"), Reader::path(p, "mu_coulomb"));
-  w.viscous_Ns_per_m =
-      r.non_negative(r.require(n, p, "viscous_Ns_per_m"), Reader::path(p, "viscous_Ns_per_m"));
-  if (n["slip_speed_eps_mps"]) {
-    w.slip_speed_eps_mps =
-        r.positive(n["slip_speed_eps_mps"], Reader::path(p, "slip_speed_eps_mps"));
-  }
-  return w;
-}
-
 Scenario parse_root(const Reader& r, const YAML::Node& root, const std::string& source) {
   r.mapping(root, "<document>");
-  r.only_keys(root, "", {"name", "duration_s", "trials", "rest_s", "intents", "world", "vehicle"});
+  r.only_keys(root, "", {"name", "duration_s", "trials", "rest_s", "intents"});
   Scenario s;
   s.source = source;
   s.name = r.string(r.require(root, "", "name"), "name");
@@ -317,35 +291,6 @@ Scenario parse_root(const Reader& r, const YAML::Node& root, const std::string& 
     previous_end = s.intents.back().end_s;
   }
 
-  if (root["world"]) {
-    const YAML::Node world = root["world"];
-    r.mapping(world, "world");
-    r.only_keys(world, "world", {"wall", "tool"});
-    if (world["wall"]) s.wall = parse_wall(r, world["wall"], "world.wall");
-    if (world["tool"]) {
-      const YAML::Node tool = world["tool"];
-      r.mapping(tool, "world.tool");
-      r.only_keys(tool, "world.tool", {"r_ST_S", "r_SF_S"});
-      if (tool["r_ST_S"]) s.tool.r_ST_S = r.vector<3>(tool["r_ST_S"], "world.tool.r_ST_S");
-      if (tool["r_SF_S"]) s.tool.r_SF_S = r.vector<3>(tool["r_SF_S"], "world.tool.r_SF_S");
-    }
-  }
-
-  if (root["vehicle"]) {
-    const YAML::Node v = root["vehicle"];
-    r.mapping(v, "vehicle");
-    r.only_keys(v, "vehicle", {"p_W", "q_WS"});
-    OmavState init;
-    init.X_WS.p = r.vector<3>(r.require(v, "vehicle", "p_W"), "vehicle.p_W");
-    if (v["q_WS"]) {
-      const math::Vec4 q = r.vector<4>(v["q_WS"], "vehicle.q_WS");
-      if (std::abs(q.norm() - 1.0) > 1e-6) {
-        r.fail("vehicle.q_WS", v["q_WS"], "must be a unit quaternion [w, x, y, z]");
-      }
-      init.X_WS.R = math::quat_from_wxyz(q).normalized().toRotationMatrix();
-    }
-    s.initial_vehicle = init;
-  }
   return s;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // Scenario scripts for the simulated operator: what the human intends to do with the handle,
 // and when. Loaded strictly from YAML (deploy/scenarios/*.yaml); every error names the file,
-// the key, the value and the rule. A scenario may also carry its contact world (a wall) and
-// the initial vehicle pose, so e.g. the push-and-slide test is one self-contained file.
+// the key, the value and the rule. The world the vehicle touches is not the operator's: it
+// lives in the vehicle's configuration (sim/world.hpp).
 //
 // Time: intents are scheduled in trial-local time [s]. Trial k (0-based) starts at global
 // time k * (duration_s + rest_s); after each trial the operator rests rest_s holding the
@@ -61,9 +61,6 @@ struct Scenario {
   int trials = 1;
   double rest_s = 0.0;      // pause after each trial [s]
   std::vector<Intent> intents;  // sorted by start_s, non-overlapping
-  std::optional<WallParams> wall;
-  ToolParams tool;
-  std::optional<OmavState> initial_vehicle;  // pose only; velocities are zero
 };
 
 // Strict loaders. Throw std::runtime_error "<file>: '<key>' = <value> <rule>" on bad values,

@@ -19,17 +19,3 @@ intents:
   # Retract, then let go of the handle.
   - {start_s: 34, end_s: 42, kind: hold_displacement, axis: 0, value: -0.05, ramp_s: 0.5}
   - {start_s: 42, end_s: 48, kind: release}
-world:
-  wall:
-    normal_W: [-1, 0, 0]       # the board faces the vehicle
-    point_W: [1.0, 0, 1.5]     # [m]
-    stiffness_N_per_m: 2000    # board plus compliant tool tip
-    damping_Ns_per_m: 30
-    mu_coulomb: 0.3            # felt tip on a whiteboard
-    viscous_Ns_per_m: 5
-  tool:
-    r_ST_S: [0.6, 0, 0]        # [m], paper: ~0.6 m rod along x_S
-    r_SF_S: [0.15, 0, 0]       # F/T sensor at the rod mount [m]
-vehicle:
-  p_W: [0, 0, 1.5]             # [m]
-  q_WS: [1, 0, 0, 0]           # [w, x, y, z]

@@ -1,11 +1,12 @@
 #pragma once
-// Eigen vectors from strict config lists, so every service reads gains the same way.
+// Config sections both services read the same way (passivity, writer handover).
 
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include "config/vectors.hpp"
 #include "config/yaml_map.hpp"
 #include "math/lie.hpp"
 #include "passivity/tdpa.hpp"
@@ -13,23 +14,8 @@
 
 namespace teleop::service {
 
-template <int N>
-Eigen::Matrix<double, N, 1> get_vec(const config::Map& m, const std::string& key,
-                                    const Eigen::Matrix<double, N, 1>& def) {
-  std::vector<double> d(def.data(), def.data() + N);
-  const auto v = m.get_vector(key, d);
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
-}
-
-// Same, every entry > 0 (gains, masses, limits).
-template <int N>
-Eigen::Matrix<double, N, 1> get_positive_vec(const config::Map& m, const std::string& key,
-                                             const Eigen::Matrix<double, N, 1>& def) {
-  const auto v = get_vec<N>(m, key, def);
-  for (int i = 0; i < N; ++i)
-    m.check(key, v[i] > 0, v[i], "must be > 0 (entry " + std::to_string(i) + ")");
-  return v;
-}
+using config::get_positive_vec;
+using config::get_vec;
 
 // `<section>.passivity`: the time-domain passivity controller of that side (default off).
 //   passivity: {mode: off|observe|control, energy_reserve_J: 0.6,

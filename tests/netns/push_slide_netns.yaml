@@ -14,17 +14,3 @@ intents:
   # Retract, then let go of the handle.
   - {start_s: 8, end_s: 9.3, kind: hold_displacement, axis: 0, value: -0.1, ramp_s: 0.3}
   - {start_s: 9.3, end_s: 10, kind: release}
-world:
-  wall:
-    normal_W: [-1, 0, 0]       # the board faces the vehicle
-    point_W: [0.7, 0, 1.5]     # [m]; tool tip starts at x = 0.6 m
-    stiffness_N_per_m: 2000
-    damping_Ns_per_m: 30
-    mu_coulomb: 0.3
-    viscous_Ns_per_m: 5
-  tool:
-    r_ST_S: [0.6, 0, 0]        # [m]
-    r_SF_S: [0.15, 0, 0]       # [m]
-vehicle:
-  p_W: [0, 0, 1.5]             # [m]
-  q_WS: [1, 0, 0, 0]           # [w, x, y, z]

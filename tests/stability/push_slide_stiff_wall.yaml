@@ -10,8 +10,3 @@ duration_s: 20
 intents:
   - {start_s: 1, end_s: 15, kind: push, axis: 0, value: 10, ramp_s: 0.5}
   - {start_s: 15, end_s: 20, kind: push, direction: [1, 0, 0.5, 0, 0, 0], value: 10, ramp_s: 0.3}
-world:
-  wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 1.5], stiffness_N_per_m: 10000,
-         damping_Ns_per_m: 30, mu_coulomb: 0.3, viscous_Ns_per_m: 5}
-  tool: {r_ST_S: [0.6, 0, 0], r_SF_S: [0.15, 0, 0]}
-vehicle: {p_W: [0.098, 0, 1.5], q_WS: [1, 0, 0, 0]}

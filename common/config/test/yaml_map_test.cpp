@@ -41,7 +41,7 @@ TEST(YamlMap, ReadsValuesAndDefaults) {
 
 TEST(YamlMap, UnknownKeyIsNamedWithItsPath) {
   EXPECT_EQ(error_of("loop: {rate_hz: 500, rat_hz: 3}\n", load_loop),
-            "station.yaml: unknown key 'loop.rat_hz'");
+            "station.yaml: unknown key 'loop.rat_hz' (did you mean 'loop.rate_hz'?)");
   EXPECT_EQ(error_of("loop: {rate_hz: 500}\nextra: 1\n", load_loop),
             "station.yaml: unknown key 'extra'");
 }
@@ -133,6 +133,58 @@ TEST(YamlMap, IntegersAreChecked) {
             "station.yaml: 'id' = '1.5' must be a non-negative integer (32 bit)");
   EXPECT_EQ(error_of("id: 4294967296\n", load),
             "station.yaml: 'id' = '4294967296' must be a non-negative integer (32 bit)");
+}
+
+TEST(YamlMap, TyposAreNamedWithTheClosestKnownKey) {
+  // An optional key the loader asked for but the file does not have: the typo is unknown.
+  EXPECT_EQ(error_of("loop: {rate_hz: 5, lock_memroy: true}\n", load_loop),
+            "station.yaml: unknown key 'loop.lock_memroy' (did you mean 'loop.lock_memory'?)");
+  // A required key: the missing key points at the typo that is there instead.
+  auto id = [](const Map& m) { m.required<std::uint32_t>("vehicle_id"); };
+  EXPECT_EQ(error_of("vehicle_idd: 1\n", id),
+            "station.yaml: missing required key 'vehicle_id' (there is an unknown key 'vehicle_idd': a typo?)");
+  // Nothing close: no suggestion.
+  EXPECT_EQ(error_of("loop: {rate_hz: 5}\nzzz: 1\n", load_loop), "station.yaml: unknown key 'zzz'");
+}
+
+TEST(YamlMap, OverlaysOverrideWhatTheyNameAndKeepTheRest) {
+  const Map m = Map::from_layers({{"base.yaml", "loop: {rate_hz: 500, lock_memory: true}\nlist: [1, 2]\n"},
+                                  {"fast.yaml", "loop: {rate_hz: 2000}\nlist: [3]\n"}});
+  const Loop l = load_loop(m);
+  EXPECT_EQ(m.get<std::vector<double>>("list", {}), std::vector<double>{3});  // lists are replaced
+  m.finish();
+  EXPECT_EQ(l.rate_hz, 2000);
+  EXPECT_TRUE(l.lock_memory);  // kept from the base
+}
+
+TEST(YamlMap, OverlayErrorsNameTheOverlayFile) {
+  auto load = [](const std::string& overlay) {
+    try {
+      const Map m = Map::from_layers({{"base.yaml", "loop: {rate_hz: 500}\n"}, {"over.yaml", overlay}});
+      load_loop(m);
+      m.finish();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(load("loop: {rate_hz: 0}\n"), "over.yaml: 'loop.rate_hz' = 0 must be > 0");
+  EXPECT_EQ(load("loop: {rate_hzz: 1}\n"), "over.yaml: unknown key 'loop.rate_hzz' (did you mean 'loop.rate_hz'?)");
+  EXPECT_EQ(load("loop: {rate_hz: 600}\nextra: {a: 1}\n"), "over.yaml: unknown key 'extra'");
+  EXPECT_EQ(load(""), "");
+}
+
+TEST(YamlMap, SubtreesAsTextAndFlattened) {
+  const Map m = Map::from_string("driver: {port: /dev/x, gains: [1, 2]}\nother: {a: 1}\n", "s.yaml");
+  const Map again = Map::from_string(m.yaml_text("driver"), "driver");
+  EXPECT_EQ(again.required<std::string>("port"), "/dev/x");
+  m.ignore("other");
+  EXPECT_NO_THROW(m.finish());  // yaml_text and ignore mark their subtrees read
+  const auto flat = m.flatten();
+  ASSERT_EQ(flat.size(), 3u);
+  EXPECT_EQ(flat[0], (std::pair<std::string, std::string>{"driver.port", "/dev/x"}));
+  EXPECT_EQ(flat[1], (std::pair<std::string, std::string>{"driver.gains", "[1, 2]"}));
+  EXPECT_EQ(flat[2], (std::pair<std::string, std::string>{"other.a", "1"}));
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ TEST(Inbox, ASecondWriterReachesNothingUntilTheSessionWriterFallsSilent) {
   ASSERT_TRUE(legit->publish(reference(51, 7)));
   EXPECT_TRUE(drained_anchors(inbox).empty());
   EXPECT_EQ(inbox.rejected(safety::Verdict::kForeignWriter), 51u);
-  EXPECT_EQ(inbox.accepted(), 51u);
+  EXPECT_EQ(inbox.counts().accepted(), 51u);
 }
 
 }  // namespace
