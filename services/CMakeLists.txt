@@ -1,4 +1,5 @@
 add_subdirectory(common)
+add_subdirectory(node)
 foreach(service station vehicle log identify linkcheck)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${service}/CMakeLists.txt)
     add_subdirectory(${service})

@@ -411,6 +411,18 @@ std::string Map::yaml_text(const std::string& key) const {
 
 void Map::ignore(const std::string& key) const { impl_->mark(key); }
 
+bool Map::is_mapping(const std::string& key) const {
+  impl_->ask(key);
+  return impl_->node[key].IsMap();
+}
+
+std::vector<std::string> Map::keys() const {
+  std::vector<std::string> out;
+  for (const auto& kv : impl_->node)
+    if (kv.first.IsScalar()) out.push_back(kv.first.Scalar());
+  return out;
+}
+
 namespace {
 
 void flatten_into(const YAML::Node& n, const std::string& path,

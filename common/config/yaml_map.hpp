@@ -51,6 +51,10 @@ class Map {
   std::vector<double> get_vector(const std::string& key, const std::vector<double>& default_value) const;
 
   bool has(const std::string& key) const;
+  // True if `key` holds a mapping (e.g. an inline section where a file name may also stand).
+  bool is_mapping(const std::string& key) const;
+  // The keys of this mapping in file order (for maps whose keys are data, not names).
+  std::vector<std::string> keys() const;
   // The subtree under `key` as YAML text (a driver's own config passed through); marks it read.
   std::string yaml_text(const std::string& key) const;
   // Marks `key` read without looking inside (the section of a backend that is not selected).

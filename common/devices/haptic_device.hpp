@@ -55,9 +55,9 @@ class HapticDevice {
   // True once the device has nothing more to do (a simulated scenario is over). A real device
   // never finishes: the service runs until stopped.
   virtual bool finished(double /*t*/) const { return false; }
-  // Intended motion axis of the operator now (0..5; -1 unknown): simulated operators know it,
-  // for the coupling meter's ground truth.
-  virtual int intended_axis(double /*t*/) const { return -1; }
+  // Intended motion axis of the operator now, for the coupling meter: 0..5, -1 nothing
+  // intended (simulated operators know it), -2 not known (the meter detects the dominant axis).
+  virtual int intended_axis(double /*t*/) const { return -2; }
   virtual DeviceReport report() const = 0;
 };
 

@@ -78,6 +78,7 @@ std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, c
     c.admittance.D_adm = config::get_positive_vec<6>(*adm, "D", c.admittance.D_adm);
   }
   std::string scenario_path = ctx.scenario.value_or("");
+  std::optional<sim::Scenario> inline_scenario;
   if (own) {
     if (const auto op = own->optional_child("operator")) {
       const auto model = config::one_of(*op, "model", op->get<std::string>("model", "paper_like"), {"paper_like", "perfect"});
@@ -86,9 +87,20 @@ std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, c
     }
     c.auto_arm = own->get<bool>("auto_arm", c.auto_arm);
     c.linger_s = config::non_negative(*own, "linger_s", own->get<double>("linger_s", c.linger_s));
-    const std::string from_file = own->get<std::string>("scenario", "");
-    if (scenario_path.empty()) scenario_path = from_file;
+    if (!own->is_mapping("scenario")) {
+      if (const std::string from_file = own->get<std::string>("scenario", ""); scenario_path.empty())
+        scenario_path = from_file;
+    } else if (!scenario_path.empty()) {
+      own->ignore("scenario");  // --scenario wins over the inline one
+    } else {
+      try {
+        inline_scenario = sim::parse_scenario(own->yaml_text("scenario"), own->display_name() + ": " + own->path("scenario"));
+      } catch (const std::runtime_error& e) {
+        throw config::ConfigError(e.what());
+      }
+    }
   }
+  if (inline_scenario) return std::make_unique<SimulatedHapticDevice>(c, *inline_scenario);
   if (scenario_path.empty())
     throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario "
                               "('haptic.simulated.scenario' or --scenario)");

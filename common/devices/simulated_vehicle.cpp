@@ -78,8 +78,14 @@ std::unique_ptr<VehiclePlatform> make_simulated_platform(const config::Map& devi
     c.ft = read_ft(own->optional_child("ft_sensor"));
     c.contact_threshold_N =
         config::positive(*own, "contact_threshold_N", own->get<double>("contact_threshold_N", c.contact_threshold_N));
-    const std::string from_file = own->get<std::string>("world", "");
-    if (world.empty()) world = from_file;
+    if (!own->is_mapping("world")) {
+      if (const std::string from_file = own->get<std::string>("world", ""); world.empty()) world = from_file;
+    } else if (!world.empty()) {
+      own->ignore("world");  // --world wins over the inline one
+    } else {
+      c.world = sim::read_world(own->child("world"));
+      return std::make_unique<SimulatedVehicle>(c);
+    }
   } else {
     c.omav = read_plant(std::nullopt, ctx.vehicle_impedance);
   }

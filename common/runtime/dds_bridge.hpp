@@ -29,6 +29,17 @@
 
 namespace teleop::runtime {
 
+// DDS events of one entity, readable from any thread.
+struct EventCounters {
+  std::atomic<std::uint64_t> deadline_missed{0};
+  std::atomic<std::uint64_t> liveliness_changed{0};
+  std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint64_t> sample_lost{0};
+  std::atomic<std::uint64_t> sample_rejected{0};  // by the vendor (e.g. malformed payload)
+  std::atomic<std::int32_t> matched{0};
+  void count(const transport::Event& e);
+};
+
 template <class T, class Limits>
 class Inbox final : public InPort<T> {
  public:

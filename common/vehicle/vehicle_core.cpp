@@ -26,15 +26,19 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
   VehicleOutput& out = state_.out;
   out.status = VehicleStatus::kOk;
 
-  const bool measurement_ok = finite_state(in.state) && std::isfinite(in.t);
+  const bool measurement_ok = in.platform_ok && finite_state(in.state) && std::isfinite(in.t);
   if (measurement_ok) state_.last_good = in.state;
   const MeasuredState& x = state_.last_good;
   Wrench wrench_ext = in.wrench_ext_S;
   if (!wrench_ext.allFinite()) wrench_ext.setZero();
   if (!state_.hold_pose_valid) enter_hold(x.X_WS);
 
-  // Mode transitions from the reference and the watchdog.
-  const msgs::Reference* ref = in.reference;
+  // Mode transitions from the platform's health, the reference and the watchdog.
+  const msgs::Reference* ref = in.platform_ok ? in.reference : nullptr;
+  if (!in.platform_ok) {
+    if (state_.mode == msgs::Mode::kTrack) enter_hold(x.X_WS);
+    out.status = VehicleStatus::kPlatformFault;
+  }
   const double ref_age = ref != nullptr ? in.t - in.reference_received_t : 0.0;
   if (state_.mode == msgs::Mode::kTrack) {
     if (ref == nullptr || ref_age > params_.reference_timeout) {
@@ -107,7 +111,7 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
       control::impedance_control(params_.impedance, out.error, x.X_WS.R, x.w_S, wrench_ext);
   out.u_S = u.u_S;
   if (u.saturated && out.status == VehicleStatus::kOk) out.status = VehicleStatus::kSaturated;
-  if (!measurement_ok) out.status = VehicleStatus::kInvalidInput;
+  if (!measurement_ok && in.platform_ok) out.status = VehicleStatus::kInvalidInput;
   out.mode = state_.mode;
   if (std::isfinite(in.t)) {  // passivity: the port's dt
     state_.last_t = in.t;

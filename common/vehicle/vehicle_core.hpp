@@ -54,6 +54,7 @@ enum class VehicleStatus : std::uint8_t {
   kAnchorTooFar,       // a new anchor far from the held pose was refused (hold kept)
   kSaturated,          // the control wrench hit a limit
   kInvalidInput,       // non-finite measurement: zero-twist hold wrench on the last good data
+  kPlatformFault,      // the platform reported a fault: hold on the last good data, no arming
 };
 
 struct VehicleInput {
@@ -63,6 +64,7 @@ struct VehicleInput {
   MeasuredState state;
   Wrench wrench_ext_S = Wrench::Zero();  // measured external wrench at the CoM in S [N; N m]
   bool in_contact = false;
+  bool platform_ok = true;  // false: state estimate / sensor fault -> hold, refuse to arm
 };
 
 struct VehicleOutput {

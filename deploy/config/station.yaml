@@ -4,8 +4,7 @@
 # naming the file, the key, the value and the rule.
 station:
   vehicle_id: 1                 # topics teleop/v1/{reference,feedback,vehicle_state}
-  duration_s: 0                 # 0: stop when the scenario ends; SIGINT/SIGTERM stop too
-  scenario: deploy/scenarios/push_and_slide.yaml
+  duration_s: 0                 # 0: stop when the device is finished (a simulated scenario ends); SIGINT/SIGTERM stop too
   log: ""                       # MCAP file; "" = do not record
   passivity:                    # time-domain passivity on the feedback port (delayed links)
     mode: off                   # off | observe (energies only) | control
@@ -46,14 +45,16 @@ feedback:                       # eq. (10)-(12)
   timeout_s: 0.1                # ... and is zero at this age (station clock)
 
 haptic:
-  backend: simulated            # the simulated operator + admittance-controlled arm
-  admittance:                   # eq. (2), paper Table I; teleop-identify writes these keys
+  backend: simulated            # simulated | spacenav | plugin (docs/devices.md); --config an overlay to switch
+  admittance:                   # eq. (2), paper Table I, rendered by the device; teleop-identify writes these keys
     M: [10, 10, 10, 1, 1, 1]    # [kg x3, kg m^2 x3]
     D: [5, 5, 5, 1, 1, 1]       # [N s/m x3, N m s x3]
-  operator:
-    model: paper_like           # paper_like (cross-axis coupling) | perfect
-    seed: 1
-  auto_arm: true                # the simulated operator presses "arm" when disarmed
+  simulated:                    # a scenario-driven operator holding an admittance-controlled arm
+    scenario: deploy/scenarios/push_and_slide.yaml   # --scenario overrides
+    operator:
+      model: paper_like         # paper_like (cross-axis coupling) | perfect
+      seed: 1
+    auto_arm: true              # the simulated operator presses "arm" when disarmed
 
 decoupling:                     # aids against cross-axis coupling (all off = the paper's method)
   adaptive: {enabled: false}    # stiffen recentering on non-dominant axes while one dominates

@@ -3,7 +3,6 @@
 vehicle:
   vehicle_id: 1
   duration_s: 0                 # 0: run until SIGINT/SIGTERM
-  scenario: deploy/scenarios/push_and_slide.yaml   # the world: wall and initial pose
   log: ""
   state_rate_hz: 50             # VehicleState rate (Feedback goes at the loop rate)
   reference_timeout_s: 0.1      # hold when the last valid reference is older (vehicle clock)
@@ -16,18 +15,28 @@ vehicle:
     drift_return_max_wrench: 1.0
   impedance:                    # eq. (3), rendered; teleop-identify writes these keys
     M: [4.5, 4.5, 4.5, 0.3, 0.3, 0.3]            # [kg x3, kg m^2 x3]
-    D: [26.833, 26.833, 26.833, 2.1909, 2.1909, 2.1909]  # [N s/m, N m s], damping ratio 1
-    K: [40, 40, 40, 4, 4, 4]                     # [N/m x3, N m/rad x3]
+    D: [26.833, 26.833, 26.833, 6.9282, 6.9282, 6.9282]  # [N s/m, N m s], damping ratio 1: 2 sqrt(K M)
+    # Soft in translation (contact forces of the paper for decimetres of reference penetration),
+    # stiff in rotation so the friction torque of push-and-slide (~2 N m at the 0.6 m rod)
+    # pitches the vehicle by about 3 degrees, as in the paper's Fig. 6 (docs/control.md).
+    K: [40, 40, 40, 40, 40, 40]                  # [N/m x3, N m/rad x3]
+  model:                        # the controller's plant model (compensation terms)
+    mass_kg: 4.5
+    inertia: [0.3, 0.3, 0.3]    # [kg m^2]
   control:
     force_limit: [80, 80, 80]   # control wrench saturation per axis of S [N]
     torque_limit: [8, 8, 8]     # [N m]
     external_wrench_feedforward: true
-  plant:
-    model: ideal_impedance      # ideal_impedance | rigid_body (saturation degrades tracking)
-    mass_kg: 4.5
-    inertia: [0.3, 0.3, 0.3]    # [kg m^2]
-    wrench_max: [30, 30, 30, 5, 5, 5]
-  ft_sensor: {noise_force_N: 0.05, noise_torque_Nm: 0.005, seed: 2}
+
+platform:
+  backend: simulated            # simulated | plugin (a flight-controller bridge, docs/devices.md)
+  simulated:                    # an OMAV plant in a world, with an F/T sensor at the rod mount
+    world: deploy/worlds/whiteboard.yaml   # wall, tool, start pose (--world overrides)
+    plant:
+      model: ideal_impedance    # ideal_impedance | rigid_body (saturation degrades tracking)
+      wrench_max: [30, 30, 30, 5, 5, 5]    # rigid body: [N x3, N m x3] beyond gravity
+    ft_sensor: {noise_force_N: 0.05, noise_torque_Nm: 0.005, seed: 2}
+    contact_threshold_N: 1.0    # |f| at the CoM above which contact is reported
 
 realtime:
   rate_hz: 1000

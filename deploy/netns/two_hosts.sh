@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Two hosts on one machine: the vehicle and the station each in their own network namespace,
 # joined by a veth pair, talking DDS over it with the two-machine configs
-# (deploy/config/{vehicle,station}_two_machines.yaml: unicast peers, own interface only).
+# (deploy/config/{vehicle,station}.yaml with the overlays {vehicle,station}_two_machines.yaml:
+# unicast peers, own interface only).
 # Needs root (ip netns). Everything it creates is removed on exit, also on failure/Ctrl-C.
 #
 #   sudo deploy/netns/two_hosts.sh [--station-vendor fastdds] [--vehicle-vendor fastdds]
-#        [--build-dir build] [--scenario deploy/scenarios/push_and_slide.yaml]
-#        [--domain 0] [--out DIR] [--timeout 120] [--vehicle-config F] [--station-config F]
+#        [--build-dir build] [--scenario deploy/scenarios/push_and_slide.yaml] [--world FILE]
+#        [--domain 0] [--out DIR] [--timeout 120] [--vehicle-config OVERLAY] [--station-config OVERLAY]
 #
 #   vehicle namespace  teleop-veh-<pid>:  vh0 10.77.0.1/24 --+
 #                                                            | veth
@@ -25,6 +26,7 @@ build_dir="$source_dir/build"
 station_vendor=fastdds
 vehicle_vendor=fastdds
 scenario=deploy/scenarios/push_and_slide.yaml
+world=deploy/worlds/whiteboard.yaml
 domain=0
 out_dir=""
 timeout_s=120
@@ -41,6 +43,7 @@ while [[ $# -gt 0 ]]; do
     --vehicle-vendor) vehicle_vendor=$2; shift 2 ;;
     --build-dir) build_dir=$(cd "$2" 2>/dev/null && pwd) || die "--build-dir '$2' does not exist"; shift 2 ;;
     --scenario) scenario=$2; shift 2 ;;
+    --world) world=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
     --out) out_dir=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
@@ -60,7 +63,7 @@ station_bin="$build_dir/services/station/teleop-station"
 [[ -x $vehicle_bin ]] || die "$vehicle_bin not built"
 [[ -x $station_bin ]] || die "$station_bin not built"
 # Relative paths are the repository's: the services run from the source folder.
-for f in "$scenario" "$vehicle_config" "$station_config"; do
+for f in "$scenario" "$world" "$vehicle_config" "$station_config"; do
   [[ -f $f || -f $source_dir/$f ]] || die "'$f' does not exist"
 done
 
@@ -122,10 +125,10 @@ done
 echo "two_hosts: vehicle ($vehicle_vendor) in $ns_vehicle at $vehicle_addr, station ($station_vendor)" \
      "in $ns_station at $station_addr, domain $domain, scenario $scenario"
 cd "$source_dir"
-ip netns exec "$ns_vehicle" "$vehicle_bin" --config "$vehicle_config" --vendor "$vehicle_vendor" \
-  --domain "$domain" --scenario "$scenario" --duration "$((timeout_s + 5))" >"$out_dir/vehicle.log" 2>&1 &
+ip netns exec "$ns_vehicle" "$vehicle_bin" --config deploy/config/vehicle.yaml --config "$vehicle_config" \
+  --vendor "$vehicle_vendor" --domain "$domain" --world "$world" --duration "$((timeout_s + 5))" >"$out_dir/vehicle.log" 2>&1 &
 vehicle_pid=$!
-ip netns exec "$ns_station" "$station_bin" --config "$station_config" --vendor "$station_vendor" \
+ip netns exec "$ns_station" "$station_bin" --config deploy/config/station.yaml --config "$station_config" --vendor "$station_vendor" \
   --domain "$domain" --scenario "$scenario" >"$out_dir/station.log" 2>&1 &
 station_pid=$!
 

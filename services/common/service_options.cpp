@@ -1,7 +1,6 @@
 #include "service_options.hpp"
 
 #include <signal.h>
-#include <sys/resource.h>
 
 #include <cstdio>
 #include <stdexcept>
@@ -21,17 +20,6 @@ void install_stop_handler() {
 }
 
 bool stop_requested() { return g_stop.load(); }
-
-std::string resource_summary(double wall_s) {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  const double cpu = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-                     1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "cpu=%.1f s (%.1f %% of one core over %.1f s) peak_rss=%.1f MB", cpu,
-                wall_s > 0 ? 100.0 * cpu / wall_s : 0.0, wall_s, static_cast<double>(u.ru_maxrss) / 1024.0);
-  return buf;
-}
 
 CommandLine parse_command_line(int argc, char** argv) {
   CommandLine c;
@@ -59,11 +47,13 @@ CommandLine parse_command_line(int argc, char** argv) {
       return static_cast<std::uint32_t>(d);
     };
     if (k == "--help" || k == "-h") c.help = true;
-    else if (k == "--config") c.config_path = value();
+    else if (k == "--config") c.config_paths.push_back(value());
     else if (k == "--vendor") c.vendor = value();
     else if (k == "--domain") c.domain = id(value());
     else if (k == "--vehicle-id") c.vehicle_id = id(value());
     else if (k == "--scenario") c.scenario = value();
+    else if (k == "--world") c.world = value();
+    else if (k == "--summary") c.summary = value();
     else if (k == "--duration") {
       const std::string v = value();
       c.duration_s = number(v);
@@ -71,7 +61,7 @@ CommandLine parse_command_line(int argc, char** argv) {
     } else if (k == "--log") c.log = value();
     else throw std::invalid_argument("unknown option '" + k + "' (see --help)");
   }
-  if (!c.help && c.config_path.empty()) throw std::invalid_argument("--config FILE is required");
+  if (!c.help && c.config_paths.empty()) throw std::invalid_argument("--config FILE is required");
   return c;
 }
 
@@ -79,13 +69,16 @@ std::string usage(const std::string& program, const std::string& what) {
   return "usage: " + program + " --config FILE [options]\n" + what +
          "\n"
          "options (override the config file):\n"
-         "  --config FILE      YAML config of this machine, e.g. deploy/config/" + program.substr(program.find('-') + 1) + ".yaml\n"
+         "  --config FILE      YAML config of this machine, e.g. deploy/config/" + program.substr(program.find('-') + 1) + ".yaml;\n"
+         "                     repeat it to layer overlays (later files override what they name)\n"
          "  --vendor V         DDS vendor: fastdds | cyclonedds\n"
          "  --domain N         DDS domain id (0..232)\n"
          "  --vehicle-id N     which station/vehicle pair (topics teleop/v<N>/...)\n"
-         "  --scenario FILE    scenario script (deploy/scenarios/*.yaml)\n"
+         "  --scenario FILE    the simulated operator's script (deploy/scenarios/*.yaml)\n"
+         "  --world FILE       the simulated vehicle's world (deploy/worlds/*.yaml)\n"
          "  --duration S       stop after S seconds (0: when the scenario ends)\n"
          "  --log FILE         record the session to this MCAP file\n"
+         "  --summary FILE     write the exit summary there as YAML\n"
          "  --help             this text\n"
          "exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure\n";
 }
@@ -98,13 +91,14 @@ transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream
   return s ? config::load_qos(*s, defaults) : defaults;
 }
 
+config::Map load_layers(const CommandLine& cli) { return config::Map::load_files(cli.config_paths); }
+
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli) {
   CommonConfig c;
   const config::Map run = root.child(section);
   c.run.vehicle_id = run.required<std::uint32_t>("vehicle_id");
   c.run.duration_s = config::non_negative(run, "duration_s", run.get<double>("duration_s", 0.0));
-  c.run.scenario = run.get<std::string>("scenario", "");
   c.run.log = run.get<std::string>("log", "");
 
   const config::Map dds = root.child("dds");
@@ -128,7 +122,6 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
     rt->check("cpu", c.realtime.cpu >= -1, c.realtime.cpu, "must be >= -1");
   }
   if (cli.vehicle_id) c.run.vehicle_id = *cli.vehicle_id;
-  if (cli.scenario) c.run.scenario = *cli.scenario;
   if (cli.duration_s) c.run.duration_s = *cli.duration_s;
   if (cli.log) c.run.log = *cli.log;
   return c;

@@ -2,14 +2,16 @@
 // What both services share: the command line, the sections every config has (dds,
 // realtime, the run), signal handling and the exit codes.
 //
-//   <service> --config deploy/config/<machine>.yaml [--vendor V] [--domain N]
-//             [--vehicle-id N] [--scenario FILE] [--duration S] [--log FILE.mcap]
+//   <service> --config deploy/config/<machine>.yaml [--config overlay.yaml ...] [--vendor V]
+//             [--domain N] [--vehicle-id N] [--scenario FILE] [--world FILE] [--duration S]
+//             [--log FILE.mcap] [--summary FILE.yaml]
 //
 // Exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure.
 
 #include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "config/dds_config.hpp"
 #include "config/yaml_map.hpp"
@@ -23,13 +25,15 @@ constexpr int kExitRuntimeFailure = 1;
 constexpr int kExitBadConfig = 2;
 
 struct CommandLine {
-  std::string config_path;
+  std::vector<std::string> config_paths;  // base first, then overlays (later ones win)
   std::optional<std::string> vendor;
   std::optional<std::uint32_t> domain;
   std::optional<std::uint32_t> vehicle_id;
-  std::optional<std::string> scenario;
+  std::optional<std::string> scenario;  // simulated haptic backend
+  std::optional<std::string> world;     // simulated platform backend
   std::optional<double> duration_s;
   std::optional<std::string> log;
+  std::optional<std::string> summary;   // where the exit summary goes as YAML
   bool help = false;
 };
 
@@ -37,11 +41,10 @@ struct CommandLine {
 CommandLine parse_command_line(int argc, char** argv);
 std::string usage(const std::string& program, const std::string& what);
 
-// The run: which vehicle, how long, what scenario, where the log goes.
+// The run: which vehicle, how long, where the log goes.
 struct RunConfig {
   std::uint32_t vehicle_id = 1;
-  double duration_s = 0.0;  // 0 = until the scenario is over, or SIGINT/SIGTERM
-  std::string scenario;     // path; relative paths are resolved against the working dir
+  double duration_s = 0.0;  // 0 = until the device is finished, or SIGINT/SIGTERM
   std::string log;          // MCAP path, "" = no recording
 };
 
@@ -52,15 +55,14 @@ struct CommonConfig {
   runtime::RealtimeConfig realtime;
 };
 
+// The layered config of the command line: Map::load_files(cli.config_paths).
+config::Map load_layers(const CommandLine& cli);
+
 // `section` is "station" or "vehicle": the run keys live there.
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli);
 transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
                                const transport::Qos& defaults);
-
-// "cpu=12.3 s (4.1 % of one core over 300.0 s) peak_rss=18.2 MB": the process's own
-// resource use, printed in each service's exit summary.
-std::string resource_summary(double wall_s);
 
 // SIGINT/SIGTERM set this flag; nothing else happens in the handler.
 void install_stop_handler();

@@ -1,4 +1,4 @@
-add_executable(teleop-vehicle main.cpp vehicle_config.cpp)
-target_link_libraries(teleop-vehicle PRIVATE teleop::service teleop::vehicle teleop::devices teleop::safety)
+add_executable(teleop-vehicle main.cpp)
+target_link_libraries(teleop-vehicle PRIVATE teleop::node)
 target_compile_options(teleop-vehicle PRIVATE ${TELEOP_WARNINGS})
 install(TARGETS teleop-vehicle RUNTIME DESTINATION bin)

@@ -1,6 +1,6 @@
 # Coupling suite: the decoupling aids against the paper's plain method, in lockstep.
 add_library(teleop_coupling_eval STATIC coupling_eval.cpp)
-target_link_libraries(teleop_coupling_eval PUBLIC teleop::runtime)
+target_link_libraries(teleop_coupling_eval PUBLIC teleop::node)
 target_include_directories(teleop_coupling_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(teleop_coupling_eval PRIVATE
                            TELEOP_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")

@@ -21,7 +21,7 @@ out=$(mktemp -d "/tmp/netns_${station_vendor}_${vehicle_vendor}.XXXXXX")
 
 "$source_dir/deploy/netns/two_hosts.sh" --build-dir "$build_dir" \
   --station-vendor "$station_vendor" --vehicle-vendor "$vehicle_vendor" --domain "$domain" \
-  --scenario tests/netns/push_slide_netns.yaml --timeout 60 --out "$out" \
+  --scenario tests/netns/push_slide_netns.yaml --world tests/netns/push_slide_netns.world.yaml --timeout 60 --out "$out" \
   --station-config "deploy/config/station_two_machines$suffix.yaml" \
   --vehicle-config "deploy/config/vehicle_two_machines$suffix.yaml"
 rc=$?

@@ -2,7 +2,7 @@
 # a stiff wall with and without the passivity stabilizer. The library holds the per-point
 # metrics; stability_sweep prints the table/CSV; plot_stability.py draws the figure.
 add_library(teleop_stability_suite STATIC stability_suite.cpp)
-target_link_libraries(teleop_stability_suite PUBLIC teleop::runtime)
+target_link_libraries(teleop_stability_suite PUBLIC teleop::node)
 target_include_directories(teleop_stability_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(teleop_stability_suite PRIVATE
   TELEOP_STABILITY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

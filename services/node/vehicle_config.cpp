@@ -1,13 +1,12 @@
 #include "vehicle_config.hpp"
 
 #include "config_helpers.hpp"
-#include "sim/scenario.hpp"
 
 namespace teleop::service {
 
-VehicleConfig load_vehicle_config(const CommandLine& cli) {
-  const config::Map root = config::Map::load_file(cli.config_path);
-  VehicleConfig c;
+VehicleSetup load_vehicle(const config::Map& root, const CommandLine& cli) {
+  VehicleSetup setup;
+  VehicleConfig& c = setup.config;
   c.common = load_common(root, "vehicle", cli);
   const config::Map dds = root.child("dds");
   c.reference_qos = load_stream_qos(dds, "reference", c.reference_qos);
@@ -33,30 +32,13 @@ VehicleConfig load_vehicle_config(const CommandLine& cli) {
     imp.torque_limit_S = get_positive_vec<3>(*m, "torque_limit", imp.torque_limit_S);
     imp.external_wrench_feedforward = m->get<bool>("external_wrench_feedforward", imp.external_wrench_feedforward);
   }
-  auto& plant = c.platform.omav;
-  plant.M_v = imp.M_v;  // the ideal plant renders exactly what the controller is tuned for
-  plant.D_v = imp.D_v;
-  plant.K_v = imp.K_v;
-  if (const auto m = v.optional_child("plant")) {
-    const auto model = config::one_of(*m, "model", m->get<std::string>("model", "ideal_impedance"),
-                                      {"ideal_impedance", "rigid_body"});
-    plant.model = model == "rigid_body" ? sim::OmavParams::kRigidBody : sim::OmavParams::kIdealImpedance;
-    plant.mass_kg = config::positive(*m, "mass_kg", m->get<double>("mass_kg", plant.mass_kg));
-    plant.inertia_diag_kgm2 = get_positive_vec<3>(*m, "inertia", plant.inertia_diag_kgm2);
-    plant.wrench_max = get_positive_vec<6>(*m, "wrench_max", plant.wrench_max);
+  if (const auto m = v.optional_child("model")) {
+    imp.mass = config::positive(*m, "mass_kg", m->get<double>("mass_kg", imp.mass));
+    imp.J = get_positive_vec<3>(*m, "inertia", imp.J.diagonal()).asDiagonal();
   }
-  // The controller's plant model is the plant's; the simulated flight controller already
-  // compensates gravity (sim/omav.hpp), so the impedance law must not add it again.
-  imp.mass = plant.mass_kg;
-  imp.J = plant.inertia_diag_kgm2.asDiagonal();
+  // The flight controller below the impedance law compensates gravity (the simulated one
+  // does, sim/omav.hpp), so the law must not add it again.
   imp.g_W.setZero();
-  if (const auto m = v.optional_child("ft_sensor")) {
-    auto& ft = c.platform.ft;
-    ft.noise_force_N = config::non_negative(*m, "noise_force_N", m->get<double>("noise_force_N", ft.noise_force_N));
-    ft.noise_torque_Nm =
-        config::non_negative(*m, "noise_torque_Nm", m->get<double>("noise_torque_Nm", ft.noise_torque_Nm));
-    ft.seed = m->get<std::uint64_t>("seed", ft.seed);
-  }
   const auto val = root.optional_child("validation");
   c.writer_handover_ns = load_writer_handover(val, c.core.reference_timeout, "vehicle.reference_timeout_s");
   if (val) {
@@ -71,20 +53,13 @@ VehicleConfig load_vehicle_config(const CommandLine& cli) {
     }
   }
   c.link = load_link(root, {"feedback", "vehicle_state"});
+  devices::BackendContext ctx;
+  ctx.rate_hz = c.common.realtime.rate_hz;
+  ctx.world = cli.world;
+  ctx.vehicle_impedance = imp;
+  setup.platform = devices::make_platform(root.child("platform"), ctx);
   root.finish();
-
-  // The world comes with the scenario (a wall, the initial pose); none = free flight at the origin.
-  if (!c.common.run.scenario.empty()) {
-    try {
-      const sim::Scenario s = sim::load_scenario(c.common.run.scenario);
-      c.platform.wall = s.wall;
-      c.platform.tool = s.tool;
-      if (s.initial_vehicle) c.platform.initial = *s.initial_vehicle;
-    } catch (const std::exception& e) {
-      throw config::ConfigError(e.what());
-    }
-  }
-  return c;
+  return setup;
 }
 
 }  // namespace teleop::service

@@ -4,9 +4,22 @@
 
 namespace teleop::service {
 
-StationConfig load_station_config(const CommandLine& cli) {
-  const config::Map root = config::Map::load_file(cli.config_path);
-  StationConfig c;
+namespace {
+
+void load_rate_control(const config::Map& rc, control::RateControlParams& r) {
+  r.v_max = config::positive(rc, "v_max", rc.get<double>("v_max", r.v_max));
+  r.w_max = config::non_negative(rc, "w_max", rc.get<double>("w_max", r.w_max));
+  r.v_ref_limit_S = get_positive_vec<3>(rc, "v_ref_limit", r.v_ref_limit_S);
+  r.w_ref_limit_S = get_positive_vec<3>(rc, "w_ref_limit", r.w_ref_limit_S);
+  r.a_ref_limit_S = get_vec<3>(rc, "a_ref_limit", r.a_ref_limit_S);
+  r.alpha_ref_limit_S = get_vec<3>(rc, "alpha_ref_limit", r.alpha_ref_limit_S);
+}
+
+}  // namespace
+
+StationSetup load_station(const config::Map& root, const CommandLine& cli) {
+  StationSetup setup;
+  StationConfig& c = setup.config;
   c.common = load_common(root, "station", cli);
   const config::Map dds = root.child("dds");
   c.reference_qos = load_stream_qos(dds, "reference", c.reference_qos);
@@ -15,15 +28,7 @@ StationConfig load_station_config(const CommandLine& cli) {
   c.core.vehicle_id = c.common.run.vehicle_id;
   c.core.passivity = load_passivity(root.child("station"), c.core.passivity);
 
-  if (const auto rc = root.optional_child("rate_control")) {
-    auto& r = c.core.rate;
-    r.v_max = config::positive(*rc, "v_max", rc->get<double>("v_max", r.v_max));
-    r.w_max = config::positive(*rc, "w_max", rc->get<double>("w_max", r.w_max));
-    r.v_ref_limit_S = get_positive_vec<3>(*rc, "v_ref_limit", r.v_ref_limit_S);
-    r.w_ref_limit_S = get_positive_vec<3>(*rc, "w_ref_limit", r.w_ref_limit_S);
-    r.a_ref_limit_S = get_vec<3>(*rc, "a_ref_limit", r.a_ref_limit_S);
-    r.alpha_ref_limit_S = get_vec<3>(*rc, "alpha_ref_limit", r.alpha_ref_limit_S);
-  }
+  if (const auto rc = root.optional_child("rate_control")) load_rate_control(*rc, c.core.rate);
   if (const auto fb = root.optional_child("feedback")) {
     auto& f = c.core.feedback;
     f.K_rec = get_vec<6>(*fb, "K_rec", f.K_rec);
@@ -39,20 +44,6 @@ StationConfig load_station_config(const CommandLine& cli) {
         config::positive(*fb, "timeout_s", fb->get<double>("timeout_s", c.core.feedback_timeout));
     fb->check("timeout_s", c.core.feedback_timeout > c.core.feedback_ramp_start, c.core.feedback_timeout,
               "must be > feedback.ramp_start_s");
-  }
-  if (const auto h = root.optional_child("haptic")) {
-    config::one_of(*h, "backend", h->get<std::string>("backend", "simulated"), {"simulated"});
-    if (const auto adm = h->optional_child("admittance")) {
-      c.haptic.admittance.M_adm = get_positive_vec<6>(*adm, "M", c.haptic.admittance.M_adm);
-      c.haptic.admittance.D_adm = get_positive_vec<6>(*adm, "D", c.haptic.admittance.D_adm);
-    }
-    if (const auto op = h->optional_child("operator")) {
-      const auto model = config::one_of(*op, "model", op->get<std::string>("model", "paper_like"),
-                                        {"paper_like", "perfect"});
-      c.haptic.human = model == "perfect" ? sim::perfect_operator() : sim::paper_like_operator();
-      c.haptic.human.seed = op->get<std::uint64_t>("seed", c.haptic.human.seed);
-    }
-    c.haptic.auto_arm = h->get<bool>("auto_arm", c.haptic.auto_arm);
   }
   if (const auto d = root.optional_child("decoupling")) {
     auto& p = c.core.decoupling;
@@ -96,15 +87,12 @@ StationConfig load_station_config(const CommandLine& cli) {
     }
   }
   c.link = load_link(root, {"reference"});
+  devices::BackendContext ctx;
+  ctx.rate_hz = c.common.realtime.rate_hz;
+  ctx.scenario = cli.scenario;
+  setup.device = devices::make_haptic(root.child("haptic"), ctx);
   root.finish();
-  if (c.common.run.scenario.empty())
-    throw config::ConfigError(root.display_name() + ": no scenario given ('station.scenario' or --scenario)");
-  try {
-    c.scenario = sim::load_scenario(c.common.run.scenario);
-  } catch (const std::exception& e) {
-    throw config::ConfigError(e.what());
-  }
-  return c;
+  return setup;
 }
 
 }  // namespace teleop::service

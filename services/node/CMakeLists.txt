@@ -1,0 +1,15 @@
+# teleop::node: the station and vehicle nodes (core + device + ports + telemetry + summary),
+# their config loaders, and the two hosts that drive them: the real-time host (1 kHz thread,
+# DDS) and the lockstep host (virtual clock, impairment model). The executables are
+# config + node + host; the suites use the lockstep host on the deployed configs.
+teleop_add_library(node
+  SOURCES station_config.cpp vehicle_config.cpp station_node.cpp vehicle_node.cpp summary.cpp
+          realtime_host.cpp lockstep_host.cpp
+  PUBLIC_DEPS teleop::service teleop::station teleop::vehicle teleop::devices teleop::safety teleop::runtime)
+target_include_directories(teleop_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(teleop_node PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TELEOP_BUILD_TESTS)
+  teleop_add_gtest(lockstep_test SOURCES test/lockstep_test.cpp LIBS teleop::node LABELS integration TIMEOUT 300)
+endif()
+teleop_add_benchmark(lockstep_bench GOOGLE SOURCES bench/lockstep_bench.cpp LIBS teleop::node)

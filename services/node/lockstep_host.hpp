@@ -1,0 +1,150 @@
+#pragma once
+// The lockstep host: the station node and the vehicle node in ONE process on a virtual
+// clock, no threads. The same nodes the services run (services/node/*_node.hpp), built from
+// the same configuration files (the deployed ones plus named overlays), with the same
+// receive path (runtime::ReceivePath: validator + writer session); between them each stream
+// goes through the impairment layer's pure model (link::ImpairmentModel) configured by the
+// sending side's own `link.impair.<stream>` section. Deterministic for a config and much
+// faster than real time, so stability sweeps and acceptance tests run in seconds.
+//
+// Order inside one step k (t = k dt, dt = 1 / realtime.rate_hz of the station):
+//   1. deliver the link samples due by t into the receivers' paths
+//   2. station cycle (drain, read device, step, write device, offer Reference)
+//   3. vehicle cycle (drain, read platform, step, write platform, offer Feedback/State)
+//   4. one LockstepSample appended to the trace (if kept)
+// A sample offered in step k is delivered in step k + 1 at the earliest.
+
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "link/impairment_model.hpp"
+#include "station_node.hpp"
+#include "vehicle_node.hpp"
+
+namespace teleop::service {
+
+// Named overrides of the deployed configs: (name, YAML text) layers on top of
+// deploy/config/station.yaml and deploy/config/vehicle.yaml, in order.
+struct LockstepOverrides {
+  std::vector<std::pair<std::string, std::string>> station;
+  std::vector<std::pair<std::string, std::string>> vehicle;
+};
+
+// The deployed config file of a side ("station" | "vehicle"), from TELEOP_SOURCE_DIR or the
+// source tree this was built from.
+std::string deployed_config_path(const std::string& side);
+// Every key whose value differs from the deployed file (or that it does not have), as
+// "key=value", for the suites to print what they override.
+std::vector<std::string> overridden_keys(const std::string& side,
+                                         const std::vector<std::pair<std::string, std::string>>& layers);
+
+// One row of the trace; plain arrays so a recorder can log it field by field.
+struct LockstepSample {
+  double t = 0.0;                        // virtual time [s]
+  std::array<double, 3> p_MH{};          // handle position in M [m]
+  std::array<double, 4> q_MH{};          // handle attitude H -> M [w,x,y,z]
+  std::array<double, 6> V_H{};           // handle twist in H [m/s; rad/s]
+  std::array<double, 6> tau_H{};         // human interaction wrench on the handle, in H [N; N m]
+  std::array<double, 3> v_ref_S{};       // reference linear velocity sent, in Sref [m/s]
+  std::array<double, 3> w_ref_S{};       // reference angular rate sent, in Sref [rad/s]
+  std::array<double, 6> tau_fb_M{};      // feedback wrench rendered, in M [N; N m]
+  std::array<double, 6> tau_fb_ext_M{};  // its interaction part, in M [N; N m]
+  std::array<double, 3> p_W_S{};         // vehicle CoM position in W [m]
+  std::array<double, 4> q_W_S{};         // vehicle attitude S -> W [w,x,y,z]
+  std::array<double, 3> v_W{};           // vehicle CoM velocity in W [m/s]
+  std::array<double, 3> w_S{};           // vehicle angular rate in S [rad/s]
+  std::array<double, 6> tau_ext_S{};     // true contact wrench at the CoM, in S [N; N m]
+  std::array<double, 6> u_S{};           // control wrench, in S [N; N m]
+  bool in_contact = false;               // true contact (the simulator's)
+  msgs::Mode station_mode = msgs::Mode::kHold;  // mode of the Reference sent
+  msgs::Mode vehicle_mode = msgs::Mode::kHold;
+  std::uint8_t station_status = 0;  // station::StationStatus
+  std::uint8_t vehicle_status = 0;  // vehicle::VehicleStatus
+  // Passivity telemetry (zero with the mode off). Station = feedback port, vehicle =
+  // reference port; in/out cumulative [J], observed = remote in - local out [J], damping:
+  // station alpha [N s/m], vehicle beta [m/(N s)], drift: |linear| reference drift [m].
+  double pass_station_in_J = 0.0, pass_station_out_J = 0.0, pass_station_observed_J = 0.0;
+  double pass_station_damping = 0.0, pass_station_dissipated_J = 0.0;
+  double pass_vehicle_in_J = 0.0, pass_vehicle_out_J = 0.0, pass_vehicle_observed_J = 0.0;
+  double pass_vehicle_damping = 0.0, pass_vehicle_dissipated_J = 0.0;
+  double pass_drift_m = 0.0;
+};
+
+// An OutPort into an impairment model on the host's virtual clock.
+template <class T>
+class LockstepLink final : public runtime::OutPort<T> {
+ public:
+  LockstepLink(const link::ImpairmentConfig& c, const std::int64_t& now_ns) : model_(c, 0), now_ns_(now_ns) {}
+  void offer(const T& sample) override {
+    model_.offer(sample, now_ns_);
+    ++offered_;
+  }
+  std::uint64_t published() const override { return offered_; }
+  link::ImpairmentCounters link_counters() const override { return model_.counters(); }
+  // Hands every sample due by now to `to` as writer `writer_id`.
+  template <class Limits>
+  void deliver(runtime::ReceivePath<T, Limits>& to, std::uint64_t writer_id) {
+    while (model_.pop_due(now_ns_, scratch_)) to.receive(scratch_, writer_id, now_ns_);
+  }
+
+ private:
+  link::ImpairmentModel<T> model_;
+  const std::int64_t& now_ns_;
+  std::uint64_t offered_ = 0;
+  T scratch_;
+};
+
+class LockstepHost {
+ public:
+  // The deployed configs with `o` layered on top (printed by the suites, see overridden_keys).
+  explicit LockstepHost(const LockstepOverrides& o, bool keep_trace = true);
+  LockstepHost(StationSetup station, VehicleSetup vehicle, bool keep_trace = true);
+
+  void step();
+  // Steps until the station is finished (its device or its duration) or `max_s` have passed.
+  void run(double max_s = 3600.0);
+
+  double time() const { return static_cast<double>(k_) * dt_; }
+  double dt() const { return dt_; }
+  StationNode& station() { return *station_; }
+  VehicleNode& vehicle() { return *vehicle_; }
+  const StationNode& station() const { return *station_; }
+  const VehicleNode& vehicle() const { return *vehicle_; }
+  const std::vector<LockstepSample>& trace() const { return trace_; }
+  const LockstepSample& last_sample() const { return last_; }
+
+  StationSummary station_summary() const;
+  VehicleSummary vehicle_summary() const;
+
+  // CSV with one header line; doubles printed with 17 significant digits (round-trip exact).
+  void write_csv(std::ostream& out) const;
+  // Throws std::runtime_error "<path>: cannot open for writing" on failure.
+  void write_csv(const std::string& path) const;
+
+ private:
+  LockstepSample sample() const;
+
+  std::int64_t now_ns_ = 0;
+  std::int64_t dt_ns_ = 1'000'000;
+  double dt_ = 0.001;
+  std::int64_t k_ = 0;
+  // Links (sender side) and receive paths (receiver side).
+  std::unique_ptr<LockstepLink<msgs::Reference>> reference_link_;
+  std::unique_ptr<LockstepLink<msgs::Feedback>> feedback_link_;
+  std::unique_ptr<LockstepLink<msgs::VehicleState>> state_link_;
+  std::unique_ptr<runtime::ReceivePath<msgs::Reference, safety::ReferenceLimits>> reference_in_;
+  std::unique_ptr<runtime::ReceivePath<msgs::Feedback, safety::FeedbackLimits>> feedback_in_;
+  std::unique_ptr<runtime::ReceivePath<msgs::VehicleState, safety::StateLimits>> state_in_;
+  std::unique_ptr<StationNode> station_;
+  std::unique_ptr<VehicleNode> vehicle_;
+  bool keep_trace_ = true;
+  std::vector<LockstepSample> trace_;
+  LockstepSample last_;
+};
+
+}  // namespace teleop::service

@@ -1,0 +1,71 @@
+#include "realtime_host.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+namespace teleop::service {
+
+StationDds::StationDds(const StationConfig& c)
+    : participant_(transport::make_participant(c.common.dds)),
+      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.reference_qos, bell_,
+                 c.link.for_stream("reference"), {c.link.release_priority}),
+      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.feedback_qos,
+                c.common.run.vehicle_id, c.feedback_limits, c.writer_handover_ns),
+      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.state_qos,
+             c.common.run.vehicle_id, c.state_limits, c.writer_handover_ns),
+      publisher_(bell_) {
+  publisher_.add(reference_);
+}
+
+VehicleDds::VehicleDds(const VehicleConfig& c)
+    : participant_(transport::make_participant(c.common.dds)),
+      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.feedback_qos, bell_,
+                c.link.for_stream("feedback"), {c.link.release_priority}),
+      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.state_qos, bell_,
+             c.link.for_stream("vehicle_state"), {c.link.release_priority}),
+      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.reference_qos,
+                 c.common.run.vehicle_id, c.reference_limits, c.writer_handover_ns),
+      publisher_(bell_) {
+  publisher_.add(feedback_);
+  publisher_.add(state_);
+}
+
+namespace {
+Quantiles quantiles(const runtime::MicrosHistogram& h) {
+  return {h.count(), h.percentile(0.5), h.percentile(0.99), h.percentile(0.999), h.max()};
+}
+}  // namespace
+
+LoopSummary loop_summary(const runtime::LoopStats& s) {
+  LoopSummary l;
+  l.cycles = s.cycles;
+  l.overruns = s.overruns;
+  l.missed = s.missed_cycles;
+  l.period_jitter_us = quantiles(s.period_jitter_us);
+  l.wake_late_us = quantiles(s.wake_lateness_us);
+  l.step_us = quantiles(s.step_duration_us);
+  return l;
+}
+
+LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread& publisher,
+                     const std::function<void(std::int64_t)>& cycle, const std::function<bool(std::int64_t)>& finished,
+                     const std::function<std::string()>& notice, const std::function<void(std::int64_t)>& stop) {
+  runtime::RealtimeLoop loop(rt);
+  std::atomic<bool> done{false};
+  publisher.start();
+  loop.start([&](const runtime::Tick& tick) {
+    cycle(tick.now_ns);
+    if (finished(tick.now_ns)) done.store(true, std::memory_order_relaxed);
+  });
+  while (!done.load() && !stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (const std::string line = notice(); !line.empty()) std::printf("%s\n", line.c_str()), std::fflush(stdout);
+  }
+  loop.stop();
+  stop(runtime::monotonic_ns());  // the loop thread has stopped: this thread is the node's now
+  publisher.stop();               // its last flush sends what stop() offered
+  return loop_summary(loop.stats());
+}
+
+}  // namespace teleop::service

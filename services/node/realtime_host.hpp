@@ -1,0 +1,63 @@
+#pragma once
+// The real-time host: a node on the 1 kHz RealtimeLoop thread, its ports on DDS (Inbox /
+// Outbox behind a PublisherThread, runtime/dds_bridge.hpp). The thread only calls
+// node.cycle(); the main thread waits, prints the node's notices and stops everything in
+// order when the node is finished or SIGINT/SIGTERM arrives.
+
+#include <memory>
+
+#include "runtime/dds_bridge.hpp"
+#include "station_node.hpp"
+#include "vehicle_node.hpp"
+
+namespace teleop::service {
+
+// The station's DDS side: Reference out; Feedback and VehicleState in.
+class StationDds {
+ public:
+  explicit StationDds(const StationConfig& c);
+  StationPorts ports() { return {&feedback_, &state_, &reference_}; }
+  runtime::PublisherThread& publisher() { return publisher_; }
+
+ private:
+  std::unique_ptr<transport::Participant> participant_;
+  runtime::Doorbell bell_;
+  runtime::Outbox<msgs::Reference> reference_;
+  runtime::Inbox<msgs::Feedback, safety::FeedbackLimits> feedback_;
+  runtime::Inbox<msgs::VehicleState, safety::StateLimits> state_;
+  runtime::PublisherThread publisher_;
+};
+
+// The vehicle's DDS side: Reference in; Feedback and VehicleState out.
+class VehicleDds {
+ public:
+  explicit VehicleDds(const VehicleConfig& c);
+  VehiclePorts ports() { return {&reference_, &feedback_, &state_}; }
+  runtime::PublisherThread& publisher() { return publisher_; }
+
+ private:
+  std::unique_ptr<transport::Participant> participant_;
+  runtime::Doorbell bell_;
+  runtime::Outbox<msgs::Feedback> feedback_;
+  runtime::Outbox<msgs::VehicleState> state_;
+  runtime::Inbox<msgs::Reference, safety::ReferenceLimits> reference_;
+  runtime::PublisherThread publisher_;
+};
+
+LoopSummary loop_summary(const runtime::LoopStats& s);
+
+// Runs `cycle` on the loop until `finished` or a stop signal; then `stop`, then the
+// publisher's last flush. Returns the loop's statistics.
+LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread& publisher,
+                     const std::function<void(std::int64_t)>& cycle, const std::function<bool(std::int64_t)>& finished,
+                     const std::function<std::string()>& notice, const std::function<void(std::int64_t)>& stop);
+
+template <class Node>
+LoopSummary run_realtime(Node& node, runtime::PublisherThread& publisher) {
+  return run_loop(
+      node.config().common.realtime, publisher, [&](std::int64_t t) { node.cycle(t); },
+      [&](std::int64_t t) { return node.finished(t); }, [&] { return node.take_notice(); },
+      [&](std::int64_t t) { node.stop(t); });
+}
+
+}  // namespace teleop::service

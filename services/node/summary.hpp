@@ -1,0 +1,85 @@
+#pragma once
+// Exit summaries: what a node did, as typed structs. The services print them (one line per
+// part, the format operators and scripts have always read) and write them as YAML with
+// `--summary FILE`; tests read that file back into the same struct (read_*_summary).
+//
+// Each struct's field list lives once, in its visit() function: the YAML writer and the
+// strict reader both walk it.
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "devices/haptic_device.hpp"
+#include "link/impairment_model.hpp"
+#include "runtime/ports.hpp"
+
+namespace teleop::service {
+
+// Quantiles of a histogram [us].
+struct Quantiles {
+  std::uint64_t n = 0;
+  double p50 = 0, p99 = 0, p999 = 0, max = 0;
+};
+
+// The host's loop: cycles and timing (the lockstep host reports cycles only).
+struct LoopSummary {
+  std::uint64_t cycles = 0, overruns = 0, missed = 0;
+  Quantiles period_jitter_us, wake_late_us, step_us;
+};
+
+struct Resources {
+  double cpu_s = 0, wall_s = 0, peak_rss_mb = 0;
+  double cpu_percent() const { return wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0; }
+};
+
+// This process's CPU time and peak RSS over `wall_s` of running.
+Resources process_resources(double wall_s);
+
+struct StationSummary {
+  std::uint32_t vehicle_id = 0;
+  LoopSummary loop;
+  Quantiles rtt_us;  // in-band round trip (Feedback echo)
+  runtime::InboxCounts feedback, state;
+  std::uint64_t references_sent = 0, arms = 0;
+  std::uint64_t device_faults = 0;  // cycles the device reading was not ok
+  double max_contact_force_N = 0;
+  // Off-axis coupling ratio per intended axis (mean over segments; -1: no segment), mean.
+  std::array<double, 6> coupling_ratio{{-1, -1, -1, -1, -1, -1}};
+  double coupling_mean = -1;
+  link::ImpairmentCounters link_reference;
+  devices::DeviceReport device;
+  Resources resources;
+  std::string recording;
+};
+
+struct VehicleSummary {
+  std::uint32_t vehicle_id = 0;
+  LoopSummary loop;
+  runtime::InboxCounts reference;
+  bool tracking = false;  // mode at exit
+  std::uint32_t anchor = 0;
+  std::uint64_t holds = 0, reference_timeouts = 0, platform_faults = 0;
+  double max_contact_force_N = 0;
+  double max_pitch_in_contact_deg = 0;  // largest |pitch| while in contact [deg]
+  double passivity_dissipated_J = 0, passivity_max_drift_m = 0, passivity_max_drift_rad = 0;
+  bool passivity_on = false;
+  std::uint64_t feedback_sent = 0, state_sent = 0;
+  link::ImpairmentCounters link_feedback;
+  devices::DeviceReport platform;
+  Resources resources;
+  std::string recording;
+};
+
+// The human-readable lines ("station: references sent=... ") to `out`.
+void print(std::FILE* out, const StationSummary& s);
+void print(std::FILE* out, const VehicleSummary& s);
+// YAML file; throws std::runtime_error naming the path when it cannot be written.
+void write_yaml(const std::string& path, const StationSummary& s);
+void write_yaml(const std::string& path, const VehicleSummary& s);
+// Strict reading of what write_yaml wrote; throws config::ConfigError.
+StationSummary read_station_summary(const std::string& path);
+VehicleSummary read_vehicle_summary(const std::string& path);
+
+}  // namespace teleop::service

@@ -1,0 +1,178 @@
+#include "vehicle_node.hpp"
+
+#include <cmath>
+
+#include "transport/transport.hpp"
+
+namespace teleop::service {
+
+struct VehicleNode::Channels {
+  log::ChannelId<msgs::Reference> reference;
+  log::ChannelId<msgs::Feedback> feedback;
+  log::ChannelId<msgs::VehicleState> state;
+  log::ChannelId<log::signals::Pose> pose, reference_pose;
+  log::ChannelId<log::signals::Twist> twist, error, error_twist, passivity;
+  log::ChannelId<log::signals::Wrench> contact, control;
+  log::ChannelId<log::signals::ModeSignal> mode;
+
+  Channels(SessionLog& log, std::uint32_t id) {
+    reference = log.channel<msgs::Reference>(transport::topic_name(id, "reference") + "/received");
+    feedback = log.channel<msgs::Feedback>(transport::topic_name(id, "feedback") + "/sent");
+    state = log.channel<msgs::VehicleState>(transport::topic_name(id, "vehicle_state") + "/sent");
+    pose = log.channel<log::signals::Pose>("vehicle/pose_W", {{"frame", "W"}});
+    twist = log.channel<log::signals::Twist>("vehicle/twist", {{"frame", "v in W, w in S"}});
+    reference_pose = log.channel<log::signals::Pose>("vehicle/reference_pose_W", {{"frame", "W"}});
+    contact = log.channel<log::signals::Wrench>("vehicle/contact_wrench_S", {{"frame", "S at CoM"}});
+    control = log.channel<log::signals::Wrench>("vehicle/control_wrench_S", {{"frame", "S at CoM"}});
+    error = log.channel<log::signals::Twist>("vehicle/tracking_error_pose_S",
+                                             {{"frame", "S"}, {"fields", "e_p[3] m, e_R[3] rad"}});
+    error_twist = log.channel<log::signals::Twist>("vehicle/tracking_error_twist_S",
+                                                   {{"frame", "S"}, {"fields", "e_v[3] m/s, e_w[3] rad/s"}});
+    mode = log.channel<log::signals::ModeSignal>("vehicle/mode");
+    passivity = log.channel<log::signals::Twist>(
+        "vehicle/passivity", {{"fields", "power_W, observed_J, damping, dissipated_J, energy_in_J, drift_m"}});
+  }
+};
+
+VehicleNode::VehicleNode(const VehicleConfig& config, std::unique_ptr<devices::VehiclePlatform> platform,
+                         VehiclePorts ports)
+    : config_(config),
+      platform_(std::move(platform)),
+      ports_(ports),
+      core_(config.core),
+      log_(config.common.run.log),
+      ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)),
+      state_every_(static_cast<std::uint64_t>(
+          std::max(1.0, std::round(config.common.realtime.rate_hz / config.state_rate_hz)))) {}
+
+VehicleNode::~VehicleNode() = default;
+
+void VehicleNode::drain() {
+  for (runtime::Received<msgs::Reference> r; ports_.reference->pop(r);) {
+    latest_ref_ = r.sample;
+    ref_received_t_ = r.received_ns * 1e-9;
+    have_ref_ = true;
+    core_.note_reference_valid();
+    log_.record(ch_->reference, r.sample, r.received_ns, r.sample.header.stamp_ns);
+  }
+  const runtime::InboxCounts c = ports_.reference->counts();
+  for (; counted_rejects_ < c.rejected(); ++counted_rejects_) core_.note_reference_rejected();
+  for (; counted_deadlines_ < c.deadline_missed; ++counted_deadlines_) core_.note_deadline_missed();
+}
+
+vehicle::VehicleInput VehicleNode::input(double t) const {
+  vehicle::VehicleInput in;
+  in.t = t;
+  in.reference = have_ref_ ? &latest_ref_ : nullptr;
+  in.reference_received_t = ref_received_t_;
+  in.state.X_WS = reading_.X_WS;
+  in.state.v_W = reading_.v_W;
+  in.state.w_S = reading_.w_S;
+  in.wrench_ext_S = reading_.wrench_ext_S;
+  in.in_contact = reading_.in_contact;
+  in.platform_ok = reading_.ok;
+  return in;
+}
+
+void VehicleNode::cycle(std::int64_t now_ns) {
+  if (start_ns_ < 0) start_ns_ = now_ns;
+  const double t = now_ns * 1e-9;
+  drain();
+  reading_ = platform_->read(t);
+  if (!reading_.ok) platform_faults_.fetch_add(1, std::memory_order_relaxed);
+  platform_ok_.store(reading_.ok, std::memory_order_relaxed);
+  const vehicle::VehicleOutput& out = core_.step(input(t));
+  out_ = &out;
+  devices::PlatformCommand cmd;
+  cmd.u_S = out.u_S;
+  cmd.error = out.error;
+  cmd.X_WSref = out.X_WSref;
+  cmd.v_ref_W = out.v_ref_W;
+  cmd.w_ref_S = out.w_ref_S;
+  platform_->write(t, cmd);
+  ports_.feedback->offer(out.feedback);
+  const bool send_state = cycles_ % state_every_ == 0;
+  if (send_state) ports_.state->offer(out.vehicle_state);
+  track_extremes(out);
+  record(now_ns, out, send_state);
+  ++cycles_;
+}
+
+void VehicleNode::track_extremes(const vehicle::VehicleOutput& out) {
+  if (out.mode == msgs::Mode::kHold && last_mode_ == msgs::Mode::kTrack) ++holds_;
+  last_mode_ = out.mode;
+  max_contact_force_ = std::max(max_contact_force_, reading_.wrench_ext_S.head<3>().norm());
+  if (reading_.in_contact) {
+    // Pitch of S in W (rotation about y, ZYX angles) [rad].
+    const double pitch = std::asin(std::clamp(-reading_.X_WS.R(2, 0), -1.0, 1.0));
+    max_pitch_rad_ = std::max(max_pitch_rad_, std::abs(pitch));
+  }
+  passivity_port_ = out.passivity_port;
+  passivity_drift_ = out.passivity_drift;
+}
+
+void VehicleNode::record(std::int64_t now, const vehicle::VehicleOutput& out, bool sent_state) {
+  log_.record(ch_->feedback, out.feedback, now, out.feedback.header.stamp_ns);
+  if (sent_state) log_.record(ch_->state, out.vehicle_state, now, out.vehicle_state.header.stamp_ns);
+  log_.pose(ch_->pose, now, reading_.X_WS);
+  log_.twist(ch_->twist, now, (math::Vec6() << reading_.v_W, reading_.w_S).finished());
+  log_.pose(ch_->reference_pose, now, out.X_WSref);
+  log_.wrench(ch_->contact, now, reading_.wrench_ext_S);
+  log_.wrench(ch_->control, now, out.u_S);
+  log_.twist(ch_->error, now, out.error.pose());
+  log_.twist(ch_->error_twist, now, out.error.twist());
+  const log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), core_.anchor_id()};
+  log_.record(ch_->mode, mode, now, now);
+  if (config_.core.passivity.mode != passivity::Mode::kOff)
+    log_.twist(ch_->passivity, now,
+               (math::Vec6() << out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
+                out.passivity_port.dissipated_J, out.passivity_port.energy_in_J,
+                out.passivity_drift.drift_S.head<3>().norm())
+                   .finished());
+}
+
+bool VehicleNode::finished(std::int64_t now_ns) const {
+  const double duration = config_.common.run.duration_s;
+  return duration > 0 && start_ns_ >= 0 && (now_ns - start_ns_) * 1e-9 >= duration;
+}
+
+void VehicleNode::stop(std::int64_t) {
+  log_.close();
+  recording_ = log_.status();
+}
+
+std::string VehicleNode::take_notice() {
+  const bool ok = platform_ok_.load(std::memory_order_relaxed);
+  if (ok == reported_ok_) return "";
+  reported_ok_ = ok;
+  return ok ? "vehicle: the platform reads again; holding until the station re-arms"
+            : "vehicle: platform fault (" + platform_->report().backend + "): holding";
+}
+
+VehicleSummary VehicleNode::summary(const LoopSummary& loop, double wall_s) const {
+  VehicleSummary s;
+  s.vehicle_id = config_.common.run.vehicle_id;
+  s.loop = loop;
+  s.reference = ports_.reference->counts();
+  s.tracking = core_.mode() == msgs::Mode::kTrack;
+  s.anchor = core_.anchor_id();
+  s.holds = holds_;
+  s.reference_timeouts = core_.reference_timeouts();
+  s.platform_faults = platform_faults_.load();
+  s.max_contact_force_N = max_contact_force_;
+  s.max_pitch_in_contact_deg = max_pitch_rad_ * 180.0 / M_PI;
+  s.passivity_on = config_.core.passivity.mode != passivity::Mode::kOff;
+  s.passivity_dissipated_J = passivity_port_.dissipated_J;
+  s.passivity_max_drift_m = passivity_drift_.max_drift_m;
+  s.passivity_max_drift_rad = passivity_drift_.max_drift_rad;
+  s.feedback_sent = ports_.feedback->published();
+  s.state_sent = ports_.state->published();
+  s.link_feedback = ports_.feedback->link_counters();
+  s.platform = platform_->report();
+  s.platform.faults = s.platform_faults;
+  s.resources = process_resources(wall_s);
+  s.recording = recording_.empty() ? log_.status() : recording_;
+  return s;
+}
+
+}  // namespace teleop::service
