@@ -45,17 +45,17 @@ export_channels() {  # log dir channel...
   done
 }
 
-start_pair() {  # name scenario vehicle_id: starts vehicle then station in the background
-  local name="$1" scenario="$2" id="$3" dir="$out/$1"
+start_pair() {  # name scenario world vehicle_id: starts vehicle then station in the background
+  local name="$1" scenario="$2" world="$3" id="$4" dir="$out/$1"
   mkdir -p "$dir"
   echo "demo: $name -- vehicle $id ($vehicle_vendor) and station ($station_vendor), domain $domain"
   "$build/services/vehicle/teleop-vehicle" --config deploy/config/vehicle.yaml --vendor "$vehicle_vendor" \
-      --domain "$domain" --vehicle-id "$id" --scenario "$scenario" --log "$dir/vehicle.mcap" \
-      >"$dir/vehicle.txt" 2>&1 &
+      --domain "$domain" --vehicle-id "$id" --world "$world" --log "$dir/vehicle.mcap" \
+      --summary "$dir/vehicle_summary.yaml" >"$dir/vehicle.txt" 2>&1 &
   vehicle_pids+=($!)
   "$build/services/station/teleop-station" --config deploy/config/station.yaml --vendor "$station_vendor" \
       --domain "$domain" --vehicle-id "$id" --scenario "$scenario" --log "$dir/station.mcap" \
-      >"$dir/station.txt" 2>&1 &
+      --summary "$dir/station_summary.yaml" >"$dir/station.txt" 2>&1 &
   station_pids+=($!)
 }
 
@@ -72,8 +72,8 @@ finish_pair() {  # index name vehicle_id: waits for the station (it ends with it
 start=$(date +%s)
 vehicle_pids=()
 station_pids=()
-start_pair omnidirectional deploy/scenarios/omnidirectional.yaml 1
-start_pair push_and_slide deploy/scenarios/push_and_slide.yaml 2
+start_pair omnidirectional deploy/scenarios/omnidirectional.yaml deploy/worlds/free_flight.yaml 1
+start_pair push_and_slide deploy/scenarios/push_and_slide.yaml deploy/worlds/whiteboard.yaml 2
 finish_pair 1 push_and_slide 2
 finish_pair 0 omnidirectional 1
 

@@ -35,6 +35,7 @@ TEST(IdentifyEndToEnd, RecoversConfiguredAdmittanceAndImpedanceWithin3Percent) {
   vr.vendor = "fastdds";
   vr.domain = 121;
   vr.scenario = scenario;
+  vr.world = integration::world_of(scenario);
   vr.log = dir + "/vehicle.mcap";
   vr.output = dir + "/vehicle.out";
   ServiceRun sr = vr;

@@ -22,12 +22,23 @@ std::vector<std::string> service_args(Service s, const ServiceRun& run) {
       run.config.empty()
           ? testing::source_path(s == Service::kStation ? "deploy/config/station.yaml" : "deploy/config/vehicle.yaml")
           : run.config;
-  std::vector<std::string> a = {"--config", config, "--vendor", run.vendor, "--domain", std::to_string(run.domain),
-                                "--vehicle-id", std::to_string(run.vehicle_id)};
-  if (!run.scenario.empty()) a.insert(a.end(), {"--scenario", run.scenario});
+  std::vector<std::string> a = {"--config", config};
+  for (const auto& o : run.overlays) a.insert(a.end(), {"--config", o});
+  a.insert(a.end(), {"--vendor", run.vendor, "--domain", std::to_string(run.domain), "--vehicle-id",
+                     std::to_string(run.vehicle_id)});
+  if (s == Service::kStation && !run.scenario.empty()) a.insert(a.end(), {"--scenario", run.scenario});
+  if (s == Service::kVehicle && !run.world.empty()) a.insert(a.end(), {"--world", run.world});
+  if (!run.summary.empty()) a.insert(a.end(), {"--summary", run.summary});
   if (run.duration_s > 0) a.insert(a.end(), {"--duration", std::to_string(run.duration_s)});
   if (!run.log.empty()) a.insert(a.end(), {"--log", run.log});
   return a;
+}
+
+std::string world_of(const std::string& scenario) {
+  const std::string suffix = ".yaml";
+  if (scenario.size() <= suffix.size()) return "";
+  const std::string world = scenario.substr(0, scenario.size() - suffix.size()) + ".world.yaml";
+  return std::filesystem::exists(world) ? world : "";
 }
 
 ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const std::string& scenario,
@@ -36,6 +47,7 @@ ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const st
   run.vendor = vendor;
   run.domain = domain;
   run.scenario = scenario;
+  run.world = world_of(scenario);
   run.duration_s = duration_s;
   run.log = record ? dir + "/" + name + ".mcap" : "";
   run.output = dir + "/" + name + ".out";

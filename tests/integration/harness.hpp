@@ -30,7 +30,13 @@ struct ServiceRun {
   std::uint32_t domain = 60;          // 60..99: one per test so tests run in parallel
   std::uint32_t vehicle_id = 1;
   std::string config;    // "" = deploy/config/<service>.yaml of the source tree
-  std::string scenario;  // "" = the config's
+  std::vector<std::string> overlays;  // --config layers after the base
+  // The station's --scenario ("" = the config's). The vehicle's world is its own (--world,
+  // "" = the config's); service_run() pairs a test scenario X.yaml with the world
+  // X.world.yaml beside it when there is one.
+  std::string scenario;
+  std::string world;
+  std::string summary;   // --summary FILE ("" = not passed); read back with read_*_summary
   double duration_s = 0;  // 0 = not passed
   std::string log;        // MCAP path; "" = not passed
   std::string output;     // where stdout+stderr go (read back with ChildProcess::output())
@@ -41,7 +47,9 @@ enum class Service { kStation, kVehicle };
 std::string service_binary(Service s);
 std::vector<std::string> service_args(Service s, const ServiceRun& run);
 std::unique_ptr<ChildProcess> start(Service s, const ServiceRun& run);
-// `vendor` on `domain` with `scenario` for `duration_s` (0 = not passed), writing
+// The world beside a test scenario (X.yaml -> X.world.yaml), "" if there is none.
+std::string world_of(const std::string& scenario);
+// `vendor` on `domain` with `scenario` (and its world) for `duration_s` (0 = not passed), writing
 // `<dir>/<name>.out` and, if `record`, `<dir>/<name>.mcap`; the deployed config.
 ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const std::string& scenario,
                        double duration_s, const std::string& dir, const std::string& name, bool record = true);

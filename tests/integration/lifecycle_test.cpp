@@ -23,6 +23,8 @@ struct BadConfig {
   std::string from, to;    // edit of the deployed config ("" = none)
   std::string scenario;    // --scenario override ("" = none)
   std::string must_name;   // the message must contain this
+  std::string world;       // --world override ("" = the test scenario's)
+  std::string overlay;     // text of a --config overlay ("" = none)
 };
 
 std::string name_of(const ::testing::TestParamInfo<BadConfig>& info) { return info.param.name; }
@@ -40,6 +42,11 @@ TEST_P(BadConfigExits, WithCode2NamingWhatIsWrong) {
   run.config = dir + "/bad.yaml";
   write_text(run.config, c.from.empty() ? read_text(deployed) : replace_once(read_text(deployed), c.from, c.to));
   run.scenario = c.scenario.empty() ? scenario_path("push_short.yaml") : c.scenario;
+  run.world = c.world.empty() ? world_of(scenario_path("push_short.yaml")) : c.world;
+  if (!c.overlay.empty()) {
+    run.overlays = {dir + "/overlay.yaml"};
+    write_text(run.overlays[0], c.overlay);
+  }
   run.duration_s = 2;  // if it wrongly starts, it ends by itself
   run.output = dir + "/out.txt";
   auto proc = start(c.service, run);
@@ -51,6 +58,7 @@ TEST_P(BadConfigExits, WithCode2NamingWhatIsWrong) {
 }
 
 const std::string kMissingScenario = "/nonexistent/teleop-integ/no_such_scenario.yaml";
+const std::string kMissingWorld = "/nonexistent/teleop-integ/no_such_world.yaml";
 
 INSTANTIATE_TEST_SUITE_P(
     Services, BadConfigExits,
@@ -60,14 +68,24 @@ INSTANTIATE_TEST_SUITE_P(
                   "  reference_timeout_s: 0.1\n  reference_timeout: 0.1", "", "reference_timeout"},
         BadConfig{"vehicle_out_of_range", Service::kVehicle, "reference_timeout_s: 0.1", "reference_timeout_s: -0.1",
                   "", "reference_timeout_s"},
-        BadConfig{"vehicle_missing_scenario", Service::kVehicle, "", "", kMissingScenario, kMissingScenario},
+        BadConfig{"vehicle_missing_world", Service::kVehicle, "", "", "", kMissingWorld, kMissingWorld},
+        BadConfig{"vehicle_malformed_world", Service::kVehicle, "", "", "", "malformed.world.yaml: unknown key 'wal'",
+                  testing::source_path("tests/integration/scenarios/malformed.world.yaml")},
+        BadConfig{"vehicle_unknown_platform", Service::kVehicle, "backend: simulated ", "backend: px4 ", "",
+                  "'platform.backend' = 'px4' must be one of simulated"},
         // A writer handover faster than the watchdog would let a second writer in before hold.
         BadConfig{"vehicle_handover_below_watchdog", Service::kVehicle, "writer_handover_s: 0.25",
                   "writer_handover_s: 0.05", "", "'validation.writer_handover_s' = 0.05 must be > vehicle.reference_timeout_s"},
         BadConfig{"station_unknown_key", Service::kStation, "  v_max: 1.0", "  v_max: 1.0\n  vmax: 1.0", "", "vmax"},
         BadConfig{"station_out_of_range", Service::kStation, "fifo_priority: 0", "fifo_priority: 120", "",
                   "fifo_priority"},
-        BadConfig{"station_missing_scenario", Service::kStation, "", "", kMissingScenario, kMissingScenario}),
+        BadConfig{"station_missing_scenario", Service::kStation, "", "", kMissingScenario, kMissingScenario},
+        BadConfig{"station_unknown_haptic", Service::kStation, "backend: simulated ", "backend: falcon ", "",
+                  "'haptic.backend' = 'falcon' must be one of simulated"},
+        // An overlay key the base does not know: named with the overlay file and the closest key.
+        BadConfig{"station_overlay_unknown_key", Service::kStation, "", "", "",
+                  "overlay.yaml: unknown key 'feedback.K_recc' (did you mean 'feedback.K_rec'?)", "",
+                  "feedback: {K_recc: [1, 1, 1, 1, 1, 1]}\n"}),
     name_of);
 
 struct StopSignals {

@@ -30,6 +30,7 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     s.vehicle.domain = 65;
     s.vehicle.vehicle_id = id;
     s.vehicle.scenario = scenario_path("push_short.yaml");
+    s.vehicle.world = world_of(s.vehicle.scenario);
     s.vehicle.duration_s = 30;  // safety cap; stopped by the test
     s.vehicle.log = tag + "_vehicle.mcap";
     s.vehicle.output = tag + "_vehicle.out";

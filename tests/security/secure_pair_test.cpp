@@ -45,6 +45,7 @@ SecureServices secure_services(const std::string& tag, const std::string& statio
   s.vehicle.domain = domain;
   s.vehicle.config = base + "_vehicle.yaml";
   s.vehicle.scenario = testing::source_path("tests/integration/scenarios/push_short.yaml");
+  s.vehicle.world = integration::world_of(s.vehicle.scenario);
   s.vehicle.duration_s = 40;  // safety cap; the test stops it
   s.vehicle.log = base + "_vehicle.mcap";
   s.vehicle.output = base + "_vehicle.out";

@@ -86,7 +86,7 @@ EOF
 scenario="$src/deploy/scenarios/push_and_slide.yaml"
 
 vehicle_duration=$(python3 -c "print($duration + 2)")
-"$vehicle_bin" --config "$out/vehicle.yaml" --vendor "$vehicle_vendor" --domain "$domain" --scenario "$scenario" \
+"$vehicle_bin" --config "$out/vehicle.yaml" --vendor "$vehicle_vendor" --domain "$domain" \
   --duration "$vehicle_duration" --log "$out/vehicle.mcap" > "$out/vehicle.out" 2>&1 &
 vpid=$!
 "$station_bin" --config "$out/station.yaml" --vendor "$station_vendor" --domain "$domain" --scenario "$scenario" \
