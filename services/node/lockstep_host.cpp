@@ -90,7 +90,7 @@ void LockstepHost::step() {
 
 void LockstepHost::run(double max_s) {
   const auto max_steps = static_cast<std::int64_t>(std::llround(max_s / dt_));
-  while (k_ < max_steps && !(k_ > 0 && station_->finished(now_ns_))) step();
+  while (k_ < max_steps && !station_->finished(k_ * dt_ns_)) step();
 }
 
 LockstepSample LockstepHost::sample() const {
