@@ -70,6 +70,32 @@ void SimulatedHapticDevice::on_armed(double t, bool armed) {
   if (armed && !scenario_start_t_) scenario_start_t_ = t;
 }
 
+namespace {
+
+// The operator's script: --scenario, else `scenario` (a file name or an inline mapping).
+sim::Scenario read_scenario(const config::Map& device, const std::optional<config::Map>& own,
+                            const BackendContext& ctx) {
+  try {
+    if (own && own->is_mapping("scenario")) {
+      if (!ctx.scenario)
+        return sim::parse_scenario(own->yaml_text("scenario"), own->display_name() + ": " + own->path("scenario"));
+      own->ignore("scenario");  // --scenario wins over the inline one
+    }
+    const std::string from_file = own ? own->get<std::string>("scenario", "") : "";
+    const std::string path = ctx.scenario.value_or(from_file);
+    if (path.empty())
+      throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario "
+                                "('haptic.simulated.scenario' or --scenario)");
+    return sim::load_scenario(path);
+  } catch (const config::ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // the scenario loader's own messages
+    throw config::ConfigError(e.what());
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, const std::optional<config::Map>& own,
                                                     const BackendContext& ctx) {
   SimulatedHapticConfig c;
@@ -77,8 +103,7 @@ std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, c
     c.admittance.M_adm = config::get_positive_vec<6>(*adm, "M", c.admittance.M_adm);
     c.admittance.D_adm = config::get_positive_vec<6>(*adm, "D", c.admittance.D_adm);
   }
-  std::string scenario_path = ctx.scenario.value_or("");
-  std::optional<sim::Scenario> inline_scenario;
+  sim::Scenario scenario = read_scenario(device, own, ctx);
   if (own) {
     if (const auto op = own->optional_child("operator")) {
       const auto model = config::one_of(*op, "model", op->get<std::string>("model", "paper_like"), {"paper_like", "perfect"});
@@ -87,28 +112,10 @@ std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, c
     }
     c.auto_arm = own->get<bool>("auto_arm", c.auto_arm);
     c.linger_s = config::non_negative(*own, "linger_s", own->get<double>("linger_s", c.linger_s));
-    if (!own->is_mapping("scenario")) {
-      if (const std::string from_file = own->get<std::string>("scenario", ""); scenario_path.empty())
-        scenario_path = from_file;
-    } else if (!scenario_path.empty()) {
-      own->ignore("scenario");  // --scenario wins over the inline one
-    } else {
-      try {
-        inline_scenario = sim::parse_scenario(own->yaml_text("scenario"), own->display_name() + ": " + own->path("scenario"));
-      } catch (const std::runtime_error& e) {
-        throw config::ConfigError(e.what());
-      }
-    }
+    // Repeat the script: trials from the config override the scenario's.
+    scenario.trials = config::in_range(*own, "trials", own->get<int>("trials", scenario.trials), 1, 100000);
   }
-  if (inline_scenario) return std::make_unique<SimulatedHapticDevice>(c, *inline_scenario);
-  if (scenario_path.empty())
-    throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario "
-                              "('haptic.simulated.scenario' or --scenario)");
-  try {
-    return std::make_unique<SimulatedHapticDevice>(c, sim::load_scenario(scenario_path));
-  } catch (const std::runtime_error& e) {
-    throw config::ConfigError(e.what());
-  }
+  return std::make_unique<SimulatedHapticDevice>(c, std::move(scenario));
 }
 
 }  // namespace teleop::devices

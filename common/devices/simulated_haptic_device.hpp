@@ -10,7 +10,8 @@
 //     backend: simulated
 //     admittance: {M: [...6], D: [...6]}      # eq. (2), rendered by the arm
 //     simulated:
-//       scenario: deploy/scenarios/push_and_slide.yaml   # (--scenario overrides)
+//       scenario: deploy/scenarios/push_and_slide.yaml   # or an inline mapping (--scenario overrides)
+//       trials: 5                                        # optional: repeat the script
 //       operator: {model: paper_like, seed: 1}           # paper_like | perfect
 //       auto_arm: true
 

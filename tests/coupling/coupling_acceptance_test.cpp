@@ -28,12 +28,12 @@ const sim::Scenario& diagonal() {
   return s;
 }
 
-std::vector<RunResult> runs(const sim::Scenario& s, Method m, const sim::OperatorParams& human,
+std::vector<RunResult> runs(const sim::Scenario& s, Method m, const std::string& operator_model,
                             int seeds, int trials) {
   std::vector<RunResult> out;
   for (int seed = 1; seed <= seeds; ++seed) {
     RunOptions o;
-    o.human = human;
+    o.operator_model = operator_model;
     o.seed = static_cast<std::uint64_t>(seed);
     o.trials = trials;
     out.push_back(run(s, m, o));
@@ -55,7 +55,7 @@ double mean_time_to_speed(const station::CouplingSummary& s) {
 TEST(Coupling, PerfectOperatorHasNoOffAxisMotionWithAnyMethod) {
   for (Method m : kAllMethods) {
     const station::CouplingSummary s =
-        summarise(runs(omni(), m, sim::perfect_operator(), 1, 1));
+        summarise(runs(omni(), m, "perfect", 1, 1));
     // Rotation locked: its segments have no on-axis motion, hence no defined ratio.
     EXPECT_EQ(s.segments(), m == Method::kLockTranslation ? 6u : 12u) << name(m);
     std::printf("perfect operator, %s: mean off-axis ratio %.4f\n", name(m), s.mean_ratio_all());
@@ -68,9 +68,9 @@ TEST(Coupling, PerfectOperatorHasNoOffAxisMotionWithAnyMethod) {
 
 TEST(Coupling, BestAidCutsCouplingFiveFoldWithoutSlowingTheIntendedAxis) {
   const station::CouplingSummary plain =
-      summarise(runs(omni(), Method::kPlain, sim::paper_like_operator(), kSeeds, kTrials));
+      summarise(runs(omni(), Method::kPlain, "paper_like", kSeeds, kTrials));
   const station::CouplingSummary best =
-      summarise(runs(omni(), kBest, sim::paper_like_operator(), kSeeds, kTrials));
+      summarise(runs(omni(), kBest, "paper_like", kSeeds, kTrials));
   ASSERT_EQ(plain.segments(), 12u * kSeeds * kTrials);
   ASSERT_EQ(best.segments(), 12u * kSeeds * kTrials);
   const double r_plain = plain.mean_ratio_all();
@@ -94,11 +94,11 @@ TEST(Coupling, BestAidCutsCouplingFiveFoldWithoutSlowingTheIntendedAxis) {
 
 TEST(Coupling, MultiAxisTaskKeepsItsDirectionAndALockIsCaught) {
   const std::vector<RunResult> plain =
-      runs(diagonal(), Method::kPlain, sim::paper_like_operator(), kSeeds, 1);
+      runs(diagonal(), Method::kPlain, "paper_like", kSeeds, 1);
   const std::vector<RunResult> best =
-      runs(diagonal(), kBest, sim::paper_like_operator(), kSeeds, kTrials);
+      runs(diagonal(), kBest, "paper_like", kSeeds, kTrials);
   const std::vector<RunResult> lock =
-      runs(diagonal(), Method::kLockTranslation, sim::paper_like_operator(), 1, 1);
+      runs(diagonal(), Method::kLockTranslation, "paper_like", 1, 1);
   std::printf("diagonal angle: plain mean %.2f max %.2f, %s mean %.2f max %.2f, lock max %.2f deg\n",
               mean_angle_deg(plain), max_angle_deg(plain), name(kBest), mean_angle_deg(best),
               max_angle_deg(best), max_angle_deg(lock));

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 
 namespace teleop::coupling_eval {
 namespace {
@@ -37,15 +38,28 @@ const char* name(Method m) {
   return "?";
 }
 
-station::DecouplingParams decoupling_for(Method m) {
-  station::DecouplingParams d;
-  d.adaptive.enabled = m == Method::kAdaptive || m == Method::kAdaptiveSnap;
-  d.snap.enabled = m == Method::kSnap || m == Method::kAdaptiveSnap;
-  if (m == Method::kLockTranslation) {
-    d.lock.enabled = true;
-    d.lock.initial = station::AxisLock::kTranslationOnly;
-  }
-  return d;
+std::string decoupling_for(Method m) {
+  const bool adaptive = m == Method::kAdaptive || m == Method::kAdaptiveSnap;
+  const bool snap = m == Method::kSnap || m == Method::kAdaptiveSnap;
+  const bool lock = m == Method::kLockTranslation;
+  return std::string("decoupling: {adaptive: {enabled: ") + (adaptive ? "true" : "false") +
+         "}, snap: {enabled: " + (snap ? "true" : "false") + "}, lock: {enabled: " + (lock ? "true" : "false") +
+         ", initial: " + (lock ? "translation_only" : "free") + "}}\n";
+}
+
+service::LockstepOverrides overrides(const sim::Scenario& scenario, Method method, const RunOptions& opt) {
+  std::string station = "haptic: {simulated: {scenario: " + scenario.source + ", operator: {model: " + opt.operator_model +
+                        ", seed: " + std::to_string(opt.seed) + "}";
+  if (opt.trials > 0) station += ", trials: " + std::to_string(opt.trials);
+  station += "}}\nlink: {impair: {reference: {enabled: true, delay_s: 0.005}}}\n";
+  // Free flight with a noiseless F/T sensor: the rendered sensor noise would otherwise move
+  // the handle off-axis too; the subject here is the operator's coupling.
+  const std::string vehicle =
+      "platform: {simulated: {world: {name: free, tool: {r_ST_S: [0.6, 0, 0], r_SF_S: [0.15, 0, 0]},"
+      " start: {p_W: [0, 0, 1.5]}}, ft_sensor: {noise_force_N: 0, noise_torque_Nm: 0}}}\n"
+      "link: {impair: {feedback: {enabled: true, delay_s: 0.005}, vehicle_state: {enabled: true, delay_s: 0.005}}}\n";
+  return {{{"coupling_run.yaml", station}, {"decoupling.yaml", decoupling_for(method)}},
+          {{"coupling_run.yaml", vehicle}}};
 }
 
 sim::Scenario load(const std::string& rel) {
@@ -57,18 +71,8 @@ sim::Scenario load(const std::string& rel) {
 RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions& opt) {
   sim::Scenario scenario = scenario_in;
   if (opt.trials > 0) scenario.trials = opt.trials;
-  runtime::LockstepConfig cfg;
-  cfg.human = opt.human;
-  cfg.seed = opt.seed;
-  cfg.set_delays(0.005, 0.005);
-  cfg.record_trace = false;
-  // Free flight with a noiseless F/T sensor: the rendered sensor noise would otherwise move
-  // the handle off-axis too; the subject here is the operator's coupling.
-  cfg.ft.noise_force_N = 0.0;
-  cfg.ft.noise_torque_Nm = 0.0;
-  cfg.station.decoupling = decoupling_for(method);
-  runtime::LockstepRunner runner(cfg, scenario);
-  const station::StationParams& sp = cfg.station;
+  service::LockstepHost runner(overrides(scenario_in, method, opt), false);
+  const station::StationParams& sp = runner.station().config().core;
 
   const double period = scenario.duration_s + scenario.rest_s;
   const std::size_t n_intents = scenario.intents.size();
@@ -83,11 +87,17 @@ RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions&
   }
   std::vector<station::CouplingSample> samples;   // whole intents: time to speed
   std::vector<station::CouplingSample> settled;   // after kSettleS: off-axis ratios
-  samples.reserve(static_cast<std::size_t>(runner.total_steps()));
-  settled.reserve(static_cast<std::size_t>(runner.total_steps()));
-  while (runner.steps_done() < runner.total_steps()) {
+  const double total_s = sim::total_duration_s(scenario);
+  samples.reserve(static_cast<std::size_t>(total_s / runner.dt()) + 1);
+  settled.reserve(samples.capacity());
+  double t_arm = -1.0;  // the operator's script starts at the first arming
+  for (;;) {
     runner.step();
-    const runtime::LockstepSample& r = runner.last_sample();
+    service::LockstepSample r = runner.last_sample();
+    if (t_arm < 0.0 && r.station_mode == msgs::Mode::kTrack) t_arm = r.t;
+    if (t_arm < 0.0) continue;
+    r.t -= t_arm;  // scenario time
+    if (r.t >= total_s) break;
     station::CouplingSample s;
     s.t = r.t;
     for (int i = 0; i < 3; ++i) {

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/lockstep_runner.hpp"
+#include "lockstep_host.hpp"
+#include "sim/scenario.hpp"
 #include "station/coupling_metrics.hpp"
 
 namespace teleop::coupling_eval {
@@ -24,7 +25,8 @@ enum class Method {
 inline constexpr Method kAllMethods[] = {Method::kPlain, Method::kAdaptive, Method::kSnap,
                                          Method::kAdaptiveSnap, Method::kLockTranslation};
 const char* name(Method m);
-station::DecouplingParams decoupling_for(Method m);
+// The `decoupling:` section of the station config for a method (an overlay of the deployed one).
+std::string decoupling_for(Method m);
 
 // The commanded on-axis speed whose first crossing is timed, as a fraction of the intent's
 // target times the rate gain ([m/s] or [rad/s]): the plain method's steady state is ~0.86
@@ -50,7 +52,7 @@ struct RunResult {
 };
 
 struct RunOptions {
-  sim::OperatorParams human = sim::paper_like_operator();
+  std::string operator_model = "paper_like";  // haptic.simulated.operator.model
   std::uint64_t seed = 1;
   int trials = -1;  // > 0: overrides the scenario's trial count
   std::string trace_csv;  // non-empty: per-step t, u, intent, aid weights to this file

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     std::vector<RunResult> diag_runs;
     for (int seed = 1; seed <= seeds; ++seed) {
       RunOptions o;
-      o.human = perfect ? sim::perfect_operator() : sim::paper_like_operator();
+      o.operator_model = perfect ? "perfect" : "paper_like";
       o.seed = static_cast<std::uint64_t>(seed);
       o.trials = trials;
       if (!trace.empty() && seed == 1) o.trace_csv = trace + "_" + name(m) + ".csv";

@@ -12,17 +12,13 @@ LinkCondition lossy() { return LinkCondition{"loss10", 0.0, 0.10}; }
 
 namespace {
 
-void impair(link::ImpairmentConfig& l, double delay_s, const LinkCondition& c) {
-  l.enabled = true;
-  l.delay_s = delay_s;
-  if (c.jitter_a_s > 0.0) {
-    l.jitter.kind = link::JitterKind::kUniform;
-    l.jitter.a = c.jitter_a_s;
-  }
-  if (c.loss_p > 0.0) {
-    l.loss.kind = link::LossKind::kBernoulli;
-    l.loss.p = c.loss_p;
-  }
+// One stream's `link.impair.<stream>` section.
+std::string impair(const std::string& stream, double delay_s, const LinkCondition& c, std::uint64_t seed) {
+  std::string s = stream + ": {enabled: true, delay_s: " + config::format_number(delay_s) +
+                  ", seed: " + std::to_string(seed);
+  if (c.jitter_a_s > 0.0) s += ", jitter: {kind: uniform, a: " + config::format_number(c.jitter_a_s) + "}";
+  if (c.loss_p > 0.0) s += ", loss: {kind: bernoulli, p: " + config::format_number(c.loss_p) + "}";
+  return s + "}";
 }
 
 // Crossings of the mean +- h (a Schmitt trigger) of x over [i0, i1).
@@ -45,26 +41,29 @@ int crossings(const std::vector<double>& x, std::size_t i0, std::size_t i1, doub
 
 }  // namespace
 
-runtime::LockstepConfig point_config(double rtt_s, const LinkCondition& c, bool stabilizer,
-                                     std::uint64_t seed) {
-  runtime::LockstepConfig cfg;
-  cfg.seed = seed;
-  cfg.record_trace = false;
-  cfg.human = sim::perfect_operator();
-  cfg.station.rate.w_max = 0.0;  // the subject is the contact loop along x, not the wrist
+service::LockstepOverrides point_overrides(double rtt_s, const LinkCondition& c, bool stabilizer,
+                                           std::uint64_t seed) {
   const double one_way = 0.5 * rtt_s;
-  impair(cfg.link.reference, one_way, c);
-  impair(cfg.link.feedback, one_way, c);
-  impair(cfg.link.vehicle_state, one_way, c);
-  cfg.set_passivity(stabilizer ? passivity::Mode::kControl : passivity::Mode::kObserve);
-  return cfg;
+  const std::string mode = stabilizer ? "control" : "observe";
+  const std::string station =
+      "station: {passivity: {mode: " + mode + "}}\n"
+      "rate_control: {w_max: 0}\n"  // the subject is the contact loop along x, not the wrist
+      "haptic: {simulated: {scenario: " + scenario_path() + ", operator: {model: perfect, seed: " +
+      std::to_string(seed) + "}}}\n"
+      "link: {impair: {" + impair("reference", one_way, c, 0x5EF) + "}}\n";
+  const std::string vehicle =
+      "vehicle: {passivity: {mode: " + mode + "}}\n"
+      "platform: {simulated: {world: " + world_path() + ", ft_sensor: {seed: " + std::to_string(seed * 7919 + 2) + "}}}\n"
+      "link: {impair: {" + impair("feedback", one_way, c, 0xFEED) + ", " + impair("vehicle_state", one_way, c, 0x57A7E) +
+      "}}\n";
+  return {{{"stability_point.yaml", station}}, {{"stability_point.yaml", vehicle}}};
 }
 
 PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCondition& c,
                       bool stabilizer, const SuiteSettings& s,
                       std::vector<std::pair<double, double>>* f_trace) {
-  runtime::LockstepRunner runner(point_config(rtt_s, c, stabilizer), scenario);
-  const std::size_t n = static_cast<std::size_t>(runner.total_steps());
+  service::LockstepHost runner(point_overrides(rtt_s, c, stabilizer), false);
+  const std::size_t n = static_cast<std::size_t>(std::llround(sim::total_duration_s(scenario) / runner.dt()));
   std::vector<double> fx(n, 0.0), energy(n, 0.0);
   std::vector<unsigned char> contact(n, 0);
   if (f_trace) f_trace->reserve(f_trace->size() + n);
@@ -75,10 +74,14 @@ PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCon
   double t_contact = -1.0;
   double f_max = 0.0;
   double w_min = 0.0;
-  const double dt = runner.config().dt;
-  for (std::size_t i = 0; i < n; ++i) {
+  const double dt = runner.dt();
+  double t_arm = -1.0;  // scenario time 0: the first arming
+  for (std::size_t i = 0; i < n;) {
     runner.step();
-    const runtime::LockstepSample& x = runner.last_sample();
+    service::LockstepSample x = runner.last_sample();
+    if (t_arm < 0.0 && x.station_mode == msgs::Mode::kTrack) t_arm = x.t;
+    if (t_arm < 0.0) continue;
+    x.t -= t_arm;
     const double f = -x.tau_ext_S[0];  // the wall pushes along -x_S: push force > 0
     fx[i] = f;
     contact[i] = x.in_contact ? 1 : 0;
@@ -89,8 +92,9 @@ PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCon
     w_min = std::min({w_min, x.pass_station_observed_J, x.pass_vehicle_observed_J});
     r.max_drift_m = std::max(r.max_drift_m, x.pass_drift_m);
     if (f_trace) f_trace->emplace_back(x.t, f);
+    ++i;
   }
-  const runtime::LockstepSample& last = runner.last_sample();
+  const service::LockstepSample& last = runner.last_sample();
   r.final_drift_m = last.pass_drift_m;
   r.energy_in_J = last.pass_station_in_J + last.pass_vehicle_in_J;
   r.dissipated_J = last.pass_station_dissipated_J + last.pass_vehicle_dissipated_J;
@@ -154,10 +158,14 @@ double max_stable_rtt(const std::vector<PointResult>& sorted_points) {
   return best;
 }
 
-std::string scenario_path() {
+namespace {
+std::string source_dir() {
   const char* src = std::getenv("TELEOP_SOURCE_DIR");
-  return std::string(src ? src : TELEOP_STABILITY_SOURCE_DIR) +
-         "/tests/stability/push_slide_stiff_wall.yaml";
+  return src ? src : TELEOP_STABILITY_SOURCE_DIR;
 }
+}  // namespace
+
+std::string scenario_path() { return source_dir() + "/tests/stability/push_slide_stiff_wall.yaml"; }
+std::string world_path() { return source_dir() + "/tests/stability/push_slide_stiff_wall.world.yaml"; }
 
 }  // namespace teleop::stability

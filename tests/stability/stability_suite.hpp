@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/lockstep_runner.hpp"
+#include "lockstep_host.hpp"
+#include "sim/scenario.hpp"
 
 namespace teleop::stability {
 
@@ -55,10 +56,11 @@ struct PointResult {
   std::string why;                 // first failed criterion, empty when stable
 };
 
-// Lockstep config for one point: the suite's default gains, perfect operator (the
-// oscillation must come from the loop, not the hand), translation-only rate control.
-runtime::LockstepConfig point_config(double rtt_s, const LinkCondition& c, bool stabilizer,
-                                     std::uint64_t seed = 1);
+// The overrides of the deployed configs for one point (everything else is deployed): the
+// suite's scenario and stiff wall, a perfect operator (the oscillation must come from the
+// loop, not the hand), translation-only rate control, the link, the passivity mode.
+service::LockstepOverrides point_overrides(double rtt_s, const LinkCondition& c, bool stabilizer,
+                                           std::uint64_t seed = 1);
 
 // Runs one point. If f_trace is given it receives (t, f_x) of every step (for figures).
 PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCondition& c,
@@ -69,7 +71,8 @@ PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCon
 // first one is not).
 double max_stable_rtt(const std::vector<PointResult>& sorted_points);
 
-// The suite's scenario, from TELEOP_SOURCE_DIR (or the source tree this was built from).
+// The suite's scenario and world, from TELEOP_SOURCE_DIR (or the source tree this was built from).
 std::string scenario_path();
+std::string world_path();
 
 }  // namespace teleop::stability
