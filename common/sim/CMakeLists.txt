@@ -8,7 +8,7 @@ teleop_add_library(sim
 if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(teleop_sim_test
     SOURCES test/scenario_test.cpp test/operator_arm_test.cpp test/omav_test.cpp
-            test/contact_test.cpp test/push_and_slide_test.cpp
+            test/contact_test.cpp test/world_test.cpp
     LIBS teleop::sim
     LABELS unit
     TIMEOUT 60)

@@ -22,12 +22,6 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
-config::Map layered(const std::string& side, const std::vector<std::pair<std::string, std::string>>& layers) {
-  std::vector<std::pair<std::string, std::string>> all = {{side + ".yaml", read_file(deployed_config_path(side))}};
-  all.insert(all.end(), layers.begin(), layers.end());
-  return config::Map::from_layers(all);
-}
-
 template <std::size_t N, class V>
 void copy_to(const V& v, std::array<double, N>& out) {
   for (std::size_t i = 0; i < N; ++i) out[i] = v[static_cast<Eigen::Index>(i)];
@@ -40,12 +34,18 @@ std::string deployed_config_path(const std::string& side) {
   return std::string(src ? src : TELEOP_NODE_SOURCE_DIR) + "/deploy/config/" + side + ".yaml";
 }
 
+config::Map deployed_config(const std::string& side, const std::vector<std::pair<std::string, std::string>>& layers) {
+  std::vector<std::pair<std::string, std::string>> all = {{side + ".yaml", read_file(deployed_config_path(side))}};
+  all.insert(all.end(), layers.begin(), layers.end());
+  return config::Map::from_layers(all);
+}
+
 std::vector<std::string> overridden_keys(const std::string& side,
                                          const std::vector<std::pair<std::string, std::string>>& layers) {
   std::map<std::string, std::string> deployed;
-  for (const auto& [k, v] : layered(side, {}).flatten()) deployed[k] = v;
+  for (const auto& [k, v] : deployed_config(side, {}).flatten()) deployed[k] = v;
   std::vector<std::string> out;
-  for (const auto& [k, v] : layered(side, layers).flatten()) {
+  for (const auto& [k, v] : deployed_config(side, layers).flatten()) {
     const auto it = deployed.find(k);
     if (it == deployed.end() || it->second != v) out.push_back(k + "=" + v);
   }
@@ -53,7 +53,7 @@ std::vector<std::string> overridden_keys(const std::string& side,
 }
 
 LockstepHost::LockstepHost(const LockstepOverrides& o, bool keep_trace)
-    : LockstepHost(load_station(layered("station", o.station), {}), load_vehicle(layered("vehicle", o.vehicle), {}),
+    : LockstepHost(load_station(deployed_config("station", o.station), {}), load_vehicle(deployed_config("vehicle", o.vehicle), {}),
                    keep_trace) {}
 
 LockstepHost::LockstepHost(StationSetup station, VehicleSetup vehicle, bool keep_trace) : keep_trace_(keep_trace) {

@@ -38,6 +38,8 @@ struct LockstepOverrides {
 // The deployed config file of a side ("station" | "vehicle"), from TELEOP_SOURCE_DIR or the
 // source tree this was built from.
 std::string deployed_config_path(const std::string& side);
+// The deployed config of a side with `layers` on top.
+config::Map deployed_config(const std::string& side, const std::vector<std::pair<std::string, std::string>>& layers);
 // Every key whose value differs from the deployed file (or that it does not have), as
 // "key=value", for the suites to print what they override.
 std::vector<std::string> overridden_keys(const std::string& side,

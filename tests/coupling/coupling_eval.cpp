@@ -47,6 +47,13 @@ std::string decoupling_for(Method m) {
          ", initial: " + (lock ? "translation_only" : "free") + "}}\n";
 }
 
+NamedOverrides named_overrides() {
+  return {{"haptic.simulated.scenario", "haptic.simulated.operator", "haptic.simulated.trials", "decoupling.",
+           "link.impair.reference"},
+          {"platform.simulated.world", "platform.simulated.ft_sensor.noise", "link.impair.feedback",
+           "link.impair.vehicle_state"}};
+}
+
 service::LockstepOverrides overrides(const sim::Scenario& scenario, Method method, const RunOptions& opt) {
   std::string station = "haptic: {simulated: {scenario: " + scenario.source + ", operator: {model: " + opt.operator_model +
                         ", seed: " + std::to_string(opt.seed) + "}";

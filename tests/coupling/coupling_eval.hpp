@@ -58,6 +58,14 @@ struct RunOptions {
   std::string trace_csv;  // non-empty: per-step t, u, intent, aid weights to this file
 };
 
+// The overrides of the deployed configs for one run, and the keys (prefixes) they may change
+// (tests/guard checks that nothing else differs from the deployed files).
+service::LockstepOverrides overrides(const sim::Scenario& scenario, Method method, const RunOptions& options);
+struct NamedOverrides {
+  std::vector<std::string> station, vehicle;
+};
+NamedOverrides named_overrides();
+
 // Throws std::runtime_error if the scenario cannot be loaded.
 sim::Scenario load(const std::string& deploy_relative_path);
 RunResult run(const sim::Scenario& scenario, Method method, const RunOptions& options);

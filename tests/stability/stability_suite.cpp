@@ -41,6 +41,13 @@ int crossings(const std::vector<double>& x, std::size_t i0, std::size_t i1, doub
 
 }  // namespace
 
+NamedOverrides named_overrides() {
+  return {{"station.passivity.mode", "rate_control.w_max", "haptic.simulated.scenario", "haptic.simulated.operator",
+           "link.impair.reference"},
+          {"vehicle.passivity.mode", "platform.simulated.world", "platform.simulated.ft_sensor.seed",
+           "link.impair.feedback", "link.impair.vehicle_state"}};
+}
+
 service::LockstepOverrides point_overrides(double rtt_s, const LinkCondition& c, bool stabilizer,
                                            std::uint64_t seed) {
   const double one_way = 0.5 * rtt_s;

@@ -59,6 +59,13 @@ struct PointResult {
 // The overrides of the deployed configs for one point (everything else is deployed): the
 // suite's scenario and stiff wall, a perfect operator (the oscillation must come from the
 // loop, not the hand), translation-only rate control, the link, the passivity mode.
+// The keys (prefixes) point_overrides may change, by side; everything else runs as deployed
+// (tests/guard checks it). Printed by the sweep.
+struct NamedOverrides {
+  std::vector<std::string> station, vehicle;
+};
+NamedOverrides named_overrides();
+
 service::LockstepOverrides point_overrides(double rtt_s, const LinkCondition& c, bool stabilizer,
                                            std::uint64_t seed = 1);
 

@@ -1,4 +1,5 @@
 #include "sim/scenario.hpp"
+#include "sim/world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,8 +48,6 @@ TEST(Scenario, ParsesFields) {
   EXPECT_EQ(s.intents[1].axis, -1);
   EXPECT_DOUBLE_EQ(s.intents[1].target()[5], -12.0);
   EXPECT_EQ(s.intents[2].kind, IntentKind::kRelease);
-  EXPECT_FALSE(s.wall.has_value());
-  EXPECT_FALSE(s.initial_vehicle.has_value());
   EXPECT_DOUBLE_EQ(total_duration_s(s), 23.0);
 }
 
@@ -105,31 +104,10 @@ TEST(Scenario, BadValueIsNamed) {
             "omni.yaml: 'intents[1].value' = .nan must be finite");
 }
 
-TEST(Scenario, WorldAndVehicleBlocks) {
-  const std::string world = std::string(kBase) + R"(
-world:
-  wall: {normal_W: [-1, 0, 0], point_W: [1.2, 0, 0], stiffness_N_per_m: 2500,
-         damping_Ns_per_m: 20, mu_coulomb: 0.3, viscous_Ns_per_m: 4}
-  tool: {r_ST_S: [0.5, 0, 0]}
-vehicle: {p_W: [0, 0, 1.5], q_WS: [1, 0, 0, 0]}
-)";
-  const Scenario s = parse_scenario(world, "omni.yaml");
-  ASSERT_TRUE(s.wall.has_value());
-  EXPECT_EQ(s.wall->normal_W, Vec3(-1, 0, 0));
-  EXPECT_DOUBLE_EQ(s.wall->stiffness_N_per_m, 2500.0);
-  EXPECT_DOUBLE_EQ(s.wall->mu_coulomb, 0.3);
-  EXPECT_EQ(s.tool.r_ST_S, Vec3(0.5, 0, 0));
-  ASSERT_TRUE(s.initial_vehicle.has_value());
-  EXPECT_EQ(s.initial_vehicle->X_WS.p, Vec3(0, 0, 1.5));
-
-  EXPECT_EQ(error_of(replace(world, "normal_W: [-1, 0, 0]", "normal_W: [-1, 1, 0]")),
-            "omni.yaml: 'world.wall.normal_W' = [-1, 1, 0] must be a unit vector");
-  EXPECT_EQ(error_of(replace(world, "mu_coulomb: 0.3, ", "")),
-            "omni.yaml: 'world.wall.mu_coulomb' is missing (required)");
-  EXPECT_EQ(error_of(replace(world, "mu_coulomb: 0.3", "mu_coulomb: -0.3")),
-            "omni.yaml: 'world.wall.mu_coulomb' = -0.3 must be >= 0");
-  EXPECT_EQ(error_of(replace(world, "q_WS: [1, 0, 0, 0]", "q_WS: [1, 1, 0, 0]")),
-            "omni.yaml: 'vehicle.q_WS' = [1, 1, 0, 0] must be a unit quaternion [w, x, y, z]");
+TEST(Scenario, TheWorldIsNotTheOperatorsAnyMore) {
+  // Worlds live in the vehicle's configuration (sim/world.hpp): a scenario refuses them.
+  const std::string with_world = std::string(kBase) + "world: {tool: {r_ST_S: [0.5, 0, 0]}}\n";
+  EXPECT_NE(error_of(with_world).find("'world'"), std::string::npos) << error_of(with_world);
 }
 
 TEST(Scenario, SyntaxErrorNamesLine) {
@@ -253,13 +231,13 @@ TEST(ShippedScenarios, OmnidirectionalCoversEveryAxisBothWays) {
   }
 }
 
-TEST(ShippedScenarios, PushAndSlideCarriesItsWall) {
+TEST(ShippedScenarios, PushAndSlideHasAWallInItsWorld) {
   const Scenario s = load_scenario(scenario_path("push_and_slide.yaml"));
-  ASSERT_TRUE(s.wall.has_value());
-  ASSERT_TRUE(s.initial_vehicle.has_value());
+  const World w = load_world(scenario_path("../worlds/whiteboard.yaml"));
+  ASSERT_TRUE(w.wall.has_value());
   // The tool starts in free space, in front of the wall along x_S.
-  const Vec3 tip = s.initial_vehicle->X_WS.p + s.initial_vehicle->X_WS.R * s.tool.r_ST_S;
-  EXPECT_GT(s.wall->normal_W.dot(tip - s.wall->point_W), 0.05);
+  const Vec3 tip = w.start.X_WS.p + w.start.X_WS.R * w.tool.r_ST_S;
+  EXPECT_GT(w.wall->normal_W.dot(tip - w.wall->point_W), 0.05);
   bool slides_up = false, slides_down = false, pushes = false;
   for (const Intent& in : s.intents) {
     if (in.kind != IntentKind::kPush) continue;

@@ -1,9 +1,9 @@
-// Speed of the 1 kHz cores and of the lockstep loop. Targets: each core step <= 5 us;
+// Speed of the 1 kHz cores and of the lockstep host (both nodes, their ports, the links). Targets: each core step <= 5 us;
 // lockstep >= 500x real time (the "x_real_time" counter: virtual seconds per wall second).
 
 #include <benchmark/benchmark.h>
 
-#include "runtime/lockstep_runner.hpp"
+#include "lockstep_host.hpp"
 
 namespace teleop {
 namespace {
@@ -53,24 +53,35 @@ void BM_VehicleCoreStep(benchmark::State& state) {
 }
 BENCHMARK(BM_VehicleCoreStep);
 
-const char* kLongPush = R"(
-name: bench_push_slide
-duration_s: 100000
-intents:
-  - {start_s: 1, end_s: 100000, kind: push, direction: [1, 0, 0.2, 0, 0, 0], value: 10, ramp_s: 0.5}
-world:
-  wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 0], stiffness_N_per_m: 2000,
-         damping_Ns_per_m: 30, mu_coulomb: 0.4, viscous_Ns_per_m: 5}
-  tool: {r_ST_S: [0.6, 0, 0]}
-vehicle: {p_W: [0, 0, 1.5], q_WS: [1, 0, 0, 0]}
-)";
+// The deployed configs with a long push into a wall 0.1 m ahead of the tip (in contact after
+// ~2 s), 10 ms each way, translation-only rate control so the push stays in contact.
+service::LockstepOverrides long_push() {
+  return {{{"bench.yaml", R"(
+rate_control: {w_max: 0}
+haptic:
+  simulated:
+    scenario:
+      name: bench_push_slide
+      duration_s: 100000
+      intents:
+        - {start_s: 1, end_s: 100000, kind: push, direction: [1, 0, 0.2, 0, 0, 0], value: 10, ramp_s: 0.5}
+link: {impair: {reference: {enabled: true, delay_s: 0.01}}}
+)"}},
+          {{"bench.yaml", R"(
+platform:
+  simulated:
+    world:
+      name: bench_wall
+      wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 0], stiffness_N_per_m: 2000,
+             damping_Ns_per_m: 30, mu_coulomb: 0.4, viscous_Ns_per_m: 5}
+      tool: {r_ST_S: [0.6, 0, 0], r_SF_S: [0.15, 0, 0]}
+      start: {p_W: [0, 0, 1.5]}
+link: {impair: {feedback: {enabled: true, delay_s: 0.01}, vehicle_state: {enabled: true, delay_s: 0.01}}}
+)"}}};
+}
 
 void BM_LockstepStepInContact(benchmark::State& state) {
-  runtime::LockstepConfig cfg;
-  cfg.record_trace = false;
-  cfg.set_delays(0.01, 0.01);
-  cfg.station.rate.w_max = 0.0;  // keep the push in contact indefinitely
-  runtime::LockstepRunner runner(cfg, sim::parse_scenario(kLongPush, "bench.yaml"));
+  service::LockstepHost runner(long_push(), false);
   while (runner.time() < 5.0) runner.step();  // into steady contact
   if (!runner.last_sample().in_contact) {
     state.SkipWithError("lockstep bench: not in contact after 5 s");
@@ -82,7 +93,7 @@ void BM_LockstepStepInContact(benchmark::State& state) {
     in_contact += runner.last_sample().in_contact ? 1 : 0;
   }
   state.counters["x_real_time"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * cfg.dt, benchmark::Counter::kIsRate);
+      static_cast<double>(state.iterations()) * runner.dt(), benchmark::Counter::kIsRate);
   state.counters["contact_fraction"] =
       static_cast<double>(in_contact) / static_cast<double>(state.iterations());
 }

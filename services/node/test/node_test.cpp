@@ -1,0 +1,134 @@
+// The program that is measured is the program that runs: the same scenario through the
+// lockstep host (virtual clock, impairment model) and through the real-time host (1 kHz
+// threads, the in-process transport behind the same Inbox/Outbox the DDS services use),
+// both recording with the nodes' own recorder, gives the same trajectory.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include <unistd.h>
+
+#include "lockstep_host.hpp"
+#include "log/reader.hpp"
+#include "realtime_host.hpp"
+
+namespace teleop::service {
+namespace {
+
+using Layers = std::vector<std::pair<std::string, std::string>>;
+
+std::string source(const std::string& rel) {
+  const char* src = std::getenv("TELEOP_SOURCE_DIR");
+  return std::string(src ? src : TELEOP_NODE_TEST_SOURCE_DIR) + "/" + rel;
+}
+
+std::string temp_dir() {
+  const auto d = std::filesystem::temp_directory_path() / ("node_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+// What one run recorded: the vehicle's position and mode over the scenario clock.
+struct Track {
+  std::vector<std::pair<double, math::Vec3>> p_W;  // (scenario time [s], CoM position in W [m])
+  std::vector<std::pair<double, double>> f_x;      // (scenario time [s], measured contact force along x_S [N])
+};
+
+Track read_track(const std::string& vehicle_log) {
+  log::Reader reader(vehicle_log);
+  double t_arm = -1.0;
+  Track t;
+  std::vector<std::pair<std::int64_t, math::Vec3>> p;
+  std::vector<std::pair<std::int64_t, double>> f;
+  reader.for_each_message([&](const log::MessageView& m) {
+    if (m.channel.topic == "vehicle/mode" && t_arm < 0 && m.decode<log::signals::ModeSignal>().mode == 1)
+      t_arm = m.log_time_ns * 1e-9;
+    if (m.channel.topic == "vehicle/pose_W") {
+      const auto s = m.decode<log::signals::Pose>();
+      p.emplace_back(m.log_time_ns, math::Vec3(s.p[0], s.p[1], s.p[2]));
+    }
+    if (m.channel.topic == "vehicle/contact_wrench_S")
+      f.emplace_back(m.log_time_ns, -m.decode<log::signals::Wrench>().wrench[0]);
+  });
+  for (const auto& [ns, v] : p) t.p_W.emplace_back(ns * 1e-9 - t_arm, v);
+  for (const auto& [ns, v] : f) t.f_x.emplace_back(ns * 1e-9 - t_arm, v);
+  return t;
+}
+
+math::Vec3 position_at(const Track& t, double ts) {
+  for (const auto& [time, p] : t.p_W)
+    if (time >= ts) return p;
+  return t.p_W.back().second;
+}
+
+double mean_force(const Track& t, double t0, double t1) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& [time, f] : t.f_x)
+    if (time >= t0 && time < t1) sum += f, ++n;
+  return n ? sum / n : std::nan("");
+}
+
+// Both sides of one run: the deployed configs, the CI push scenario and its world, a log.
+LockstepOverrides layers(const std::string& dir, const std::string& tag, bool inproc) {
+  const std::string dds = inproc ? "dds: {vendor: inproc, domain_id: 31}\n" : "";
+  return {{{"run.yaml", "station: {log: " + dir + "/" + tag + "_station.mcap}\n" + dds +
+                            "haptic: {simulated: {scenario: " + source("tests/integration/scenarios/push_short.yaml") + "}}\n"}},
+          {{"run.yaml", "vehicle: {log: " + dir + "/" + tag + "_vehicle.mcap}\n" + dds +
+                            "platform: {simulated: {world: " + source("tests/integration/scenarios/push_short.world.yaml") +
+                            "}}\n"}}};
+}
+
+// The real-time host with the in-process transport: each node on its own 1 kHz thread.
+void run_realtime_pair(const LockstepOverrides& o) {
+  StationSetup s = load_station(deployed_config("station", o.station), {});
+  VehicleSetup v = load_vehicle(deployed_config("vehicle", o.vehicle), {});
+  VehicleDds vdds(v.config);
+  StationDds sdds(s.config);
+  VehicleNode vehicle(v.config, std::move(v.platform), vdds.ports());
+  StationNode station(s.config, std::move(s.device), sdds.ports());
+  std::atomic<bool> station_done{false};
+  std::thread vehicle_thread([&] {
+    run_loop(v.config.common.realtime, vdds.publisher(), [&](std::int64_t t) { vehicle.cycle(t); },
+             [&](std::int64_t) { return station_done.load(); }, [] { return std::string(); },
+             [&](std::int64_t t) { vehicle.stop(t); });
+  });
+  run_realtime(station, sdds.publisher());
+  station_done = true;
+  vehicle_thread.join();
+  EXPECT_EQ(station.summary({}, 1).feedback.rejected(), 0u);
+  EXPECT_EQ(vehicle.summary({}, 1).reference.rejected(), 0u);
+}
+
+TEST(NodeEquivalence, LockstepAndRealTimeHostsFlyTheSameTrajectory) {
+  const std::string dir = temp_dir();
+  {
+    LockstepHost lockstep(layers(dir, "lockstep", false), false);
+    lockstep.run(60.0);
+  }
+  run_realtime_pair(layers(dir, "realtime", true));
+  const Track a = read_track(dir + "/lockstep_vehicle.mcap");
+  const Track b = read_track(dir + "/realtime_vehicle.mcap");
+
+  // The hosts differ in timing only: the real-time loops wake up late by up to a few ms
+  // (p99.9 ~3 ms on this VM, single stalls of ~10-20 ms under load), the in-process link
+  // adds microseconds where the lockstep link adds one period, and the simulated devices
+  // integrate the real elapsed time. At the approach speed (~0.09 m/s) a 20 ms offset is
+  // 1.8 mm: the tolerance is 3 mm, and 3 % on the steady contact force.
+  double worst = 0.0;
+  for (double ts = 0.0; ts <= 21.0; ts += 0.1) worst = std::max(worst, (position_at(a, ts) - position_at(b, ts)).norm());
+  const double fa = mean_force(a, 13.0, 16.8), fb = mean_force(b, 13.0, 16.8);
+  std::printf("[figures] max |p_lockstep - p_realtime| = %.2f mm over 21 s; steady push force %.3f N vs %.3f N\n",
+              worst * 1e3, fa, fb);
+  EXPECT_GT((position_at(a, 12.0) - position_at(a, 0.0)).norm(), 0.3);  // it did fly to the wall
+  EXPECT_LT(worst, 3e-3);
+  EXPECT_NEAR(fa, 6.0, 0.3);  // the operator's 6 N push, felt: rate control balances it
+  EXPECT_NEAR(fb, fa, 0.03 * fa);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace teleop::service
