@@ -31,12 +31,30 @@ std::string temp_dir() {
   return d.string();
 }
 
-// What one run recorded: the vehicle's position and mode over the scenario clock.
+// The vehicle's position and contact force over the scenario clock (from the first track).
 struct Track {
   std::vector<std::pair<double, math::Vec3>> p_W;  // (scenario time [s], CoM position in W [m])
   std::vector<std::pair<double, double>> f_x;      // (scenario time [s], measured contact force along x_S [N])
 };
 
+// From the lockstep host's trace: what the vehicle node read each cycle.
+Track trace_track(const std::vector<LockstepSample>& trace) {
+  double t_arm = -1.0;
+  for (const auto& r : trace)
+    if (r.vehicle_mode == msgs::Mode::kTrack) {
+      t_arm = r.t;
+      break;
+    }
+  Track t;
+  for (const auto& r : trace) {
+    t.p_W.emplace_back(r.t - t_arm, math::Vec3(r.p_W_S[0], r.p_W_S[1], r.p_W_S[2]));
+    t.f_x.emplace_back(r.t - t_arm, -r.tau_ext_S[0]);
+  }
+  return t;
+}
+
+// From the real-time vehicle's own recording (the lockstep host runs faster than its
+// recorder drains, so it is compared by its trace).
 Track read_track(const std::string& vehicle_log) {
   log::Reader reader(vehicle_log);
   double t_arm = -1.0;
@@ -73,11 +91,12 @@ double mean_force(const Track& t, double t0, double t1) {
 }
 
 // Both sides of one run: the deployed configs, the CI push scenario and its world, a log.
+// `tag` non-empty: the vehicle records to <dir>/<tag>_vehicle.mcap.
 LockstepOverrides layers(const std::string& dir, const std::string& tag, bool inproc) {
   const std::string dds = inproc ? "dds: {vendor: inproc, domain_id: 31}\n" : "";
-  return {{{"run.yaml", "station: {log: " + dir + "/" + tag + "_station.mcap}\n" + dds +
-                            "haptic: {simulated: {scenario: " + source("tests/integration/scenarios/push_short.yaml") + "}}\n"}},
-          {{"run.yaml", "vehicle: {log: " + dir + "/" + tag + "_vehicle.mcap}\n" + dds +
+  const std::string log = tag.empty() ? "" : "vehicle: {log: " + dir + "/" + tag + "_vehicle.mcap}\n";
+  return {{{"run.yaml", dds + "haptic: {simulated: {scenario: " + source("tests/integration/scenarios/push_short.yaml") + "}}\n"}},
+          {{"run.yaml", log + dds +
                             "platform: {simulated: {world: " + source("tests/integration/scenarios/push_short.world.yaml") +
                             "}}\n"}}};
 }
@@ -105,26 +124,35 @@ void run_realtime_pair(const LockstepOverrides& o) {
 
 TEST(NodeEquivalence, LockstepAndRealTimeHostsFlyTheSameTrajectory) {
   const std::string dir = temp_dir();
-  {
-    LockstepHost lockstep(layers(dir, "lockstep", false), false);
-    lockstep.run(60.0);
-  }
+  LockstepHost lockstep(layers(dir, "", false), true);
+  lockstep.run(60.0);
   run_realtime_pair(layers(dir, "realtime", true));
-  const Track a = read_track(dir + "/lockstep_vehicle.mcap");
+  const Track a = trace_track(lockstep.trace());
   const Track b = read_track(dir + "/realtime_vehicle.mcap");
 
   // The hosts differ in timing only: the real-time loops wake up late by up to a few ms
   // (p99.9 ~3 ms on this VM, single stalls of ~10-20 ms under load), the in-process link
   // adds microseconds where the lockstep link adds one period, and the simulated devices
-  // integrate the real elapsed time. At the approach speed (~0.09 m/s) a 20 ms offset is
-  // 1.8 mm: the tolerance is 3 mm, and 3 % on the steady contact force.
-  double worst = 0.0;
-  for (double ts = 0.0; ts <= 21.0; ts += 0.1) worst = std::max(worst, (position_at(a, ts) - position_at(b, ts)).norm());
+  // integrate the real elapsed time. The position is the integral of the commanded rate, so
+  // a timing offset at each of the script's changes of intent shifts the path by
+  // v * offset: at ~0.09 m/s a 20 ms stall is 1.8 mm. Tolerances: 2 mm over the approach
+  // (one change), 8 mm over the whole run (four changes, contact and friction), and 3 % on
+  // the steady contact force (the lockstep trace holds the true contact force, the
+  // recording the F/T reading with 0.05 N noise).
+  double worst = 0.0, worst_t = 0.0, worst_approach = 0.0;
+  for (double ts = 0.0; ts <= 21.0; ts += 0.1) {
+    const double d = (position_at(a, ts) - position_at(b, ts)).norm();
+    if (d > worst) worst = d, worst_t = ts;
+    if (ts <= 6.0) worst_approach = std::max(worst_approach, d);
+  }
+  std::printf("[figures] largest deviation at scenario time %.1f s; over the approach (0-6 s) %.2f mm\n", worst_t,
+              worst_approach * 1e3);
   const double fa = mean_force(a, 13.0, 16.8), fb = mean_force(b, 13.0, 16.8);
   std::printf("[figures] max |p_lockstep - p_realtime| = %.2f mm over 21 s; steady push force %.3f N vs %.3f N\n",
               worst * 1e3, fa, fb);
   EXPECT_GT((position_at(a, 12.0) - position_at(a, 0.0)).norm(), 0.3);  // it did fly to the wall
-  EXPECT_LT(worst, 3e-3);
+  EXPECT_LT(worst_approach, 2e-3);
+  EXPECT_LT(worst, 8e-3);
   EXPECT_NEAR(fa, 6.0, 0.3);  // the operator's 6 N push, felt: rate control balances it
   EXPECT_NEAR(fb, fa, 0.03 * fa);
   std::filesystem::remove_all(dir);
