@@ -51,6 +51,7 @@ transport::SecurityConfig load_security(const Map& m, transport::Vendor vendor) 
     for (const char* key : {"identity_ca", "identity_certificate", "private_key", "permissions_ca",
                             "governance", "permissions"})
       m.get<std::string>(key, "");
+    m.get<double>("authentication_timeout_ms", 0.0);
     return s;
   }
   if (vendor == transport::Vendor::kInProc)
@@ -61,6 +62,10 @@ transport::SecurityConfig load_security(const Map& m, transport::Vendor vendor) 
   s.permissions_ca = security_file(m, "permissions_ca");
   s.governance = security_file(m, "governance");
   s.permissions = security_file(m, "permissions");
+  const double timeout_ms = duration_ms(m, "authentication_timeout_ms",
+                                        static_cast<double>(s.authentication_timeout.count()));
+  m.check("authentication_timeout_ms", timeout_ms >= 1.0, timeout_ms, "must be >= 1");
+  s.authentication_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(timeout_ms));
   return s;
 }
 

@@ -21,6 +21,8 @@
 //       permissions_ca: /etc/teleop/security/permissions_ca.pem
 //       governance: /etc/teleop/security/governance.p7s
 //       permissions: /etc/teleop/security/station-1/permissions.p7s
+//       authentication_timeout_ms: 3000  # a discovered peer not authenticated by then is
+//                                        # reported (warning + Participant::peer_authentication)
 //     qos:                       # per stream, every policy optional
 //       reference: {reliability: best_effort, depth: 1, deadline_ms: 5}
 //

@@ -18,13 +18,15 @@ enum class EventKind {
   kIncompatibleQos,      // requested (reader) or offered (writer) QoS incompatible with a peer
   kSampleLost,           // reader: samples lost in the network (best effort gaps, etc.)
   kSampleRejected,       // reader: a sample could not be accepted (malformed, resource limits)
+  kPeerAuthenticationFailed,  // participant: a discovered peer was refused or did not
+                              // authenticate in time (DDS Security); detail names the peer
 };
 
 std::string to_string(EventKind);
 
 struct Event {
   EventKind kind = EventKind::kDataAvailable;
-  std::string topic;
+  std::string topic;  // "" for participant events
   // total count of this event on the entity, and the change since the previous callback.
   std::int32_t total_count = 0;
   std::int32_t total_count_change = 0;

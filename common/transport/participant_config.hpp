@@ -2,6 +2,7 @@
 // What a service says about its DDS participant. Plain data, loaded from the `dds:` section
 // of a service config (common/config) or filled in by tests.
 
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,10 @@ struct SecurityConfig {
   std::string permissions_ca;        // CA certificate that signed governance and permissions
   std::string governance;            // signed governance document (S/MIME, .p7s)
   std::string permissions;           // signed permissions document of this identity (.p7s)
+  // A discovered peer still not authenticated this long after discovery is reported
+  // (Participant::peer_authentication). A handshake on one LAN takes well under 1 s; Fast DDS
+  // resends an unanswered request after 0.5 s, 1 s, 2 s..., so 3 s covers two lost requests.
+  std::chrono::milliseconds authentication_timeout{3000};
 };
 
 struct ParticipantConfig {

@@ -19,6 +19,7 @@ std::string to_string(EventKind k) {
     case EventKind::kIncompatibleQos: return "incompatible_qos";
     case EventKind::kSampleLost: return "sample_lost";
     case EventKind::kSampleRejected: return "sample_rejected";
+    case EventKind::kPeerAuthenticationFailed: return "peer_authentication_failed";
   }
   return "unknown";
 }
@@ -52,12 +53,12 @@ void validate(const Qos& q) {
     throw std::invalid_argument("qos: max blocking time must be >= 0");
 }
 
-std::unique_ptr<Participant> make_participant(const ParticipantConfig& config) {
+std::unique_ptr<Participant> make_participant(const ParticipantConfig& config, EventHandler on_event) {
   if (config.domain_id > 232)
     throw std::invalid_argument("dds: domain id " + std::to_string(config.domain_id) +
                                 " must be <= 232");
   switch (config.vendor) {
-    case Vendor::kFastDds: return make_fastdds_participant(config);
+    case Vendor::kFastDds: return make_fastdds_participant(config, std::move(on_event));
     case Vendor::kCycloneDds: return make_cyclonedds_participant(config);
     case Vendor::kInProc:
       // Never silently drop security (e.g. `--vendor inproc` over a secure config).

@@ -20,6 +20,7 @@
 #include "msgs/messages.hpp"
 #include "transport/events.hpp"
 #include "transport/participant_config.hpp"
+#include "transport/peer_authentication.hpp"
 #include "transport/qos.hpp"
 
 namespace teleop::transport {
@@ -93,6 +94,13 @@ class Participant {
 
   virtual Vendor vendor() const = 0;
 
+  // DDS Security: remote participants discovered and how their authentication went. Each
+  // failure is also reported once, as it happens, to make_participant's handler (a
+  // kPeerAuthenticationFailed event naming the peer; stderr without a handler). Fast DDS
+  // only so far: Cyclone 0.10 exposes no authentication status, it returns zeros (and logs
+  // its own handshake failures, e.g. "fsm: Begin handshake reply failed", to stderr).
+  virtual PeerAuthentication peer_authentication() const { return {}; }
+
   template <class T>
   std::unique_ptr<Publisher<T>> create_publisher(const std::string& topic, const Qos& qos,
                                                  EventHandler on_event = {});
@@ -111,8 +119,10 @@ class Participant {
 };
 
 // Builds the participant of config.vendor. Throws std::runtime_error (or
-// std::invalid_argument for a bad config) naming what failed.
-std::unique_ptr<Participant> make_participant(const ParticipantConfig& config);
+// std::invalid_argument for a bad config) naming what failed. `on_event` gets the
+// participant's own events (kPeerAuthenticationFailed), on a vendor or timer thread.
+std::unique_ptr<Participant> make_participant(const ParticipantConfig& config,
+                                              EventHandler on_event = {});
 
 // Topic names are namespaced by vehicle id so several pairs share one domain.
 // topic_name(7, "reference") == "teleop/v7/reference".

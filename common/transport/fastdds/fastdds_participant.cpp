@@ -18,6 +18,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -258,6 +259,68 @@ void add_security(dds::DomainParticipantQos& q, const SecurityConfig& s) {
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+// The vendor a discovered participant announces (RTPS vendor ids: omg.org/dds/dds-rtps-vendor).
+std::string vendor_name(const frtps::rtps::VendorId_t& v) {
+  if (v[0] == 0x01 && v[1] == 0x0F) return "eProsima Fast DDS";
+  if (v[0] == 0x01 && v[1] == 0x10) return "Eclipse Cyclone DDS";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "vendor %02x.%02x", v[0], v[1]);
+  return buf;
+}
+
+std::string guid_text(const frtps::rtps::GUID_t& g) {
+  std::ostringstream s;
+  s << g;
+  return s.str();
+}
+
+// The participant with the lower GUID initiates the handshake. Fast DDS 2.9.1 then always
+// proposes DH+MODP-2048-256 and sends its public value as raw bytes; Cyclone 0.10.2 reads that
+// value as a DER INTEGER and drops the request, so the handshake never completes
+// (docs/security.md). Cyclone as initiator proposes ECDH, which works.
+constexpr const char* kCycloneInteropHint =
+    "known limitation of Fast DDS 2.9 <-> Cyclone DDS 0.10 security: this Fast DDS participant "
+    "has the lower GUID, so it initiates the handshake with DH, which Cyclone rejects; give "
+    "the Cyclone side the identity with the lower GUID prefix (deploy/security/README.md)";
+
+// Feeds the discovery and authentication callbacks of a secure participant to the monitor.
+class AuthenticationListener final : public dds::DomainParticipantListener {
+ public:
+  explicit AuthenticationListener(AuthenticationMonitor& monitor) : monitor_(monitor) {}
+
+  void on_participant_discovery(dds::DomainParticipant* self,
+                                frtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = frtps::rtps::ParticipantDiscoveryInfo;
+    const auto& data = info.info;
+    switch (info.status) {
+      case Status::DISCOVERED_PARTICIPANT: {
+        const std::string vendor = vendor_name(data.m_VendorId);
+        monitor_.discovered({guid_text(data.m_guid),
+                             "'" + data.m_participantName.to_string() + "' (" + vendor + ", " +
+                                 guid_text(data.m_guid) + ")",
+                             vendor == "Eclipse Cyclone DDS" && self->guid() < data.m_guid
+                                 ? kCycloneInteropHint
+                                 : ""});
+        break;
+      }
+      case Status::REMOVED_PARTICIPANT:
+      case Status::DROPPED_PARTICIPANT: monitor_.removed(guid_text(data.m_guid)); break;
+      default: break;
+    }
+  }
+
+  void onParticipantAuthentication(dds::DomainParticipant*,
+                                   frtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status == frtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
+      monitor_.authenticated(guid_text(info.guid));
+    else
+      monitor_.refused(guid_text(info.guid));
+  }
+
+ private:
+  AuthenticationMonitor& monitor_;
+};
+
 std::string security_hint(const ParticipantConfig& c) {
   return c.security.enabled
              ? " (DDS Security on: the vendor log above says which document or check failed)"
@@ -363,8 +426,13 @@ void set_intraprocess(bool on) {
 
 class Core {
  public:
-  explicit Core(const ParticipantConfig& c)
+  Core(const ParticipantConfig& c, EventHandler on_event)
       : shared_memory_(c.shared_memory), secure_(c.security.enabled) {
+    if (secure_) {
+      monitor_ = std::make_unique<AuthenticationMonitor>(c.security.authentication_timeout,
+                                                         std::move(on_event));
+      listener_ = std::make_unique<AuthenticationListener>(*monitor_);
+    }
     auto* factory = dds::DomainParticipantFactory::get_instance();
     set_intraprocess(c.shared_memory);
     const auto domain = static_cast<dds::DomainId_t>(c.domain_id);
@@ -382,7 +450,7 @@ class Core {
                                    c.fastdds_participant_profile + "' in '" +
                                    c.fastdds_profiles_file + "'");
         add_security(qos, c.security);
-        participant_ = factory->create_participant(domain, qos, nullptr, dds::StatusMask::none());
+        participant_ = factory->create_participant(domain, qos, listener_.get(), dds::StatusMask::none());
       } else if (c.fastdds_participant_profile.empty()) {
         participant_ = factory->create_participant(domain, factory->get_default_participant_qos(),
                                                    nullptr, dds::StatusMask::none());
@@ -403,7 +471,7 @@ class Core {
       dds::DomainParticipantQos qos = participant_qos(c);
       qos.wire_protocol().participant_id = index_.value();
       add_security(qos, c.security);
-      participant_ = factory->create_participant(domain, qos, nullptr, dds::StatusMask::none());
+      participant_ = factory->create_participant(domain, qos, listener_.get(), dds::StatusMask::none());
       if (!participant_)
         throw std::runtime_error("fastdds: cannot create participant '" + c.name +
                                  "' on domain " + std::to_string(c.domain_id) +
@@ -425,6 +493,9 @@ class Core {
   Core(const Core&) = delete;
   Core& operator=(const Core&) = delete;
 
+  PeerAuthentication peer_authentication() const {
+    return monitor_ ? monitor_->counts() : PeerAuthentication{};
+  }
   dds::Publisher* publisher() const { return publisher_; }
   dds::Subscriber* subscriber() const { return subscriber_; }
   bool shared_memory() const { return shared_memory_; }
@@ -489,6 +560,9 @@ class Core {
 
   bool shared_memory_;
   bool secure_;
+  // Only with security; they outlive participant_ (deleted first, in destroy()).
+  std::unique_ptr<AuthenticationMonitor> monitor_;
+  std::unique_ptr<AuthenticationListener> listener_;
   ParticipantIndex index_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
@@ -697,8 +771,10 @@ class FastReader final : public RawReader {
 
 class FastParticipant final : public Participant {
  public:
-  explicit FastParticipant(const ParticipantConfig& c) : core_(std::make_shared<Core>(c)) {}
+  FastParticipant(const ParticipantConfig& c, EventHandler on_event)
+      : core_(std::make_shared<Core>(c, std::move(on_event))) {}
   Vendor vendor() const override { return Vendor::kFastDds; }
+  PeerAuthentication peer_authentication() const override { return core_->peer_authentication(); }
 
  protected:
   std::unique_ptr<RawWriter> make_writer(MessageKind kind, const std::string& topic,
@@ -738,8 +814,9 @@ class FastParticipant final : public Participant {
 
 }  // namespace
 
-std::unique_ptr<Participant> make_fastdds_participant(const ParticipantConfig& config) {
-  return std::make_unique<FastParticipant>(config);
+std::unique_ptr<Participant> make_fastdds_participant(const ParticipantConfig& config,
+                                                      EventHandler on_event) {
+  return std::make_unique<FastParticipant>(config, std::move(on_event));
 }
 
 }  // namespace teleop::transport

@@ -8,6 +8,7 @@
 
 namespace teleop::transport {
 
-std::unique_ptr<Participant> make_fastdds_participant(const ParticipantConfig& config);
+std::unique_ptr<Participant> make_fastdds_participant(const ParticipantConfig& config,
+                                                      EventHandler on_event);
 
 }  // namespace teleop::transport

@@ -1,4 +1,5 @@
 teleop_add_gtest(transport_inproc_test SOURCES inproc_test.cpp LIBS teleop::transport)
+teleop_add_gtest(transport_peer_authentication_test SOURCES peer_authentication_test.cpp LIBS teleop::transport)
 # Vendor-specific tests (they may use the vendor API directly, e.g. a rogue writer).
 foreach(v fastdds cyclonedds)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${v}/CMakeLists.txt)
