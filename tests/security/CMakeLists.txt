@@ -6,7 +6,8 @@ add_executable(security_peer security_peer.cpp)
 target_link_libraries(security_peer PRIVATE teleop::transport teleop::config)
 target_compile_options(security_peer PRIVATE ${TELEOP_WARNINGS})
 
-add_executable(security_test security_support.cpp security_config_test.cpp secure_pair_test.cpp)
+add_executable(security_test security_support.cpp security_config_test.cpp secure_pair_test.cpp
+               authentication_report_test.cpp)
 target_link_libraries(security_test PRIVATE teleop_integration_harness teleop::config teleop::transport
                       GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_options(security_test PRIVATE ${TELEOP_WARNINGS})
@@ -26,6 +27,9 @@ endforeach()
 # ~7 s: the other mixed assignment hits a known vendor interop bug and never authenticates.
 security_add_test(security_pair_station_fastdds_vehicle_cyclonedds_known_failure
                   FILTER SecurePairKnownInterop.*)
+# ~11 s: a Fast DDS participant reports a Cyclone peer that never authenticates within
+# the timeout; the Fast DDS peer (positive control) authenticates and is not reported.
+security_add_test(security_authentication_report FILTER SecureAuthenticationReport.*)
 # ~12 s each: four intruders beside a secure pair, then a control peer.
 foreach(v fastdds cyclonedds)
   security_add_test(security_intruders_${v} FILTER Vendors/Intruders.*/${v})

@@ -139,11 +139,13 @@ INSTANTIATE_TEST_SUITE_P(VendorPairs, SecurePair,
 // Which side initiates follows the participants' GUID order, and PKI-DH derives the GUID
 // prefix from the certificate subject, so it is fixed per identity pair: with station-1 on
 // Fast DDS and vehicle-1 on Cyclone, Fast DDS initiates and the pair never authenticates.
-// It fails closed (nothing is commanded). This test pins that; when it starts failing, the
-// vendors fixed it: move the case into VendorPairs above.
+// It fails closed (nothing is commanded), and not silently: the Fast DDS station warns, naming
+// the peer and the limitation, once the authentication timeout (3 s) has passed since it
+// discovered the vehicle. This test pins that; when it starts failing, the vendors fixed
+// it: move the case into VendorPairs above. docs/security.md has the bytes.
 TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
   auto s = secure_services("pair_fastdds_cyclonedds", "fastdds", "cyclonedds", 43);
-  s.station.duration_s = 4;
+  s.station.duration_s = 5;  // discovery (< 1 s) + the 3 s timeout, with a second to spare
   auto vehicle = integration::start(Service::kVehicle, s.vehicle);
   auto station = integration::start(Service::kStation, s.station);
   EXPECT_EQ(station->wait(30s), 0) << station->output();
@@ -157,6 +159,11 @@ TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
   EXPECT_NE(vehicle_out.find("Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"),
             std::string::npos)
       << vehicle_out;
+  EXPECT_NE(station_out.find("transport: warning: peer 'vehicle' (Eclipse Cyclone DDS"), std::string::npos)
+      << station_out;
+  EXPECT_NE(station_out.find("still not authenticated (timeout 3.0 s)"), std::string::npos) << station_out;
+  EXPECT_NE(station_out.find("known limitation of Fast DDS 2.9 <-> Cyclone DDS 0.10 security"), std::string::npos)
+      << station_out;
 }
 
 struct Intruder {

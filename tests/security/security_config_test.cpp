@@ -73,6 +73,21 @@ TEST(SecurityConfig, ErrorsNameTheKeyAndTheFile) {
             "(inproc has no DDS Security)");
 }
 
+TEST(SecurityConfig, AuthenticationTimeoutDefaultsTo3sAndMustBePositive) {
+  const auto& cred = credentials();
+  const std::string section = security_section(cred.trusted_dir, "station-1");
+  auto load = [](const std::string& yaml) {
+    const auto m = config::Map::from_string(yaml, "station.yaml");
+    const auto c = config::load_participant(m.child("dds"));
+    m.finish();
+    return c.security.authentication_timeout;
+  };
+  EXPECT_EQ(load(dds_yaml("fastdds", section)), 3000ms);
+  EXPECT_EQ(load(dds_yaml("fastdds", section + "    authentication_timeout_ms: 1500\n")), 1500ms);
+  EXPECT_EQ(error_of(dds_yaml("fastdds", section + "    authentication_timeout_ms: 0\n")),
+            "vehicle.yaml: 'dds.security.authentication_timeout_ms' = 0 must be >= 1");
+}
+
 TEST(CycloneSecurityXml, SectionNamesPluginsAndAbsoluteDocuments) {
   const auto& cred = credentials();
   transport::ParticipantConfig c;

@@ -11,7 +11,10 @@
 //   peer: participant refused: <why>        exit 3
 //   peer: reference writer refused: <why>   exit 4
 //   peer: reference matched_max=N published=M
-//   peer: state matched_max=N received=M     exit 0
+//   peer: state matched_max=N received=M
+//   peer: authentication discovered=N authenticated=M failed=K   exit 0
+// A peer that fails DDS Security authentication is also reported as it happens, on stderr
+// ("transport: warning: peer '...' ... not authenticated", Fast DDS only).
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -130,6 +133,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(states.load()));
   else
     std::printf("peer: state reader refused: %s\n", state_refusal.c_str());
+  const auto auth = participant->peer_authentication();
+  std::printf("peer: authentication discovered=%d authenticated=%d failed=%d\n", auth.discovered,
+              auth.authenticated, auth.failed);
   std::fflush(stdout);
   return 0;
 }
