@@ -27,9 +27,13 @@ endforeach()
 # ~7 s: the other mixed assignment hits a known vendor interop bug and never authenticates.
 security_add_test(security_pair_station_fastdds_vehicle_cyclonedds_known_failure
                   FILTER SecurePairKnownInterop.*)
-# ~11 s: a Fast DDS participant reports a Cyclone peer that never authenticates within
-# the timeout; the Fast DDS peer (positive control) authenticates and is not reported.
-security_add_test(security_authentication_report FILTER SecureAuthenticationReport.*)
+# ~8 s each: a Fast DDS participant beside a Cyclone peer of the same vehicle. It reports the
+# peer within the authentication timeout exactly when it holds the identity with the lower
+# GUID prefix (make_security.sh's mixed_vendors.txt); with station-2 it authenticates.
+foreach(identity station_1 vehicle_2 station_2)
+  security_add_test(security_authentication_report_fastdds_${identity}
+                    FILTER MixedPairs/SecureAuthenticationReport.*/fastdds_${identity})
+endforeach()
 # ~12 s each: four intruders beside a secure pair, then a control peer.
 foreach(v fastdds cyclonedds)
   security_add_test(security_intruders_${v} FILTER Vendors/Intruders.*/${v})
