@@ -132,8 +132,8 @@ INSTANTIATE_TEST_SUITE_P(VendorPairs, SecurePair,
                                            PairCase{"cyclonedds", "fastdds", 44}),
                          pair_name);
 
-// Known vendor interop bug (Fast DDS issues #3802, Cyclone #1547, open for Fast DDS 2.9.1 /
-// Cyclone 0.10.2): when the Fast DDS participant initiates the PKI-DH handshake it offers
+// Known vendor interop bug (Cyclone DDS issues #701 and #1547, Fast DDS #3259; Fast DDS 2.9.1
+// / Cyclone 0.10.2): when the Fast DDS participant initiates the PKI-DH handshake it offers
 // DH+MODP-2048-256 and sends its public key as raw big-endian bytes; Cyclone expects an
 // ASN.1 INTEGER and drops the handshake. Cyclone as initiator picks ECDH and all is well.
 // Which side initiates follows the participants' GUID order, and PKI-DH derives the GUID
