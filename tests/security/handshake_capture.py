@@ -42,7 +42,9 @@ def main():
         sport, dport = struct.unpack_from(">HH", ip, ihl)
         payload = ip[ihl + 8:]
         vendor = payload[6:8].hex() if payload[:4] == b"RTPS" else "?"
-        kind = payload[payload.find(b"DDS:Auth:PKI-DH:1.0+"):][:40].split(b"\0")[0].decode()
+        # A Cyclone request also carries its +AuthReq token: name the handshake step first.
+        kind = next(("DDS:Auth:PKI-DH:1.0+" + k for k in ("Req", "Reply", "Final", "AuthReq")
+                     if b"DDS:Auth:PKI-DH:1.0+" + k.encode() + b"\0" in payload), "?")
         kagree = cdr_string_after(payload, b"c.kagree_algo")
         line = [f"{kind:28s} vendor {vendor} {sport}->{dport}"]
         if kagree:
