@@ -5,7 +5,9 @@
 
 Handshake messages (DDS:Auth:PKI-DH:1.0+Req / +Reply / +Final) travel in the clear on the
 builtin ParticipantStatelessMessage topic, so the key-agreement choice (c.kagree_algo) and
-the public values (dh1, dh2) can be read off the wire. Needs root (AF_PACKET)."""
+the public values (dh1, dh2) can be read off the wire. Needs root (AF_PACKET). One line per
+(step, vendor, algorithm); a message the sender fragmented (Cyclone, with RSA identities)
+shows its step only, its properties are in later fragments. docs/security.md has a run."""
 import socket, struct, sys, time
 
 def cdr_string_after(buf, key):
