@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "config/vectors.hpp"
+
 namespace teleop::devices {
 
 SimulatedHapticDevice::SimulatedHapticDevice(SimulatedHapticConfig config, sim::Scenario scenario)
@@ -59,9 +61,61 @@ int SimulatedHapticDevice::intended_axis(double t) const {
   return ts >= 0 ? sim::intended_axis(operator_.scenario(), ts) : -1;
 }
 
-void SimulatedHapticDevice::notify_armed(double t, bool armed) {
+bool SimulatedHapticDevice::finished(double t) const {
+  return scenario_start_t_ && scenario_time(t) >= sim::total_duration_s(operator_.scenario()) + config_.linger_s;
+}
+
+void SimulatedHapticDevice::on_armed(double t, bool armed) {
   armed_ = armed;
   if (armed && !scenario_start_t_) scenario_start_t_ = t;
+}
+
+namespace {
+
+// The operator's script: --scenario, else `scenario` (a file name or an inline mapping).
+sim::Scenario read_scenario(const config::Map& device, const std::optional<config::Map>& own,
+                            const BackendContext& ctx) {
+  try {
+    if (own && own->is_mapping("scenario")) {
+      if (!ctx.scenario)
+        return sim::parse_scenario(own->yaml_text("scenario"), own->display_name() + ": " + own->path("scenario"));
+      own->ignore("scenario");  // --scenario wins over the inline one
+    }
+    const std::string from_file = own ? own->get<std::string>("scenario", "") : "";
+    const std::string path = ctx.scenario.value_or(from_file);
+    if (path.empty())
+      throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario "
+                                "('haptic.simulated.scenario' or --scenario)");
+    return sim::load_scenario(path);
+  } catch (const config::ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // the scenario loader's own messages
+    throw config::ConfigError(e.what());
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, const std::optional<config::Map>& own,
+                                                    const BackendContext& ctx) {
+  SimulatedHapticConfig c;
+  if (const auto adm = device.optional_child("admittance")) {
+    c.admittance.M_adm = config::get_positive_vec<6>(*adm, "M", c.admittance.M_adm);
+    c.admittance.D_adm = config::get_positive_vec<6>(*adm, "D", c.admittance.D_adm);
+  }
+  sim::Scenario scenario = read_scenario(device, own, ctx);
+  if (own) {
+    if (const auto op = own->optional_child("operator")) {
+      const auto model = config::one_of(*op, "model", op->get<std::string>("model", "paper_like"), {"paper_like", "perfect"});
+      c.human = model == "perfect" ? sim::perfect_operator() : sim::paper_like_operator();
+      c.human.seed = op->get<std::uint64_t>("seed", c.human.seed);
+    }
+    c.auto_arm = own->get<bool>("auto_arm", c.auto_arm);
+    c.linger_s = config::non_negative(*own, "linger_s", own->get<double>("linger_s", c.linger_s));
+    // Repeat the script: trials from the config override the scenario's.
+    scenario.trials = config::in_range(*own, "trials", own->get<int>("trials", scenario.trials), 1, 100000);
+  }
+  return std::make_unique<SimulatedHapticDevice>(c, std::move(scenario));
 }
 
 }  // namespace teleop::devices
