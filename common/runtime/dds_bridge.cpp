@@ -25,6 +25,8 @@ void EventCounters::count(const transport::Event& e) {
     case EventKind::kPublicationMatched:
     case EventKind::kSubscriptionMatched: matched.store(e.current_count, std::memory_order_relaxed); break;
     case EventKind::kDataAvailable: break;
+    // A participant event, never on an entity: Participant::peer_authentication() counts it.
+    case EventKind::kPeerAuthenticationFailed: break;
   }
 }
 
