@@ -6,7 +6,8 @@ add_executable(security_peer security_peer.cpp)
 target_link_libraries(security_peer PRIVATE teleop::transport teleop::config)
 target_compile_options(security_peer PRIVATE ${TELEOP_WARNINGS})
 
-add_executable(security_test security_support.cpp security_config_test.cpp secure_pair_test.cpp)
+add_executable(security_test security_support.cpp security_config_test.cpp secure_pair_test.cpp
+               authentication_report_test.cpp)
 target_link_libraries(security_test PRIVATE teleop_integration_harness teleop::config teleop::transport
                       GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_options(security_test PRIVATE ${TELEOP_WARNINGS})
@@ -26,6 +27,13 @@ endforeach()
 # ~7 s: the other mixed assignment hits a known vendor interop bug and never authenticates.
 security_add_test(security_pair_station_fastdds_vehicle_cyclonedds_known_failure
                   FILTER SecurePairKnownInterop.*)
+# ~8 s each: a Fast DDS participant beside a Cyclone peer of the same vehicle. It reports the
+# peer within the authentication timeout exactly when it holds the identity with the lower
+# GUID prefix (make_security.sh's mixed_vendors.txt); with station-2 it authenticates.
+foreach(identity station_1 vehicle_2 station_2)
+  security_add_test(security_authentication_report_fastdds_${identity}
+                    FILTER MixedPairs/SecureAuthenticationReport.*/fastdds_${identity})
+endforeach()
 # ~12 s each: four intruders beside a secure pair, then a control peer.
 foreach(v fastdds cyclonedds)
   security_add_test(security_intruders_${v} FILTER Vendors/Intruders.*/${v})

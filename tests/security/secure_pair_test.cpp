@@ -133,18 +133,20 @@ INSTANTIATE_TEST_SUITE_P(VendorPairs, SecurePair,
                                            PairCase{"cyclonedds", "fastdds", 44}),
                          pair_name);
 
-// Known vendor interop bug (Fast DDS issues #3802, Cyclone #1547, open for Fast DDS 2.9.1 /
-// Cyclone 0.10.2): when the Fast DDS participant initiates the PKI-DH handshake it offers
+// Known vendor interop bug (Cyclone DDS issues #701 and #1547, Fast DDS #3259; Fast DDS 2.9.1
+// / Cyclone 0.10.2): when the Fast DDS participant initiates the PKI-DH handshake it offers
 // DH+MODP-2048-256 and sends its public key as raw big-endian bytes; Cyclone expects an
 // ASN.1 INTEGER and drops the handshake. Cyclone as initiator picks ECDH and all is well.
 // Which side initiates follows the participants' GUID order, and PKI-DH derives the GUID
 // prefix from the certificate subject, so it is fixed per identity pair: with station-1 on
 // Fast DDS and vehicle-1 on Cyclone, Fast DDS initiates and the pair never authenticates.
-// It fails closed (nothing is commanded). This test pins that; when it starts failing, the
-// vendors fixed it: move the case into VendorPairs above.
+// It fails closed (nothing is commanded), and not silently: the Fast DDS station warns, naming
+// the peer and the limitation, once the authentication timeout (3 s) has passed since it
+// discovered the vehicle. This test pins that; when it starts failing, the vendors fixed
+// it: move the case into VendorPairs above. docs/security.md has the bytes.
 TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
   auto s = secure_services("pair_fastdds_cyclonedds", "fastdds", "cyclonedds", 43);
-  s.station.duration_s = 4;
+  s.station.duration_s = 5;  // discovery (< 1 s) + the 3 s timeout, with a second to spare
   auto vehicle = integration::start(Service::kVehicle, s.vehicle);
   auto station = integration::start(Service::kStation, s.station);
   EXPECT_EQ(station->wait(30s), 0) << station->output();
@@ -158,6 +160,11 @@ TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
   EXPECT_NE(vehicle_out.find("Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"),
             std::string::npos)
       << vehicle_out;
+  EXPECT_NE(station_out.find("transport: warning: peer 'vehicle' (Eclipse Cyclone DDS"), std::string::npos)
+      << station_out;
+  EXPECT_NE(station_out.find("still not authenticated (timeout 3.0 s)"), std::string::npos) << station_out;
+  EXPECT_NE(station_out.find("known limitation of Fast DDS 2.9 <-> Cyclone DDS 0.10 security"), std::string::npos)
+      << station_out;
 }
 
 struct Intruder {
