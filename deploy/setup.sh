@@ -12,6 +12,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 procps openssl
   clang libclang-rt-14-dev
+  libspnav-dev spacenavd dpkg-dev fakeroot
 
 )
 # Node.js and npm may come from the machine image rather than Debian; only ask apt for them
