@@ -2,6 +2,10 @@
 
 #include "devices/simulated_haptic_device.hpp"
 #include "devices/simulated_vehicle.hpp"
+// Real devices (issue 14).
+#include "devices/plugin/plugin_haptic_device.hpp"
+#include "devices/plugin/plugin_platform.hpp"
+#include "devices/spacenav/spacenav_device.hpp"
 
 namespace teleop::devices {
 namespace {
@@ -31,6 +35,9 @@ std::unique_ptr<Device> make(const std::vector<Backend<Device>>& backends, const
 const std::vector<HapticBackend>& haptic_backends() {
   static const std::vector<HapticBackend> backends = {
       {"simulated", "a scenario-driven operator holding an admittance-controlled arm", make_simulated_haptic},
+      // Real devices (issue 14).
+      {"spacenav", "a 3Dconnexion SpaceMouse through spacenavd (libspnav); renders no force", make_spacenav},
+      {"plugin", "a driver plugin (.so) through <teleop/driver_abi.h>", make_plugin_haptic},
   };
   return backends;
 }
@@ -38,6 +45,8 @@ const std::vector<HapticBackend>& haptic_backends() {
 const std::vector<PlatformBackend>& platform_backends() {
   static const std::vector<PlatformBackend> backends = {
       {"simulated", "an OMAV plant in a world with a wall and an F/T sensor", make_simulated_platform},
+      // Real devices (issue 14).
+      {"plugin", "a flight-controller bridge plugin (.so) through <teleop/driver_abi.h>", make_plugin_platform},
   };
   return backends;
 }

@@ -7,6 +7,9 @@ teleop_add_library(spacenav
   PUBLIC_DEPS teleop::devices teleop::config
   PRIVATE_DEPS ${SPNAV_LIBRARY} Threads::Threads)
 target_include_directories(teleop_spacenav PRIVATE ${SPNAV_INCLUDE_DIR})
+# The registry (teleop::devices, registry.cpp) lists this backend: a cycle between static
+# libraries, which CMake links as such.
+target_link_libraries(teleop_devices PRIVATE teleop_spacenav)
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(test)
 endif()

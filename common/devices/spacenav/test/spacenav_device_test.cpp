@@ -183,7 +183,7 @@ TEST(SpacenavConfig, BadKeysNameFileKeyAndRule) {
   EXPECT_EQ(error("spacenav: {full_scale: 0}"), "station.yaml: 'spacenav.full_scale' = 0 must be > 0");
   EXPECT_EQ(error("spacenav: {arm_button: 2, disarm_button: 2}"),
             "station.yaml: 'spacenav.disarm_button' = 2 must differ from 'arm_button'");
-  EXPECT_EQ(error("spacenav: {full_scael: 300}"), "station.yaml: unknown key 'spacenav.full_scael'");
+  EXPECT_EQ(error("spacenav: {full_scael: 300}"), "station.yaml: unknown key 'spacenav.full_scael' (did you mean 'spacenav.full_scale'?)");
 }
 
 }  // namespace

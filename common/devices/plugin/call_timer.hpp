@@ -1,0 +1,48 @@
+#pragma once
+// Times the calls a plugin's read()/write() make on the 1 kHz thread, allocation-free: a fixed
+// histogram (0.1 us bins below 1 ms, 10 us bins up to 100 ms, one overflow bin) for the p50 /
+// p99.9 at exit, and the budget rule: `overrun_limit` consecutive calls over `budget_us` fault
+// the device for the rest of the run.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+
+namespace teleop::devices {
+
+class CallTimer {
+ public:
+  CallTimer(double budget_us, int overrun_limit) : budget_us_(budget_us), overrun_limit_(overrun_limit) {}
+
+  // Runs `call`, records its duration; returns what it returned.
+  template <class Call>
+  auto time(Call&& call) {
+    const auto start = std::chrono::steady_clock::now();
+    struct Record {
+      CallTimer* timer;
+      std::chrono::steady_clock::time_point start;
+      ~Record() { timer->record(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count()); }
+    } record{this, start};  // records on return and when the call throws
+    return call();
+  }
+
+  bool faulted() const { return consecutive_overruns_ >= overrun_limit_; }
+  std::uint64_t calls() const { return calls_; }
+  std::uint64_t overruns() const { return overruns_; }
+  // Nearest-rank percentile of the recorded durations [us] (upper edge of its bin); 0 if none.
+  double percentile_us(double q) const;
+
+ private:
+  static constexpr int kFineBins = 10000;    // 0.1 us each, [0, 1 ms)
+  static constexpr int kCoarseBins = 9900;   // 10 us each, [1 ms, 100 ms)
+  void record(double us);
+
+  double budget_us_;
+  int overrun_limit_;
+  int consecutive_overruns_ = 0;
+  std::uint64_t calls_ = 0;
+  std::uint64_t overruns_ = 0;
+  std::array<std::uint32_t, kFineBins + kCoarseBins + 1> bins_{};
+};
+
+}  // namespace teleop::devices

@@ -1,0 +1,115 @@
+#pragma once
+// A driver plugin loaded with dlopen (ABI: <teleop/driver_abi.h>) and the part of its config
+// both adapters share. Every error is a DeviceError naming the device, the config file, the
+// plugin file and the cause.
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config/yaml_map.hpp"
+#include "devices/plugin/call_timer.hpp"
+#include "devices/registry.hpp"
+
+namespace teleop::devices {
+
+struct PluginConfig {
+  std::string path;           // the .so
+  double call_budget_us = 200;  // per read()/write() call [us]
+  int overrun_limit = 3;      // consecutive calls over budget that fault the device
+  std::string config_yaml;    // `config:` subtree, passed through as YAML text ("" if absent)
+};
+
+// Strict load of `<haptic|platform>.plugin`; the section is required (it names the file).
+PluginConfig load_plugin_config(const config::Map& device, const std::optional<config::Map>& section);
+
+class DriverLibrary {
+ public:
+  // `device`: "haptic device 'plugin'" or "vehicle platform 'plugin'"; `config_file` the file
+  // that selected it. Checks the file, dlopen()s it and checks the ABI version.
+  DriverLibrary(std::string device, std::string config_file, std::string path);
+  ~DriverLibrary();
+  DriverLibrary(const DriverLibrary&) = delete;
+  DriverLibrary& operator=(const DriverLibrary&) = delete;
+
+  // A required symbol, cast to its function type.
+  template <class Function>
+  Function* symbol(const char* name) const {
+    return reinterpret_cast<Function*>(lookup(name));
+  }
+  // Runs the plugin's create() (`call`, which may write a message into `error`); a NULL
+  // result or an escaping exception is a DeviceError carrying the plugin's message.
+  template <class Create>
+  void* create(Create&& call, char* error, std::size_t error_size) const {
+    void* driver = nullptr;
+    try {
+      driver = call();
+    } catch (const std::exception& e) {
+      fail(std::string("create() threw: ") + e.what());
+    } catch (...) {
+      fail("create() threw");
+    }
+    error[error_size - 1] = '\0';
+    if (!driver) fail(std::string("create() failed: ") + (error[0] ? error : "(the plugin gave no message)"));
+    return driver;
+  }
+  // "<device> (<config file>, plugin <path>)": the prefix of every message about this plugin.
+  const std::string& label() const { return label_; }
+  const std::string& path() const { return path_; }
+  [[noreturn]] void fail(const std::string& cause) const;
+
+ private:
+  void* lookup(const char* name) const;
+
+  std::string label_;
+  std::string path_;
+  std::unique_ptr<void, int (*)(void*)> handle_{nullptr, nullptr};
+};
+
+// A plugin's read()/write() calls from the 1 kHz thread: each timed against the budget, an
+// error code or an escaping exception counted as a failed call, and none made once the budget
+// rule has faulted the device.
+class GuardedCalls {
+ public:
+  explicit GuardedCalls(const PluginConfig& config)
+      : read_(config.call_budget_us, config.overrun_limit), write_(config.call_budget_us, config.overrun_limit) {}
+
+  // True if the call ran and returned TELEOP_DRIVER_OK (0).
+  template <class Call>
+  bool read(Call&& call) { return run(read_, call); }
+  template <class Call>
+  bool write(Call&& call) {
+    write_failed_ = !run(write_, call);
+    return !write_failed_;
+  }
+  // A failed write() makes the next reading not ok: the command did not reach the device.
+  bool last_write_failed() const { return write_failed_; }
+  bool faulted() const { return read_.faulted() || write_.faulted(); }
+  // read/write p50 and p99.9 [us], calls over budget, failed calls, faulted (0/1).
+  std::vector<std::pair<std::string, double>> figures() const;
+
+ private:
+  template <class Call>
+  bool run(CallTimer& timer, Call& call) {
+    if (faulted()) return false;
+    bool ok = false;
+    try {
+      ok = timer.time(call) == 0;
+    } catch (...) {  // a C++ plugin's exception must not unwind the 1 kHz thread
+    }
+    if (!ok) ++failed_;
+    return ok;
+  }
+
+  CallTimer read_;
+  CallTimer write_;
+  bool write_failed_ = false;
+  std::uint64_t failed_ = 0;  // error codes and exceptions
+};
+
+}  // namespace teleop::devices
