@@ -9,6 +9,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# `cmake --install` / cpack install what is built and do not rebuild everything first (CI and
+# users build before installing; the package test installs two components of a partial build).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -38,6 +41,8 @@ endif()
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services)
+include(TeleopInstall)    # cmake --install: components station, vehicle, tools, sdk
+include(TeleopPackaging)  # cpack: one Debian package per component
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(tests)
 elseif(TELEOP_BUILD_FUZZERS)

@@ -11,5 +11,5 @@ target_compile_definitions(teleop_identify_tool PRIVATE
 add_executable(teleop-identify main.cpp)
 target_link_libraries(teleop-identify PRIVATE teleop_identify_tool)
 target_compile_options(teleop-identify PRIVATE ${TELEOP_WARNINGS})
-install(TARGETS teleop-identify RUNTIME DESTINATION bin)
-install(PROGRAMS plot_fit.py DESTINATION share/teleop)
+install(TARGETS teleop-identify RUNTIME DESTINATION bin COMPONENT tools)
+install(PROGRAMS plot_fit.py DESTINATION share/teleop COMPONENT tools)

@@ -2,7 +2,7 @@
 add_executable(teleop-log main.cpp)
 target_link_libraries(teleop-log PRIVATE teleop::log)
 target_compile_options(teleop-log PRIVATE ${TELEOP_WARNINGS})
-install(TARGETS teleop-log RUNTIME DESTINATION bin)
+install(TARGETS teleop-log RUNTIME DESTINATION bin COMPONENT tools)
 
 if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(teleop_log_cli_test SOURCES test/cli_test.cpp LIBS teleop::log TIMEOUT 60)
