@@ -16,4 +16,13 @@ teleop_add_library(plugin
 target_link_libraries(teleop_devices PRIVATE teleop_plugin)
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(test)
+  # Needs the probe plugin and the stand-in spacenavd of the tests.
+  teleop_add_benchmark(device_call_bench SOURCES bench/device_call_bench.cpp
+    ${PROJECT_SOURCE_DIR}/common/devices/spacenav/test/spacenavd_stand_in.cpp
+    LIBS teleop::plugin teleop::spacenav teleop::stats)
+  if(TARGET device_call_bench)
+    target_include_directories(device_call_bench PRIVATE ${PROJECT_SOURCE_DIR}/common/devices/spacenav/test)
+    target_compile_definitions(device_call_bench PRIVATE PROBE_PLUGIN="$<TARGET_FILE:probe_plugin>")
+    add_dependencies(device_call_bench probe_plugin)
+  endif()
 endif()

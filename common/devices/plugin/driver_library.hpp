@@ -112,4 +112,43 @@ class GuardedCalls {
   std::uint64_t failed_ = 0;  // error codes and exceptions
 };
 
+// One driver instance of a loaded plugin of one kind ("haptic" or "platform"): the library, its
+// teleop_<kind>_{read,write,destroy} symbols, the handle its create() returned (destroyed with
+// this object) and the guarded calls. Reading / Command are the ABI's structs of that kind.
+template <class Reading, class Command>
+class PluginDriver {
+ public:
+  PluginDriver(std::string device, const std::string& kind, const PluginConfig& config, const std::string& config_file)
+      : library(std::move(device), config_file, config.path),
+        calls(config),
+        read_(library.symbol<int(void*, double, Reading*)>(("teleop_" + kind + "_read").c_str())),
+        write_(library.symbol<int(void*, double, const Command*)>(("teleop_" + kind + "_write").c_str())),
+        destroy_(library.symbol<void(void*)>(("teleop_" + kind + "_destroy").c_str())) {}
+  ~PluginDriver() {
+    try {
+      if (driver_) destroy_(driver_);
+    } catch (...) {  // at exit: nothing left to protect, but no unwinding out of a destructor
+    }
+  }
+  PluginDriver(const PluginDriver&) = delete;
+  PluginDriver& operator=(const PluginDriver&) = delete;
+
+  // `call` runs the plugin's create() (see DriverLibrary::create).
+  template <class Create>
+  void create(Create&& call, char* error, std::size_t error_size) {
+    driver_ = library.create(call, error, error_size);
+  }
+  bool read(double t, Reading* out) { return calls.read([&] { return read_(driver_, t, out); }); }
+  bool write(double t, const Command* in) { return calls.write([&] { return write_(driver_, t, in); }); }
+
+  DriverLibrary library;
+  GuardedCalls calls;
+
+ private:
+  int (*read_)(void*, double, Reading*);
+  int (*write_)(void*, double, const Command*);
+  void (*destroy_)(void*);
+  void* driver_ = nullptr;
+};
+
 }  // namespace teleop::devices

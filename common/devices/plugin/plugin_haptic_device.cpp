@@ -9,35 +9,28 @@
 namespace teleop::devices {
 
 PluginHapticDevice::PluginHapticDevice(const PluginConfig& config, const std::string& config_file, double rate_hz)
-    : library_("haptic device 'plugin'", config_file, config.path),
-      read_(library_.symbol<ReadFn>("teleop_haptic_read")),
-      write_(library_.symbol<WriteFn>("teleop_haptic_write")),
-      destroy_(library_.symbol<DestroyFn>("teleop_haptic_destroy")),
-      calls_(config) {
-  const auto create = library_.symbol<decltype(teleop_haptic_create)>("teleop_haptic_create");
+    : driver_("haptic device 'plugin'", "haptic", config, config_file) {
+  const auto create = driver_.library.symbol<decltype(teleop_haptic_create)>("teleop_haptic_create");
   teleop_haptic_info info{1};
   char error[512] = "";
-  driver_ = library_.create([&] { return create(config.config_yaml.c_str(), rate_hz, &info, error, sizeof error); }, error, sizeof error);
+  driver_.create([&] { return create(config.config_yaml.c_str(), rate_hz, &info, error, sizeof error); }, error,
+                 sizeof error);
   renders_force_ = info.renders_force != 0;
 }
 
-PluginHapticDevice::~PluginHapticDevice() {
-  try {
-    destroy_(driver_);
-  } catch (...) {  // at exit: nothing left to protect, but no unwinding out of a destructor
-  }
-}
+PluginHapticDevice::~PluginHapticDevice() = default;
 
 HandleReading PluginHapticDevice::read(double t) {
   teleop_haptic_reading in{};
   in.q_MH[0] = 1.0;
   in.ok = 1;
-  const bool called = calls_.read([&] { return read_(driver_, t, &in); });
+  const bool called = driver_.read(t, &in);
   HandleReading r;
   const bool pose_ok = to_pose(in.p_MH, in.q_MH, r.X_MH);
   r.V_H = to_vec6(in.V_H);
   r.tau_H = to_vec6(in.tau_H);
-  r.ok = called && !calls_.faulted() && in.ok != 0 && pose_ok && r.V_H.allFinite() && r.tau_H.allFinite() && !calls_.last_write_failed();
+  r.ok = called && !driver_.calls.faulted() && in.ok != 0 && pose_ok && r.V_H.allFinite() && r.tau_H.allFinite() &&
+         !driver_.calls.last_write_failed();
   button_ = !called                              ? DeviceButton::kNone
             : in.button == TELEOP_BUTTON_ARM    ? DeviceButton::kArm
             : in.button == TELEOP_BUTTON_DISARM ? DeviceButton::kDisarm
@@ -50,14 +43,12 @@ HandleReading PluginHapticDevice::read(double t) {
   return r;
 }
 
-void PluginHapticDevice::write(double t, const Wrench& tau_fb_M) {
-  calls_.write([&] { return write_(driver_, t, tau_fb_M.data()); });
-}
+void PluginHapticDevice::write(double t, const Wrench& tau_fb_M) { driver_.write(t, tau_fb_M.data()); }
 
 DeviceButton PluginHapticDevice::button(double /*t*/) { return std::exchange(button_, DeviceButton::kNone); }
 
 DeviceReport PluginHapticDevice::report() const {
-  return {"plugin:" + library_.path(), renders_force_, calls_.figures(), faults_};
+  return {"plugin:" + driver_.library.path(), renders_force_, driver_.calls.figures(), faults_};
 }
 
 std::unique_ptr<HapticDevice> make_plugin_haptic(const config::Map& device, const std::optional<config::Map>& own,

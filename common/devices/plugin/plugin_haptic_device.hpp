@@ -28,17 +28,8 @@ class PluginHapticDevice final : public HapticDevice {
   DeviceReport report() const override;
 
  private:
-  using ReadFn = int(void*, double, teleop_haptic_reading*);
-  using WriteFn = int(void*, double, const double*);
-  using DestroyFn = void(void*);
-
-  DriverLibrary library_;
-  ReadFn* read_;
-  WriteFn* write_;
-  DestroyFn* destroy_;
-  void* driver_ = nullptr;
+  PluginDriver<teleop_haptic_reading, double> driver_;
   bool renders_force_ = true;
-  GuardedCalls calls_;
   DeviceButton button_ = DeviceButton::kNone;
   std::uint64_t faults_ = 0;
 };

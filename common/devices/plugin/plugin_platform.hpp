@@ -25,16 +25,7 @@ class PluginPlatform final : public VehiclePlatform {
   DeviceReport report() const override;
 
  private:
-  using ReadFn = int(void*, double, teleop_platform_reading*);
-  using WriteFn = int(void*, double, const teleop_platform_command*);
-  using DestroyFn = void(void*);
-
-  DriverLibrary library_;
-  ReadFn* read_;
-  WriteFn* write_;
-  DestroyFn* destroy_;
-  void* driver_ = nullptr;
-  GuardedCalls calls_;
+  PluginDriver<teleop_platform_reading, teleop_platform_command> driver_;
   std::uint64_t faults_ = 0;
 };
 
