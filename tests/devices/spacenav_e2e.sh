@@ -31,8 +31,7 @@ import csv, sys, yaml
 station = yaml.safe_load(open(sys.argv[1]))
 rows = list(csv.DictReader(open(sys.argv[2])))
 col = lambda name: [float(r[name]) for r in rows]
-keys = rows[0].keys()
-px, py, pz = (col(next(k for k in keys if k.endswith(a))) for a in ("p_W.x", "p_W.y", "p_W.z"))
+px, py, pz = col("p[0]"), col("p[1]"), col("p[2]")  # vehicle/pose_W: CoM position in W [m]
 dy, dx, dz = py[-1] - py[0], px[-1] - px[0], pz[-1] - pz[0]
 # Half deflection: 0.025 m offset x v_max 1 /s = 0.025 m/s for the ~2 s armed -> ~0.05 m;
 # 0.02 m allows for arming late and the impedance lag. Off-axis: a SpaceMouse axis has no
