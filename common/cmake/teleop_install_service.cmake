@@ -10,14 +10,15 @@ else()
 endif()
 set(BIN "${prefix}/bin")
 set(SHARE "${prefix}/share/teleop/${TELEOP_SERVICE}")
+# file(INSTALL) applies $DESTDIR itself; configure_file does not.
 set(root "$ENV{DESTDIR}")
-file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/config/${TELEOP_SERVICE}.yaml" DESTINATION "${root}${ETC}")
+file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/config/${TELEOP_SERVICE}.yaml" DESTINATION "${ETC}")
 configure_file("${TELEOP_SOURCE_DIR}/deploy/systemd/teleop-${TELEOP_SERVICE}.service.in"
   "${root}${prefix}/lib/systemd/system/teleop-${TELEOP_SERVICE}.service" @ONLY)
 message(STATUS "Installing: ${root}${prefix}/lib/systemd/system/teleop-${TELEOP_SERVICE}.service")
 # Both services' default configs name deploy/scenarios/... and deploy/worlds/... relative to
 # the working directory (the unit's WorkingDirectory=@SHARE@).
 file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/scenarios" "${TELEOP_SOURCE_DIR}/deploy/worlds"
-  DESTINATION "${root}${SHARE}/deploy")
-file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/plot/figures.py" DESTINATION "${root}${SHARE}"
+  DESTINATION "${SHARE}/deploy")
+file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/plot/figures.py" DESTINATION "${SHARE}"
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

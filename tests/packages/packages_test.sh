@@ -52,8 +52,8 @@ checks = {
     "station sent references": station["references_sent"] > 0,
     "station armed": station["arms"] >= 1,
     "vehicle sent feedback": vehicle["feedback_sent"] > 0,
-    "station received feedback": station["feedback"]["received"] > 0,
-    "vehicle accepted references": vehicle["reference"]["received"] > 0,
+    "station accepted feedback": station["feedback"]["accepted"] > 0,
+    "vehicle accepted references": vehicle["reference"]["accepted"] > 0,
 }
 bad = [k for k, ok in checks.items() if not ok]
 print("packages_test: " + ", ".join(f"{k}: {'ok' if ok else 'FAIL'}" for k, ok in checks.items()))
