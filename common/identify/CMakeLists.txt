@@ -8,7 +8,7 @@ teleop_add_library(identify
 # Synthetic data with known parameters, shared by the tests and the benchmark.
 if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
   teleop_add_library(identify_synthetic
-    SOURCES test/synthetic.cpp
+    SOURCES test/synthetic.cpp test/coverage.cpp
     PUBLIC_DEPS teleop::identify teleop::control)
 endif()
 if(TELEOP_BUILD_TESTS)

@@ -115,58 +115,44 @@ std::vector<Segment> make_segments(const char* fn, std::size_t n, double dt,
 }
 
 // ---------------------------------------------------------------------------------------
-// One axis, prepared for simulation. The input between samples is needed at the RK4 midpoint;
-// a 4-point cubic interpolation keeps that error O(dt^4), well below the 0.01 % target, where
-// linear interpolation would bias the fit at the upper excitation frequencies.
+// One axis, prepared for simulation. Inputs are held over each sample interval: u[k], b[k],
+// c[k] act from sample k to k+1, as a device running at the log rate applies them.
 
 struct AxisSeries {
   std::vector<double> y;      // fitted output
   std::vector<double> y_dot;  // derivative of the output state measured directly (impedance)
-  std::vector<double> u;      // input at the samples
-  std::vector<double> u_mid;  // input at k + 1/2 (for the step k -> k+1)
+  std::vector<double> u;      // input over each interval
   // Known kinematic offsets of the impedance model (empty = zero), see ImpedanceData:
-  // b enters de_p = e_v - b, c enters m (de_v + c) + d e_v + k e_p = u.
-  std::vector<double> b, b_mid, c, c_mid;
+  // b enters the pose step, c the twist step.
+  std::vector<double> b, c;
 };
-
-void midpoints_of(const std::vector<double>& u, std::vector<double>& mid,
-                  const std::vector<Segment>& segs) {
-  mid.assign(u.size(), 0.0);
-  for (const auto& s : segs) {
-    const std::size_t e = s.begin + s.len;
-    for (std::size_t k = s.begin; k + 1 < e; ++k) {
-      if (k > s.begin && k + 2 < e)
-        mid[k] = (-u[k - 1] + 9.0 * u[k] + 9.0 * u[k + 1] - u[k + 2]) / 16.0;
-      else
-        mid[k] = 0.5 * (u[k] + u[k + 1]);
-    }
-  }
-}
-
-void fill_midpoints(AxisSeries& a, const std::vector<Segment>& segs) {
-  midpoints_of(a.u, a.u_mid, segs);
-  if (!a.b.empty()) midpoints_of(a.b, a.b_mid, segs);
-  if (!a.c.empty()) midpoints_of(a.c, a.c_mid, segs);
-}
 
 // The inputs of one step: the force-like input u and the kinematic offsets b, c.
 constexpr int kInputs = 3;
 
-// State derivative of one axis through the shared model functions of eq. (2) and (3), with
-// the axis's parameters in slot `axis` and inert values elsewhere. NX = 1: x = v;
-// NX = 2: x = [e_p; e_v].
+// One step of the discrete law the devices render at the log rate, through the shared
+// model functions of eq. (2) and (3), with the axis's parameters in slot `axis` and inert
+// values elsewhere. Fitting the same discretisation the data were produced with is what
+// removes the O(h) bias a continuous-time model shows on them (M_adm + D_adm h / 2).
+//   NX = 1, x = v, eq. (2) with backward Euler (the admittance device):
+//     M (v+ - v) / h + D v+ = u.
+//   NX = 2, x = [e_p; e_v], eq. (3) with semi-implicit Euler (the vehicle's plant):
+//     e_v+ = e_v + h (a(e_p, e_v, u) - c),   e_p+ = e_p + h (e_v+ - b).
 template <int NX, class T>
-void derivative(int axis, const T* theta, const T* x, const T* in_u, T* dx) {
-  const T& u = in_u[0];
+void device_step(int axis, const T* theta, double h, const T* x, const T* in, T* out) {
   using V6 = math::Vec6T<T>;
-  V6 M = V6::Ones(), D = V6::Zero(), in = V6::Zero();
+  V6 M = V6::Ones(), D = V6::Zero(), u = V6::Zero();
   M(axis) = theta[0];
   D(axis) = theta[1];
-  in(axis) = u;
+  u(axis) = in[0];
   if constexpr (NX == 1) {
-    V6 V = V6::Zero();
-    V(axis) = x[0];
-    dx[0] = control::admittance_acceleration<T>(M, D, V, in, V6::Zero())(axis);
+    // a(v) = a(0) + v a'(0): the implicit step solved in closed form.
+    const V6 zero = V6::Zero();
+    V6 one = V6::Zero();
+    one(axis) = T(1);
+    const T a0 = control::admittance_acceleration<T>(M, D, zero, u, zero)(axis);
+    const T slope = control::admittance_acceleration<T>(M, D, one, zero, zero)(axis);
+    out[0] = (x[0] + T(h) * a0) / (T(1) - T(h) * slope);
   } else {
     V6 K = V6::Zero(), pose = V6::Zero(), twist = V6::Zero();
     K(axis) = theta[2];
@@ -177,54 +163,36 @@ void derivative(int axis, const T* theta, const T* x, const T* in_u, T* dx) {
     e.e_R = pose.template tail<3>();
     e.e_v = twist.template head<3>();
     e.e_w = twist.template tail<3>();
-    dx[0] = x[1] - in_u[1];
-    dx[1] = control::impedance_acceleration<T>(M, D, K, e, in)(axis) - in_u[2];
+    const T a = control::impedance_acceleration<T>(M, D, K, e, u)(axis);
+    out[1] = x[1] + T(h) * (a - in[2]);
+    out[0] = x[0] + T(h) * (out[1] - in[1]);
   }
 }
 
-// The model is linear in (x, u), hence so is one RK4 step:
-//   x+ = Phi x + sum over inputs j of g0_j u_j,k + gm_j u_j,k+1/2 + g1_j u_j,k+1.
-// Its coefficients are found once per evaluation by stepping basis vectors; the simulation
-// then costs one small affine map per sample instead of four model evaluations.
+// The step is linear in (x, inputs): x+ = Phi x + sum over inputs j of g_j in_j. Its
+// coefficients are found once per evaluation by stepping basis vectors; the simulation then
+// costs one small affine map per sample.
 template <int NX, class T>
 struct StepMap {
   T Phi[NX][NX];
-  T g0[kInputs][NX], gm[kInputs][NX], g1[kInputs][NX];
+  T g[kInputs][NX];
 };
-
-template <int NX, class T>
-void rk4_step(int axis, const T* theta, double h, const T* x, const T* u0, const T* um,
-              const T* u1, T* out) {
-  T k1[NX], k2[NX], k3[NX], k4[NX], tmp[NX];
-  derivative<NX>(axis, theta, x, u0, k1);
-  for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(0.5 * h) * k1[i];
-  derivative<NX>(axis, theta, tmp, um, k2);
-  for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(0.5 * h) * k2[i];
-  derivative<NX>(axis, theta, tmp, um, k3);
-  for (int i = 0; i < NX; ++i) tmp[i] = x[i] + T(h) * k3[i];
-  derivative<NX>(axis, theta, tmp, u1, k4);
-  for (int i = 0; i < NX; ++i)
-    out[i] = x[i] + T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
-}
 
 template <int NX, class T>
 StepMap<NX, T> make_step_map(int axis, const T* theta, double h) {
   StepMap<NX, T> m;
   const T zero(0), one(1);
-  T x[NX], out[NX];
-  T none[kInputs], unit[kInputs];
-  for (int j = 0; j < kInputs; ++j) none[j] = zero;
+  T x[NX], out[NX], in[kInputs];
+  for (int j = 0; j < kInputs; ++j) in[j] = zero;
   for (int j = 0; j < NX; ++j) {
     for (int i = 0; i < NX; ++i) x[i] = (i == j) ? one : zero;
-    rk4_step<NX>(axis, theta, h, x, none, none, none, out);
+    device_step<NX>(axis, theta, h, x, in, out);
     for (int i = 0; i < NX; ++i) m.Phi[i][j] = out[i];
   }
   for (int i = 0; i < NX; ++i) x[i] = zero;
   for (int c = 0; c < kInputs; ++c) {
-    for (int j = 0; j < kInputs; ++j) unit[j] = (j == c) ? one : zero;
-    rk4_step<NX>(axis, theta, h, x, unit, none, none, m.g0[c]);
-    rk4_step<NX>(axis, theta, h, x, none, unit, none, m.gm[c]);
-    rk4_step<NX>(axis, theta, h, x, none, none, unit, m.g1[c]);
+    for (int j = 0; j < kInputs; ++j) in[j] = (j == c) ? one : zero;
+    device_step<NX>(axis, theta, h, x, in, m.g[c]);
   }
   return m;
 }
@@ -241,34 +209,27 @@ T huber_residual(const T& r, double delta) {
   return r;
 }
 
-// The series sampled every `factor` samples, segment by segment, for the least-squares
-// stage: the parameters are continuous-time, so a coarser simulation step finds nearly the
-// same optimum at a fraction of the cost; the full-rate Huber stage then needs few
-// iterations. With an even factor the input at the coarse midpoint is a logged sample.
+// The series at every `factor`-th sample, segment by segment, for the least-squares stage
+// (inputs averaged over the coarse interval): a coarser step finds a nearby optimum at a
+// fraction of the cost; the full-rate Huber stage then needs few iterations.
 void decimate(const AxisSeries& a, const std::vector<Segment>& segs, std::size_t factor,
               AxisSeries& out, std::vector<Segment>& out_segs) {
   out = {};
   out_segs.clear();
+  auto mean_over = [&](const std::vector<double>& v, std::size_t k, std::size_t end) {
+    double acc = 0.0;
+    for (std::size_t i = k; i < end; ++i) acc += v[i];
+    return acc / static_cast<double>(end - k);
+  };
   for (const auto& s : segs) {
     Segment d{out.y.size(), (s.len + factor - 1) / factor};
     for (std::size_t j = 0; j < d.len; ++j) {
-      const std::size_t k = s.begin + j * factor;
+      const std::size_t k = s.begin + j * factor, end = std::min(k + factor, s.begin + s.len);
       out.y.push_back(a.y[k]);
       if (!a.y_dot.empty()) out.y_dot.push_back(a.y_dot[k]);
-      out.u.push_back(a.u[k]);
-      const std::size_t mid = k + factor / 2;
-      auto coarse_mid = [&](const std::vector<double>& v) {
-        return j + 1 < d.len ? (factor % 2 == 0 ? v[mid] : 0.5 * (v[mid] + v[mid + 1])) : 0.0;
-      };
-      out.u_mid.push_back(coarse_mid(a.u));
-      if (!a.b.empty()) {
-        out.b.push_back(a.b[k]);
-        out.b_mid.push_back(coarse_mid(a.b));
-      }
-      if (!a.c.empty()) {
-        out.c.push_back(a.c[k]);
-        out.c_mid.push_back(coarse_mid(a.c));
-      }
+      out.u.push_back(mean_over(a.u, k, end));
+      if (!a.b.empty()) out.b.push_back(mean_over(a.b, k, end));
+      if (!a.c.empty()) out.c.push_back(mean_over(a.c, k, end));
     }
     out_segs.push_back(d);
   }
@@ -298,19 +259,16 @@ struct SegmentCost {
     for (int i = 0; i < NX; ++i) x[i] = x0[i];
     const double* y = series_->y.data() + seg_.begin;
     const double* u = series_->u.data() + seg_.begin;
-    const double* um = series_->u_mid.data() + seg_.begin;
     const bool has_b = NX == 2 && !series_->b.empty(), has_c = NX == 2 && !series_->c.empty();
     const double* b = has_b ? series_->b.data() + seg_.begin : nullptr;
-    const double* bm = has_b ? series_->b_mid.data() + seg_.begin : nullptr;
     const double* c = has_c ? series_->c.data() + seg_.begin : nullptr;
-    const double* cm = has_c ? series_->c_mid.data() + seg_.begin : nullptr;
     for (std::size_t k = 0; k < seg_.len; ++k) {
       residuals[k] = huber_residual(T(y[k]) - x[0], delta_);
       if (k + 1 == seg_.len) break;
       for (int i = 0; i < NX; ++i) {
-        T acc = m.g0[0][i] * u[k] + m.gm[0][i] * um[k] + m.g1[0][i] * u[k + 1];
-        if (has_b) acc += m.g0[1][i] * b[k] + m.gm[1][i] * bm[k] + m.g1[1][i] * b[k + 1];
-        if (has_c) acc += m.g0[2][i] * c[k] + m.gm[2][i] * cm[k] + m.g1[2][i] * c[k + 1];
+        T acc = m.g[0][i] * u[k];
+        if (has_b) acc += m.g[1][i] * b[k];
+        if (has_c) acc += m.g[2][i] * c[k];
         for (int j = 0; j < NX; ++j) acc += m.Phi[i][j] * x[j];
         nx[i] = acc;
       }
@@ -340,33 +298,6 @@ struct SegmentCost {
   int axis_;
   double dt_;
   double delta_;
-};
-
-// A linear residual R [theta; x0] with constant Jacobian R: stands in for one segment in the
-// covariance problem (only the Jacobian matters there).
-template <int NX, int P>
-class FactorCost : public ceres::SizedCostFunction<NX + P, P, NX> {
- public:
-  explicit FactorCost(Eigen::Matrix<double, NX + P, NX + P> R) : R_(std::move(R)) {}
-  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
-    Eigen::Matrix<double, NX + P, 1> z;
-    for (int c = 0; c < NX; ++c) z(c) = params[1][c];
-    for (int c = 0; c < P; ++c) z(NX + c) = params[0][c];
-    Eigen::Map<Eigen::Matrix<double, NX + P, 1>> out(residuals);
-    out = R_ * z;
-    if (jacobians) {
-      for (int r = 0; r < NX + P; ++r) {
-        if (jacobians[0])
-          for (int c = 0; c < P; ++c) jacobians[0][r * P + c] = R_(r, NX + c);
-        if (jacobians[1])
-          for (int c = 0; c < NX; ++c) jacobians[1][r * NX + c] = R_(r, c);
-      }
-    }
-    return true;
-  }
-
- private:
-  Eigen::Matrix<double, NX + P, NX + P> R_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -476,18 +407,16 @@ struct AxisFit {
   ceres::Solver::Summary summary;
 };
 
-// Solves one output-error problem over the given segments (indices into segs, repeats
-// allowed for the bootstrap). x0 holds one initial state per listed segment.
+// Solves one output-error problem over the segments; x0 holds one initial state per segment.
 template <int NX>
-void solve(const AxisSeries& series, const std::vector<Segment>& segs,
-           const std::vector<std::size_t>& use, int axis, double dt, double delta,
-           const Options& opt, Progress base, AxisFit<NX>& fit) {
+void solve(const AxisSeries& series, const std::vector<Segment>& segs, int axis, double dt,
+           double delta, const Options& opt, Progress base, AxisFit<NX>& fit) {
   ceres::Problem::Options popt;
   ceres::Problem problem(popt);
   auto* ordering = new ceres::ParameterBlockOrdering;
-  for (std::size_t i = 0; i < use.size(); ++i) {
+  for (std::size_t i = 0; i < segs.size(); ++i) {
     problem.AddResidualBlock(
-        SegmentCost<NX>::Create(&series, segs[use[i]], axis, dt, delta), nullptr,
+        SegmentCost<NX>::Create(&series, segs[i], axis, dt, delta), nullptr,
         fit.log_theta.data(), fit.x0[i].data());
     ordering->AddElementToGroup(fit.x0[i].data(), 0);
   }
@@ -505,6 +434,94 @@ void solve(const AxisSeries& series, const std::vector<Segment>& segs,
   ProgressForwarder cb(opt, base);
   so.callbacks.push_back(&cb);
   ceres::Solve(so, &problem, &fit.summary);
+}
+
+// What one segment contributes to the normal equations of the log parameters at the
+// solution, its initial state eliminated: information H and gradient g (J^T r). From the QR
+// factor of [J_x0 J_theta r]: H = R_tt^T R_tt, g = R_tt^T z_t.
+template <int P>
+struct SegmentFactor {
+  Eigen::Matrix<double, P, P> H;
+  Eigen::Matrix<double, P, 1> g;
+};
+
+template <int NX>
+bool segment_factors(const AxisSeries& series, const std::vector<Segment>& segs, int axis,
+                     double dt, double delta, const AxisFit<NX>& fit,
+                     std::vector<SegmentFactor<NX + 1>>& out) {
+  constexpr int P = NX + 1, W = NX + P + 1;
+  out.resize(segs.size());
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    std::unique_ptr<ceres::CostFunction> cost(
+        SegmentCost<NX>::Create(&series, segs[i], axis, dt, delta));
+    const std::size_t m = segs[i].len;
+    std::vector<double> res(m), jt(m * P), jx(m * NX);
+    double* jac[2] = {jt.data(), jx.data()};
+    const double* params[2] = {fit.log_theta.data(), fit.x0[i].data()};
+    if (!cost->Evaluate(params, res.data(), jac)) return false;
+    Eigen::Matrix<double, Eigen::Dynamic, W> A(m, W);
+    for (std::size_t k = 0; k < m; ++k) {
+      for (int c = 0; c < NX; ++c) A(k, c) = jx[k * NX + c];
+      for (int c = 0; c < P; ++c) A(k, NX + c) = jt[k * P + c];
+      A(k, W - 1) = res[k];
+    }
+    const Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, W>> qr(A);
+    const Eigen::Matrix<double, W, W> R =
+        qr.matrixQR().topRows(W).template triangularView<Eigen::Upper>();
+    const Eigen::Matrix<double, P, P> R_tt = R.template block<P, P>(NX, NX);
+    out[i].H = R_tt.transpose() * R_tt;
+    out[i].g = R_tt.transpose() * R.template block<P, 1>(NX, W - 1);
+  }
+  return true;
+}
+
+// Segment bootstrap, linearised: each replicate draws whole segments with replacement and
+// takes one Gauss-Newton step from the full fit on them (the initial states of the drawn
+// segments re-optimised, i.e. eliminated), delta = -(sum H_i)^-1 sum g_i. Whole segments
+// carry their own input noise and its effect on the output, which the covariance does not
+// see. Returns the spread of the log parameters, corrected by n/(n-1) for n segments.
+template <int P>
+std::array<double, P> segment_bootstrap(const std::vector<SegmentFactor<P>>& f,
+                                        const Options& opt, Side side, int axis) {
+  std::mt19937_64 rng(opt.bootstrap_seed * 1000003ull + static_cast<unsigned>(side) * 101ull +
+                      static_cast<unsigned>(axis));
+  std::uniform_int_distribution<std::size_t> pick(0, f.size() - 1);
+  Eigen::Matrix<double, P, 1> mean = Eigen::Matrix<double, P, 1>::Zero();
+  Eigen::Matrix<double, P, 1> sq = Eigen::Matrix<double, P, 1>::Zero();
+  int used = 0;
+  for (int b = 0; b < opt.bootstrap_samples; ++b) {
+    Eigen::Matrix<double, P, P> H = Eigen::Matrix<double, P, P>::Zero();
+    Eigen::Matrix<double, P, 1> g = Eigen::Matrix<double, P, 1>::Zero();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const auto& s = f[pick(rng)];
+      H += s.H;
+      g += s.g;
+    }
+    const Eigen::LDLT<Eigen::Matrix<double, P, P>> ldlt(H);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) continue;  // a degenerate draw
+    const Eigen::Matrix<double, P, 1> step = -ldlt.solve(g);
+    mean += step;
+    sq += step.cwiseProduct(step);
+    ++used;
+  }
+  std::array<double, P> sd{};
+  const double n_seg = static_cast<double>(f.size());
+  for (int i = 0; i < P; ++i) {
+    const double m = used > 0 ? mean(i) / used : 0.0;
+    const double var = used > 1 ? (sq(i) - used * m * m) / (used - 1) : 0.0;
+    sd[i] = std::sqrt(std::max(0.0, var) * n_seg / std::max(1.0, n_seg - 1.0));
+  }
+  return sd;
+}
+
+// Two-sided 95 % quantile of Student's t with nu degrees of freedom (Cornish-Fisher
+// expansion about the normal quantile; within 1e-3 of the table for nu >= 3).
+double student_t975(std::size_t nu_count) {
+  const double z = 1.959963984540054;
+  if (nu_count == 0) return z;
+  const double nu = static_cast<double>(nu_count), z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * nu) + (5 * z5 + 16 * z3 + 3 * z) / (96 * nu * nu) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * nu * nu * nu);
 }
 
 template <int NX>
@@ -549,8 +566,6 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
     res.reason = "equation error only (diagnostic, no uncertainty)";
     return res;
   }
-  std::vector<std::size_t> all(segs.size());
-  std::iota(all.begin(), all.end(), 0);
   fit.x0.resize(segs.size());
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const std::size_t n0 = std::min<std::size_t>(5, segs[i].len), b = segs[i].begin;
@@ -574,9 +589,9 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
       AxisSeries coarse;
       std::vector<Segment> coarse_segs;
       decimate(series, segs, factor, coarse, coarse_segs);
-      solve<NX>(coarse, coarse_segs, all, axis, dt * factor, 0.0, opt, base, fit);
+      solve<NX>(coarse, coarse_segs, axis, dt * factor, 0.0, opt, base, fit);
     } else {
-      solve<NX>(series, segs, all, axis, dt, 0.0, opt, base, fit);
+      solve<NX>(series, segs, axis, dt, 0.0, opt, base, fit);
     }
   }
   if (!fit.summary.IsSolutionUsable())
@@ -613,7 +628,7 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
   // The least-squares residuals overstate the noise when outliers pulled that fit; the
   // scale is re-estimated after each Huber fit until it settles.
   for (int round = 0; round < 3; ++round) {
-    solve<NX>(series, segs, all, axis, dt, delta, opt, base, fit);
+    solve<NX>(series, segs, axis, dt, delta, opt, base, fit);
     iterations += static_cast<int>(fit.summary.iterations.size());
     if (!fit.summary.IsSolutionUsable())
       return refuse("not identifiable: solver failed (Huber stage): " + fit.summary.message);
@@ -642,56 +657,29 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
     res.nrmse = sv > 0.0 ? std::sqrt(ss / sv) : kNaN;
   }
 
-  // Covariance of the log parameters, with the per-segment initial states marginalised
-  // (they are free parameters of the same Jacobian), scaled by the residual variance.
-  // ceres::Covariance on the full Jacobian (60 000 rows for 60 s) costs more than the fit,
-  // so it runs on an equivalent problem: each segment's Jacobian block [J_x0 J_theta] is
-  // replaced by its R factor, which has the same J^T J and hence the same covariance.
+  // Per-segment information H_i and gradient g_i of the log parameters at the solution, with
+  // the segment's own initial state eliminated (Schur complement).
+  std::vector<SegmentFactor<P>> factors;
+  if (!segment_factors<NX>(series, segs, axis, dt, delta, fit, factors))
+    return refuse("not identifiable: Jacobian evaluation failed at the solution");
+  Eigen::Matrix<double, P, P> H = Eigen::Matrix<double, P, P>::Zero();
+  for (const auto& f : factors) H += f.H;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, P, P>> eig(H);
+  if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(P - 1)))
+    return refuse("not identifiable: Fisher information is singular; the axis is not excited enough");
+  const Eigen::Matrix<double, P, P> H_inv = eig.eigenvectors() *
+                                            eig.eigenvalues().cwiseInverse().asDiagonal() *
+                                            eig.eigenvectors().transpose();
+  // Covariance from the residual variance (white-noise assumption).
+  const double n_res = static_cast<double>(r.size());
+  const double dof = n_res - P - NX * static_cast<double>(segs.size());
+  const double s2 = 2.0 * fit.summary.final_cost / std::max(1.0, dof);
   double sd_log[P];
-  {
-    ceres::Problem::Options popt;
-    popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(popt);
-    AxisFit<NX> copy = fit;
-    for (std::size_t i = 0; i < segs.size(); ++i) {
-      std::unique_ptr<ceres::CostFunction> cost(
-          SegmentCost<NX>::Create(&series, segs[i], axis, dt, delta));
-      const std::size_t m = segs[i].len;
-      std::vector<double> res(m), jt(m * P), jx(m * NX);
-      double* jac[2] = {jt.data(), jx.data()};
-      const double* params[2] = {fit.log_theta.data(), fit.x0[i].data()};
-      if (!cost->Evaluate(params, res.data(), jac))
-        return refuse("not identifiable: Jacobian evaluation failed at the solution");
-      Eigen::MatrixXd A(m, NX + P);
-      for (std::size_t r = 0; r < m; ++r) {
-        for (int c = 0; c < NX; ++c) A(r, c) = jx[r * NX + c];
-        for (int c = 0; c < P; ++c) A(r, NX + c) = jt[r * P + c];
-      }
-      Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
-      const Eigen::MatrixXd R = qr.matrixQR().topRows(NX + P).template triangularView<Eigen::Upper>();
-      problem.AddResidualBlock(new FactorCost<NX, P>(R), nullptr, copy.log_theta.data(),
-                               copy.x0[i].data());
-    }
-    ceres::Covariance::Options copt;
-    copt.algorithm_type = ceres::DENSE_SVD;
-    ceres::Covariance cov(copt);
-    std::vector<std::pair<const double*, const double*>> blocks = {
-        {copy.log_theta.data(), copy.log_theta.data()}};
-    if (!cov.Compute(blocks, &problem))
-      return refuse(
-          "not identifiable: Fisher information is singular (ceres::Covariance failed); the "
-          "axis is not excited enough");
-    double C[P * P];
-    cov.GetCovarianceBlock(copy.log_theta.data(), copy.log_theta.data(), C);
-    const double n_res = static_cast<double>(r.size());
-    const double dof = n_res - P - NX * static_cast<double>(segs.size());
-    const double s2 = 2.0 * fit.summary.final_cost / std::max(1.0, dof);
-    for (int i = 0; i < P; ++i) sd_log[i] = std::sqrt(std::max(0.0, C[i * P + i]) * s2);
-  }
-
+  for (int i = 0; i < P; ++i) sd_log[i] = std::sqrt(std::max(0.0, H_inv(i, i)) * s2);
   for (int i = 0; i < P; ++i) {
     const double v = std::exp(fit.log_theta[i]);
-    *est[i] = {v, v * sd_log[i], v * std::exp(-1.96 * sd_log[i]), v * std::exp(1.96 * sd_log[i])};
+    const double half = student_t975(segs.size() - 1) * sd_log[i];
+    *est[i] = {v, v * sd_log[i], v * std::exp(-half), v * std::exp(half)};
   }
   for (int i = 0; i < P; ++i) {
     if (!(sd_log[i] <= opt.max_relative_std_error)) {
@@ -702,56 +690,15 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
       return refuse(os.str());
     }
   }
-
-  // Segment bootstrap: whole segments resampled with replacement carry their own input
-  // noise and its effect on the output, which the covariance does not see.
   if (opt.bootstrap_samples > 0) {
     const auto tb = std::chrono::steady_clock::now();
-    struct Timer {
-      std::chrono::steady_clock::time_point t;
-      double& acc;
-      ~Timer() { acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); }
-    } timer{tb, boot_seconds};
-    std::mt19937_64 rng(opt.bootstrap_seed * 1000003ull + static_cast<unsigned>(side) * 101ull +
-                        static_cast<unsigned>(axis));
-    std::uniform_int_distribution<std::size_t> pick(0, segs.size() - 1);
-    std::vector<double> samples[P];
-    Options bopt = opt;
-    bopt.max_iterations = std::min(opt.max_iterations, 30);
-    for (int b = 0; b < opt.bootstrap_samples; ++b) {
-      AxisFit<NX> bf;
-      bf.log_theta = fit.log_theta;
-      std::vector<std::size_t> use(segs.size());
-      bf.x0.resize(segs.size());
-      for (std::size_t i = 0; i < segs.size(); ++i) {
-        use[i] = pick(rng);
-        bf.x0[i] = fit.x0[use[i]];
-      }
-      Progress bp = base;
-      bp.bootstrap = true;
-      bp.replicate = b;
-      solve<NX>(series, segs, use, axis, dt, delta, bopt, bp, bf);
-      if (!bf.summary.IsSolutionUsable()) continue;
-      for (int i = 0; i < P; ++i) samples[i].push_back(std::exp(bf.log_theta[i]));
-    }
-    if (samples[0].size() * 2 < static_cast<std::size_t>(opt.bootstrap_samples)) {
-      std::ostringstream os;
-      os << "not identifiable: only " << samples[0].size() << " of " << opt.bootstrap_samples
-         << " bootstrap refits converged";
-      return refuse(os.str());
-    }
-    // Normal interval on the log scale from the bootstrap spread: steadier than percentiles
-    // with a few dozen replicates. The spread of a resampled sum of n segments
-    // underestimates by (n-1)/n, hence the correction; and the interval is never narrower
-    // than the covariance one, which still holds when there are few segments.
-    const double n_seg = static_cast<double>(segs.size());
+    const auto sd_boot = segment_bootstrap<P>(factors, opt, side, axis);
+    boot_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
+    // Normal interval on the log scale with the bootstrap spread and a Student t quantile
+    // for the n segments (the spread is estimated from n clusters), never narrower than the
+    // covariance interval.
     for (int i = 0; i < P; ++i) {
-      double mean = 0.0, var = 0.0;
-      for (double v : samples[i]) mean += std::log(v) / samples[i].size();
-      for (double v : samples[i]) var += (std::log(v) - mean) * (std::log(v) - mean);
-      var /= std::max<std::size_t>(1, samples[i].size() - 1);
-      const double sd_boot = std::sqrt(var * n_seg / std::max(1.0, n_seg - 1.0));
-      const double half = 1.96 * std::max(sd_boot, sd_log[i]);
+      const double half = student_t975(segs.size() - 1) * std::max(sd_boot[i], sd_log[i]);
       const double v = std::exp(fit.log_theta[i]);
       est[i]->ci95_low = v * std::exp(-half);
       est[i]->ci95_high = v * std::exp(half);
@@ -843,7 +790,6 @@ IdentificationResult identify_admittance(const AdmittanceData& data, const Optio
       axes[i].y[k] = data.V_H[k](i);
       axes[i].u[k] = data.tau_H[k](i) + data.tau_fb[k](i);
     }
-    fill_midpoints(axes[i], segs);
   }
   return run<1>(Side::kAdmittance, axes, segs, data.dt, options);
 }
@@ -875,7 +821,6 @@ IdentificationResult identify_impedance(const ImpedanceData& data, const Options
       axes[i].c.resize(n);
       for (std::size_t k = 0; k < n; ++k) axes[i].c[k] = data.twist_rate_offset[k](i);
     }
-    fill_midpoints(axes[i], segs);
   }
   return run<2>(Side::kImpedance, axes, segs, data.dt, options);
 }

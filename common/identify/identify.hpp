@@ -9,10 +9,12 @@
 // seeds the fit. The estimate is an output-error fit in Ceres: the model is simulated from the
 // logged input over segments of a few seconds, each segment with its own free initial state,
 // and the logged output (velocity for eq. 2, pose error for eq. 3) is fitted under a Huber
-// loss. Parameters are log-parametrised so they stay positive. Standard errors come from
-// ceres::Covariance scaled by the residual variance; because that is overconfident when the
-// logged input is noisy (measured: 88 % coverage of a nominal 95 % interval with 25 dB on
-// both signals), a segment bootstrap gives the 95 % interval.
+// loss. Parameters are log-parametrised so they stay positive. The simulation steps the same
+// discrete law the devices render at the log rate (backward Euler for the admittance device,
+// semi-implicit Euler for the vehicle's plant), with each input held over its sample
+// interval: a continuous-time model fitted to such data is biased by O(h) (M_adm + D_adm h/2).
+// Standard errors come from the residual variance; because that is overconfident when the
+// logged input is noisy, a (linearised) segment bootstrap gives the 95 % interval.
 //
 // This is the only library of the project that links Ceres.
 
@@ -27,30 +29,35 @@ namespace teleop::identify {
 
 using math::Vec6;
 
-// Logged haptic-device series, one sample every dt.
+// Logged haptic-device series, one sample every dt. States are the values at sample k;
+// inputs are the values acting over the interval from sample k to k+1 (the last is unused).
+// The device law fitted: M_adm (V[k+1] - V[k]) / dt + D_adm V[k+1] = tau_H[k] + tau_fb[k].
 struct AdmittanceData {
   double dt = 0.0;                 // sample period [s]
   std::vector<Vec6> V_H;           // handle twist [v; w] in H [m/s; rad/s] (the fitted output)
-  std::vector<Vec6> tau_H;         // human wrench on the handle, in H [N; N m]
-  std::vector<Vec6> tau_fb;        // rendered feedback wrench, in H [N; N m]
+  std::vector<Vec6> tau_H;         // human wrench on the handle over each interval, in H [N; N m]
+  std::vector<Vec6> tau_fb;        // rendered feedback wrench over each interval, in H [N; N m]
   // Indices where a new continuous recording starts (0 implied). Segments never cross one,
   // so several logs can be concatenated.
   std::vector<std::size_t> breaks;
 };
 
-// Logged vehicle series, one sample every dt.
+// Logged vehicle series, one sample every dt; inputs (tau_ext and the offsets) act over the
+// interval from sample k to k+1. The plant law fitted (per axis, h = dt):
+//   e_v[k+1] = e_v[k] + h ((tau_ext - D e_v - K e_p)[k] / M - c[k]),
+//   e_p[k+1] = e_p[k] + h (e_v[k+1] - b[k]).
 struct ImpedanceData {
   double dt = 0.0;                 // sample period [s]
   std::vector<Vec6> e_pose;        // [e_p; e_R] of eq. (4),(5) in S [m; rad] (the fitted output)
   std::vector<Vec6> e_twist;       // [e_v; e_w] of eq. (6),(7) in S [m/s; rad/s]
-  std::vector<Vec6> tau_ext;       // external wrench at the CoM in S [N; N m]
+  std::vector<Vec6> tau_ext;       // external wrench at the CoM in S over each interval [N; N m]
   std::vector<std::size_t> breaks; // as in AdmittanceData
   // Optional known kinematic offsets (empty = zero). Eq. (3) holds with the vehicle's own
   // accelerations [a; alpha] in S, which differ from the error's rate when the reference
-  // accelerates or the body rotates; per axis the model is then
-  //   de_p = e_v - b,   m (de_v + c) + d e_v + k e_p = tau_ext,
-  // with c = [a; alpha] - d/dt [e_v; e_w] (mostly the reference's acceleration seen in S)
-  // [m/s^2; rad/s^2] and b = [e_v; e_w] - d/dt [e_p; e_R] (mostly w x e_p) [m/s; rad/s].
+  // accelerates or the body rotates; per interval
+  // c = [a; alpha] - (e_twist[k+1] - e_twist[k]) / h (mostly the reference's acceleration
+  // seen in S) [m/s^2; rad/s^2] and b = e_twist[k+1] - (e_pose[k+1] - e_pose[k]) / h
+  // (mostly w x e_p) [m/s; rad/s].
   // Without c, a reference that accelerates is an unmodelled input and biases the fit.
   std::vector<Vec6> pose_rate_offset;   // b
   std::vector<Vec6> twist_rate_offset;  // c
@@ -64,8 +71,6 @@ struct Progress {
   int axis = 0;          // 0..5
   int iteration = 0;     // Ceres iteration of the current solve
   double cost = 0.0;     // Ceres cost (1/2 sum of squared, Huber-transformed residuals)
-  bool bootstrap = false;
-  int replicate = 0;     // bootstrap replicate index when bootstrap is true
 };
 
 struct Options {
@@ -79,11 +84,12 @@ struct Options {
   // error above max_relative_std_error is "not identifiable" (too little Fisher information).
   double min_input_std = 1e-9;
   double max_relative_std_error = 0.2;
-  // Segment bootstrap: replicates resample whole segments with replacement and refit. The
-  // 95 % interval is log-normal with the bootstrap spread (corrected for the number of
-  // segments), never narrower than the covariance interval; 25 replicates already give a
-  // usable spread. 0 disables it; the interval then comes from the covariance alone.
-  int bootstrap_samples = 50;
+  // Segment bootstrap: replicates resample whole segments with replacement and take one
+  // Gauss-Newton step from the full fit (linearised; microseconds per replicate). The 95 %
+  // interval is log-normal with the bootstrap spread (corrected for the number of segments)
+  // and a Student t quantile for n - 1 segments, never narrower than the covariance interval.
+  // 0 disables it; the interval then comes from the covariance alone.
+  int bootstrap_samples = 400;
   unsigned bootstrap_seed = 1;
   // May be empty. Called once per Ceres iteration; never concurrently (serialised when
   // num_threads > 1).

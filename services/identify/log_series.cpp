@@ -120,10 +120,9 @@ double median_of(std::vector<double> v) {
 // interpolated. Inputs are what acts over each tick interval (piecewise constant, as the
 // devices integrate them): their running integral is resampled and differenced, so every
 // grid interval gets the exact mean input over it whatever the loop's jitter (interpolating
-// the values themselves would weight a long tick like a short one). The library wants input
-// values at the samples and interpolates between them; the mean of the two grid intervals
-// around a sample is the value whose interpolation gives back the interval means (no
-// half-sample lag). Samples j = 1 .. m-2 are returned.
+// the values themselves would weight a long tick like a short one). Sample j carries the
+// input over the grid interval [j, j+1], the convention of the library. Samples j = 0 .. m-2
+// are returned.
 struct Resampled {
   std::vector<double> tau;
   std::vector<std::vector<Vec6>> states, inputs;
@@ -153,13 +152,10 @@ Resampled resample(const std::vector<double>& tau, const std::vector<const std::
     for (std::size_t c = 0; c < inputs.size(); ++c)
       grid_C[c].push_back(C[c][i] + (t - tau[i]) * (*inputs[c])[std::min(i, n - 2)]);
   }
-  for (std::size_t j = 1; j + 1 < m; ++j) {
+  for (std::size_t j = 0; j + 1 < m; ++j) {
     out.tau.push_back(tau.front() + j * dt);
     for (std::size_t c = 0; c < states.size(); ++c) out.states[c].push_back(grid_state[c][j]);
-    for (std::size_t c = 0; c < inputs.size(); ++c) {
-      const Vec6 before = (grid_C[c][j] - grid_C[c][j - 1]) / dt, after = (grid_C[c][j + 1] - grid_C[c][j]) / dt;
-      out.inputs[c].push_back(0.5 * (before + after));
-    }
+    for (std::size_t c = 0; c < inputs.size(); ++c) out.inputs[c].push_back((grid_C[c][j + 1] - grid_C[c][j]) / dt);
   }
   return out;
 }
@@ -312,8 +308,7 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
       if (e < ticks.size() && ticks[e].t - ticks[e - 1].t <= opt.stall_s) continue;
       // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1}; over the interval into
       // sample k+1 the device integrated the feedback of tick k and the human wrench the
-      // step produced, logged at tick k+1 (implicit in the velocity, so the interval's input
-      // is the one at its end, which the interval mean represents to O(dt^2)).
+      // step produced, logged at tick k+1 (backward Euler: the wrench at the step's end).
       std::vector<double> tau;
       std::vector<Vec6> V, tH, tF;
       for (std::size_t k = a + 1; k < e; ++k) {
@@ -440,8 +435,9 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
       // run may follow a stall or a hold: it is skipped). The step k -> k+1 lasts the tick
       // interval before it and is explicit: the error and the external wrench of tick k act
       // over it. The kinematic offsets are defined per step so that, with the logged states,
+      // the plant's semi-implicit Euler law holds exactly (identify::ImpedanceData):
       //   e_v(k+1) - e_v(k) = h ((tau_ext - D e_v - K e_p)(k) / M - c),
-      //   e_p(k+1) - e_p(k) = h ((e_v(k) + e_v(k+1)) / 2 - b).
+      //   e_p(k+1) - e_p(k) = h (e_v(k+1) - b).
       std::vector<double> tau;
       std::vector<Vec6> ep, et, tx, bb, cc;
       for (std::size_t k = a + 1; k < e; ++k) {
@@ -457,7 +453,7 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
             (y.twist.tail<3>() - x.twist.tail<3>()) / h;
         tx.push_back(x.tau_ext);
         cc.push_back(acc_S - (y.e_twist - x.e_twist) / h);
-        bb.push_back(0.5 * (x.e_twist + y.e_twist) - (y.e_pose - x.e_pose) / h);
+        bb.push_back(y.e_twist - (y.e_pose - x.e_pose) / h);
       }
       const Resampled r = resample(tau, {&ep, &et}, {&tx, &bb, &cc}, dt);
       const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();

@@ -1,7 +1,6 @@
 #include "tool.hpp"
 
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/yaml_map.hpp"
 #include "identify/identify.hpp"
 #include "log_series.hpp"
 
@@ -38,7 +38,7 @@ struct Cli {
   std::string out, figure, csv, python;
   std::vector<std::string> compare;
   double segment_s = 3.0;
-  int bootstrap = 25;
+  int bootstrap = 400;
   int threads = 2;
   double dt = 0.0;
   bool quiet = false;
@@ -118,33 +118,31 @@ struct Reference {
   std::optional<identify::Vec6> M_adm, D_adm, M_v, D_v, K_v;
 };
 
-identify::Vec6 read_vec6(const YAML::Node& n, const std::string& file, const std::string& key) {
-  if (!n.IsSequence() || n.size() != 6) throw std::runtime_error(file + ": '" + key + "' must be a list of 6 numbers");
-  identify::Vec6 v;
-  for (int i = 0; i < 6; ++i) v(i) = n[i].as<double>();
-  return v;
-}
-
+// Strict: within the sections read, every key must be one of M, D (, K); an unknown key is
+// reported as unknown (a config's other sections are the services' business).
 void load_reference(const std::string& file, Reference& ref) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(file + ": cannot read as YAML: " + e.what());
-  }
+  const config::Map root = config::Map::load_file(file);
+  auto vec6 = [](const config::Map& m, const char* key) {
+    const std::vector<double> v = m.required_vector(key, 6);
+    return identify::Vec6(Eigen::Map<const identify::Vec6>(v.data()));
+  };
   bool any = false;
-  if (root["haptic"] && root["haptic"]["admittance"]) {
-    const YAML::Node a = root["haptic"]["admittance"];
-    if (a["M"]) ref.M_adm = read_vec6(a["M"], file, "haptic.admittance.M");
-    if (a["D"]) ref.D_adm = read_vec6(a["D"], file, "haptic.admittance.D");
-    any = true;
+  if (auto haptic = root.optional_child("haptic")) {
+    if (auto a = haptic->optional_child("admittance")) {
+      if (a->has("M")) ref.M_adm = vec6(*a, "M");
+      if (a->has("D")) ref.D_adm = vec6(*a, "D");
+      a->finish();
+      any = true;
+    }
   }
-  if (root["vehicle"] && root["vehicle"]["impedance"]) {
-    const YAML::Node a = root["vehicle"]["impedance"];
-    if (a["M"]) ref.M_v = read_vec6(a["M"], file, "vehicle.impedance.M");
-    if (a["D"]) ref.D_v = read_vec6(a["D"], file, "vehicle.impedance.D");
-    if (a["K"]) ref.K_v = read_vec6(a["K"], file, "vehicle.impedance.K");
-    any = true;
+  if (auto vehicle = root.optional_child("vehicle")) {
+    if (auto a = vehicle->optional_child("impedance")) {
+      if (a->has("M")) ref.M_v = vec6(*a, "M");
+      if (a->has("D")) ref.D_v = vec6(*a, "D");
+      if (a->has("K")) ref.K_v = vec6(*a, "K");
+      a->finish();
+      any = true;
+    }
   }
   if (!any)
     throw std::runtime_error(file + ": has neither 'haptic.admittance' nor 'vehicle.impedance' to compare with");
@@ -158,16 +156,14 @@ class ProgressPrinter {
     if (quiet_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const auto now = std::chrono::steady_clock::now();
-    const bool new_axis = p.axis != last_axis_ || p.side != last_side_ || p.bootstrap != last_boot_;
+    const bool new_axis = p.axis != last_axis_ || p.side != last_side_;
     if (!new_axis && now - last_ < std::chrono::milliseconds(tty_ ? 100 : 1000)) return;
     last_ = now;
     last_axis_ = p.axis;
     last_side_ = p.side;
-    last_boot_ = p.bootstrap;
     std::ostringstream os;
     os << "identify: " << (p.side == Side::kImpedance ? "vehicle" : "haptic ") << " axis " << std::setw(5)
-       << kAxes[p.axis] << (p.bootstrap ? "  bootstrap replicate " + std::to_string(p.replicate + 1) : "  fit")
-       << "  iteration " << p.iteration << "  cost " << std::scientific << std::setprecision(3) << p.cost;
+       << kAxes[p.axis] << "  fit  iteration " << p.iteration << "  cost " << std::scientific << std::setprecision(3) << p.cost;
     if (tty_) {
       err_ << "\r" << std::left << std::setw(90) << os.str() << std::right << std::flush;
     } else if (new_axis) {
@@ -185,7 +181,6 @@ class ProgressPrinter {
   std::chrono::steady_clock::time_point last_{};
   int last_axis_ = -1;
   Side last_side_ = Side::kAdmittance;
-  bool last_boot_ = false;
 };
 
 std::string cell(double v, int w = 10) {
@@ -230,7 +225,8 @@ void print_table(std::ostream& out, const IdentificationResult& r, const Referen
 }
 
 // Simulates the identified model per segment from the measured initial state (the fit's own
-// output-error view), for the figure. RK4 with the input linearly interpolated at the midpoint.
+// output-error view), for the figure: the discrete laws of identify.hpp, inputs held over
+// each interval.
 std::vector<identify::Vec6> simulate_haptic(const HapticSeries& s, const IdentificationResult& r, double seg_s) {
   const auto& d = s.data;
   const std::size_t n = d.V_H.size(), seg = static_cast<std::size_t>(std::llround(seg_s / d.dt));
@@ -239,7 +235,6 @@ std::vector<identify::Vec6> simulate_haptic(const HapticSeries& s, const Identif
   for (int i = 0; i < 6; ++i) {
     if (!r.axes[i].identifiable) continue;
     const double m = r.axes[i].M.value, dd = r.axes[i].D.value;
-    auto f = [&](double v, double u) { return (u - dd * v) / m; };
     double v = 0.0;
     std::size_t next_break = 0, since = 0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -251,13 +246,7 @@ std::vector<identify::Vec6> simulate_haptic(const HapticSeries& s, const Identif
       }
       y[k](i) = v;
       ++since;
-      if (k + 1 < n) {
-        const double u0 = d.tau_H[k](i) + d.tau_fb[k](i), u1 = d.tau_H[k + 1](i) + d.tau_fb[k + 1](i);
-        const double um = 0.5 * (u0 + u1), h = d.dt;
-        const double k1 = f(v, u0), k2 = f(v + 0.5 * h * k1, um), k3 = f(v + 0.5 * h * k2, um),
-                     k4 = f(v + h * k3, u1);
-        v += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-      }
+      v = (m * v + d.dt * (d.tau_H[k](i) + d.tau_fb[k](i))) / (m + d.dt * dd);
     }
   }
   return y;
@@ -276,32 +265,20 @@ std::vector<identify::Vec6> simulate_vehicle(const VehicleSeries& s, const Ident
       if (!off) return 0.0;
       return which == 1 ? d.pose_rate_offset[k](i) : d.twist_rate_offset[k](i);
     };
-    auto f = [&](const Eigen::Vector2d& x, double u, double b, double c) {
-      return Eigen::Vector2d(x(1) - b, (u - dd * x(1) - kk * x(0)) / m - c);
-    };
-    Eigen::Vector2d x = Eigen::Vector2d::Zero();
+    double p = 0.0, v = 0.0;
     std::size_t next_break = 0, since = 0;
     for (std::size_t k = 0; k < n; ++k) {
       const bool at_break = next_break < d.breaks.size() && d.breaks[next_break] == k;
       if (at_break) ++next_break;
       if (k == 0 || at_break || since >= seg) {
-        x << d.e_pose[k](i), d.e_twist[k](i);
+        p = d.e_pose[k](i);
+        v = d.e_twist[k](i);
         since = 0;
       }
-      y[k](i) = x(0);
+      y[k](i) = p;
       ++since;
-      if (k + 1 < n) {
-        const double h = d.dt;
-        double u[3], um[3], u1[3];
-        for (int w = 0; w < 3; ++w) {
-          u[w] = in(k, w);
-          u1[w] = in(k + 1, w);
-          um[w] = 0.5 * (u[w] + u1[w]);
-        }
-        const Eigen::Vector2d k1 = f(x, u[0], u[1], u[2]), k2 = f(x + 0.5 * h * k1, um[0], um[1], um[2]),
-                              k3 = f(x + 0.5 * h * k2, um[0], um[1], um[2]), k4 = f(x + h * k3, u1[0], u1[1], u1[2]);
-        x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-      }
+      v += d.dt * ((in(k, 0) - dd * v - kk * p) / m - in(k, 2));
+      p += d.dt * (v - in(k, 1));
     }
   }
   return y;
@@ -359,7 +336,7 @@ std::string usage() {
          "  --csv FILE.csv    the same data as CSV (written next to the figure if not given)\n"
          "  --compare FILE    a station/vehicle config whose values to show beside the identified ones\n"
          "  --segment S       simulated segment length [s] (3)\n"
-         "  --bootstrap N     segment bootstrap replicates for the 95 % interval (25; 0 = covariance)\n"
+         "  --bootstrap N     segment bootstrap replicates for the 95 % interval (400; 0 = covariance)\n"
          "  --threads N       worker threads, axes in parallel (2)\n"
          "  --dt S            resampling period [s] (default: the median loop period)\n"
          "  --no-kinematic-offsets  vehicle: fit eq. (3) on the error rates alone (shows the bias of\n"

@@ -1,1 +1,2 @@
 teleop_add_benchmark(identify_bench SOURCES identify_bench.cpp LIBS teleop::identify_synthetic)
+teleop_add_benchmark(identify_coverage_bench SOURCES coverage_bench.cpp LIBS teleop::identify_synthetic)

@@ -79,31 +79,17 @@ AdmittanceData make_admittance(const Spec& spec, const AdmittanceTruth& truth) {
   d.V_H.resize(n);
   d.tau_H.resize(n);
   d.tau_fb.resize(n);
+  // The admittance device's own law (backward Euler at the log rate, input held over the
+  // interval: what sim::HapticArm and a 1 kHz admittance controller render).
+  const double h = spec.dt;
   Vec6 V = Vec6::Zero();
-  const double h = spec.dt / spec.substeps;
-  auto f = [&](const Vec6& u, const Vec6& v) {
-    return control::admittance_acceleration<double>(truth.M, truth.D, v, u, Vec6::Zero());
-  };
-  // The input is evaluated once per RK4 node (start, middle, end; the end is the next
-  // start): the multisine dominates the cost of generating the data.
-  Vec6 tau_H = human(0.0), tau_fb = feedback(0.0);
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = k * spec.dt;
+    const double t_mid = (k + 0.5) * h;
     d.V_H[k] = V;
-    d.tau_H[k] = tau_H;
-    d.tau_fb[k] = tau_fb;
-    Vec6 u0 = tau_H + tau_fb;
-    for (int s = 0; s < spec.substeps; ++s) {
-      const double ts = t + s * h;
-      const Vec6 um = human(ts + h / 2) + feedback(ts + h / 2);
-      tau_H = human(ts + h);
-      tau_fb = feedback(ts + h);
-      const Vec6 u1 = tau_H + tau_fb;
-      const Vec6 k1 = f(u0, V), k2 = f(um, V + h / 2 * k1);
-      const Vec6 k3 = f(um, V + h / 2 * k2), k4 = f(u1, V + h * k3);
-      V += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-      u0 = u1;
-    }
+    d.tau_H[k] = human(t_mid);
+    d.tau_fb[k] = feedback(t_mid);
+    const Vec6 u = d.tau_H[k] + d.tau_fb[k];
+    V = (truth.M.cwiseProduct(V) + h * u).cwiseQuotient(truth.M + h * truth.D);
   }
   add_noise(d.V_H, spec.output_snr_db, rng);
   add_outliers(d.V_H, spec, rng);
@@ -121,36 +107,21 @@ ImpedanceData make_impedance(const Spec& spec, const ImpedanceTruth& truth) {
   d.e_pose.resize(n);
   d.e_twist.resize(n);
   d.tau_ext.resize(n);
+  // The vehicle plant's own law (semi-implicit Euler at the log rate, the external wrench
+  // held over the interval: what sim::Omav renders in ideal-impedance mode).
+  const double h = spec.dt;
   Vec6 p = Vec6::Zero(), v = Vec6::Zero();
-  const double h = spec.dt / spec.substeps;
-  auto acc = [&](const Vec6& u, const Vec6& pose, const Vec6& twist) {
-    control::TrackingError e;
-    e.e_p = pose.head<3>();
-    e.e_R = pose.tail<3>();
-    e.e_v = twist.head<3>();
-    e.e_w = twist.tail<3>();
-    return control::impedance_acceleration<double>(truth.M, truth.D, truth.K, e, u);
-  };
-  Vec6 u0 = contact(0.0);
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = k * spec.dt;
     d.e_pose[k] = p;
     d.e_twist[k] = v;
-    d.tau_ext[k] = u0;
-    for (int s = 0; s < spec.substeps; ++s) {
-      const double ts = t + s * h;
-      const Vec6 um = contact(ts + h / 2), u1 = contact(ts + h);
-      const Vec6 a1 = acc(u0, p, v);
-      const Vec6 p2 = p + h / 2 * v, v2 = v + h / 2 * a1;
-      const Vec6 a2 = acc(um, p2, v2);
-      const Vec6 p3 = p + h / 2 * v2, v3 = v + h / 2 * a2;
-      const Vec6 a3 = acc(um, p3, v3);
-      const Vec6 p4 = p + h * v3, v4 = v + h * a3;
-      const Vec6 a4 = acc(u1, p4, v4);
-      u0 = u1;
-      p += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
-      v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
-    }
+    d.tau_ext[k] = contact((k + 0.5) * h);
+    control::TrackingError e;
+    e.e_p = p.head<3>();
+    e.e_R = p.tail<3>();
+    e.e_v = v.head<3>();
+    e.e_w = v.tail<3>();
+    v += h * control::impedance_acceleration<double>(truth.M, truth.D, truth.K, e, d.tau_ext[k]);
+    p += h * v;
   }
   add_noise(d.e_pose, spec.output_snr_db, rng);
   add_noise(d.e_twist, spec.output_snr_db, rng);

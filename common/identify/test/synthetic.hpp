@@ -1,7 +1,7 @@
 #pragma once
-// Synthetic identification data with known parameters: the models of eq. (2) and (3)
-// driven by a multisine on every axis, integrated finely with the exact (analytic) input,
-// sampled, then corrupted with white noise at a chosen SNR on the output and/or the input,
+// Synthetic identification data with known parameters: the devices' discrete laws of
+// eq. (2) and (3) at the sample rate (see identify.hpp) driven by a multisine on every axis,
+// held over each sample interval, then corrupted with white noise at a chosen SNR on the output and/or the input,
 // and optionally with outliers. Used by the identify tests and benchmark.
 
 #include <limits>
@@ -21,7 +21,6 @@ struct Spec {
   double input_snr_db = std::numeric_limits<double>::infinity();   // on the logged input(s)
   double outlier_fraction = 0.0;  // of output samples replaced by a spike
   double outlier_scale = 10.0;    // spike size in output rms
-  int substeps = 2;               // RK4 steps per sample for the truth (error ~(w h)^5)
   unsigned seed = 1;
 };
 
