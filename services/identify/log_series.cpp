@@ -41,50 +41,31 @@ Mat3 rotation(const sig::Pose& p) {
   return q.normalized().toRotationMatrix();
 }
 
-// Samples of one channel by stamp, in file order.
+// Samples of one channel, in file order. The services record every channel of a tick with
+// the tick's stamp, so the k-th sample of each channel is normally the k-th tick: find()
+// tries that position first and falls back to a stamp index (built once) when a channel
+// missed a sample or the clock jumped.
 template <class T>
 struct Stream {
   std::vector<std::int64_t> stamp;
   std::vector<T> value;
-  std::unordered_map<std::int64_t, std::size_t> index;
   void add(std::int64_t s, const T& v) {
-    index.emplace(s, value.size());
     stamp.push_back(s);
     value.push_back(v);
   }
-};
-
-struct RawLog {
-  std::string path;
-  bool torn = false;
-  std::uint64_t valid_end = 0, file_size = 0;
-  std::map<std::string, std::size_t> counts;
-};
-
-// One pass over the file, decoding only the topics asked for. T is the decoded type of
-// every topic of the group: the dispatcher stores into streams[topic].
-template <class Visit>
-RawLog read_log(const std::string& path, Visit&& visit) {
-  RawLog raw;
-  raw.path = path;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
-    std::fclose(f);
+  const T* find(std::size_t hint, std::int64_t s) const {
+    if (hint < stamp.size() && stamp[hint] == s) return &value[hint];
+    if (index_.empty())
+      for (std::size_t k = 0; k < stamp.size(); ++k) index_.emplace(stamp[k], k);
+    const auto it = index_.find(s);
+    return it == index_.end() ? nullptr : &value[it->second];
   }
-  log::Reader reader(path);
-  reader.for_each_message([&](const log::MessageView& m) {
-    visit(m);
-    ++raw.counts[m.channel.topic];
-  });
-  const auto& s = reader.summary();
-  raw.torn = s.torn_tail;
-  raw.valid_end = s.valid_end;
-  raw.file_size = s.file_size;
-  return raw;
-}
 
-void require_channels(const RawLog& raw, const std::vector<std::string>& need,
+ private:
+  mutable std::unordered_map<std::int64_t, std::size_t> index_;
+};
+
+void require_channels(const LogContents& raw, const std::vector<std::string>& need,
                       const std::vector<std::string>& other, const char* side, const char* other_side) {
   auto has = [&](const std::string& c) {
     const auto it = raw.counts.find(c);
@@ -104,7 +85,7 @@ void require_channels(const RawLog& raw, const std::vector<std::string>& need,
   throw std::runtime_error(os.str());
 }
 
-std::string torn_note(const RawLog& raw) {
+std::string torn_note(const LogContents& raw) {
   return raw.path + ": torn tail (recording cut off): using the valid first " +
          std::to_string(raw.valid_end) + " of " + std::to_string(raw.file_size) +
          " bytes; 'teleop-log recover' rewrites it as a complete file";
@@ -218,32 +199,98 @@ const std::vector<std::string>& vehicle_channels() {
   return c;
 }
 
-LogInfo inspect_log(const std::string& path) {
+struct LogContents::Streams {
+  Stream<sig::Twist> handle_twist, error_pose, error_twist, vehicle_twist;
+  Stream<sig::Wrench> human, feedback, contact;
+  Stream<sig::Pose> handle_pose, vehicle_pose;
+  Stream<sig::ModeSignal> mode;
+};
+
+bool LogContents::has(const std::vector<std::string>& channels) const {
+  for (const auto& c : channels) {
+    const auto it = counts.find(c);
+    if (it == counts.end() || it->second == 0) return false;
+  }
+  return true;
+}
+
+LogContents read_log(const std::string& path) {
   {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
     std::fclose(f);
   }
-  LogInfo info;
-  info.path = path;
+  LogContents c;
+  c.path = path;
+  auto streams = std::make_shared<LogContents::Streams>();
+  LogContents::Streams& st = *streams;
   log::Reader reader(path);
-  const auto& s = reader.summary();
-  for (const auto& c : s.channels)
-    if (c.message_count > 0) info.topics.push_back(c.topic);
-  info.torn_tail = s.torn_tail;
-  info.valid_end = s.valid_end;
-  info.file_size = s.file_size;
-  auto has_all = [&](const std::vector<std::string>& need) {
-    for (const auto& n : need)
-      if (std::find(info.topics.begin(), info.topics.end(), n) == info.topics.end()) return false;
-    return true;
-  };
-  info.station = has_all(haptic_channels());
-  info.vehicle = has_all(vehicle_channels());
-  return info;
+  reader.for_each_message([&](const log::MessageView& m) {
+    const std::string& topic = m.channel.topic;
+    ++c.counts[topic];
+    if (topic == kHandleTwist) {
+      const auto v = m.decode<sig::Twist>();
+      st.handle_twist.add(v.stamp_ns, v);
+    } else if (topic == kHumanWrench) {
+      const auto v = m.decode<sig::Wrench>();
+      st.human.add(v.stamp_ns, v);
+    } else if (topic == kFeedbackTotal) {
+      const auto v = m.decode<sig::Wrench>();
+      st.feedback.add(v.stamp_ns, v);
+    } else if (topic == kHandlePose) {
+      const auto v = m.decode<sig::Pose>();
+      st.handle_pose.add(v.stamp_ns, v);
+    } else if (topic == kErrorPose) {
+      const auto v = m.decode<sig::Twist>();
+      st.error_pose.add(v.stamp_ns, v);
+    } else if (topic == kErrorTwist) {
+      const auto v = m.decode<sig::Twist>();
+      st.error_twist.add(v.stamp_ns, v);
+    } else if (topic == kVehicleTwist) {
+      const auto v = m.decode<sig::Twist>();
+      st.vehicle_twist.add(v.stamp_ns, v);
+    } else if (topic == kContact) {
+      const auto v = m.decode<sig::Wrench>();
+      st.contact.add(v.stamp_ns, v);
+    } else if (topic == kVehiclePose) {
+      const auto v = m.decode<sig::Pose>();
+      st.vehicle_pose.add(v.stamp_ns, v);
+    } else if (topic == kVehicleMode) {
+      const auto v = m.decode<sig::ModeSignal>();
+      st.mode.add(v.stamp_ns, v);
+    }
+  });
+  c.streams = std::move(streams);
+  const auto& sm = reader.summary();
+  c.torn = sm.torn_tail;
+  c.valid_end = sm.valid_end;
+  c.file_size = sm.file_size;
+  c.station = c.has(haptic_channels());
+  c.vehicle = c.has(vehicle_channels());
+  return c;
+}
+
+std::vector<LogContents> read_logs(const std::vector<std::string>& paths) {
+  std::vector<LogContents> out;
+  for (const auto& p : paths) out.push_back(read_log(p));
+  return out;
 }
 
 HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOptions& opt) {
+  const auto logs = read_logs(paths);
+  std::vector<const LogContents*> ptrs;
+  for (const auto& l : logs) ptrs.push_back(&l);
+  return load_haptic(ptrs, opt);
+}
+
+VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOptions& opt) {
+  const auto logs = read_logs(paths);
+  std::vector<const LogContents*> ptrs;
+  for (const auto& l : logs) ptrs.push_back(&l);
+  return load_vehicle(ptrs, opt);
+}
+
+HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
   struct Tick {
     double t;
     Vec6 V, tau_H, fb_M;
@@ -252,26 +299,13 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
   std::vector<std::vector<Tick>> logs;
   std::vector<std::vector<std::int64_t>> stamps;
   HapticSeries out;
-  for (const auto& path : paths) {
-    Stream<sig::Twist> twist;
-    Stream<sig::Wrench> human, fb;
-    Stream<sig::Pose> pose;
-    const RawLog raw = read_log(path, [&](const log::MessageView& m) {
-      const std::string& topic = m.channel.topic;
-      if (topic == kHandleTwist) {
-        const auto v = m.decode<sig::Twist>();
-        twist.add(v.stamp_ns, v);
-      } else if (topic == kHumanWrench) {
-        const auto v = m.decode<sig::Wrench>();
-        human.add(v.stamp_ns, v);
-      } else if (topic == kFeedbackTotal) {
-        const auto v = m.decode<sig::Wrench>();
-        fb.add(v.stamp_ns, v);
-      } else if (topic == kHandlePose) {
-        const auto v = m.decode<sig::Pose>();
-        pose.add(v.stamp_ns, v);
-      }
-    });
+  for (const LogContents* log : contents) {
+    const LogContents& raw = *log;
+    const std::string& path = raw.path;
+    const auto& twist = raw.streams->handle_twist;
+    const auto& human = raw.streams->human;
+    const auto& fb = raw.streams->feedback;
+    const auto& pose = raw.streams->handle_pose;
     require_channels(raw, haptic_channels(), vehicle_channels(), "station (haptic side)", "vehicle");
     if (raw.torn) out.notes.push_back(torn_note(raw));
     // Ticks with every channel present (a torn tail may cut the last tick half-way).
@@ -279,11 +313,12 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
     std::vector<std::int64_t> st;
     for (std::size_t k = 0; k < twist.value.size(); ++k) {
       const std::int64_t s = twist.stamp[k];
-      auto h = human.index.find(s), f = fb.index.find(s), p = pose.index.find(s);
-      if (h == human.index.end() || f == fb.index.end() || p == pose.index.end()) continue;
+      const auto *h = human.find(k, s);
+      const auto *f = fb.find(k, s);
+      const auto *p = pose.find(k, s);
+      if (!h || !f || !p) continue;
       if (!st.empty() && s <= st.back()) continue;  // never step back in time
-      ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(human.value[h->second].wrench),
-                       vec6(fb.value[f->second].wrench), rotation(pose.value[p->second])});
+      ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(h->wrench), vec6(f->wrench), rotation(*p)});
       st.push_back(s);
     }
     if (ticks.size() < 4)
@@ -350,7 +385,7 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
   return out;
 }
 
-VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOptions& opt) {
+VehicleSeries load_vehicle(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
   struct Tick {
     double t;
     Vec6 e_pose, e_twist, tau_ext, twist;  // twist: [v in W; w in S]
@@ -360,48 +395,30 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
   std::vector<std::vector<Tick>> logs;
   std::vector<std::vector<std::int64_t>> stamps;
   VehicleSeries out;
-  for (const auto& path : paths) {
-    Stream<sig::Twist> ep, et, tw;
-    Stream<sig::Wrench> contact;
-    Stream<sig::Pose> pose;
-    Stream<sig::ModeSignal> mode;
-    const RawLog raw = read_log(path, [&](const log::MessageView& m) {
-      const std::string& topic = m.channel.topic;
-      if (topic == kErrorPose) {
-        const auto v = m.decode<sig::Twist>();
-        ep.add(v.stamp_ns, v);
-      } else if (topic == kErrorTwist) {
-        const auto v = m.decode<sig::Twist>();
-        et.add(v.stamp_ns, v);
-      } else if (topic == kVehicleTwist) {
-        const auto v = m.decode<sig::Twist>();
-        tw.add(v.stamp_ns, v);
-      } else if (topic == kContact) {
-        const auto v = m.decode<sig::Wrench>();
-        contact.add(v.stamp_ns, v);
-      } else if (topic == kVehiclePose) {
-        const auto v = m.decode<sig::Pose>();
-        pose.add(v.stamp_ns, v);
-      } else if (topic == kVehicleMode) {
-        const auto v = m.decode<sig::ModeSignal>();
-        mode.add(v.stamp_ns, v);
-      }
-    });
+  for (const LogContents* log : contents) {
+    const LogContents& raw = *log;
+    const std::string& path = raw.path;
+    const auto& ep = raw.streams->error_pose;
+    const auto& et = raw.streams->error_twist;
+    const auto& tw = raw.streams->vehicle_twist;
+    const auto& contact = raw.streams->contact;
+    const auto& pose = raw.streams->vehicle_pose;
+    const auto& mode = raw.streams->mode;
     require_channels(raw, vehicle_channels(), haptic_channels(), "vehicle", "station");
     if (raw.torn) out.notes.push_back(torn_note(raw));
     std::vector<Tick> ticks;
     std::vector<std::int64_t> st;
     for (std::size_t k = 0; k < ep.value.size(); ++k) {
       const std::int64_t s = ep.stamp[k];
-      auto a = et.index.find(s), b = tw.index.find(s), c = contact.index.find(s), p = pose.index.find(s),
-           md = mode.index.find(s);
-      if (a == et.index.end() || b == tw.index.end() || c == contact.index.end() || p == pose.index.end() ||
-          md == mode.index.end())
-        continue;
+      const auto *a = et.find(k, s);
+      const auto *b = tw.find(k, s);
+      const auto *c = contact.find(k, s);
+      const auto *p = pose.find(k, s);
+      const auto *md = mode.find(k, s);
+      if (!a || !b || !c || !p || !md) continue;
       if (!st.empty() && s <= st.back()) continue;
-      ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(et.value[a->second].twist),
-                       vec6(contact.value[c->second].wrench), vec6(tw.value[b->second].twist),
-                       rotation(pose.value[p->second]), mode.value[md->second].mode == 1});
+      ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
+                       rotation(*p), md->mode == 1});
       st.push_back(s);
     }
     if (ticks.size() < 4)

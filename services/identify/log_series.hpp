@@ -14,6 +14,8 @@
 // the right side. A torn tail is not an error: the valid part is used and a note says so.
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,18 +27,21 @@ using math::Vec6;
 
 enum class SideChoice { kAuto, kHaptic, kVehicle, kBoth };
 
-// What one log holds, from its channel list.
-struct LogInfo {
+// One log read in a single pass: the channels of both sides, decoded. Which side(s) it holds
+// follows from its channel counts. Throws "<file>: ..." if it is missing or not an MCAP file;
+// a torn tail is not an error (torn, valid_end say where the valid data ends).
+struct LogContents {
   std::string path;
-  bool station = false;     // has the station channels eq. (2) needs
-  bool vehicle = false;     // has the vehicle channels eq. (3) needs
-  bool torn_tail = false;
+  bool station = false;     // has every channel eq. (2) needs
+  bool vehicle = false;     // has every channel eq. (3) needs
+  bool torn = false;
   std::uint64_t valid_end = 0, file_size = 0;
-  std::vector<std::string> topics;
+  std::map<std::string, std::size_t> counts;  // messages per topic
+  bool has(const std::vector<std::string>& channels) const;
+  struct Streams;
+  std::shared_ptr<const Streams> streams;
 };
-
-// Opens the log and lists it; throws "<file>: ..." if it is missing or not an MCAP file.
-LogInfo inspect_log(const std::string& path);
+LogContents read_log(const std::string& path);
 
 // Loop timing of one side of one log, for the report.
 struct TimingInfo {
@@ -70,6 +75,9 @@ struct LoadOptions {
 
 // Both throw std::runtime_error naming the file and the channel when a log lacks what the
 // side needs, or when nothing usable is left (e.g. no track-mode span long enough).
+HapticSeries load_haptic(const std::vector<const LogContents*>& logs, const LoadOptions& opt);
+VehicleSeries load_vehicle(const std::vector<const LogContents*>& logs, const LoadOptions& opt);
+// The same, reading the files first.
 HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOptions& opt);
 VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOptions& opt);
 

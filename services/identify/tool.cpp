@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <iostream>
 #include <mutex>
@@ -323,6 +324,38 @@ std::string plot_script() {
 #endif
 }
 
+// One side's pipeline: load its logs, then fit. Errors become a message (bad data).
+template <class Series>
+struct SideRun {
+  std::optional<Series> series;
+  std::optional<IdentificationResult> result;
+  std::vector<std::string> notes;
+  std::string error;
+};
+
+template <class Series, class Load, class Fit>
+SideRun<Series> run_side(const std::vector<const LogContents*>& logs, const char* side, const char* samples, Load&& load,
+                         Fit&& fit) {
+  SideRun<Series> r;
+  if (logs.empty()) return r;
+  try {
+    r.series = load();
+    r.notes = r.series->notes;
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    return r;
+  }
+  try {
+    r.result = fit(*r.series);
+  } catch (const std::invalid_argument& e) {
+    std::ostringstream os;
+    os << side << " side (" << r.series->t.size() << " " << samples << ", " << std::fixed << std::setprecision(1)
+       << r.series->t.size() * r.series->data.dt << " s): " << e.what();
+    r.error = os.str();
+  }
+  return r;
+}
+
 }  // namespace
 
 std::string usage() {
@@ -371,13 +404,14 @@ int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kExitBadArguments;
   }
 
-  std::optional<HapticSeries> hs;
-  std::optional<VehicleSeries> vs;
+  // Every log is read once, all in parallel; which side each feeds follows from its channels.
+  std::vector<LogContents> logs(cli.logs.size());
+  std::vector<const LogContents*> haptic_logs, vehicle_logs;
   try {
-    // Which logs feed which side.
-    std::vector<std::string> haptic_logs, vehicle_logs;
-    for (const auto& path : cli.logs) {
-      const LogInfo info = inspect_log(path);
+    std::vector<std::future<LogContents>> reads;
+    for (const auto& path : cli.logs) reads.push_back(std::async(std::launch::async, [&path] { return read_log(path); }));
+    for (std::size_t i = 0; i < reads.size(); ++i) logs[i] = reads[i].get();
+    for (const LogContents& info : logs) {
       const bool want_h = cli.side == SideChoice::kHaptic || cli.side == SideChoice::kBoth;
       const bool want_v = cli.side == SideChoice::kVehicle || cli.side == SideChoice::kBoth;
       if (cli.side == SideChoice::kAuto) {
@@ -386,68 +420,68 @@ int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostre
           for (const auto& c : haptic_channels()) list += " " + c;
           std::string vlist;
           for (const auto& c : vehicle_channels()) vlist += " " + c;
-          throw std::runtime_error(path + ": neither a station log (needs" + list + ") nor a vehicle log (needs" +
-                                   vlist + ")");
+          throw std::runtime_error(info.path + ": neither a station log (needs" + list +
+                                   ") nor a vehicle log (needs" + vlist + ")");
         }
-        if (info.station) haptic_logs.push_back(path);
-        if (info.vehicle) vehicle_logs.push_back(path);
+        if (info.station) haptic_logs.push_back(&info);
+        if (info.vehicle) vehicle_logs.push_back(&info);
       } else if (cli.side == SideChoice::kBoth) {
         // Each log feeds the side it holds; a log with neither is named by the loaders.
-        if (info.station) haptic_logs.push_back(path);
-        if (info.vehicle) vehicle_logs.push_back(path);
-        if (!info.station && !info.vehicle) haptic_logs.push_back(path);
+        if (info.station) haptic_logs.push_back(&info);
+        if (info.vehicle) vehicle_logs.push_back(&info);
+        if (!info.station && !info.vehicle) haptic_logs.push_back(&info);
       } else {
-        if (want_h) haptic_logs.push_back(path);
-        if (want_v) vehicle_logs.push_back(path);
+        if (want_h) haptic_logs.push_back(&info);
+        if (want_v) vehicle_logs.push_back(&info);
       }
     }
     if (cli.side == SideChoice::kBoth && (haptic_logs.empty() || vehicle_logs.empty()))
       throw std::runtime_error(std::string("--side both: no ") + (haptic_logs.empty() ? "station" : "vehicle") +
                                " log among the inputs");
-    LoadOptions lo;
-    lo.dt = cli.dt;
-    lo.min_run_s = cli.segment_s;
-    lo.kinematic_offsets = cli.kinematic_offsets;
-    if (!haptic_logs.empty()) hs = load_haptic(haptic_logs, lo);
-    if (!vehicle_logs.empty()) vs = load_vehicle(vehicle_logs, lo);
   } catch (const std::exception& e) {
     err << "teleop-identify: " << e.what() << "\n";
     return kExitBadData;
   }
-  if (hs)
-    for (const auto& n : hs->notes) err << "teleop-identify: note: " << n << "\n";
-  if (vs)
-    for (const auto& n : vs->notes) err << "teleop-identify: note: " << n << "\n";
 
+  // One pipeline per side, re-timing then fitting (the sides are independent; the threads
+  // are split between them).
+  LoadOptions lo;
+  lo.dt = cli.dt;
+  lo.min_run_s = cli.segment_s;
+  lo.kinematic_offsets = cli.kinematic_offsets;
   ProgressPrinter progress(err, cli.quiet);
+  const bool both = !haptic_logs.empty() && !vehicle_logs.empty();
   identify::Options opt;
   opt.segment_seconds = cli.segment_s;
   opt.bootstrap_samples = cli.bootstrap;
-  opt.num_threads = cli.threads;
+  opt.num_threads = both ? std::max(1, cli.threads / 2) : cli.threads;
   opt.progress = [&](const identify::Progress& p) { progress(p); };
-  // The F/T sensor and a still handle leave noise on an unexcited axis: an input that small
-  // relative to the noise is refused up front (the library also refuses on Fisher information).
-  std::optional<IdentificationResult> hr, vr;
-  bool complete = true;
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    if (hs) hr = identify::identify_admittance(hs->data, opt);
-  } catch (const std::invalid_argument& e) {
-    progress.done();
-    err << "teleop-identify: haptic side (" << hs->data.V_H.size() << " samples, " << std::fixed
-        << std::setprecision(1) << hs->data.V_H.size() * hs->data.dt << " s): " << e.what() << "\n";
-    return kExitBadData;
-  }
-  try {
-    if (vs) vr = identify::identify_impedance(vs->data, opt);
-  } catch (const std::invalid_argument& e) {
-    progress.done();
-    err << "teleop-identify: vehicle side (" << vs->data.e_pose.size() << " track-mode samples, " << std::fixed
-        << std::setprecision(1) << vs->data.e_pose.size() * vs->data.dt << " s): " << e.what() << "\n";
-    return kExitBadData;
-  }
+  auto haptic = std::async(std::launch::async, [&] {
+    return run_side<HapticSeries>(haptic_logs, "haptic", "samples", [&] { return load_haptic(haptic_logs, lo); },
+                                  [&](const HapticSeries& s) { return identify::identify_admittance(s.data, opt); });
+  });
+  auto vehicle = std::async(std::launch::async, [&] {
+    return run_side<VehicleSeries>(vehicle_logs, "vehicle", "track-mode samples",
+                                   [&] { return load_vehicle(vehicle_logs, lo); },
+                                   [&](const VehicleSeries& s) { return identify::identify_impedance(s.data, opt); });
+  });
+  SideRun<HapticSeries> hrun = haptic.get();
+  SideRun<VehicleSeries> vrun = vehicle.get();
   progress.done();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto* notes : {&hrun.notes, &vrun.notes})
+    for (const auto& n : *notes) err << "teleop-identify: note: " << n << "\n";
+  for (const auto* e : {&hrun.error, &vrun.error})
+    if (!e->empty()) {
+      err << "teleop-identify: " << *e << "\n";
+      return kExitBadData;
+    }
+  std::optional<HapticSeries>& hs = hrun.series;
+  std::optional<VehicleSeries>& vs = vrun.series;
+  std::optional<IdentificationResult>& hr = hrun.result;
+  std::optional<IdentificationResult>& vr = vrun.result;
+  bool complete = true;
 
   if (hr) {
     print_table(out, *hr, ref);

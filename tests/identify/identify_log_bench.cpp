@@ -1,5 +1,5 @@
 // Benchmark of teleop-identify's work on one recording: MCAP reading, re-timing and
-// resampling, and the fit of both sides (6 axes each), without the bootstrap.
+// resampling, and the fit of both sides (6 axes each) with the default uncertainty (bootstrap).
 //
 //   identify_log_bench [--repeats N] [--threads N] [STATION.mcap VEHICLE.mcap]
 //
@@ -51,12 +51,11 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> st_logs, ve_logs;
   for (const auto& l : logs) {
-    const auto info = identify_tool::inspect_log(l);
+    const auto info = identify_tool::read_log(l);
     if (info.station) st_logs.push_back(l);
     if (info.vehicle) ve_logs.push_back(l);
   }
   identify::Options opt;
-  opt.bootstrap_samples = 0;
   opt.num_threads = threads;
   std::printf("%-8s %10s %10s %10s %10s %10s\n", "repeat", "read [s]", "fit h [s]", "fit v [s]", "wall [s]",
               "cpu [s]");
