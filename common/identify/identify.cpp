@@ -427,9 +427,9 @@ void solve(const AxisSeries& series, const std::vector<Segment>& segs, int axis,
   so.linear_solver_ordering.reset(ordering);
   so.max_num_iterations = opt.max_iterations;
   so.num_threads = std::max(1, opt.num_threads);
-  so.function_tolerance = 1e-10;
+  so.function_tolerance = 1e-8;
   so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-8;
   so.logging_type = ceres::SILENT;
   ProgressForwarder cb(opt, base);
   so.callbacks.push_back(&cb);

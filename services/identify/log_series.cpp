@@ -53,6 +53,10 @@ struct Stream {
     stamp.push_back(s);
     value.push_back(v);
   }
+  void reserve(std::size_t n) {
+    stamp.reserve(n);
+    value.reserve(n);
+  }
   const T* find(std::size_t hint, std::int64_t s) const {
     if (hint < stamp.size() && stamp[hint] == s) return &value[hint];
     if (index_.empty())
@@ -215,15 +219,26 @@ bool LogContents::has(const std::vector<std::string>& channels) const {
 }
 
 LogContents read_log(const std::string& path) {
+  std::size_t bytes = 0;
   {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
+    if (std::fseek(f, 0, SEEK_END) == 0) bytes = static_cast<std::size_t>(std::max(0L, std::ftell(f)));
     std::fclose(f);
   }
   LogContents c;
   c.path = path;
   auto streams = std::make_shared<LogContents::Streams>();
   LogContents::Streams& st = *streams;
+  {
+    // Growing 60 000-sample vectors by doubling costs page faults; a tick of the services'
+    // logs takes a few hundred bytes, so this bounds the count from above.
+    const std::size_t n = bytes / 300;
+    for (auto* s : {&st.handle_twist, &st.error_pose, &st.error_twist, &st.vehicle_twist}) s->reserve(n);
+    for (auto* s : {&st.human, &st.feedback, &st.contact}) s->reserve(n);
+    for (auto* s : {&st.handle_pose, &st.vehicle_pose}) s->reserve(n);
+    st.mode.reserve(n);
+  }
   log::Reader reader(path);
   reader.for_each_message([&](const log::MessageView& m) {
     const std::string& topic = m.channel.topic;
