@@ -95,6 +95,20 @@ std::string torn_note(const LogContents& raw) {
          " bytes; 'teleop-log recover' rewrites it as a complete file";
 }
 
+// Ticks a log's series skipped, said in a note: incomplete ticks (a channel missing at that
+// stamp, e.g. the record cut by a torn tail) and stamps not after the previous one (the clock
+// stepped back: those ticks cannot be placed in time).
+struct SkippedTicks {
+  std::size_t incomplete = 0, backwards = 0;
+  void add_note(std::vector<std::string>& notes, const std::string& path, std::size_t kept) const {
+    if (incomplete == 0 && backwards == 0) return;
+    std::ostringstream os;
+    os << path << ": used " << kept << " ticks; dropped " << incomplete << " incomplete (a channel missing)";
+    if (backwards > 0) os << " and " << backwards << " whose stamp was not after the previous one (clock stepped back)";
+    notes.push_back(os.str());
+  }
+};
+
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -324,6 +338,7 @@ HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const 
     require_channels(raw, haptic_channels(), vehicle_channels(), "station (haptic side)", "vehicle");
     if (raw.torn) out.notes.push_back(torn_note(raw));
     // Ticks with every channel present (a torn tail may cut the last tick half-way).
+    SkippedTicks skipped;
     std::vector<Tick> ticks;
     std::vector<std::int64_t> st;
     for (std::size_t k = 0; k < twist.value.size(); ++k) {
@@ -331,11 +346,18 @@ HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const 
       const auto *h = human.find(k, s);
       const auto *f = fb.find(k, s);
       const auto *p = pose.find(k, s);
-      if (!h || !f || !p) continue;
-      if (!st.empty() && s <= st.back()) continue;  // never step back in time
+      if (!h || !f || !p) {
+        ++skipped.incomplete;
+        continue;
+      }
+      if (!st.empty() && s <= st.back()) {
+        ++skipped.backwards;
+        continue;
+      }
       ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(h->wrench), vec6(f->wrench), rotation(*p)});
       st.push_back(s);
     }
+    skipped.add_note(out.notes, path, ticks.size());
     if (ticks.size() < 4)
       throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
                                " complete station ticks (handle twist + human wrench + feedback + "
@@ -421,6 +443,7 @@ VehicleSeries load_vehicle(const std::vector<const LogContents*>& contents, cons
     const auto& mode = raw.streams->mode;
     require_channels(raw, vehicle_channels(), haptic_channels(), "vehicle", "station");
     if (raw.torn) out.notes.push_back(torn_note(raw));
+    SkippedTicks skipped;
     std::vector<Tick> ticks;
     std::vector<std::int64_t> st;
     for (std::size_t k = 0; k < ep.value.size(); ++k) {
@@ -430,12 +453,19 @@ VehicleSeries load_vehicle(const std::vector<const LogContents*>& contents, cons
       const auto *c = contact.find(k, s);
       const auto *p = pose.find(k, s);
       const auto *md = mode.find(k, s);
-      if (!a || !b || !c || !p || !md) continue;
-      if (!st.empty() && s <= st.back()) continue;
+      if (!a || !b || !c || !p || !md) {
+        ++skipped.incomplete;
+        continue;
+      }
+      if (!st.empty() && s <= st.back()) {
+        ++skipped.backwards;
+        continue;
+      }
       ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
                        rotation(*p), md->mode == 1});
       st.push_back(s);
     }
+    skipped.add_note(out.notes, path, ticks.size());
     if (ticks.size() < 4)
       throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
                                " complete vehicle ticks; nothing to identify");

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "log_series.hpp"
@@ -193,6 +194,33 @@ TEST_F(IdentifyTool, BadArgumentsExitTwo) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("'--threads' = 'zero' is not a number"), std::string::npos) << r.err;
   EXPECT_EQ(run({"--help"}).code, 0);
+}
+
+// --compare goes through the project's strict reader: a typo inside the sections it reads is
+// reported as an unknown key (yaml-cpp alone accepted it silently), a wrong length names the
+// key, and a good file puts the configured values beside the identified ones.
+TEST_F(IdentifyTool, CompareFileIsReadStrictly) {
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  };
+  const std::string typo = write("typo.yaml",
+                                 "haptic:\n  admittance:\n    M: [10, 10, 10, 1, 1, 1]\n    Dd: [5, 5, 5, 1, 1, 1]\n");
+  ToolRun r = run({station(), "--bootstrap", "0", "--quiet", "--compare", typo});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown key 'haptic.admittance.Dd'"), std::string::npos) << r.err;
+  const std::string short_list = write("short.yaml", "vehicle:\n  impedance:\n    K: [1, 2, 3]\n");
+  r = run({station(), "--bootstrap", "0", "--quiet", "--compare", short_list});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("vehicle.impedance.K"), std::string::npos) << r.err;
+  const std::string good = write("good.yaml",
+                                 "haptic:\n  admittance:\n    M: [10, 10, 10, 1, 1, 1]\n    D: [5, 5, 5, 1, 1, 1]\n");
+  r = run({station(), "--bootstrap", "0", "--quiet", "--compare", good});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // The x-axis mass row: value, std err, interval, then the configured 10 and the error in %.
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(  x +M +\S+ +\S+ +\S+ +\S+ +10 +[-+]?[0-9]+\.[0-9][0-9])")))
+      << r.out;
 }
 
 TEST_F(IdentifyTool, JoinedLogsBreakAtTheJoin) {
