@@ -266,6 +266,38 @@ TEST_F(IdentifyTool, VehicleUsesTrackSpansOnly) {
   EXPECT_NE(r.err.find("no track-mode run"), std::string::npos) << r.err;
 }
 
+// The vehicle against the wall of the identification scenario (friction with a stiff stick
+// regime, bent rod, F/T sensor at the rod mount). Noise-free, the fit steps the plant's own
+// law and is exact: < 0.01 % on every parameter (the continuous-time fit of before was off
+// by 0.08-0.42 % on the same log: -0.42 % on D_roll). With the F/T noise the 95 % intervals
+// must contain the truth: with 18 honest intervals the chance of 4 or more misses is 1.2 %
+// (binomial, p = 0.05), so at most 3 may miss.
+TEST_F(IdentifyTool, WallContactVehicleFitIsExactAndIntervalsContainTheTruth) {
+  for (const bool noisy : {false, true}) {
+    const std::string log = dir_ + (noisy ? "/wall_noisy.mcap" : "/wall.mcap");
+    VehicleLogSpec vs;
+    vs.duration_s = 30.0;
+    vs.wall_contact = true;  // seed 2 touches the wall (|f| > 0.5 N on 5 % of the samples)
+    if (!noisy) vs.ft_noise_force_N = vs.ft_noise_torque_Nm = 0.0;
+    write_vehicle_log(log, vs);
+    identify::Options opt;
+    opt.num_threads = 2;
+    const auto r = identify::identify_impedance(identify_tool::load_vehicle({log}, {}).data, opt);
+    std::printf("%s", r.summary().c_str());
+    int missed = 0;
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_TRUE(r.axes[i].identifiable) << i << ": " << r.axes[i].reason;
+      const identify::ParameterEstimate* est[3] = {&r.axes[i].M, &r.axes[i].D, &r.axes[i].K};
+      const double truth[3] = {vs.M_v(i), vs.D_v(i), vs.K_v(i)};
+      for (int p = 0; p < 3; ++p) {
+        if (!noisy) EXPECT_LT(rel_error(est[p]->value, truth[p]), 1e-4) << "axis " << i << " parameter " << p;
+        if (noisy && !(est[p]->ci95_low <= truth[p] && truth[p] <= est[p]->ci95_high)) ++missed;
+      }
+    }
+    if (noisy) EXPECT_LE(missed, 3);
+  }
+}
+
 TEST_F(IdentifyTool, FigureAndCsv) {
   const std::string png = dir_ + "/fit.png";
   const ToolRun r = run({station(), vehicle(), "--bootstrap", "0", "--quiet", "--figure", png});

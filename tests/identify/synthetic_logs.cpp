@@ -9,6 +9,8 @@
 
 #include "log/recorder.hpp"
 #include "log/signals.hpp"
+#include "sim/contact.hpp"
+#include "sim/ft_sensor.hpp"
 #include "sim/haptic_arm.hpp"
 #include "sim/omav.hpp"
 
@@ -156,6 +158,19 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
   const Multisine ref_twist((Vec6() << 0.15, 0.15, 0.15, 0.3, 0.3, 0.3).finished(), spec.seed + 11);
   std::mt19937 rng(spec.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
+  sim::WallParams wall;
+  wall.point_W = Vec3(0.605, 0, 1.5);
+  wall.mu_coulomb = 0.5;
+  sim::ToolParams tool;
+  tool.r_ST_S = Vec3(0.6, 0, -0.12);
+  sim::FtSensorParams ftp;
+  ftp.noise_force_N = spec.ft_noise_force_N;
+  ftp.noise_torque_Nm = spec.ft_noise_torque_Nm;
+  ftp.seed = spec.seed;
+  sim::FtSensor ft(ftp, tool);
+  // Pressed in and out of the wall along x (about +-2 N), sliding along y, z and turning.
+  const Vec6 contact_twist = (Vec6() << 0.02, 0.1, 0.1, 0.2, 0.2, 0.2).finished();
+  const Multisine wall_twist(contact_twist, spec.seed + 11);
 
   math::SE3 X_ref = s0.X_WS;
   const auto ticks = tick_times(spec.duration_s, spec.rate_hz, spec.jitter_s, -1.0, 0.0, spec.seed);
@@ -163,12 +178,18 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
     const std::int64_t t = ticks[k];
     const double ts = (t - ticks[0]) * 1e-9;
     const bool hold = ts >= spec.hold_from_s && ts < spec.hold_to_s;
-    const Vec6 xi = (spec.moving_reference && !hold) ? ref_twist(ts) : Vec6::Zero();
+    const Vec6 xi = (spec.moving_reference && !hold) ? (spec.wall_contact ? wall_twist(ts) : ref_twist(ts))
+                                                     : Vec6::Zero();
     const Vec3 v_ref_W = X_ref.R * xi.head<3>();
     const Vec3 w_ref = xi.tail<3>();
-    const Vec6 tau_true = wrench_ext(ts);
+    sim::ContactResult touch;
+    if (spec.wall_contact) touch = sim::contact(wall, tool, omav.state());
+    const Vec6 tau_true = spec.wall_contact ? touch.tau_ext_S : wrench_ext(ts);
     Vec6 tau_meas = tau_true;
-    for (int i = 0; i < 6; ++i) tau_meas(i) += (i < 3 ? spec.ft_noise_force_N : spec.ft_noise_torque_Nm) * n01(rng);
+    if (spec.wall_contact)
+      tau_meas = ft.measure_at_com_S(touch);
+    else
+      for (int i = 0; i < 6; ++i) tau_meas(i) += (i < 3 ? spec.ft_noise_force_N : spec.ft_noise_torque_Nm) * n01(rng);
     const sim::OmavState& s = omav.state();
     const control::TrackingError e = sim::tracking_error(s, X_ref, v_ref_W, w_ref);
     Vec6 tw;
@@ -188,7 +209,8 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
         const double h = std::min(left, 0.001);
         const control::TrackingError eh =
             first ? e : sim::tracking_error(omav.state(), X_ref, X_ref.R * xi.head<3>(), w_ref);
-        omav.step(h, Vec6::Zero(), tau_true, eh);
+        const Vec6 tau_h = first || !spec.wall_contact ? tau_true : Vec6(sim::contact(wall, tool, omav.state()).tau_ext_S);
+        omav.step(h, Vec6::Zero(), tau_h, eh);
         X_ref = math::integrate_body<double>(X_ref, xi, h);
         left -= h;
         first = false;

@@ -38,6 +38,11 @@ struct VehicleLogSpec {
   Vec6 K_v = (Vec6() << 40, 40, 40, 4, 4, 4).finished();
   double ft_noise_force_N = 0.05, ft_noise_torque_Nm = 0.005;
   bool moving_reference = true;  // the reference accelerates (rate control) besides tau_ext
+  // true: tau_ext comes from the simulated world instead of a multisine: the tool tip of
+  // tests/identify/identification_ci.yaml (bent rod) against its wall with friction, read by
+  // sim::FtSensor at the CoM (what teleop-vehicle logs). The reference then slides and presses
+  // the tip along the wall.
+  bool wall_contact = false;
   unsigned seed = 2;
 };
 
