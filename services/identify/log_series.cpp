@@ -217,6 +217,12 @@ const std::vector<std::string>& vehicle_channels() {
   return c;
 }
 
+template <class T>
+void take(const log::MessageView& m, Stream<T>& s) {
+  const auto v = m.decode<T>();
+  s.add(v.stamp_ns, v);
+}
+
 struct LogContents::Streams {
   Stream<sig::Twist> handle_twist, error_pose, error_twist, vehicle_twist;
   Stream<sig::Wrench> human, feedback, contact;
@@ -257,37 +263,16 @@ LogContents read_log(const std::string& path) {
   reader.for_each_message([&](const log::MessageView& m) {
     const std::string& topic = m.channel.topic;
     ++c.counts[topic];
-    if (topic == kHandleTwist) {
-      const auto v = m.decode<sig::Twist>();
-      st.handle_twist.add(v.stamp_ns, v);
-    } else if (topic == kHumanWrench) {
-      const auto v = m.decode<sig::Wrench>();
-      st.human.add(v.stamp_ns, v);
-    } else if (topic == kFeedbackTotal) {
-      const auto v = m.decode<sig::Wrench>();
-      st.feedback.add(v.stamp_ns, v);
-    } else if (topic == kHandlePose) {
-      const auto v = m.decode<sig::Pose>();
-      st.handle_pose.add(v.stamp_ns, v);
-    } else if (topic == kErrorPose) {
-      const auto v = m.decode<sig::Twist>();
-      st.error_pose.add(v.stamp_ns, v);
-    } else if (topic == kErrorTwist) {
-      const auto v = m.decode<sig::Twist>();
-      st.error_twist.add(v.stamp_ns, v);
-    } else if (topic == kVehicleTwist) {
-      const auto v = m.decode<sig::Twist>();
-      st.vehicle_twist.add(v.stamp_ns, v);
-    } else if (topic == kContact) {
-      const auto v = m.decode<sig::Wrench>();
-      st.contact.add(v.stamp_ns, v);
-    } else if (topic == kVehiclePose) {
-      const auto v = m.decode<sig::Pose>();
-      st.vehicle_pose.add(v.stamp_ns, v);
-    } else if (topic == kVehicleMode) {
-      const auto v = m.decode<sig::ModeSignal>();
-      st.mode.add(v.stamp_ns, v);
-    }
+    if (topic == kHandleTwist) take(m, st.handle_twist);
+    else if (topic == kHumanWrench) take(m, st.human);
+    else if (topic == kFeedbackTotal) take(m, st.feedback);
+    else if (topic == kHandlePose) take(m, st.handle_pose);
+    else if (topic == kErrorPose) take(m, st.error_pose);
+    else if (topic == kErrorTwist) take(m, st.error_twist);
+    else if (topic == kVehicleTwist) take(m, st.vehicle_twist);
+    else if (topic == kContact) take(m, st.contact);
+    else if (topic == kVehiclePose) take(m, st.vehicle_pose);
+    else if (topic == kVehicleMode) take(m, st.mode);
   });
   c.streams = std::move(streams);
   const auto& sm = reader.summary();

@@ -290,11 +290,15 @@ TEST_F(IdentifyTool, WallContactVehicleFitIsExactAndIntervalsContainTheTruth) {
       const identify::ParameterEstimate* est[3] = {&r.axes[i].M, &r.axes[i].D, &r.axes[i].K};
       const double truth[3] = {vs.M_v(i), vs.D_v(i), vs.K_v(i)};
       for (int p = 0; p < 3; ++p) {
-        if (!noisy) EXPECT_LT(rel_error(est[p]->value, truth[p]), 1e-4) << "axis " << i << " parameter " << p;
+        if (!noisy) {
+          EXPECT_LT(rel_error(est[p]->value, truth[p]), 1e-4) << "axis " << i << " parameter " << p;
+        }
         if (noisy && !(est[p]->ci95_low <= truth[p] && truth[p] <= est[p]->ci95_high)) ++missed;
       }
     }
-    if (noisy) EXPECT_LE(missed, 3);
+    if (noisy) {
+      EXPECT_LE(missed, 3);
+    }
   }
 }
 
