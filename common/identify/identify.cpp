@@ -698,6 +698,16 @@ AxisResult fit_axis(Side side, int axis, const AxisSeries& series,
     // for the n segments (the spread is estimated from n clusters), never narrower than the
     // covariance interval.
     for (int i = 0; i < P; ++i) {
+      // The bootstrap sees what the covariance misses (input noise): an axis whose spread is
+      // that large says nothing, however small its covariance.
+      if (!(sd_boot[i] <= opt.max_relative_std_error)) {
+        std::ostringstream os;
+        os << "not identifiable: bootstrap spread of " << pname[i] << " is " << sd_boot[i]
+           << " (relative) > Options::max_relative_std_error " << opt.max_relative_std_error;
+        return refuse(os.str());
+      }
+    }
+    for (int i = 0; i < P; ++i) {
       const double half = student_t975(segs.size() - 1) * std::max(sd_boot[i], sd_log[i]);
       const double v = std::exp(fit.log_theta[i]);
       est[i]->ci95_low = v * std::exp(-half);
