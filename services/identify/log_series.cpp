@@ -41,50 +41,35 @@ Mat3 rotation(const sig::Pose& p) {
   return q.normalized().toRotationMatrix();
 }
 
-// Samples of one channel by stamp, in file order.
+// Samples of one channel, in file order. The services record every channel of a tick with
+// the tick's stamp, so the k-th sample of each channel is normally the k-th tick: find()
+// tries that position first and falls back to a stamp index (built once) when a channel
+// missed a sample or the clock jumped.
 template <class T>
 struct Stream {
   std::vector<std::int64_t> stamp;
   std::vector<T> value;
-  std::unordered_map<std::int64_t, std::size_t> index;
   void add(std::int64_t s, const T& v) {
-    index.emplace(s, value.size());
     stamp.push_back(s);
     value.push_back(v);
   }
-};
-
-struct RawLog {
-  std::string path;
-  bool torn = false;
-  std::uint64_t valid_end = 0, file_size = 0;
-  std::map<std::string, std::size_t> counts;
-};
-
-// One pass over the file, decoding only the topics asked for. T is the decoded type of
-// every topic of the group: the dispatcher stores into streams[topic].
-template <class Visit>
-RawLog read_log(const std::string& path, Visit&& visit) {
-  RawLog raw;
-  raw.path = path;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
-    std::fclose(f);
+  void reserve(std::size_t n) {
+    stamp.reserve(n);
+    value.reserve(n);
   }
-  log::Reader reader(path);
-  reader.for_each_message([&](const log::MessageView& m) {
-    visit(m);
-    ++raw.counts[m.channel.topic];
-  });
-  const auto& s = reader.summary();
-  raw.torn = s.torn_tail;
-  raw.valid_end = s.valid_end;
-  raw.file_size = s.file_size;
-  return raw;
-}
+  const T* find(std::size_t hint, std::int64_t s) const {
+    if (hint < stamp.size() && stamp[hint] == s) return &value[hint];
+    if (index_.empty())
+      for (std::size_t k = 0; k < stamp.size(); ++k) index_.emplace(stamp[k], k);
+    const auto it = index_.find(s);
+    return it == index_.end() ? nullptr : &value[it->second];
+  }
 
-void require_channels(const RawLog& raw, const std::vector<std::string>& need,
+ private:
+  mutable std::unordered_map<std::int64_t, std::size_t> index_;
+};
+
+void require_channels(const LogContents& raw, const std::vector<std::string>& need,
                       const std::vector<std::string>& other, const char* side, const char* other_side) {
   auto has = [&](const std::string& c) {
     const auto it = raw.counts.find(c);
@@ -104,11 +89,25 @@ void require_channels(const RawLog& raw, const std::vector<std::string>& need,
   throw std::runtime_error(os.str());
 }
 
-std::string torn_note(const RawLog& raw) {
+std::string torn_note(const LogContents& raw) {
   return raw.path + ": torn tail (recording cut off): using the valid first " +
          std::to_string(raw.valid_end) + " of " + std::to_string(raw.file_size) +
          " bytes; 'teleop-log recover' rewrites it as a complete file";
 }
+
+// Ticks a log's series skipped, said in a note: incomplete ticks (a channel missing at that
+// stamp, e.g. the record cut by a torn tail) and stamps not after the previous one (the clock
+// stepped back: those ticks cannot be placed in time).
+struct SkippedTicks {
+  std::size_t incomplete = 0, backwards = 0;
+  void add_note(std::vector<std::string>& notes, const std::string& path, std::size_t kept) const {
+    if (incomplete == 0 && backwards == 0) return;
+    std::ostringstream os;
+    os << path << ": used " << kept << " ticks; dropped " << incomplete << " incomplete (a channel missing)";
+    if (backwards > 0) os << " and " << backwards << " whose stamp was not after the previous one (clock stepped back)";
+    notes.push_back(os.str());
+  }
+};
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -120,10 +119,9 @@ double median_of(std::vector<double> v) {
 // interpolated. Inputs are what acts over each tick interval (piecewise constant, as the
 // devices integrate them): their running integral is resampled and differenced, so every
 // grid interval gets the exact mean input over it whatever the loop's jitter (interpolating
-// the values themselves would weight a long tick like a short one). The library wants input
-// values at the samples and interpolates between them; the mean of the two grid intervals
-// around a sample is the value whose interpolation gives back the interval means (no
-// half-sample lag). Samples j = 1 .. m-2 are returned.
+// the values themselves would weight a long tick like a short one). Sample j carries the
+// input over the grid interval [j, j+1], the convention of the library. Samples j = 0 .. m-2
+// are returned.
 struct Resampled {
   std::vector<double> tau;
   std::vector<std::vector<Vec6>> states, inputs;
@@ -153,13 +151,10 @@ Resampled resample(const std::vector<double>& tau, const std::vector<const std::
     for (std::size_t c = 0; c < inputs.size(); ++c)
       grid_C[c].push_back(C[c][i] + (t - tau[i]) * (*inputs[c])[std::min(i, n - 2)]);
   }
-  for (std::size_t j = 1; j + 1 < m; ++j) {
+  for (std::size_t j = 0; j + 1 < m; ++j) {
     out.tau.push_back(tau.front() + j * dt);
     for (std::size_t c = 0; c < states.size(); ++c) out.states[c].push_back(grid_state[c][j]);
-    for (std::size_t c = 0; c < inputs.size(); ++c) {
-      const Vec6 before = (grid_C[c][j] - grid_C[c][j - 1]) / dt, after = (grid_C[c][j + 1] - grid_C[c][j]) / dt;
-      out.inputs[c].push_back(0.5 * (before + after));
-    }
+    for (std::size_t c = 0; c < inputs.size(); ++c) out.inputs[c].push_back((grid_C[c][j + 1] - grid_C[c][j]) / dt);
   }
   return out;
 }
@@ -222,32 +217,94 @@ const std::vector<std::string>& vehicle_channels() {
   return c;
 }
 
-LogInfo inspect_log(const std::string& path) {
+template <class T>
+void take(const log::MessageView& m, Stream<T>& s) {
+  const auto v = m.decode<T>();
+  s.add(v.stamp_ns, v);
+}
+
+struct LogContents::Streams {
+  Stream<sig::Twist> handle_twist, error_pose, error_twist, vehicle_twist;
+  Stream<sig::Wrench> human, feedback, contact;
+  Stream<sig::Pose> handle_pose, vehicle_pose;
+  Stream<sig::ModeSignal> mode;
+};
+
+bool LogContents::has(const std::vector<std::string>& channels) const {
+  for (const auto& c : channels) {
+    const auto it = counts.find(c);
+    if (it == counts.end() || it->second == 0) return false;
+  }
+  return true;
+}
+
+LogContents read_log(const std::string& path) {
+  std::size_t bytes = 0;
   {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw std::runtime_error(path + ": cannot open the log (missing or unreadable)");
+    if (std::fseek(f, 0, SEEK_END) == 0) bytes = static_cast<std::size_t>(std::max(0L, std::ftell(f)));
     std::fclose(f);
   }
-  LogInfo info;
-  info.path = path;
+  LogContents c;
+  c.path = path;
+  auto streams = std::make_shared<LogContents::Streams>();
+  LogContents::Streams& st = *streams;
+  {
+    // Growing 60 000-sample vectors by doubling costs page faults; a tick of the services'
+    // logs takes a few hundred bytes, so this bounds the count from above.
+    const std::size_t n = bytes / 300;
+    for (auto* s : {&st.handle_twist, &st.error_pose, &st.error_twist, &st.vehicle_twist}) s->reserve(n);
+    for (auto* s : {&st.human, &st.feedback, &st.contact}) s->reserve(n);
+    for (auto* s : {&st.handle_pose, &st.vehicle_pose}) s->reserve(n);
+    st.mode.reserve(n);
+  }
   log::Reader reader(path);
-  const auto& s = reader.summary();
-  for (const auto& c : s.channels)
-    if (c.message_count > 0) info.topics.push_back(c.topic);
-  info.torn_tail = s.torn_tail;
-  info.valid_end = s.valid_end;
-  info.file_size = s.file_size;
-  auto has_all = [&](const std::vector<std::string>& need) {
-    for (const auto& n : need)
-      if (std::find(info.topics.begin(), info.topics.end(), n) == info.topics.end()) return false;
-    return true;
-  };
-  info.station = has_all(haptic_channels());
-  info.vehicle = has_all(vehicle_channels());
-  return info;
+  reader.for_each_message([&](const log::MessageView& m) {
+    const std::string& topic = m.channel.topic;
+    ++c.counts[topic];
+    if (topic == kHandleTwist) take(m, st.handle_twist);
+    else if (topic == kHumanWrench) take(m, st.human);
+    else if (topic == kFeedbackTotal) take(m, st.feedback);
+    else if (topic == kHandlePose) take(m, st.handle_pose);
+    else if (topic == kErrorPose) take(m, st.error_pose);
+    else if (topic == kErrorTwist) take(m, st.error_twist);
+    else if (topic == kVehicleTwist) take(m, st.vehicle_twist);
+    else if (topic == kContact) take(m, st.contact);
+    else if (topic == kVehiclePose) take(m, st.vehicle_pose);
+    else if (topic == kVehicleMode) take(m, st.mode);
+  });
+  c.streams = std::move(streams);
+  const auto& sm = reader.summary();
+  c.torn = sm.torn_tail;
+  c.valid_end = sm.valid_end;
+  c.file_size = sm.file_size;
+  c.station = c.has(haptic_channels());
+  c.vehicle = c.has(vehicle_channels());
+  return c;
+}
+
+std::vector<LogContents> read_logs(const std::vector<std::string>& paths) {
+  std::vector<LogContents> out;
+  for (const auto& p : paths) out.push_back(read_log(p));
+  return out;
 }
 
 HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOptions& opt) {
+  const auto logs = read_logs(paths);
+  std::vector<const LogContents*> ptrs;
+  for (const auto& l : logs) ptrs.push_back(&l);
+  return load_haptic(ptrs, opt);
+}
+
+VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOptions& opt) {
+  const auto logs = read_logs(paths);
+  std::vector<const LogContents*> ptrs;
+  for (const auto& l : logs) ptrs.push_back(&l);
+  return load_vehicle(ptrs, opt);
+}
+
+HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
   struct Tick {
     double t;
     Vec6 V, tau_H, fb_M;
@@ -256,40 +313,36 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
   std::vector<std::vector<Tick>> logs;
   std::vector<std::vector<std::int64_t>> stamps;
   HapticSeries out;
-  for (const auto& path : paths) {
-    Stream<sig::Twist> twist;
-    Stream<sig::Wrench> human, fb;
-    Stream<sig::Pose> pose;
-    const RawLog raw = read_log(path, [&](const log::MessageView& m) {
-      const std::string& topic = m.channel.topic;
-      if (topic == kHandleTwist) {
-        const auto v = m.decode<sig::Twist>();
-        twist.add(v.stamp_ns, v);
-      } else if (topic == kHumanWrench) {
-        const auto v = m.decode<sig::Wrench>();
-        human.add(v.stamp_ns, v);
-      } else if (topic == kFeedbackTotal) {
-        const auto v = m.decode<sig::Wrench>();
-        fb.add(v.stamp_ns, v);
-      } else if (topic == kHandlePose) {
-        const auto v = m.decode<sig::Pose>();
-        pose.add(v.stamp_ns, v);
-      }
-    });
+  for (const LogContents* log : contents) {
+    const LogContents& raw = *log;
+    const std::string& path = raw.path;
+    const auto& twist = raw.streams->handle_twist;
+    const auto& human = raw.streams->human;
+    const auto& fb = raw.streams->feedback;
+    const auto& pose = raw.streams->handle_pose;
     require_channels(raw, haptic_channels(), vehicle_channels(), "station (haptic side)", "vehicle");
     if (raw.torn) out.notes.push_back(torn_note(raw));
     // Ticks with every channel present (a torn tail may cut the last tick half-way).
+    SkippedTicks skipped;
     std::vector<Tick> ticks;
     std::vector<std::int64_t> st;
     for (std::size_t k = 0; k < twist.value.size(); ++k) {
       const std::int64_t s = twist.stamp[k];
-      auto h = human.index.find(s), f = fb.index.find(s), p = pose.index.find(s);
-      if (h == human.index.end() || f == fb.index.end() || p == pose.index.end()) continue;
-      if (!st.empty() && s <= st.back()) continue;  // never step back in time
-      ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(human.value[h->second].wrench),
-                       vec6(fb.value[f->second].wrench), rotation(pose.value[p->second])});
+      const auto *h = human.find(k, s);
+      const auto *f = fb.find(k, s);
+      const auto *p = pose.find(k, s);
+      if (!h || !f || !p) {
+        ++skipped.incomplete;
+        continue;
+      }
+      if (!st.empty() && s <= st.back()) {
+        ++skipped.backwards;
+        continue;
+      }
+      ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(h->wrench), vec6(f->wrench), rotation(*p)});
       st.push_back(s);
     }
+    skipped.add_note(out.notes, path, ticks.size());
     if (ticks.size() < 4)
       throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
                                " complete station ticks (handle twist + human wrench + feedback + "
@@ -312,8 +365,7 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
       if (e < ticks.size() && ticks[e].t - ticks[e - 1].t <= opt.stall_s) continue;
       // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1}; over the interval into
       // sample k+1 the device integrated the feedback of tick k and the human wrench the
-      // step produced, logged at tick k+1 (implicit in the velocity, so the interval's input
-      // is the one at its end, which the interval mean represents to O(dt^2)).
+      // step produced, logged at tick k+1 (backward Euler: the wrench at the step's end).
       std::vector<double> tau;
       std::vector<Vec6> V, tH, tF;
       for (std::size_t k = a + 1; k < e; ++k) {
@@ -355,7 +407,7 @@ HapticSeries load_haptic(const std::vector<std::string>& paths, const LoadOption
   return out;
 }
 
-VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOptions& opt) {
+VehicleSeries load_vehicle(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
   struct Tick {
     double t;
     Vec6 e_pose, e_twist, tau_ext, twist;  // twist: [v in W; w in S]
@@ -365,50 +417,40 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
   std::vector<std::vector<Tick>> logs;
   std::vector<std::vector<std::int64_t>> stamps;
   VehicleSeries out;
-  for (const auto& path : paths) {
-    Stream<sig::Twist> ep, et, tw;
-    Stream<sig::Wrench> contact;
-    Stream<sig::Pose> pose;
-    Stream<sig::ModeSignal> mode;
-    const RawLog raw = read_log(path, [&](const log::MessageView& m) {
-      const std::string& topic = m.channel.topic;
-      if (topic == kErrorPose) {
-        const auto v = m.decode<sig::Twist>();
-        ep.add(v.stamp_ns, v);
-      } else if (topic == kErrorTwist) {
-        const auto v = m.decode<sig::Twist>();
-        et.add(v.stamp_ns, v);
-      } else if (topic == kVehicleTwist) {
-        const auto v = m.decode<sig::Twist>();
-        tw.add(v.stamp_ns, v);
-      } else if (topic == kContact) {
-        const auto v = m.decode<sig::Wrench>();
-        contact.add(v.stamp_ns, v);
-      } else if (topic == kVehiclePose) {
-        const auto v = m.decode<sig::Pose>();
-        pose.add(v.stamp_ns, v);
-      } else if (topic == kVehicleMode) {
-        const auto v = m.decode<sig::ModeSignal>();
-        mode.add(v.stamp_ns, v);
-      }
-    });
+  for (const LogContents* log : contents) {
+    const LogContents& raw = *log;
+    const std::string& path = raw.path;
+    const auto& ep = raw.streams->error_pose;
+    const auto& et = raw.streams->error_twist;
+    const auto& tw = raw.streams->vehicle_twist;
+    const auto& contact = raw.streams->contact;
+    const auto& pose = raw.streams->vehicle_pose;
+    const auto& mode = raw.streams->mode;
     require_channels(raw, vehicle_channels(), haptic_channels(), "vehicle", "station");
     if (raw.torn) out.notes.push_back(torn_note(raw));
+    SkippedTicks skipped;
     std::vector<Tick> ticks;
     std::vector<std::int64_t> st;
     for (std::size_t k = 0; k < ep.value.size(); ++k) {
       const std::int64_t s = ep.stamp[k];
-      auto a = et.index.find(s), b = tw.index.find(s), c = contact.index.find(s), p = pose.index.find(s),
-           md = mode.index.find(s);
-      if (a == et.index.end() || b == tw.index.end() || c == contact.index.end() || p == pose.index.end() ||
-          md == mode.index.end())
+      const auto *a = et.find(k, s);
+      const auto *b = tw.find(k, s);
+      const auto *c = contact.find(k, s);
+      const auto *p = pose.find(k, s);
+      const auto *md = mode.find(k, s);
+      if (!a || !b || !c || !p || !md) {
+        ++skipped.incomplete;
         continue;
-      if (!st.empty() && s <= st.back()) continue;
-      ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(et.value[a->second].twist),
-                       vec6(contact.value[c->second].wrench), vec6(tw.value[b->second].twist),
-                       rotation(pose.value[p->second]), mode.value[md->second].mode == 1});
+      }
+      if (!st.empty() && s <= st.back()) {
+        ++skipped.backwards;
+        continue;
+      }
+      ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
+                       rotation(*p), md->mode == 1});
       st.push_back(s);
     }
+    skipped.add_note(out.notes, path, ticks.size());
     if (ticks.size() < 4)
       throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
                                " complete vehicle ticks; nothing to identify");
@@ -440,8 +482,9 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
       // run may follow a stall or a hold: it is skipped). The step k -> k+1 lasts the tick
       // interval before it and is explicit: the error and the external wrench of tick k act
       // over it. The kinematic offsets are defined per step so that, with the logged states,
+      // the plant's semi-implicit Euler law holds exactly (identify::ImpedanceData):
       //   e_v(k+1) - e_v(k) = h ((tau_ext - D e_v - K e_p)(k) / M - c),
-      //   e_p(k+1) - e_p(k) = h ((e_v(k) + e_v(k+1)) / 2 - b).
+      //   e_p(k+1) - e_p(k) = h (e_v(k+1) - b).
       std::vector<double> tau;
       std::vector<Vec6> ep, et, tx, bb, cc;
       for (std::size_t k = a + 1; k < e; ++k) {
@@ -457,7 +500,7 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
             (y.twist.tail<3>() - x.twist.tail<3>()) / h;
         tx.push_back(x.tau_ext);
         cc.push_back(acc_S - (y.e_twist - x.e_twist) / h);
-        bb.push_back(0.5 * (x.e_twist + y.e_twist) - (y.e_pose - x.e_pose) / h);
+        bb.push_back(y.e_twist - (y.e_pose - x.e_pose) / h);
       }
       const Resampled r = resample(tau, {&ep, &et}, {&tx, &bb, &cc}, dt);
       const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();

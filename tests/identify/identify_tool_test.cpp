@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "log_series.hpp"
@@ -195,6 +196,33 @@ TEST_F(IdentifyTool, BadArgumentsExitTwo) {
   EXPECT_EQ(run({"--help"}).code, 0);
 }
 
+// --compare goes through the project's strict reader: a typo inside the sections it reads is
+// reported as an unknown key (yaml-cpp alone accepted it silently), a wrong length names the
+// key, and a good file puts the configured values beside the identified ones.
+TEST_F(IdentifyTool, CompareFileIsReadStrictly) {
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  };
+  const std::string typo = write("typo.yaml",
+                                 "haptic:\n  admittance:\n    M: [10, 10, 10, 1, 1, 1]\n    Dd: [5, 5, 5, 1, 1, 1]\n");
+  ToolRun r = run({station(), "--bootstrap", "0", "--quiet", "--compare", typo});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown key 'haptic.admittance.Dd'"), std::string::npos) << r.err;
+  const std::string short_list = write("short.yaml", "vehicle:\n  impedance:\n    K: [1, 2, 3]\n");
+  r = run({station(), "--bootstrap", "0", "--quiet", "--compare", short_list});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("vehicle.impedance.K"), std::string::npos) << r.err;
+  const std::string good = write("good.yaml",
+                                 "haptic:\n  admittance:\n    M: [10, 10, 10, 1, 1, 1]\n    D: [5, 5, 5, 1, 1, 1]\n");
+  r = run({station(), "--bootstrap", "0", "--quiet", "--compare", good});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // The x-axis mass row: value, std err, interval, then the configured 10 and the error in %.
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(  x +M +\S+ +\S+ +\S+ +\S+ +10 +[-+]?[0-9]+\.[0-9][0-9])")))
+      << r.out;
+}
+
 TEST_F(IdentifyTool, JoinedLogsBreakAtTheJoin) {
   const auto one = identify_tool::load_haptic({station()}, {});
   const auto two = identify_tool::load_haptic({station(), station()}, {});
@@ -236,6 +264,42 @@ TEST_F(IdentifyTool, VehicleUsesTrackSpansOnly) {
   const ToolRun r = run({all_hold, "--quiet"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no track-mode run"), std::string::npos) << r.err;
+}
+
+// The vehicle against the wall of the identification scenario (friction with a stiff stick
+// regime, bent rod, F/T sensor at the rod mount). Noise-free, the fit steps the plant's own
+// law and is exact: < 0.01 % on every parameter (the continuous-time fit of before was off
+// by 0.08-0.42 % on the same log: -0.42 % on D_roll). With the F/T noise the 95 % intervals
+// must contain the truth: with 18 honest intervals the chance of 4 or more misses is 1.2 %
+// (binomial, p = 0.05), so at most 3 may miss.
+TEST_F(IdentifyTool, WallContactVehicleFitIsExactAndIntervalsContainTheTruth) {
+  for (const bool noisy : {false, true}) {
+    const std::string log = dir_ + (noisy ? "/wall_noisy.mcap" : "/wall.mcap");
+    VehicleLogSpec vs;
+    vs.duration_s = 30.0;
+    vs.wall_contact = true;  // seed 2 touches the wall (|f| > 0.5 N on 5 % of the samples)
+    if (!noisy) vs.ft_noise_force_N = vs.ft_noise_torque_Nm = 0.0;
+    write_vehicle_log(log, vs);
+    identify::Options opt;
+    opt.num_threads = 2;
+    const auto r = identify::identify_impedance(identify_tool::load_vehicle({log}, {}).data, opt);
+    std::printf("%s", r.summary().c_str());
+    int missed = 0;
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_TRUE(r.axes[i].identifiable) << i << ": " << r.axes[i].reason;
+      const identify::ParameterEstimate* est[3] = {&r.axes[i].M, &r.axes[i].D, &r.axes[i].K};
+      const double truth[3] = {vs.M_v(i), vs.D_v(i), vs.K_v(i)};
+      for (int p = 0; p < 3; ++p) {
+        if (!noisy) {
+          EXPECT_LT(rel_error(est[p]->value, truth[p]), 1e-4) << "axis " << i << " parameter " << p;
+        }
+        if (noisy && !(est[p]->ci95_low <= truth[p] && truth[p] <= est[p]->ci95_high)) ++missed;
+      }
+    }
+    if (noisy) {
+      EXPECT_LE(missed, 3);
+    }
+  }
 }
 
 TEST_F(IdentifyTool, FigureAndCsv) {
