@@ -55,6 +55,19 @@ haptic:
       model: paper_like         # paper_like (cross-axis coupling) | perfect
       seed: 1
     auto_arm: true              # the simulated operator presses "arm" when disarmed
+  spacenav:                     # 3Dconnexion SpaceMouse via spacenavd (docs/devices.md); renders no force
+    full_scale: 350             # device counts at full deflection
+    translation_m: 0.05         # handle offset at full deflection [m]
+    rotation_rad: 0.3           # handle rotation at full deflection [rad]
+    axis_map: [1, 2, 3, 4, 5, 6]  # M's x y z rx ry rz <- signed 1-based device axis
+    arm_button: 0
+    disarm_button: 1
+    stale_timeout_s: 0.1        # deflected and silent this long -> not ok (hold)
+  plugin:                       # your driver, <teleop/driver_abi.h> (docs/devices.md)
+    path: /usr/lib/teleop/my_driver.so
+    call_budget_us: 200         # a call longer than this is an overrun ...
+    overrun_limit: 3            # ... this many in a row fault the device (hold)
+    config: {}                  # passed to the driver as YAML text
 
 decoupling:                     # aids against cross-axis coupling (all off = the paper's method)
   adaptive: {enabled: false}    # stiffen recentering on non-dominant axes while one dominates

@@ -37,6 +37,11 @@ platform:
       wrench_max: [30, 30, 30, 5, 5, 5]    # rigid body: [N x3, N m x3] beyond gravity
     ft_sensor: {noise_force_N: 0.05, noise_torque_Nm: 0.005, seed: 2}
     contact_threshold_N: 1.0    # |f| at the CoM above which contact is reported
+  plugin:                       # your flight-controller bridge, <teleop/driver_abi.h> (docs/devices.md)
+    path: /usr/lib/teleop/my_bridge.so
+    call_budget_us: 200
+    overrun_limit: 3
+    config: {}                  # passed to the bridge as YAML text
 
 realtime:
   rate_hz: 1000

@@ -253,6 +253,44 @@ std::vector<identify::Vec6> simulate_haptic(const HapticSeries& s, const Identif
   return y;
 }
 
+// "<dir>/x.yaml" -> "<dir>/x.<side>.yaml".
+std::string side_path(const std::string& out, const std::string& side) {
+  const auto dot = out.rfind('.');
+  const auto slash = out.rfind('/');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_ext ? out.substr(0, dot) : out) + "." + side + ".yaml";
+}
+
+bool write_text(const std::string& path, const std::string& text, std::ostream& out, std::ostream& err) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) {
+    err << "teleop-identify: cannot write '" << path << "'\n";
+    return false;
+  }
+  out << "wrote " << path << "\n";
+  return true;
+}
+
+// --out FILE: both sides' values under their config keys, and each side alone beside it
+// (FILE.station.yaml, FILE.vehicle.yaml), ready as a --config overlay of that service.
+bool write_outputs(const std::string& path, const IdentificationResult* haptic, const IdentificationResult* vehicle,
+                   std::ostream& out, std::ostream& err) {
+  std::string all;
+  bool ok = true;
+  for (const auto& [r, side] : {std::pair{haptic, "station"}, std::pair{vehicle, "vehicle"}}) {
+    if (!r) continue;
+    try {
+      const std::string text = identify::to_yaml(*r);
+      all += text;
+      ok = write_text(side_path(path, side), text, out, err) && ok;
+    } catch (const std::exception& e) {
+      err << "teleop-identify: " << path << ": " << e.what() << "\n";
+    }
+  }
+  return all.empty() || (write_text(path, all, out, err) && ok);
+}
+
 std::vector<identify::Vec6> simulate_vehicle(const VehicleSeries& s, const IdentificationResult& r, double seg_s) {
   const auto& d = s.data;
   const std::size_t n = d.e_pose.size(), seg = static_cast<std::size_t>(std::llround(seg_s / d.dt));
@@ -364,7 +402,8 @@ std::string usage() {
          "  teleop-identify [options] LOG.mcap [LOG.mcap ...]\n\n"
          "  --side S          auto (default: from the channels of each log) | haptic | vehicle | both\n"
          "  --out FILE.yaml   identified values under the config keys haptic.admittance.{M,D} and\n"
-         "                    vehicle.impedance.{M,D,K} (only sides whose six axes are identified)\n"
+         "                    vehicle.impedance.{M,D,K} (only sides whose six axes are identified);\n"
+         "                    each side also alone in FILE.station.yaml / FILE.vehicle.yaml (overlays)\n"
          "  --figure FILE.png measured vs simulated response per axis (python3 + matplotlib)\n"
          "  --csv FILE.csv    the same data as CSV (written next to the figure if not given)\n"
          "  --compare FILE    a station/vehicle config whose values to show beside the identified ones\n"
@@ -495,28 +534,8 @@ int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostre
       << (cli.bootstrap > 0 ? " (with bootstrap)" : "") << "\n" << std::defaultfloat;
 
   int code = complete ? kExitOk : kExitBadData;
-  if (!cli.out.empty()) {
-    std::string text;
-    std::vector<std::string> refused;
-    for (const auto* r : {hr ? &*hr : nullptr, vr ? &*vr : nullptr}) {
-      if (!r) continue;
-      try {
-        text += identify::to_yaml(*r);
-      } catch (const std::exception& e) {
-        refused.push_back(e.what());
-      }
-    }
-    for (const auto& m : refused) err << "teleop-identify: " << cli.out << ": " << m << "\n";
-    if (!text.empty()) {
-      std::ofstream f(cli.out);
-      f << text;
-      if (!f) {
-        err << "teleop-identify: cannot write '" << cli.out << "'\n";
-        return kExitBadData;
-      }
-      out << "wrote " << cli.out << "\n";
-    }
-  }
+  if (!cli.out.empty() && !write_outputs(cli.out, hr ? &*hr : nullptr, vr ? &*vr : nullptr, out, err))
+    return kExitBadData;
 
   if (!cli.figure.empty() || !cli.csv.empty()) {
     try {

@@ -32,6 +32,16 @@ VehicleDds::VehicleDds(const VehicleConfig& c)
 }
 
 namespace {
+SecurityPeers security_of(const transport::Participant& p) {
+  const transport::PeerAuthentication a = p.peer_authentication();
+  return {a.discovered, a.authenticated, a.failed};
+}
+}  // namespace
+
+SecurityPeers StationDds::security() const { return security_of(*participant_); }
+SecurityPeers VehicleDds::security() const { return security_of(*participant_); }
+
+namespace {
 Quantiles quantiles(const runtime::MicrosHistogram& h) {
   return {h.count(), h.percentile(0.5), h.percentile(0.99), h.percentile(0.999), h.max()};
 }

@@ -18,6 +18,7 @@ class StationDds {
   explicit StationDds(const StationConfig& c);
   StationPorts ports() { return {&feedback_, &state_, &reference_}; }
   runtime::PublisherThread& publisher() { return publisher_; }
+  SecurityPeers security() const;
 
  private:
   std::unique_ptr<transport::Participant> participant_;
@@ -34,6 +35,7 @@ class VehicleDds {
   explicit VehicleDds(const VehicleConfig& c);
   VehiclePorts ports() { return {&reference_, &feedback_, &state_}; }
   runtime::PublisherThread& publisher() { return publisher_; }
+  SecurityPeers security() const;
 
  private:
   std::unique_ptr<transport::Participant> participant_;

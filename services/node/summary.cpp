@@ -67,6 +67,13 @@ void visit(V& v, devices::DeviceReport& d) {
 }
 
 template <class V>
+void visit(V& v, SecurityPeers& p) {
+  v.field("discovered", p.discovered);
+  v.field("authenticated", p.authenticated);
+  v.field("failed", p.failed);
+}
+
+template <class V>
 void visit(V& v, Resources& r) {
   v.field("cpu_s", r.cpu_s);
   v.field("wall_s", r.wall_s);
@@ -88,6 +95,7 @@ void visit(V& v, StationSummary& s) {
   v.field("coupling_mean", s.coupling_mean);
   v.section("link_reference", s.link_reference);
   v.section("device", s.device);
+  v.section("security", s.security);
   v.section("resources", s.resources);
   v.field("recording", s.recording);
 }
@@ -112,6 +120,7 @@ void visit(V& v, VehicleSummary& s) {
   v.field("state_sent", s.state_sent);
   v.section("link_feedback", s.link_feedback);
   v.section("platform", s.platform);
+  v.section("security", s.security);
   v.section("resources", s.resources);
   v.field("recording", s.recording);
 }
@@ -167,7 +176,7 @@ class Reader {
   template <class T>
   void field(const std::string& k, T& value) {
     if constexpr (std::is_same_v<T, std::uint64_t> || std::is_same_v<T, std::uint32_t> || std::is_same_v<T, bool> ||
-                  std::is_same_v<T, double> || std::is_same_v<T, std::string>)
+                  std::is_same_v<T, double> || std::is_same_v<T, std::string> || std::is_same_v<T, std::int64_t>)
       value = m_.required<T>(k);
     else
       value = static_cast<T>(m_.required<std::uint64_t>(k));
@@ -225,6 +234,11 @@ std::string loop_line(const LoopSummary& l) {
   return buf;
 }
 
+std::string security_line(const SecurityPeers& p) {
+  return "peers discovered=" + std::to_string(p.discovered) + " authenticated=" + std::to_string(p.authenticated) +
+         " failed=" + std::to_string(p.failed);
+}
+
 std::string resources_line(const Resources& r) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "cpu=%.1f s (%.1f %% of one core over %.1f s) peak_rss=%.1f MB", r.cpu_s,
@@ -274,6 +288,7 @@ void print(std::FILE* out, const StationSummary& s) {
   std::fprintf(out, " | mean=%.3f\n", s.coupling_mean);
   std::fprintf(out, "station: link reference %s\n", link_summary(s.link_reference).c_str());
   std::fprintf(out, "station: device %s\n", device_line(s.device).c_str());
+  std::fprintf(out, "station: security %s\n", security_line(s.security).c_str());
   std::fprintf(out, "station: resources %s\n", resources_line(s.resources).c_str());
   std::fprintf(out, "station: %s\n", s.recording.c_str());
 }
@@ -294,6 +309,7 @@ void print(std::FILE* out, const VehicleSummary& s) {
   std::fprintf(out, "vehicle: feedback sent=%llu state sent=%llu\n", u(s.feedback_sent), u(s.state_sent));
   std::fprintf(out, "vehicle: link feedback %s\n", link_summary(s.link_feedback).c_str());
   std::fprintf(out, "vehicle: platform %s\n", device_line(s.platform).c_str());
+  std::fprintf(out, "vehicle: security %s\n", security_line(s.security).c_str());
   std::fprintf(out, "vehicle: resources %s\n", resources_line(s.resources).c_str());
   std::fprintf(out, "vehicle: %s\n", s.recording.c_str());
 }

@@ -34,6 +34,12 @@ struct Resources {
   double cpu_percent() const { return wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0; }
 };
 
+// DDS Security: remote participants this one discovered, and whether they authenticated in
+// time (all 0 on an open domain, or on a backend that cannot tell: docs/security.md).
+struct SecurityPeers {
+  std::int64_t discovered = 0, authenticated = 0, failed = 0;
+};
+
 // This process's CPU time and peak RSS over `wall_s` of running.
 Resources process_resources(double wall_s);
 
@@ -50,6 +56,7 @@ struct StationSummary {
   double coupling_mean = -1;
   link::ImpairmentCounters link_reference;
   devices::DeviceReport device;
+  SecurityPeers security;
   Resources resources;
   std::string recording;
 };
@@ -68,6 +75,7 @@ struct VehicleSummary {
   std::uint64_t feedback_sent = 0, state_sent = 0;
   link::ImpairmentCounters link_feedback;
   devices::DeviceReport platform;
+  SecurityPeers security;
   Resources resources;
   std::string recording;
 };

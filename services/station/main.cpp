@@ -29,7 +29,8 @@ int run(const config::Map& root, const service::CommandLine& cli) {
   std::fflush(stdout);
   const double t0 = runtime::monotonic_ns() * 1e-9;
   const service::LoopSummary loop = service::run_realtime(node, dds.publisher());
-  const service::StationSummary summary = node.summary(loop, runtime::monotonic_ns() * 1e-9 - t0);
+  service::StationSummary summary = node.summary(loop, runtime::monotonic_ns() * 1e-9 - t0);
+  summary.security = dds.security();
   service::print(stdout, summary);
   if (cli.summary) service::write_yaml(*cli.summary, summary);
   return service::kExitOk;

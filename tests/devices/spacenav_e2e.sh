@@ -26,10 +26,19 @@ wait "$vehicle" || { cat "$work/vehicle.out"; fail "vehicle exited $?"; }
 wait "$stand_in" || fail "stand-in exited $?"
 
 "$build/services/log/teleop-log" export "$work/vehicle.mcap" --channel vehicle/pose_W --csv --out "$work/pose.csv"
-python3 - "$work/station.yaml" "$work/pose.csv" <<'PY'
+"$build/services/log/teleop-log" export "$work/vehicle.mcap" --channel vehicle/mode --csv --out "$work/mode.csv"
+python3 - "$work/station.yaml" "$work/pose.csv" "$work/mode.csv" "$work/stand_in.out" <<'PY'
 import csv, sys, yaml
 station = yaml.safe_load(open(sys.argv[1]))
 rows = list(csv.DictReader(open(sys.argv[2])))
+modes = list(csv.DictReader(open(sys.argv[3])))
+gone_ns = int(open(sys.argv[4]).read().split("gone_ns=")[1].split()[0])
+# The vehicle's first hold after the daemon went: the station sees the hang-up at its next
+# read, disarms and sends hold; the vehicle must hold within 100 ms + one 1 kHz period.
+after = [int(r["log_time_ns"]) for r in modes if int(r["log_time_ns"]) >= gone_ns and r["mode"] == "0"]
+hold_ms = (after[0] - gone_ns) / 1e6 if after else float("inf")
+before = [r["mode"] for r in modes if int(r["log_time_ns"]) < gone_ns]
+tracked = bool(before) and before[-1] == "1"  # tracking when the daemon went
 col = lambda name: [float(r[name]) for r in rows]
 px, py, pz = col("p[0]"), col("p[1]"), col("p[2]")  # vehicle/pose_W: CoM position in W [m]
 dy, dx, dz = py[-1] - py[0], px[-1] - px[0], pz[-1] - pz[0]
@@ -43,6 +52,8 @@ checks = {
     f"vehicle moved +y ({dy:.3f} m)": dy > 0.02,
     f"not along x/z ({dx:.4f}, {dz:.4f} m)": abs(dx) < 0.005 and abs(dz) < 0.005,
     f"faults after the daemon left ({station['device_faults']})": station["device_faults"] > 0,
+    "vehicle tracking when the daemon went": tracked,
+    f"vehicle held {hold_ms:.1f} ms after the daemon went": hold_ms <= 101.0,
 }
 print("spacenav_e2e: " + "; ".join(f"{k}: {'ok' if ok else 'FAIL'}" for k, ok in checks.items()))
 sys.exit(0 if all(checks.values()) else 1)

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "harness.hpp"
+#include "lockstep_host.hpp"
 
 namespace teleop::identify_test {
 namespace {
@@ -88,6 +89,23 @@ TEST(IdentifyEndToEnd, RecoversConfiguredAdmittanceAndImpedanceWithin3Percent) {
                                      << ", identified " << c.have[i];
     }
   }
+
+  // The identified values drop into the configs: each side's file is a --config overlay of
+  // the deployed one, and a session runs with it (the lockstep host, the same nodes).
+  const auto overlay = [](const std::string& path) {
+    return std::pair<std::string, std::string>{path, integration::read_text(path)};
+  };
+  const std::string run_station = "station: {duration_s: 3}\nhaptic: {simulated: {scenario: " + scenario + "}}\n";
+  const std::string run_vehicle = "platform: {simulated: {world: " + vr.world + "}}\n";
+  service::LockstepOverrides o{{{"run.yaml", run_station}, overlay(dir + "/identified.station.yaml")},
+                               {{"run.yaml", run_vehicle}, overlay(dir + "/identified.vehicle.yaml")}};
+  service::LockstepHost session(o, false);
+  session.run();
+  const auto& imp = session.vehicle().config().core.impedance;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_DOUBLE_EQ(imp.K_v[i], six(got["vehicle"]["impedance"]["K"])[i]) << "the overlay reached the vehicle's core";
+  EXPECT_TRUE(session.vehicle_summary().tracking) << "a session with the identified values arms and tracks";
+  EXPECT_EQ(session.vehicle_summary().reference.rejected(), 0u);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 add_library(teleop_integration_harness STATIC harness.cpp)
 target_include_directories(teleop_integration_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(teleop_integration_harness PUBLIC teleop::test_support teleop::log teleop::msgs Eigen3::Eigen
+target_link_libraries(teleop_integration_harness PUBLIC teleop::test_support teleop::log teleop::msgs teleop::node Eigen3::Eigen
                       GTest::gtest)
 target_compile_options(teleop_integration_harness PRIVATE ${TELEOP_WARNINGS})
 

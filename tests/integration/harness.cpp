@@ -51,6 +51,7 @@ ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const st
   run.duration_s = duration_s;
   run.log = record ? dir + "/" + name + ".mcap" : "";
   run.output = dir + "/" + name + ".out";
+  run.summary = dir + "/" + name + "_summary.yaml";
   return run;
 }
 

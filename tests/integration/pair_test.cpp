@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "harness.hpp"
+#include "summary.hpp"
 
 namespace teleop::integration {
 namespace {
@@ -44,6 +45,8 @@ struct PairRun {
   double run_s = 0;
   std::string station_out, vehicle_out;
   std::string station_log, vehicle_log;
+  service::StationSummary station;  // the services' typed exit summaries (--summary)
+  service::VehicleSummary vehicle;
 };
 
 PairRun run_pair(const Pair& p, const std::string& dir) {
@@ -63,6 +66,8 @@ PairRun run_pair(const Pair& p, const std::string& dir) {
   r.run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.station_out = station->output();
   r.vehicle_out = vehicle->output();
+  if (r.station_rc == 0) r.station = service::read_station_summary(station_run.summary);
+  if (r.vehicle_rc == 0) r.vehicle = service::read_vehicle_summary(vehicle_run.summary);
   return r;
 }
 
@@ -103,31 +108,32 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
     }
 
     // Zero rejects in all three streams, and each one actually flowed.
-    const auto fb = parse_counts(run.station_out, "station: feedback ");
-    const auto st = parse_counts(run.station_out, "station: state ");
-    const auto ref = parse_counts(run.vehicle_out, "vehicle: reference ");
-    ASSERT_FALSE(fb.empty() || st.empty() || ref.empty()) << run.station_out << run.vehicle_out;
-    EXPECT_EQ(rejections(fb), 0) << run.station_out;
-    EXPECT_EQ(rejections(st), 0) << run.station_out;
-    EXPECT_EQ(rejections(ref), 0) << run.vehicle_out;
+    const runtime::InboxCounts& fb = run.station.feedback;
+    const runtime::InboxCounts& st = run.station.state;
+    const runtime::InboxCounts& ref = run.vehicle.reference;
+    EXPECT_EQ(fb.rejected(), 0u) << run.station_out;
+    EXPECT_EQ(st.rejected(), 0u) << run.station_out;
+    EXPECT_EQ(ref.rejected(), 0u) << run.vehicle_out;
     // The inbox queue only overflows if the loop does not drain it for many periods: a
     // stalled process, which the reference gap shows; otherwise no valid sample may be lost.
     if (track.max_reference_gap_ms < 50) {
-      EXPECT_EQ(fb.at("queue_overflow"), 0) << run.station_out;
-      EXPECT_EQ(st.at("queue_overflow"), 0) << run.station_out;
-      EXPECT_EQ(ref.at("queue_overflow"), 0) << run.vehicle_out;
+      EXPECT_EQ(fb.queue_overflow, 0u) << run.station_out;
+      EXPECT_EQ(st.queue_overflow, 0u) << run.station_out;
+      EXPECT_EQ(ref.queue_overflow, 0u) << run.vehicle_out;
     }
-    EXPECT_GT(ref.at("accepted"), 15000) << run.vehicle_out;  // ~21 s of 1 kHz references
-    EXPECT_GT(fb.at("accepted"), 15000) << run.station_out;
-    EXPECT_GT(st.at("accepted"), 700) << run.station_out;  // 50 Hz
+    EXPECT_GT(ref.accepted(), 15000u) << run.vehicle_out;  // ~21 s of 1 kHz references
+    EXPECT_GT(fb.accepted(), 15000u) << run.station_out;
+    EXPECT_GT(st.accepted(), 700u) << run.station_out;  // 50 Hz
+    EXPECT_EQ(ref.writer_sessions, 1u) << run.vehicle_out;
 
     // Armed: the vehicle tracked from its first track sample until the station's goodbye (a
     // hold reference when it exits), except where the watchdog had to hold it.
     EXPECT_EQ(track.unexplained_holds, 0) << "the vehicle left track with valid references arriving";
     EXPECT_EQ(track.commanded_holds, 0) << "the station disarmed during the scenario";
     EXPECT_GT(track.track_fraction(), 0.95) << track.hold << " hold samples";
-    const auto vs = parse_counts(run.vehicle_out, "vehicle: mode=");
-    EXPECT_EQ(vs.at("reference_timeouts"), track.watchdog_holds) << run.vehicle_out;
+    EXPECT_EQ(run.vehicle.reference_timeouts, static_cast<std::uint64_t>(track.watchdog_holds)) << run.vehicle_out;
+    // The deployed rotational impedance keeps the vehicle within a few degrees of level.
+    EXPECT_LT(run.vehicle.max_pitch_in_contact_deg, 5.0) << run.vehicle_out;
 
     // Contact reached, and the steady push equals the operator's.
     bool touched = false;
