@@ -12,6 +12,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 procps openssl
   clang libclang-rt-14-dev
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev libzstd-dev liblz4-dev
 
 )
 # Node.js and npm may come from the machine image rather than Debian; only ask apt for them
@@ -36,9 +37,11 @@ else
   echo "setup: all Debian packages present"
 fi
 
-# Independent MCAP reader for the log validity test (tests/tools has the lockfile).
+# Independent MCAP reader and Foxglove's own client/decoder for the log and live-view tests
+# (tests/tools has the lockfile).
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if [ -f "$here/tests/tools/package.json" ] && [ ! -d "$here/tests/tools/node_modules/@mcap/core" ]; then
+if [ -f "$here/tests/tools/package.json" ] && { [ ! -d "$here/tests/tools/node_modules/@mcap/core" ] ||
+     [ ! -d "$here/tests/tools/node_modules/@foxglove/ws-protocol" ]; }; then
   echo "setup: installing npm test tools"
   (cd "$here/tests/tools" && npm ci --no-audit --no-fund --loglevel=error)
 fi

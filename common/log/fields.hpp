@@ -115,6 +115,41 @@ void visit_fields(S& s, V& v) {
   v("delayed", s.delayed);
 }
 
+template <class S, class V, IfStruct<S, signals::StationPassivity> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("power_W", s.power_W);
+  v("observed_J", s.observed_J);
+  v("damping", s.damping);
+  v("dissipated_J", s.dissipated_J);
+  v("energy_in_J", s.energy_in_J);
+  v("energy_out_J", s.energy_out_J);
+}
+
+template <class S, class V, IfStruct<S, signals::VehiclePassivity> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("power_W", s.power_W);
+  v("observed_J", s.observed_J);
+  v("damping", s.damping);
+  v("dissipated_J", s.dissipated_J);
+  v("energy_in_J", s.energy_in_J);
+  v("drift_m", s.drift_m);
+}
+
+template <class S, class V, IfStruct<S, signals::StationCounters> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("feedback_accepted", s.feedback_accepted);
+  v("feedback_rejected", s.feedback_rejected);
+  v("state_accepted", s.state_accepted);
+  v("state_rejected", s.state_rejected);
+  v("feedback_deadline_missed", s.feedback_deadline_missed);
+  v("intended_axis", s.intended_axis);
+  v("armed", s.armed);
+  v("status", s.status);
+}
+
 // Which IDL file holds a type's definition (both are embedded in the library).
 enum class IdlSource { kMessages, kSignals };
 
@@ -144,6 +179,9 @@ TELEOP_LOG_TYPE(signals::Wrench, "teleop_signals::Wrench", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::ModeSignal, "teleop_signals::ModeSignal", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::Counters, "teleop_signals::Counters", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::LinkCounters, "teleop_signals::LinkCounters", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::StationPassivity, "teleop_signals::StationPassivity", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::VehiclePassivity, "teleop_signals::VehiclePassivity", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::StationCounters, "teleop_signals::StationCounters", IdlSource::kSignals);
 
 #undef TELEOP_LOG_TYPE
 
@@ -161,6 +199,9 @@ void for_each_log_type(F&& f) {
   f(signals::ModeSignal{});
   f(signals::Counters{});
   f(signals::LinkCounters{});
+  f(signals::StationPassivity{});
+  f(signals::VehiclePassivity{});
+  f(signals::StationCounters{});
 }
 
 }  // namespace teleop::log

@@ -47,4 +47,36 @@ struct LinkCounters {
   std::uint64_t delayed = 0;
 };
 
+struct StationPassivity {
+  std::int64_t stamp_ns = 0;
+  double power_W = 0.0;
+  double observed_J = 0.0;
+  double damping = 0.0;
+  double dissipated_J = 0.0;
+  double energy_in_J = 0.0;
+  double energy_out_J = 0.0;
+};
+
+struct VehiclePassivity {
+  std::int64_t stamp_ns = 0;
+  double power_W = 0.0;
+  double observed_J = 0.0;
+  double damping = 0.0;
+  double dissipated_J = 0.0;
+  double energy_in_J = 0.0;
+  double drift_m = 0.0;
+};
+
+struct StationCounters {
+  std::int64_t stamp_ns = 0;
+  std::uint64_t feedback_accepted = 0;
+  std::uint64_t feedback_rejected = 0;
+  std::uint64_t state_accepted = 0;
+  std::uint64_t state_rejected = 0;
+  std::uint64_t feedback_deadline_missed = 0;
+  std::uint64_t intended_axis = 0;
+  std::uint64_t armed = 0;
+  std::uint64_t status = 0;
+};
+
 }  // namespace teleop::log::signals

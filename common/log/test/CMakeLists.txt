@@ -11,7 +11,8 @@ target_compile_options(log_crash_writer PRIVATE ${TELEOP_WARNINGS})
 # our files and see the channels, schemas and counts we wrote.
 find_program(TELEOP_NODE node)
 set(_log_node_defs TELEOP_NODE="${TELEOP_NODE}"
-  TELEOP_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/tools/mcap_check.mjs")
+  TELEOP_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/tools/mcap_check.mjs"
+  TELEOP_OMGIDL_DECODE="${PROJECT_SOURCE_DIR}/tests/tools/omgidl_decode.mjs")
 
 teleop_add_gtest(log_crash_test SOURCES crash_test.cpp LIBS teleop::log TIMEOUT 90)
 target_compile_definitions(log_crash_test PRIVATE ${_log_node_defs}

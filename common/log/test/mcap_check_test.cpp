@@ -57,6 +57,41 @@ TEST_F(McapCheck, ReferenceReaderSeesWhatWeWrote) {
   EXPECT_EQ(result.output, expected);
 }
 
+TEST_F(McapCheck, FoxgloveDecoderReadsNamedPassivityAndCounterFields) {
+  // Foxglove's omgidl parser + CDR reader on our schema text and payloads: each value must
+  // come back under its own name (a viewer plots "energy_out_J", not "twist[5]"). Values are
+  // binary-exact (multiples of 1/4), so JSON equality is exact.
+  const std::string path = dir_.file("named.mcap");
+  {
+    auto rec = Recorder::open(path);
+    auto st = rec->add_channel<signals::StationPassivity>("station/passivity");
+    auto ve = rec->add_channel<signals::VehiclePassivity>("vehicle/passivity");
+    auto co = rec->add_channel<signals::StationCounters>("station/counters");
+    rec->record(st, signals::StationPassivity{7, 1.5, 2.25, 3.0, 4.75, 5.5, 6.25}, 7, 7);
+    rec->record(ve, signals::VehiclePassivity{8, -1.5, 0.25, 0.5, 1.0, 2.0, 0.125}, 8, 8);
+    rec->record(co, signals::StationCounters{9, 101, 2, 53, 4, 5, 3, 1, 2}, 9, 9);
+    ASSERT_TRUE(rec->close());
+  }
+  const auto result = test::run_node_tool(TELEOP_OMGIDL_DECODE, path);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find(
+                "\"last\":{\"stamp_ns\":7,\"power_W\":1.5,\"observed_J\":2.25,\"damping\":3,"
+                "\"dissipated_J\":4.75,\"energy_in_J\":5.5,\"energy_out_J\":6.25}"),
+            std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find(
+                "\"last\":{\"stamp_ns\":8,\"power_W\":-1.5,\"observed_J\":0.25,\"damping\":0.5,"
+                "\"dissipated_J\":1,\"energy_in_J\":2,\"drift_m\":0.125}"),
+            std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find(
+                "\"last\":{\"stamp_ns\":9,\"feedback_accepted\":101,\"feedback_rejected\":2,"
+                "\"state_accepted\":53,\"state_rejected\":4,\"feedback_deadline_missed\":5,"
+                "\"intended_axis\":3,\"armed\":1,\"status\":2}"),
+            std::string::npos)
+      << result.output;
+}
+
 TEST_F(McapCheck, ReferenceReaderRefusesADamagedSummary) {
   // Guards the check itself: a file whose summary CRC no longer matches must be refused.
   const std::string path = dir_.file("bad.mcap");

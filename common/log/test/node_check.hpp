@@ -1,5 +1,6 @@
 #pragma once
-// Runs tests/tools/mcap_check.mjs (the reference @mcap/core reader) on a file.
+// Runs a node tool of tests/tools on a file: mcap_check.mjs (the reference @mcap/core reader)
+// or omgidl_decode.mjs (Foxglove's omgidl decoder on every message).
 
 #include <sys/wait.h>
 
@@ -15,10 +16,10 @@ struct NodeResult {
 
 inline bool node_available() { return std::string(TELEOP_NODE).find('/') != std::string::npos; }
 
-inline NodeResult run_mcap_check(const std::string& file) {
+inline NodeResult run_node_tool(const std::string& script, const std::string& file) {
   NodeResult r;
   const std::string command =
-      std::string("'") + TELEOP_NODE + "' '" + TELEOP_MCAP_CHECK + "' '" + file + "' 2>&1";
+      std::string("'") + TELEOP_NODE + "' '" + script + "' '" + file + "' 2>&1";
   std::FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
   char buffer[4096];
@@ -27,6 +28,10 @@ inline NodeResult run_mcap_check(const std::string& file) {
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline NodeResult run_mcap_check(const std::string& file) {
+  return run_node_tool(TELEOP_MCAP_CHECK, file);
 }
 
 }  // namespace teleop::log::test
