@@ -1,6 +1,6 @@
 # Multi-process suites: real vendors over real sockets, one process per participant.
 add_subdirectory(support)
-foreach(suite transport integration latency netns stability fault fuzz coupling security identify)
+foreach(suite transport live integration latency netns stability fault fuzz coupling security identify)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -140,15 +140,21 @@ void Recorder::run() {
     }
     const bool ok = !failed_.load(std::memory_order_relaxed);
     for (const auto& c : channels) {
-      if (!ok) break;
+      if (options_.sink) {
+        options_.sink->on_channel({c.id, c.topic, c.schema_name, c.schema_text, "cdr", c.metadata});
+      }
+      if (!ok) continue;
       if (c.new_schema) writer_.add_schema(c.schema_id, c.schema_name, "omgidl", c.schema_text);
       writer_.add_channel(c.id, c.schema_id, c.topic, "cdr", c.metadata);
     }
     channels.clear();
     std::uint64_t tail = tail_.load(std::memory_order_relaxed);
     for (; tail != head; ++tail) {
-      if (!ok) continue;  // after a failure the ring is only emptied
       const Slot& slot = slots_[tail & mask_];
+      if (options_.sink) {
+        options_.sink->on_message(slot.channel, slot.log_time_ns, slot.data.data(), slot.size);
+      }
+      if (!ok) continue;  // after a failure the ring is only emptied (and the sink fed)
       writer_.add_message(slot.channel, 0, static_cast<std::uint64_t>(slot.log_time_ns),
                           static_cast<std::uint64_t>(slot.publish_time_ns), slot.data.data(),
                           slot.size);

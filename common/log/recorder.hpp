@@ -4,7 +4,8 @@
 // and returns: no lock, no allocation, no system call. A writer thread drains the ring into
 // MCAP Message records and write()s them at least every flush interval, so a SIGKILL loses
 // at most the last flush interval and leaves a valid prefix (see Reader / recover()).
-// A clean close() appends DataEnd, the summary (schemas, channels, statistics) and the
+// An optional MessageSink (the live view) sees the same channels and samples, from the
+// writer thread. A clean close() appends DataEnd, the summary (schemas, channels, statistics) and the
 // footer. A write error (disk full, I/O error) stops recording, never the caller: record()
 // keeps returning quickly and stats().failed says why.
 //
@@ -25,6 +26,7 @@
 
 #include "log/cdr.hpp"
 #include "log/mcap_format.hpp"
+#include "log/message_sink.hpp"
 
 namespace teleop::log {
 
@@ -35,6 +37,9 @@ struct RecorderOptions {
   std::chrono::milliseconds fsync_interval{1000};
   // Ring slots (rounded up to a power of two); each holds one encoded sample.
   std::size_t ring_capacity = 8192;
+  // Also handed every channel and sample, from the writer thread (not owned; must outlive
+  // the Recorder). It keeps receiving samples after a write failure.
+  MessageSink* sink = nullptr;
 };
 
 struct RecorderStats {

@@ -1,5 +1,6 @@
 #include "service_options.hpp"
 
+#include <arpa/inet.h>
 #include <signal.h>
 #include <sys/resource.h>
 
@@ -98,6 +99,23 @@ transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream
   return s ? config::load_qos(*s, defaults) : defaults;
 }
 
+live::LiveConfig load_live(const config::Map& root) {
+  live::LiveConfig c;
+  const auto telemetry = root.optional_child("telemetry");
+  const auto m = telemetry ? telemetry->optional_child("live") : std::nullopt;
+  if (!m) return c;
+  c.enabled = m->get<bool>("enabled", c.enabled);
+  c.bind = m->get<std::string>("bind", c.bind);
+  unsigned char address[16];
+  m->check("bind", ::inet_pton(AF_INET, c.bind.c_str(), address) == 1 ||
+                       ::inet_pton(AF_INET6, c.bind.c_str(), address) == 1,
+           c.bind, "must be an IPv4 or IPv6 address (127.0.0.1 = this machine only)");
+  c.port = static_cast<std::uint16_t>(config::in_range(*m, "port", m->get<int>("port", c.port), 0, 65535));
+  c.rate_hz = m->get<double>("rate_hz", c.rate_hz);
+  m->check("rate_hz", c.rate_hz > 0.0 && c.rate_hz <= 1000.0, c.rate_hz, "must be in (0, 1000]");
+  return c;
+}
+
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli) {
   CommonConfig c;
@@ -127,6 +145,7 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
     c.realtime.cpu = rt->get<int>("cpu", -1);
     rt->check("cpu", c.realtime.cpu >= -1, c.realtime.cpu, "must be >= -1");
   }
+  c.live = load_live(root);
   if (cli.vehicle_id) c.run.vehicle_id = *cli.vehicle_id;
   if (cli.scenario) c.run.scenario = *cli.scenario;
   if (cli.duration_s) c.run.duration_s = *cli.duration_s;

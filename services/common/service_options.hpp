@@ -13,6 +13,7 @@
 
 #include "config/dds_config.hpp"
 #include "config/yaml_map.hpp"
+#include "live/live_config.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "transport/transport.hpp"
 
@@ -50,11 +51,14 @@ struct CommonConfig {
   RunConfig run;
   transport::ParticipantConfig dds;
   runtime::RealtimeConfig realtime;
+  live::LiveConfig live;  // telemetry.live: {enabled, bind, port, rate_hz}
 };
 
 // `section` is "station" or "vehicle": the run keys live there.
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli);
+// `telemetry.live` (optional section; absent = off). Fails naming the key on a bad value.
+live::LiveConfig load_live(const config::Map& root);
 transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
                                const transport::Qos& defaults);
 

@@ -2,12 +2,17 @@
 // A service's recording: an optional log::Recorder (no path, or a path that cannot be
 // opened, means no recording -- control goes on and the status says so) and conversions
 // from Eigen poses/twists/wrenches to the recorded signal types. record* calls are
-// real-time safe (they only copy into the recorder's ring).
+// real-time safe (they only copy into the recorder's ring). With `live.enabled` the
+// recorder's writer thread also feeds a live::LiveServer (Foxglove WebSocket); a port that
+// cannot be bound disables only the live view. Live without a log path records to
+// /dev/null, so the live view sees the same channels either way.
 
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "live/live_config.hpp"
+#include "live/live_server.hpp"
 #include "log/recorder.hpp"
 #include "log/signals.hpp"
 #include "math/lie.hpp"
@@ -17,9 +22,11 @@ namespace teleop::service {
 class SessionLog {
  public:
   // Never throws: a recorder that cannot open is reported on stderr and in status().
-  explicit SessionLog(const std::string& path);
+  explicit SessionLog(const std::string& path, const live::LiveConfig& live = {},
+                      const std::string& name = "teleop");
   bool active() const { return recorder_ != nullptr; }
   log::Recorder* recorder() { return recorder_.get(); }
+  live::LiveServer* live_server() { return live_.get(); }
 
   template <class T>
   log::ChannelId<T> channel(const std::string& topic, const log::mcap::Metadata& meta = {}) {
@@ -51,14 +58,20 @@ class SessionLog {
     for (int i = 0; i < 6; ++i) s.wrench[i] = w[i];
     recorder_->record(ch, s, t_ns, t_ns);
   }
-  // "recording to x.mcap: 123 samples, 0 dropped" / "not recording (...)"
+  // "recording to x.mcap: 123 samples, 0 dropped" / "not recording (...)", then the live
+  // view's line: "; live view on 127.0.0.1:8765: 1 client, 500 sent, 0 dropped clients".
   std::string status() const;
   void close();
 
  private:
+  std::string recorder_status() const;
+  std::string live_status() const;
+
+  std::unique_ptr<live::LiveServer> live_;  // declared first: outlives the recorder feeding it
   std::unique_ptr<log::Recorder> recorder_;
   std::string path_;
   std::string open_error_;
+  std::string live_where_, live_error_;
 };
 
 }  // namespace teleop::service

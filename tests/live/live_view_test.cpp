@@ -1,0 +1,206 @@
+// The live view end to end with the real npm client: live_feed records a scripted push
+// against the wall at 1 kHz through SessionLog with the Foxglove WebSocket server on;
+// tests/tools/live_client.mjs (@foxglove/ws-protocol + @foxglove/omgidl-serialization)
+// receives the advertisements, subscribes and decodes with the advertised schema text.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+
+// From live_feed.cpp's script: push force [N], approach speed [m/s], contact time [s].
+constexpr double kPush_N = 8.0;
+constexpr double kRate_hz = 50.0;  // LiveConfig default
+
+// A child process whose stdout we read (popen), started at construction; its stderr goes to
+// the test's stderr.
+class Process {
+ public:
+  explicit Process(const std::string& command) : pipe_(::popen(command.c_str(), "r")) {}
+  ~Process() { wait(); }
+  std::string line() {
+    char buffer[256];
+    return pipe_ && std::fgets(buffer, sizeof buffer, pipe_) ? buffer : "";
+  }
+  // Everything up to exit, and the exit code.
+  std::string rest(int* exit_code = nullptr) {
+    std::string out;
+    char buffer[4096];
+    std::size_t n;
+    while (pipe_ && (n = std::fread(buffer, 1, sizeof buffer, pipe_)) > 0) out.append(buffer, n);
+    const int code = wait();
+    if (exit_code) *exit_code = code;
+    return out;
+  }
+
+ private:
+  int wait() {
+    if (!pipe_) return -1;
+    const int status = ::pclose(pipe_);
+    pipe_ = nullptr;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::FILE* pipe_;
+};
+
+struct Feed {
+  std::unique_ptr<Process> process;
+  std::string url;
+};
+
+// The feed's script starts once `clients` connections were accepted or refused.
+Feed start_feed(double duration_s, int clients) {
+  Feed f;
+  f.process = std::make_unique<Process>(std::string(TELEOP_LIVE_FEED) + " --duration " +
+                                        std::to_string(duration_s) + " --clients " + std::to_string(clients));
+  const std::string first = f.process->line();
+  unsigned port = 0;
+  if (std::sscanf(first.c_str(), "port %u", &port) == 1) f.url = "ws://127.0.0.1:" + std::to_string(port);
+  return f;
+}
+
+std::unique_ptr<Process> start_client(const std::string& url, double seconds, const std::string& extra) {
+  return std::make_unique<Process>(std::string("'") + TELEOP_NODE + "' '" + TELEOP_LIVE_CLIENT + "' " + url +
+                                   " --seconds " + std::to_string(seconds) + " " + extra);
+}
+
+json parse(const std::string& text) {
+  const json j = json::parse(text, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << text;
+  return j;
+}
+
+class LiveView : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::string(TELEOP_NODE).find('/') == std::string::npos) GTEST_SKIP() << "node not installed";
+    ASSERT_TRUE(std::filesystem::exists(std::filesystem::path(TELEOP_LIVE_CLIENT).parent_path() /
+                                        "node_modules/@foxglove/ws-protocol"))
+        << "run `npm ci` in tests/tools (deploy/setup.sh does it)";
+  }
+};
+
+const char* kFeedback = "teleop/v1/feedback/sent";
+const char* kPose = "vehicle/pose_W";
+
+// Rate of a decoded stream from its first and last stamp; decimation runs on log time, so
+// over a window of ~2 s one sample of quantisation is 1 %; the 10 % tolerance is for a loop
+// on this loaded 2-core machine being descheduled near the window's edges.
+void expect_rate(const json& received, const std::string& topic, const char* stamp_path) {
+  const auto& samples = received.at(topic).at("samples");
+  ASSERT_GE(samples.size(), 20u) << topic;
+  const auto stamp = [&](const json& s) { return s.at(json::json_pointer(stamp_path)).get<double>(); };
+  const double span_s = 1e-9 * (stamp(samples.back()) - stamp(samples.front()));
+  const double rate = static_cast<double>(samples.size() - 1) / span_s;
+  EXPECT_NEAR(rate, kRate_hz, 0.1 * kRate_hz) << topic << ": " << samples.size() << " over " << span_s << " s";
+}
+
+TEST_F(LiveView, RealClientDecodesFeedbackAndPose) {
+  Feed feed = start_feed(3.0, 1);
+  ASSERT_FALSE(feed.url.empty());
+  auto client = start_client(feed.url, 2.8, std::string("--topics ") + kFeedback + "," + kPose);
+  int code = -1;
+  const json out = parse(client->rest(&code));
+  ASSERT_EQ(code, 0) << out.dump();
+  const json summary = parse(feed.process->rest());
+
+  EXPECT_EQ(out["subprotocol"], "foxglove.websocket.v1");
+  EXPECT_EQ(out["serverName"], "live_feed");
+  std::vector<std::string> topics;
+  for (const auto& c : out["advertised"]) {
+    topics.push_back(c["topic"]);
+    EXPECT_EQ(c["encoding"], "cdr");
+    EXPECT_EQ(c["schemaEncoding"], "omgidl");
+  }
+  EXPECT_EQ(topics, (std::vector<std::string>{kFeedback, kPose, "vehicle/contact_wrench_S"}));
+  const json& rx = out["received"];
+  EXPECT_FALSE(rx.contains("vehicle/contact_wrench_S"));  // not subscribed: nothing sent
+  EXPECT_EQ(rx[kFeedback]["schemaName"], "teleop_msgs::Feedback");
+  expect_rate(rx, kFeedback, "/header/stamp_ns");
+  expect_rate(rx, kPose, "/stamp_ns");
+
+  // The pose moves: approach in x, then slide in y (live_feed: 0.5 m/s until 1 s, then y).
+  const auto& poses = rx[kPose]["samples"];
+  EXPECT_GT(poses.back()["p"][0].get<double>() - poses.front()["p"][0].get<double>(), 0.2);
+  EXPECT_GT(poses.back()["p"][1].get<double>(), 0.05);
+  // The contact force reaches the push exactly (8 * clamp(.., 1) is exact in binary).
+  double max_force = 0;
+  bool contact_seen = false;
+  for (const auto& f : rx[kFeedback]["samples"]) {
+    max_force = std::max(max_force, f["wrench_ext_S"][0].get<double>());
+    contact_seen |= f["in_contact"].get<bool>();
+  }
+  EXPECT_EQ(max_force, kPush_N);
+  EXPECT_TRUE(contact_seen);
+  EXPECT_EQ(summary["dropped"], 0);
+  EXPECT_EQ(summary["live"]["queue_drops"], 0);
+}
+
+// One row per misbehaviour, the server's answer beside it. All run at once, next to a good
+// client that must keep receiving at the configured rate.
+// A dropped client may see 1006 instead of the server's 1008: the server closes while the
+// client's unread flood is still in its socket, so the kernel resets the connection and the
+// client loses what was in flight (its last status messages too). The server's counters say
+// why it dropped them (checked below).
+struct BadCase {
+  const char* mode;
+  const char* status;      // expected error status text ("" = none expected)
+  bool dropped;            // expected to be disconnected by the server
+  const char* error;       // expected client-side error ("" = none)
+};
+const BadCase kBadCases[] = {
+    {"malformed", "malformed JSON", false, ""},
+    {"unknown-op", "unsupported op 'launch'", false, ""},
+    {"unknown-channel", "subscribe: unknown channel id 999999", false, ""},
+    {"binary", "binary client messages are not supported", false, ""},
+    {"errors", "", true, ""},
+    {"flood", "", true, ""},
+    {"no-subprotocol", "", false, "handshake refused: HTTP 400"},
+};
+
+TEST_F(LiveView, BadClientsGetErrorsOrAreDroppedOthersUnaffected) {
+  Feed feed = start_feed(4.0, 1 + static_cast<int>(std::size(kBadCases)));
+  ASSERT_FALSE(feed.url.empty());
+  // The good client stays until the feed ends and the server says goodbye (1001).
+  auto good = start_client(feed.url, 30.0, std::string("--topics ") + kPose);
+  std::vector<std::unique_ptr<Process>> bad;
+  for (const auto& c : kBadCases) bad.push_back(start_client(feed.url, 2.5, std::string("--bad ") + c.mode));
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const BadCase& c = kBadCases[i];
+    const json out = parse(bad[i]->rest());
+    SCOPED_TRACE(c.mode);
+    bool status_seen = std::string(c.status).empty();
+    for (const auto& s : out["statuses"]) {
+      EXPECT_EQ(s["level"], 2) << s.dump();
+      status_seen |= s["message"].get<std::string>().find(c.status) != std::string::npos;
+    }
+    EXPECT_TRUE(status_seen) << out.dump();
+    if (c.dropped) {
+      ASSERT_TRUE(out["closed"].is_object()) << out.dump();
+      const int code = out["closed"]["code"];
+      EXPECT_TRUE(code == 1008 || code == 1006) << code;
+    } else if (std::string(c.error).empty()) {
+      EXPECT_TRUE(out["closed"].is_null()) << out.dump();
+    }
+    if (*c.error) {
+      EXPECT_EQ(out["error"], c.error);
+    }
+  }
+  const json ok = parse(good->rest());
+  expect_rate(ok["received"], kPose, "/stamp_ns");
+  EXPECT_EQ(ok["closed"]["code"], 1001) << ok["closed"].dump();  // going away, not dropped
+  const json summary = parse(feed.process->rest());
+  EXPECT_EQ(summary["dropped"], 0);
+  EXPECT_EQ(summary["live"]["dropped_misbehaving"], 2);  // errors, flood
+  EXPECT_EQ(summary["live"]["refused"], 1);              // no-subprotocol
+}
+
+}  // namespace
