@@ -105,7 +105,10 @@ ClientMessage parse_client_message(std::string_view text) {
   const auto name = op->get<std::string>();
   if (name == "subscribe") return parse_subscribe(j);
   if (name == "unsubscribe") return parse_unsubscribe(j);
-  return error("unsupported op '" + name + "' (this server supports subscribe, unsubscribe)");
+  // A hostile client may send a huge op name: echo a bounded prefix only.
+  constexpr std::size_t kEcho = 64;
+  const std::string shown = name.size() > kEcho ? name.substr(0, kEcho) + "..." : name;
+  return error("unsupported op '" + shown + "' (this server supports subscribe, unsubscribe)");
 }
 
 }  // namespace teleop::live::protocol

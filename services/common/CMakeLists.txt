@@ -2,3 +2,7 @@
 teleop_add_library(service SOURCES service_options.cpp session_log.cpp link_config.cpp
   PUBLIC_DEPS teleop::config teleop::transport teleop::runtime teleop::log teleop::live teleop::link teleop::passivity teleop::math)
 target_include_directories(teleop_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(TELEOP_BUILD_TESTS)
+  teleop_add_gtest(service_live_options_test SOURCES test/live_options_test.cpp LIBS teleop::service)
+endif()
