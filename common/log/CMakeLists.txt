@@ -9,7 +9,9 @@ else()
   set(_log_msgs_idl ${PROJECT_SOURCE_DIR}/idl/teleop_msgs.idl)
 endif()
 set(_log_signals_idl ${PROJECT_SOURCE_DIR}/idl/teleop_signals.idl)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_log_msgs_idl} ${_log_signals_idl})
+set(_log_foxglove_idl ${PROJECT_SOURCE_DIR}/idl/foxglove.idl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_log_msgs_idl} ${_log_signals_idl}
+  ${_log_foxglove_idl})
 
 function(_teleop_log_embed out_var file)
   file(READ ${file} hex HEX)
@@ -18,6 +20,7 @@ function(_teleop_log_embed out_var file)
 endfunction()
 _teleop_log_embed(TELEOP_LOG_MSGS_IDL_BYTES ${_log_msgs_idl})
 _teleop_log_embed(TELEOP_LOG_SIGNALS_IDL_BYTES ${_log_signals_idl})
+_teleop_log_embed(TELEOP_LOG_FOXGLOVE_IDL_BYTES ${_log_foxglove_idl})
 configure_file(idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp @ONLY)
 
 teleop_add_library(log

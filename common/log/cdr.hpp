@@ -5,7 +5,9 @@
 //   * a 4-byte encapsulation header 00 01 00 00 (CDR_LE, no options);
 //   * every primitive aligned to its own size (1, 4 or 8), counted from the first byte
 //     after the encapsulation header; @final structs add no headers and no padding of
-//     their own; fixed arrays are inline; boolean is one byte 0/1.
+//     their own; fixed arrays are inline; boolean is one byte 0/1;
+//   * bounded strings and sequences (log/bounded.hpp) as CDR strings (uint32 length with the
+//     NUL, bytes, NUL) and sequences (uint32 count, elements).
 // Encoding writes into a caller buffer and never allocates (it runs in the 1 kHz thread).
 // Decoding checks every bound and reports the first problem with its byte offset.
 
@@ -16,6 +18,7 @@
 #include <string>
 #include <type_traits>
 
+#include "log/bounded.hpp"
 #include "log/fields.hpp"
 
 #if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -44,6 +47,18 @@ class Writer {
     if constexpr (std::is_same_v<T, bool>) {
       const std::uint8_t byte = value ? 1 : 0;
       put(&byte, 1);
+    } else if constexpr (std::is_same_v<T, EmptySequence>) {
+      const std::uint32_t count = 0;
+      put(&count, 4);
+    } else if constexpr (IsBoundedString<T>::value) {
+      const std::uint32_t length = value.size + 1;
+      put(&length, 4);
+      for (std::uint32_t i = 0; i < value.size; ++i) put(&value.data[i], 1);
+      const char nul = 0;
+      put(&nul, 1);
+    } else if constexpr (IsBoundedSequence<T>::value) {
+      put(&value.size, 4);
+      for (std::uint32_t i = 0; i < value.size; ++i) element(value.items[i]);
     } else if constexpr (std::is_enum_v<T>) {
       const auto raw = static_cast<std::underlying_type_t<T>>(value);
       put(&raw, sizeof(raw));
@@ -63,6 +78,14 @@ class Writer {
   std::size_t size() const noexcept { return size_; }
 
  private:
+  template <class E>
+  void element(const E& e) noexcept {
+    if constexpr (std::is_arithmetic_v<E>) {
+      (*this)(nullptr, e);
+    } else {
+      visit_fields(e, *this);
+    }
+  }
   void put(const void* data, std::size_t n) noexcept {
     const std::size_t body = size_ - kEncapsulationSize;
     const std::size_t pad = (n - body % n) % n;
@@ -93,6 +116,27 @@ class Reader {
       get(&byte, 1, name);
       if (ok_ && byte > 1) fail("boolean is neither 0 nor 1", name, offset_ - 1);
       value = byte == 1;
+    } else if constexpr (std::is_same_v<T, EmptySequence>) {
+      std::uint32_t count = 0;
+      get(&count, 4, name);
+      if (ok_ && count != 0) fail("sequence this type keeps empty has elements", name, offset_ - 4);
+    } else if constexpr (IsBoundedString<T>::value) {
+      std::uint32_t length = 0;
+      get(&length, 4, name);
+      if (ok_ && (length == 0 || length > T::kCapacity + 1)) {
+        fail("string length (with NUL) is 0 or over the capacity", name, offset_ - 4);
+      }
+      value.size = ok_ ? length - 1 : 0;
+      for (std::uint32_t i = 0; ok_ && i < value.size; ++i) get(&value.data[i], 1, name);
+      char nul = 1;
+      get(&nul, 1, name);
+      if (ok_ && nul != 0) fail("string is not NUL-terminated", name, offset_ - 1);
+    } else if constexpr (IsBoundedSequence<T>::value) {
+      std::uint32_t count = 0;
+      get(&count, 4, name);
+      if (ok_ && count > T::kCapacity) fail("sequence longer than this type holds", name, offset_ - 4);
+      value.size = ok_ ? count : 0;
+      for (std::uint32_t i = 0; ok_ && i < value.size; ++i) element(value.items[i], name);
     } else if constexpr (std::is_enum_v<T>) {
       std::underlying_type_t<T> raw{};
       get(&raw, sizeof(raw), name);
@@ -107,6 +151,15 @@ class Reader {
   template <class S>
   void nested(const char* /*name*/, S& s) noexcept {
     visit_fields(s, *this);
+  }
+
+  template <class E>
+  void element(E& e, const char* name) noexcept {
+    if constexpr (std::is_arithmetic_v<E>) {
+      (*this)(name, e);
+    } else {
+      visit_fields(e, *this);
+    }
   }
 
   // After the last field: at most 7 bytes of trailing alignment padding are allowed.
@@ -135,11 +188,34 @@ std::size_t encode(const T& sample, std::uint8_t* buffer, std::size_t capacity) 
   return writer.ok() ? writer.size() : 0;
 }
 
-// The encoded size of T (fixed: every recordable type has only fixed-size fields).
+// Fills every bounded string and sequence to its capacity: the largest sample of a type.
+struct Filler {
+  template <class T>
+  void operator()(const char* /*name*/, T& value) noexcept {
+    if constexpr (IsBoundedString<T>::value) {
+      value.size = T::kCapacity;
+    } else if constexpr (IsBoundedSequence<T>::value) {
+      value.size = T::kCapacity;
+      for (auto& e : value.items) {
+        if constexpr (!std::is_arithmetic_v<std::decay_t<decltype(e)>>) visit_fields(e, *this);
+      }
+    }
+  }
+  template <class S>
+  void nested(const char* /*name*/, S& s) noexcept {
+    visit_fields(s, *this);
+  }
+};
+
+// The largest encoded size of T: its fixed size, or with every bounded string and sequence
+// full. A ring slot must hold this much.
 template <class T>
 std::size_t encoded_size() noexcept {
+  T largest{};
+  Filler filler;
+  visit_fields(largest, filler);
   std::array<std::uint8_t, 4096> scratch{};
-  return encode(T{}, scratch.data(), scratch.size());
+  return encode(largest, scratch.data(), scratch.size());
 }
 
 // Decodes `data` into `out`; returns false and sets `error` on any problem.

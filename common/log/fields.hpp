@@ -9,6 +9,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "log/foxglove.hpp"
 #include "log/signals.hpp"
 #include "msgs/messages.hpp"
 
@@ -150,8 +151,124 @@ void visit_fields(S& s, V& v) {
   v("status", s.status);
 }
 
+// Foxglove schemas (idl/foxglove.idl). Bounded strings and sequences are visited like any
+// field; the CDR coder knows their layout.
+namespace fg = foxglove;
+
+template <class S, class V, IfStruct<S, fg::Time> = 0>
+void visit_fields(S& s, V& v) {
+  v("sec", s.sec);
+  v("nsec", s.nsec);
+}
+
+template <class S, class V, IfStruct<S, fg::Duration> = 0>
+void visit_fields(S& s, V& v) {
+  v("sec", s.sec);
+  v("nsec", s.nsec);
+}
+
+template <class S, class V, IfStruct<S, fg::Vector3> = 0>
+void visit_fields(S& s, V& v) {
+  v("x", s.x);
+  v("y", s.y);
+  v("z", s.z);
+}
+
+template <class S, class V, IfStruct<S, fg::Quaternion> = 0>
+void visit_fields(S& s, V& v) {
+  v("x", s.x);
+  v("y", s.y);
+  v("z", s.z);
+  v("w", s.w);
+}
+
+template <class S, class V, IfStruct<S, fg::Pose> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("position", s.position);
+  v.nested("orientation", s.orientation);
+}
+
+template <class S, class V, IfStruct<S, fg::Color> = 0>
+void visit_fields(S& s, V& v) {
+  v("r", s.r);
+  v("g", s.g);
+  v("b", s.b);
+  v("a", s.a);
+}
+
+template <class S, class V, IfStruct<S, fg::FrameTransform> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("timestamp", s.timestamp);
+  v("parent_frame_id", s.parent_frame_id);
+  v("child_frame_id", s.child_frame_id);
+  v.nested("translation", s.translation);
+  v.nested("rotation", s.rotation);
+}
+
+template <class S, class V, IfStruct<S, fg::FrameTransforms> = 0>
+void visit_fields(S& s, V& v) {
+  v("transforms", s.transforms);
+}
+
+template <class S, class V, IfStruct<S, fg::PoseInFrame> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("timestamp", s.timestamp);
+  v("frame_id", s.frame_id);
+  v.nested("pose", s.pose);
+}
+
+template <class S, class V, IfStruct<S, fg::ArrowPrimitive> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("pose", s.pose);
+  v("shaft_length", s.shaft_length);
+  v("shaft_diameter", s.shaft_diameter);
+  v("head_length", s.head_length);
+  v("head_diameter", s.head_diameter);
+  v.nested("color", s.color);
+}
+
+template <class S, class V, IfStruct<S, fg::CubePrimitive> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("pose", s.pose);
+  v.nested("size", s.size);
+  v.nested("color", s.color);
+}
+
+template <class S, class V, IfStruct<S, fg::CylinderPrimitive> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("pose", s.pose);
+  v.nested("size", s.size);
+  v("bottom_scale", s.bottom_scale);
+  v("top_scale", s.top_scale);
+  v.nested("color", s.color);
+}
+
+template <class S, class V, IfStruct<S, fg::SceneEntity> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("timestamp", s.timestamp);
+  v("frame_id", s.frame_id);
+  v("id", s.id);
+  v.nested("lifetime", s.lifetime);
+  v("frame_locked", s.frame_locked);
+  v("metadata", s.metadata);
+  v("arrows", s.arrows);
+  v("cubes", s.cubes);
+  v("spheres", s.spheres);
+  v("cylinders", s.cylinders);
+  v("lines", s.lines);
+  v("triangles", s.triangles);
+  v("texts", s.texts);
+  v("models", s.models);
+}
+
+template <class S, class V, IfStruct<S, fg::SceneUpdate> = 0>
+void visit_fields(S& s, V& v) {
+  v("deletions", s.deletions);
+  v("entities", s.entities);
+}
+
 // Which IDL file holds a type's definition (both are embedded in the library).
-enum class IdlSource { kMessages, kSignals };
+enum class IdlSource { kMessages, kSignals, kFoxglove };
 
 // The IDL texts, embedded at build time (the binary does not need the source tree).
 std::string_view idl_text(IdlSource source);
@@ -182,9 +299,14 @@ TELEOP_LOG_TYPE(signals::LinkCounters, "teleop_signals::LinkCounters", IdlSource
 TELEOP_LOG_TYPE(signals::StationPassivity, "teleop_signals::StationPassivity", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::VehiclePassivity, "teleop_signals::VehiclePassivity", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::StationCounters, "teleop_signals::StationCounters", IdlSource::kSignals);
+TELEOP_LOG_TYPE(foxglove::FrameTransforms, "foxglove::FrameTransforms", IdlSource::kFoxglove);
+TELEOP_LOG_TYPE(foxglove::SceneUpdate, "foxglove::SceneUpdate", IdlSource::kFoxglove);
+TELEOP_LOG_TYPE(foxglove::PoseInFrame, "foxglove::PoseInFrame", IdlSource::kFoxglove);
 
 #undef TELEOP_LOG_TYPE
 
+// The fixed-size types (every field a number or a fixed array): the CSV export and the
+// fuzzers walk these. The Foxglove types above are recordable but not CSV-exported.
 // Calls f(T{}) style: f.template operator()<T>() is awkward in C++17, so f receives a
 // default-constructed sample of each recordable type, for dispatch by schema name.
 template <class F>

@@ -2,7 +2,10 @@
 // live view on (port 0: any free port), what the vehicle records for a push against the
 // wall -- Feedback with a contact force that ramps to the push, and the vehicle pose moving
 // toward the wall and then sliding along it. The motion is scripted here, so a test can
-// check what a client decodes against known values (see kPush_N, the pose script).
+// check what a client decodes against known values (see kPush_N, the pose script). It also
+// records the Foxglove-native channels a node records for the 3D panel, at the rates
+// docs/live.md gives: vehicle/tf (FrameTransforms W->S, W->Sref, S->tip) at 100 Hz, the
+// contact force arrow at 50 Hz, the wall and the tool rod at 1 Hz.
 //
 //   live_feed --duration S [--rate-hz R] [--log FILE] [--clients N]
 // --clients N: the script starts once N clients have connected or been refused (30 s
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "foxglove_scene.hpp"
 #include "session_log.hpp"
 #include "transport/transport.hpp"
 
@@ -30,6 +34,9 @@ constexpr double kApproach_mps = 0.5;      // x speed before contact [m/s]
 constexpr double kContactAt_s = 1.0;       // contact starts; force ramps over kRamp_s
 constexpr double kRamp_s = 1.0;
 constexpr double kSlide_mps = 0.1;         // y speed in contact [m/s]
+const math::Vec3 kTip_S(0.6, 0, 0);        // tool tip in S [m]
+const math::Vec3 kWallNormal_W = -math::Vec3::UnitX();  // wall face at x = 0.5 + 0.6 m
+const math::Vec3 kWallPoint_W(1.1, 0, 0);
 
 std::int64_t now_ns() {
   timespec t{};
@@ -73,6 +80,10 @@ int main(int argc, char** argv) {
   const auto ch_fb = slog.channel<msgs::Feedback>(transport::topic_name(1, "feedback") + "/sent");
   const auto ch_pose = slog.channel<log::signals::Pose>("vehicle/pose_W", {{"frame", "W"}});
   const auto ch_contact = slog.channel<log::signals::Wrench>("vehicle/contact_wrench_S", {{"frame", "S at CoM"}});
+  const auto ch_tf = slog.channel<log::foxglove::FrameTransforms>("vehicle/tf");
+  const auto ch_arrow = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
+  const auto ch_wall = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/wall");
+  const auto ch_tool = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
   std::printf("port %u\n", static_cast<unsigned>(slog.live_server()->port()));
   std::fflush(stdout);
   for (int waited_ms = 0; waited_ms < 30'000; waited_ms += 10) {
@@ -100,6 +111,22 @@ int main(int argc, char** argv) {
     slog.record(ch_fb, fb, now, now);
     slog.pose(ch_pose, now, pose_at(t));
     slog.wrench(ch_contact, now, (math::Vec6() << force_at(t), 0, 0, 0, 0, 0).finished());
+    if (k % 10 == 0) {
+      log::foxglove::FrameTransforms tf;
+      math::SE3 X_S_tip;
+      X_S_tip.p = kTip_S;
+      math::SE3 X_WSref = pose_at(t + 0.05);  // the reference leads the vehicle a little
+      service::scene::add_transform(tf, service::scene::frame_transform(now, "W", "S", pose_at(t)));
+      service::scene::add_transform(tf, service::scene::frame_transform(now, "W", "Sref", X_WSref));
+      service::scene::add_transform(tf, service::scene::frame_transform(now, "S", "tip", X_S_tip));
+      slog.record(ch_tf, tf, now, now);
+    }
+    // The wall pushes back on the tip: -x in S.
+    if (k % 20 == 0) slog.record(ch_arrow, service::scene::wrench_arrow(now, kTip_S, math::Vec3(-force_at(t), 0, 0)), now, now);
+    if (k % 1000 == 0) {
+      slog.record(ch_wall, service::scene::wall(now, kWallNormal_W, kWallPoint_W), now, now);
+      slog.record(ch_tool, service::scene::tool_rod(now, kTip_S), now, now);
+    }
   }
   slog.close();
   std::sort(late_ns.begin(), late_ns.end());

@@ -4,6 +4,7 @@
 // receives the advertisements, subscribes and decodes with the advertised schema text.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -90,23 +91,34 @@ class LiveView : public ::testing::Test {
 
 const char* kFeedback = "teleop/v1/feedback/sent";
 const char* kPose = "vehicle/pose_W";
+const char* kTf = "vehicle/tf";
+const char* kArrow = "vehicle/scene/contact_force";
+const char* kWall = "vehicle/scene/wall";
+constexpr double kArrow_m_per_N = 0.05;  // scene::wrench_arrow's default scale
 
 // Rate of a decoded stream from its first and last stamp; decimation runs on log time, so
 // over a window of ~2 s one sample of quantisation is 1 %; the 10 % tolerance is for a loop
 // on this loaded 2-core machine being descheduled near the window's edges.
+double stamp_ns(const json& sample, const char* stamp_path) {
+  const json& s = sample.at(json::json_pointer(stamp_path));
+  return s.is_object() ? 1e9 * s["sec"].get<double>() + s["nsec"].get<double>() : s.get<double>();
+}
+
+// `stamp_path` points at an int64 [ns] or a foxglove Time {sec, nsec}.
 void expect_rate(const json& received, const std::string& topic, const char* stamp_path) {
   const auto& samples = received.at(topic).at("samples");
   ASSERT_GE(samples.size(), 20u) << topic;
-  const auto stamp = [&](const json& s) { return s.at(json::json_pointer(stamp_path)).get<double>(); };
+  const auto stamp = [&](const json& s) { return stamp_ns(s, stamp_path); };
   const double span_s = 1e-9 * (stamp(samples.back()) - stamp(samples.front()));
   const double rate = static_cast<double>(samples.size() - 1) / span_s;
   EXPECT_NEAR(rate, kRate_hz, 0.1 * kRate_hz) << topic << ": " << samples.size() << " over " << span_s << " s";
 }
 
-TEST_F(LiveView, RealClientDecodesFeedbackAndPose) {
+TEST_F(LiveView, RealClientDecodesFeedbackPoseAnd3DChannels) {
   Feed feed = start_feed(3.0, 1);
   ASSERT_FALSE(feed.url.empty());
-  auto client = start_client(feed.url, 2.8, std::string("--topics ") + kFeedback + "," + kPose);
+  auto client = start_client(feed.url, 2.8,
+                             std::string("--topics ") + kFeedback + "," + kPose + "," + kTf + "," + kArrow + "," + kWall);
   int code = -1;
   const json out = parse(client->rest(&code));
   ASSERT_EQ(code, 0) << out.dump();
@@ -120,7 +132,8 @@ TEST_F(LiveView, RealClientDecodesFeedbackAndPose) {
     EXPECT_EQ(c["encoding"], "cdr");
     EXPECT_EQ(c["schemaEncoding"], "omgidl");
   }
-  EXPECT_EQ(topics, (std::vector<std::string>{kFeedback, kPose, "vehicle/contact_wrench_S"}));
+  EXPECT_EQ(topics, (std::vector<std::string>{kFeedback, kPose, "vehicle/contact_wrench_S", kTf, kArrow, kWall,
+                                              "vehicle/scene/tool"}));
   const json& rx = out["received"];
   EXPECT_FALSE(rx.contains("vehicle/contact_wrench_S"));  // not subscribed: nothing sent
   EXPECT_EQ(rx[kFeedback]["schemaName"], "teleop_msgs::Feedback");
@@ -142,6 +155,56 @@ TEST_F(LiveView, RealClientDecodesFeedbackAndPose) {
   EXPECT_TRUE(contact_seen);
   EXPECT_EQ(summary["dropped"], 0);
   EXPECT_EQ(summary["live"]["queue_drops"], 0);
+
+  // The 3D channels, in Foxglove's own schemas: W -> S moves like the pose; the arrow at the
+  // tip grows to the push; the wall cube stands in W.
+  EXPECT_EQ(rx[kTf]["schemaName"], "foxglove::FrameTransforms");
+  expect_rate(rx, kTf, "/transforms/0/timestamp");  // recorded at 100 Hz, offered at 50
+  const auto& tfs = rx[kTf]["samples"];
+  const json& first_tf = tfs.front()["transforms"];
+  ASSERT_EQ(first_tf.size(), 3u);
+  EXPECT_EQ(first_tf[0]["parent_frame_id"], "W");
+  EXPECT_EQ(first_tf[0]["child_frame_id"], "S");
+  EXPECT_EQ(first_tf[1]["child_frame_id"], "Sref");
+  EXPECT_EQ(first_tf[2]["parent_frame_id"], "S");
+  EXPECT_EQ(first_tf[2]["child_frame_id"], "tip");
+  EXPECT_GT(tfs.back()["transforms"][0]["translation"]["x"].get<double>() - first_tf[0]["translation"]["x"].get<double>(), 0.2);
+  EXPECT_EQ(rx[kArrow]["schemaName"], "foxglove::SceneUpdate");
+  double longest = 0;
+  for (const auto& u : rx[kArrow]["samples"]) {
+    ASSERT_EQ(u["entities"].size(), 1u);
+    EXPECT_EQ(u["entities"][0]["frame_id"], "S");
+    longest = std::max(longest, u["entities"][0]["arrows"][0]["shaft_length"].get<double>());
+  }
+  EXPECT_NEAR(longest, kPush_N * kArrow_m_per_N, 1e-12);  // 8 N * 0.05 m/N, one rounding
+  ASSERT_GE(rx[kWall]["count"].get<int>(), 1);  // 1 Hz over ~2.8 s
+  const json& wall = rx[kWall]["samples"][0]["entities"][0];
+  EXPECT_EQ(wall["frame_id"], "W");
+  EXPECT_EQ(wall["cubes"][0]["size"], json({{"x", 0.02}, {"y", 2.0}, {"z", 2.0}}));
+}
+
+// The recorded MCAP of the same run: Foxglove's decoder reads every channel (omgidl_decode
+// exits 1 on the first schema or message it cannot decode) and the 3D channels are there.
+TEST_F(LiveView, RecordedLogDecodesWithFoxglovesDecoderIncluding3DChannels) {
+  char dir[] = "/tmp/live_view_XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/vehicle.mcap";
+  Process feed(std::string(TELEOP_LIVE_FEED) + " --duration 1 --clients 0 --log " + path);
+  int code = -1;
+  feed.rest(&code);
+  ASSERT_EQ(code, 0);
+  Process decode(std::string("'") + TELEOP_NODE + "' '" +
+                 (std::filesystem::path(TELEOP_LIVE_CLIENT).parent_path() / "omgidl_decode.mjs").string() + "' " + path);
+  const json out = parse(decode.rest(&code));
+  ASSERT_EQ(code, 0) << out.dump();
+  EXPECT_EQ(out.size(), 7u);
+  EXPECT_EQ(out[kFeedback]["count"], 1000);  // 1 s at 1 kHz
+  EXPECT_EQ(out[kTf]["schemaName"], "foxglove::FrameTransforms");
+  EXPECT_EQ(out[kTf]["count"], 100);
+  EXPECT_EQ(out[kArrow]["count"], 50);
+  EXPECT_EQ(out[kWall]["schemaName"], "foxglove::SceneUpdate");
+  EXPECT_EQ(out["vehicle/scene/tool"]["last"]["entities"][0]["cylinders"][0]["size"]["z"], 0.6);
+  std::filesystem::remove_all(dir);
 }
 
 // One row per misbehaviour, the server's answer beside it. All run at once, next to a good

@@ -4,6 +4,7 @@
 // decoded with @foxglove/omgidl-serialization from the advertised omgidl schema text.
 //
 //   node live_client.mjs ws://127.0.0.1:PORT --seconds S [--topics a,b] [--bad MODE]
+// --seconds: how long to receive, from the first advertisement.
 // --topics: subscribe to these (default: every advertised channel).
 // --bad: also misbehave on the same connection, to test the server's defences:
 //   malformed (text that is not JSON), unknown-op, unknown-channel (subscribe to id 999999),
@@ -29,9 +30,12 @@ const topics = option("--topics", "") ? option("--topics").split(",") : null;
 const bad = option("--bad", "");
 
 const out = { serverName: null, subprotocol: null, advertised: [], received: {}, statuses: [], closed: null, error: null };
+let finished = false;
 const finish = () => {
-  process.stdout.write(toJson(out) + "\n");
-  process.exit(0);
+  if (finished) return;
+  finished = true;
+  // Exit only once the pipe took everything: a large output is written asynchronously.
+  process.stdout.write(toJson(out) + "\n", () => process.exit(0));
 };
 
 const protocols = bad === "no-subprotocol" ? [] : [FoxgloveClient.SUPPORTED_SUBPROTOCOL];
@@ -57,10 +61,10 @@ function misbehave() {
   }
 }
 
-client.on("open", () => {
-  out.subprotocol = ws.protocol;
-  setTimeout(finish, seconds * 1000);
-});
+// The window starts with the first advertisement, not at open: on a loaded machine a
+// starved process would otherwise run its timer before the data that arrived meanwhile.
+let windowStarted = false;
+client.on("open", () => (out.subprotocol = ws.protocol));
 client.on("serverInfo", (info) => (out.serverName = info.name));
 client.on("status", (s) => out.statuses.push({ level: s.level, message: s.message }));
 client.on("close", (e) => {
@@ -78,6 +82,10 @@ client.on("advertise", (channels) => {
     out.received[c.topic] = { schemaName: c.schemaName, count: 0, samples: [] };
   }
   misbehave();
+  if (!windowStarted) {
+    windowStarted = true;
+    setTimeout(finish, seconds * 1000);
+  }
 });
 client.on("message", ({ subscriptionId, data }) => {
   const sub = bySubscription.get(subscriptionId);

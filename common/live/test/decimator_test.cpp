@@ -15,7 +15,9 @@ int admitted(Decimator& d, std::uint16_t channel, std::int64_t from_ns, std::int
 
 TEST(Decimator, OneKilohertzTo50HzForwardsEveryTwentiethSample) {
   Decimator d(50.0);
-  EXPECT_EQ(admitted(d, 1, 0, kMs, 1000), 50);  // 1 s of 1 kHz
+  // 1 s of 1 kHz: 50, +1 because the half-period slack lets the second sample in half a
+  // period early once (then every 20 ms).
+  EXPECT_NEAR(admitted(d, 1, 0, kMs, 1000), 50, 1);
 }
 
 TEST(Decimator, JitteredStreamAveragesTheRateExactly) {
@@ -24,6 +26,14 @@ TEST(Decimator, JitteredStreamAveragesTheRateExactly) {
   Decimator d(50.0);
   int count = 0;
   for (int i = 0; i < 10000; ++i) count += d.admit(0, i * kMs + ((i * 7919) % 9 - 4) * kMs / 10) ? 1 : 0;
+  EXPECT_NEAR(count, 500, 1);
+}
+
+TEST(Decimator, JitteredStreamAtTwiceTheRateKeepsEveryOther) {
+  // 100 Hz with samples up to 1 ms early or late: still 50 per second, not 33.
+  Decimator d(50.0);
+  int count = 0;
+  for (int i = 0; i < 1000; ++i) count += d.admit(0, i * 10 * kMs + ((i % 3) - 1) * kMs) ? 1 : 0;
   EXPECT_NEAR(count, 500, 1);
 }
 
@@ -44,7 +54,7 @@ TEST(Decimator, AfterAGapItRestartsWithoutABurst) {
   Decimator d(50.0);
   admitted(d, 0, 0, kMs, 100);
   // 1 s gap, then 1 kHz again: no catch-up burst, 50 per second as before.
-  EXPECT_EQ(admitted(d, 0, 1100 * kMs, kMs, 1000), 50);
+  EXPECT_NEAR(admitted(d, 0, 1100 * kMs, kMs, 1000), 50, 1);
 }
 
 }  // namespace

@@ -1,0 +1,97 @@
+#include "foxglove_scene.hpp"
+
+namespace teleop::service::scene {
+namespace {
+
+fg::Vector3 vector3(const math::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+fg::Quaternion quaternion(const math::Quat& q) {
+  const math::Quat n = q.normalized();
+  return {n.x(), n.y(), n.z(), n.w()};
+}
+fg::Pose pose(const math::Vec3& p, const math::Quat& q) { return {vector3(p), quaternion(q)}; }
+
+// One entity in `frame`, timestamped, living until replaced (lifetime 0).
+fg::SceneUpdate entity(std::int64_t t_ns, std::string_view frame, std::string_view id) {
+  fg::SceneUpdate u;
+  fg::SceneEntity* e = u.entities.push();
+  e->timestamp = time_of(t_ns);
+  e->frame_id.assign(frame);
+  e->id.assign(id);
+  e->frame_locked = true;
+  return u;
+}
+
+// Rotation taking unit axis `from` onto the direction of `to` (identity for a zero `to`).
+math::Quat align(const math::Vec3& from, const math::Vec3& to) {
+  if (to.norm() < 1e-12) return math::Quat::Identity();
+  return math::Quat::FromTwoVectors(from, to);
+}
+
+}  // namespace
+
+fg::Time time_of(std::int64_t t_ns) {
+  const std::int64_t t = t_ns < 0 ? 0 : t_ns;
+  return {static_cast<std::uint32_t>(t / 1'000'000'000), static_cast<std::uint32_t>(t % 1'000'000'000)};
+}
+
+fg::FrameTransform frame_transform(std::int64_t t_ns, std::string_view parent,
+                                   std::string_view child, const math::SE3& X_parent_child) {
+  fg::FrameTransform f;
+  f.timestamp = time_of(t_ns);
+  f.parent_frame_id.assign(parent);
+  f.child_frame_id.assign(child);
+  f.translation = vector3(X_parent_child.p);
+  f.rotation = quaternion(math::Quat(X_parent_child.R));
+  return f;
+}
+
+bool add_transform(fg::FrameTransforms& out, const fg::FrameTransform& transform) {
+  fg::FrameTransform* slot = out.transforms.push();
+  if (slot) *slot = transform;
+  return slot != nullptr;
+}
+
+fg::PoseInFrame pose_in_frame(std::int64_t t_ns, std::string_view frame, const math::SE3& X_frame_body) {
+  fg::PoseInFrame p;
+  p.timestamp = time_of(t_ns);
+  p.frame_id.assign(frame);
+  p.pose = pose(X_frame_body.p, math::Quat(X_frame_body.R));
+  return p;
+}
+
+fg::SceneUpdate wall(std::int64_t t_ns, const math::Vec3& normal_W, const math::Vec3& point_W) {
+  constexpr double kThickness_m = 0.02, kSide_m = 2.0;
+  fg::SceneUpdate u = entity(t_ns, "W", "wall");
+  fg::CubePrimitive* cube = u.entities.items[0].cubes.push();
+  const math::Vec3 n = normal_W.normalized();
+  // The cube's x axis along the normal, its centre half a thickness behind the face.
+  cube->pose = pose(point_W - 0.5 * kThickness_m * n, align(math::Vec3::UnitX(), n));
+  cube->size = {kThickness_m, kSide_m, kSide_m};
+  cube->color = {0.6, 0.6, 0.65, 0.8};
+  return u;
+}
+
+fg::SceneUpdate tool_rod(std::int64_t t_ns, const math::Vec3& r_ST_S) {
+  constexpr double kDiameter_m = 0.02;
+  fg::SceneUpdate u = entity(t_ns, "S", "tool");
+  fg::CylinderPrimitive* rod = u.entities.items[0].cylinders.push();
+  rod->pose = pose(0.5 * r_ST_S, align(math::Vec3::UnitZ(), r_ST_S));  // cylinders run along z
+  rod->size = {kDiameter_m, kDiameter_m, r_ST_S.norm()};
+  rod->color = {0.2, 0.2, 0.2, 1.0};
+  return u;
+}
+
+fg::SceneUpdate wrench_arrow(std::int64_t t_ns, const math::Vec3& r_ST_S, const math::Vec3& f_S,
+                             double m_per_N) {
+  fg::SceneUpdate u = entity(t_ns, "S", "contact_force");
+  fg::ArrowPrimitive* arrow = u.entities.items[0].arrows.push();
+  arrow->pose = pose(r_ST_S, align(math::Vec3::UnitX(), f_S));  // arrows point along x
+  arrow->shaft_length = f_S.norm() * m_per_N;
+  arrow->shaft_diameter = 0.015;
+  arrow->head_length = arrow->shaft_length > 0 ? 0.04 : 0.0;
+  arrow->head_diameter = 0.035;
+  arrow->color = {0.9, 0.2, 0.1, 1.0};
+  return u;
+}
+
+}  // namespace teleop::service::scene

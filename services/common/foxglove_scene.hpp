@@ -1,0 +1,38 @@
+#pragma once
+// Builders of the Foxglove-native samples a service records for the 3D panel (schemas in
+// idl/foxglove.idl, C++ mirrors in log/foxglove.hpp). Pure and allocation-free, so the
+// 1 kHz thread may call them (at the rates in docs/live.md: transforms 50 Hz, scene 10 Hz).
+// Frame names used in this project: "W" world, "S" vehicle body, "Sref" reference, "M"
+// handle idle pose, "H" handle, "tip" the tool tip (S translated by r_ST_S).
+
+#include <cstdint>
+#include <string_view>
+
+#include "log/foxglove.hpp"
+#include "math/lie.hpp"
+
+namespace teleop::service::scene {
+
+namespace fg = log::foxglove;
+
+// Steady-clock ns -> Foxglove Time (seconds + nanoseconds).
+fg::Time time_of(std::int64_t t_ns);
+
+// X_parent_child: the child's origin in parent and the rotation child -> parent.
+fg::FrameTransform frame_transform(std::int64_t t_ns, std::string_view parent,
+                                   std::string_view child, const math::SE3& X_parent_child);
+// Appends one transform; false (nothing added) if the message is full (4).
+bool add_transform(fg::FrameTransforms& out, const fg::FrameTransform& transform);
+fg::PoseInFrame pose_in_frame(std::int64_t t_ns, std::string_view frame, const math::SE3& X_frame_body);
+
+// The wall as a 2 m x 2 m x 2 cm grey cube in W, its free face on the plane through
+// point_W with outward unit normal normal_W (as sim::WallParams) [m].
+fg::SceneUpdate wall(std::int64_t t_ns, const math::Vec3& normal_W, const math::Vec3& point_W);
+// The tool rod: a 2 cm cylinder in S from the CoM to the tip r_ST_S [m].
+fg::SceneUpdate tool_rod(std::int64_t t_ns, const math::Vec3& r_ST_S);
+// The contact force as an arrow in S starting at the tip r_ST_S [m]: direction of f_S [N],
+// shaft length |f_S| * m_per_N [m]. A zero force gives a zero-length (invisible) arrow.
+fg::SceneUpdate wrench_arrow(std::int64_t t_ns, const math::Vec3& r_ST_S, const math::Vec3& f_S,
+                             double m_per_N = 0.05);
+
+}  // namespace teleop::service::scene
