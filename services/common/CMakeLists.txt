@@ -5,4 +5,5 @@ target_include_directories(teleop_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(service_live_options_test SOURCES test/live_options_test.cpp LIBS teleop::service)
+  teleop_add_gtest(service_foxglove_scene_test SOURCES test/foxglove_scene_test.cpp LIBS teleop::service)
 endif()
