@@ -151,6 +151,13 @@ void visit_fields(S& s, V& v) {
   v("status", s.status);
 }
 
+template <class S, class V, IfStruct<S, signals::RoundTrip> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("rtt_s", s.rtt_s);
+  v("held_s", s.held_s);
+}
+
 // Foxglove schemas (idl/foxglove.idl). Bounded strings and sequences are visited like any
 // field; the CDR coder knows their layout.
 namespace fg = foxglove;
@@ -299,6 +306,7 @@ TELEOP_LOG_TYPE(signals::LinkCounters, "teleop_signals::LinkCounters", IdlSource
 TELEOP_LOG_TYPE(signals::StationPassivity, "teleop_signals::StationPassivity", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::VehiclePassivity, "teleop_signals::VehiclePassivity", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::StationCounters, "teleop_signals::StationCounters", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::RoundTrip, "teleop_signals::RoundTrip", IdlSource::kSignals);
 TELEOP_LOG_TYPE(foxglove::FrameTransforms, "foxglove::FrameTransforms", IdlSource::kFoxglove);
 TELEOP_LOG_TYPE(foxglove::SceneUpdate, "foxglove::SceneUpdate", IdlSource::kFoxglove);
 TELEOP_LOG_TYPE(foxglove::PoseInFrame, "foxglove::PoseInFrame", IdlSource::kFoxglove);
@@ -324,6 +332,7 @@ void for_each_log_type(F&& f) {
   f(signals::StationPassivity{});
   f(signals::VehiclePassivity{});
   f(signals::StationCounters{});
+  f(signals::RoundTrip{});
 }
 
 }  // namespace teleop::log

@@ -79,4 +79,10 @@ struct StationCounters {
   std::uint64_t status = 0;
 };
 
+struct RoundTrip {
+  std::int64_t stamp_ns = 0;
+  double rtt_s = 0.0;
+  double held_s = 0.0;
+};
+
 }  // namespace teleop::log::signals

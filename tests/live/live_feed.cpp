@@ -11,8 +11,10 @@
 // --clients N: the script starts once N clients have connected or been refused (30 s
 // timeout), so a slow-starting client still sees the whole push.
 // stdout: "port N" once the server listens, then one JSON line at exit:
-//   {"cycles", "late_p999_us", "recorded", "dropped", "live": {clients, accepted, ...}}
+//   {"cycles", "late_p99_us", "late_p999_us", "cpu_s", "wall_s", "recorded", "dropped",
+//    "live": {accepted, refused, ...}}   (cpu_s: the whole process, loop + writer + network)
 
+#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -94,6 +96,8 @@ int main(int argc, char** argv) {
   }
 
   const std::int64_t period = 1'000'000, start = now_ns();
+  rusage usage_start{};
+  getrusage(RUSAGE_SELF, &usage_start);
   const auto cycles = static_cast<std::int64_t>(duration_s * 1000.0);
   std::vector<std::int64_t> late_ns;
   late_ns.reserve(static_cast<std::size_t>(cycles));
@@ -129,15 +133,25 @@ int main(int argc, char** argv) {
     }
   }
   slog.close();
+  const double wall_s = 1e-9 * static_cast<double>(now_ns() - start);
+  rusage usage_end{};
+  getrusage(RUSAGE_SELF, &usage_end);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  const double cpu_s = seconds(usage_end.ru_utime) + seconds(usage_end.ru_stime) - seconds(usage_start.ru_utime) -
+                       seconds(usage_start.ru_stime);
   std::sort(late_ns.begin(), late_ns.end());
-  const auto p999 = late_ns.empty() ? 0 : late_ns[late_ns.size() * 999 / 1000];
+  const auto quantile = [&](std::size_t per_mille) {
+    return late_ns.empty() ? 0 : late_ns[late_ns.size() * per_mille / 1000];
+  };
   const auto r = slog.recorder()->stats();
   const auto s = slog.live_server()->stats();
   std::printf(
-      "{\"cycles\":%lld,\"late_p999_us\":%.1f,\"recorded\":%llu,\"dropped\":%llu,\"live\":{"
+      "{\"cycles\":%lld,\"late_p99_us\":%.1f,\"late_p999_us\":%.1f,\"cpu_s\":%.3f,\"wall_s\":%.3f,"
+      "\"recorded\":%llu,\"dropped\":%llu,\"live\":{"
       "\"accepted\":%llu,\"refused\":%llu,\"dropped_slow\":%llu,\"dropped_misbehaving\":%llu,"
       "\"protocol_errors\":%llu,\"messages_sent\":%llu,\"queue_drops\":%llu}}\n",
-      static_cast<long long>(cycles), 1e-3 * static_cast<double>(p999),
+      static_cast<long long>(cycles), 1e-3 * static_cast<double>(quantile(990)),
+      1e-3 * static_cast<double>(quantile(999)), cpu_s, wall_s,
       static_cast<unsigned long long>(r.recorded), static_cast<unsigned long long>(r.dropped),
       static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.refused),
       static_cast<unsigned long long>(s.dropped_slow), static_cast<unsigned long long>(s.dropped_misbehaving),
