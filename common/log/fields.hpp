@@ -116,25 +116,26 @@ void visit_fields(S& s, V& v) {
   v("delayed", s.delayed);
 }
 
-template <class S, class V, IfStruct<S, signals::StationPassivity> = 0>
+template <class S, class V, IfStruct<S, signals::PassivityPort> = 0>
 void visit_fields(S& s, V& v) {
-  v("stamp_ns", s.stamp_ns);
   v("power_W", s.power_W);
   v("observed_J", s.observed_J);
   v("damping", s.damping);
   v("dissipated_J", s.dissipated_J);
   v("energy_in_J", s.energy_in_J);
+}
+
+template <class S, class V, IfStruct<S, signals::StationPassivity> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v.nested("port", s.port);
   v("energy_out_J", s.energy_out_J);
 }
 
 template <class S, class V, IfStruct<S, signals::VehiclePassivity> = 0>
 void visit_fields(S& s, V& v) {
   v("stamp_ns", s.stamp_ns);
-  v("power_W", s.power_W);
-  v("observed_J", s.observed_J);
-  v("damping", s.damping);
-  v("dissipated_J", s.dissipated_J);
-  v("energy_in_J", s.energy_in_J);
+  v.nested("port", s.port);
   v("drift_m", s.drift_m);
 }
 

@@ -47,23 +47,23 @@ struct LinkCounters {
   std::uint64_t delayed = 0;
 };
 
-struct StationPassivity {
-  std::int64_t stamp_ns = 0;
+struct PassivityPort {
   double power_W = 0.0;
   double observed_J = 0.0;
   double damping = 0.0;
   double dissipated_J = 0.0;
   double energy_in_J = 0.0;
+};
+
+struct StationPassivity {
+  std::int64_t stamp_ns = 0;
+  PassivityPort port;
   double energy_out_J = 0.0;
 };
 
 struct VehiclePassivity {
   std::int64_t stamp_ns = 0;
-  double power_W = 0.0;
-  double observed_J = 0.0;
-  double damping = 0.0;
-  double dissipated_J = 0.0;
-  double energy_in_J = 0.0;
+  PassivityPort port;
   double drift_m = 0.0;
 };
 
