@@ -7,7 +7,9 @@ target_compile_options(live_feed PRIVATE ${TELEOP_WARNINGS})
 
 find_package(nlohmann_json 3 REQUIRED)
 find_program(TELEOP_NODE node)
-teleop_add_gtest(live_view_test SOURCES live_view_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 60)
+# ~35 s on a loaded 2-core machine (the stalled-client case alone waits ~12 s for the kernel
+# buffers to fill).
+teleop_add_gtest(live_view_test SOURCES live_view_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
 target_compile_definitions(live_view_test PRIVATE TELEOP_NODE="${TELEOP_NODE}"
   TELEOP_LIVE_CLIENT="${PROJECT_SOURCE_DIR}/tests/tools/live_client.mjs"
   TELEOP_LIVE_FEED="$<TARGET_FILE:live_feed>")

@@ -7,7 +7,7 @@
 // docs/live.md gives: vehicle/tf (FrameTransforms W->S, W->Sref, S->tip) at 100 Hz, the
 // contact force arrow at 50 Hz, the wall and the tool rod at 1 Hz.
 //
-//   live_feed --duration S [--rate-hz R] [--log FILE] [--clients N]
+//   live_feed --duration S [--rate-hz R] [--log FILE] [--clients N] [--backlog-limit BYTES]
 // --clients N: the script starts once N clients have connected or been refused (30 s
 // timeout), so a slow-starting client still sees the whole push.
 // stdout: "port N" once the server listens, then one JSON line at exit:
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     else if (k == "--rate-hz") live.rate_hz = std::stod(argv[i + 1]);
     else if (k == "--log") log_path = argv[i + 1];
     else if (k == "--clients") clients = std::stoull(argv[i + 1]);
+    else if (k == "--backlog-limit") live.max_client_backlog_bytes = std::stoull(argv[i + 1]);
     else {
       std::fprintf(stderr, "live_feed: unknown option '%s'\n", k.c_str());
       return 2;

@@ -58,10 +58,11 @@ struct Feed {
 };
 
 // The feed's script starts once `clients` connections were accepted or refused.
-Feed start_feed(double duration_s, int clients) {
+Feed start_feed(double duration_s, int clients, const std::string& extra = "") {
   Feed f;
   f.process = std::make_unique<Process>(std::string(TELEOP_LIVE_FEED) + " --duration " +
-                                        std::to_string(duration_s) + " --clients " + std::to_string(clients));
+                                        std::to_string(duration_s) + " --clients " + std::to_string(clients) + " " +
+                                        extra);
   const std::string first = f.process->line();
   unsigned port = 0;
   if (std::sscanf(first.c_str(), "port %u", &port) == 1) f.url = "ws://127.0.0.1:" + std::to_string(port);
@@ -105,13 +106,14 @@ double stamp_ns(const json& sample, const char* stamp_path) {
 }
 
 // `stamp_path` points at an int64 [ns] or a foxglove Time {sec, nsec}.
-void expect_rate(const json& received, const std::string& topic, const char* stamp_path) {
+void expect_rate(const json& received, const std::string& topic, const char* stamp_path,
+                 double rate_hz = kRate_hz) {
   const auto& samples = received.at(topic).at("samples");
   ASSERT_GE(samples.size(), 20u) << topic;
   const auto stamp = [&](const json& s) { return stamp_ns(s, stamp_path); };
   const double span_s = 1e-9 * (stamp(samples.back()) - stamp(samples.front()));
   const double rate = static_cast<double>(samples.size() - 1) / span_s;
-  EXPECT_NEAR(rate, kRate_hz, 0.1 * kRate_hz) << topic << ": " << samples.size() << " over " << span_s << " s";
+  EXPECT_NEAR(rate, rate_hz, 0.1 * rate_hz) << topic << ": " << samples.size() << " over " << span_s << " s";
 }
 
 TEST_F(LiveView, RealClientDecodesFeedbackPoseAnd3DChannels) {
@@ -264,6 +266,27 @@ TEST_F(LiveView, BadClientsGetErrorsOrAreDroppedOthersUnaffected) {
   EXPECT_EQ(summary["dropped"], 0);
   EXPECT_EQ(summary["live"]["dropped_misbehaving"], 2);  // errors, flood
   EXPECT_EQ(summary["live"]["refused"], 1);              // no-subprotocol
+}
+
+// A viewer that stops reading: at 1 kHz per channel and a 64 KiB backlog limit (the
+// default 1 MiB takes minutes at 50 Hz), the server drops it as too slow, while a good client
+// next to it keeps the full rate.
+TEST_F(LiveView, StalledClientIsDroppedOthersUnaffected) {
+  // 12 s: the kernel first absorbs up to its 4 MiB send buffer (tcp_wmem max) at ~0.3 MB/s.
+  Feed feed = start_feed(12.0, 2, "--rate-hz 1000 --backlog-limit 65536");
+  ASSERT_FALSE(feed.url.empty());
+  const std::string port = feed.url.substr(feed.url.rfind(':') + 1);
+  Process stall("python3 '" + (std::filesystem::path(TELEOP_LIVE_CLIENT).parent_path() / "stall_client.py").string() +
+                "' " + port + " 14");
+  auto good = start_client(feed.url, 30.0, std::string("--topics ") + kPose);
+  const json summary = parse(feed.process->rest());
+  EXPECT_EQ(summary["live"]["dropped_slow"], 1) << summary.dump();
+  EXPECT_EQ(summary["dropped"], 0);
+  const json ok = parse(good->rest());
+  expect_rate(ok["received"], kPose, "/stamp_ns", 1000.0);
+  int code = -1;
+  stall.rest(&code);
+  EXPECT_EQ(code, 0);
 }
 
 }  // namespace

@@ -9,7 +9,8 @@
 // --bad: also misbehave on the same connection, to test the server's defences:
 //   malformed (text that is not JSON), unknown-op, unknown-channel (subscribe to id 999999),
 //   binary (a binary client frame), errors (20 malformed messages), flood (2000 valid
-//   unsubscribe messages at once), no-subprotocol (handshake without foxglove.websocket.v1).
+//   unsubscribe messages at once), no-subprotocol (handshake without foxglove.websocket.v1),
+//   stall (subscribe, then stop reading the socket: a stalled viewer).
 // Prints one JSON object: {serverName, subprotocol, advertised:[...], received:{topic:
 // {schemaName, count, samples:[decoded...]}}, statuses:[{level, message}], closed:{code,
 // reason}|null, error}.
@@ -56,6 +57,7 @@ function misbehave() {
   if (bad === "unknown-channel") ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 77, channelId: 999999 }] }));
   if (bad === "binary") ws.send(new Uint8Array([1, 2, 3, 4]));
   if (bad === "errors") for (let i = 0; i < 20; ++i) ws.send("][");
+  if (bad === "stall") ws._socket.pause();  // `ws` exposes its net.Socket; nothing reads it now
   if (bad === "flood") {
     for (let i = 0; i < 2000; ++i) ws.send(JSON.stringify({ op: "unsubscribe", subscriptionIds: [] }));
   }
