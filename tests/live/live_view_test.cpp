@@ -232,16 +232,22 @@ const BadCase kBadCases[] = {
 };
 
 TEST_F(LiveView, BadClientsGetErrorsOrAreDroppedOthersUnaffected) {
-  Feed feed = start_feed(4.0, 1 + static_cast<int>(std::size(kBadCases)));
+  // 6 s: long enough for every bad connection to be answered even when the client process
+  // is starved for seconds on a loaded machine (its window starts at the advertisement).
+  Feed feed = start_feed(6.0, 1 + static_cast<int>(std::size(kBadCases)));
   ASSERT_FALSE(feed.url.empty());
   // The good client stays until the feed ends and the server says goodbye (1001).
   auto good = start_client(feed.url, 30.0, std::string("--topics ") + kPose);
-  std::vector<std::unique_ptr<Process>> bad;
-  for (const auto& c : kBadCases) bad.push_back(start_client(feed.url, 2.5, std::string("--bad ") + c.mode));
-  for (std::size_t i = 0; i < bad.size(); ++i) {
+  std::string modes;
+  for (const auto& c : kBadCases) modes += (modes.empty() ? "" : ",") + std::string(c.mode);
+  auto bad = start_client(feed.url, 2.5, "--bad " + modes);  // one process, one connection each
+  const json outs = parse(bad->rest());
+  ASSERT_EQ(outs.size(), std::size(kBadCases)) << outs.dump();
+  for (std::size_t i = 0; i < std::size(kBadCases); ++i) {
     const BadCase& c = kBadCases[i];
-    const json out = parse(bad[i]->rest());
+    const json& out = outs[i];
     SCOPED_TRACE(c.mode);
+    ASSERT_EQ(out["mode"], c.mode);
     bool status_seen = std::string(c.status).empty();
     for (const auto& s : out["statuses"]) {
       EXPECT_EQ(s["level"], 2) << s.dump();
