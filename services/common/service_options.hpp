@@ -15,6 +15,7 @@
 
 #include "config/dds_config.hpp"
 #include "config/yaml_map.hpp"
+#include "live/live_config.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "transport/transport.hpp"
 
@@ -53,6 +54,7 @@ struct CommonConfig {
   RunConfig run;
   transport::ParticipantConfig dds;
   runtime::RealtimeConfig realtime;
+  live::LiveConfig live;  // telemetry.live: {enabled, bind, port, rate_hz}
 };
 
 // The layered config of the command line: Map::load_files(cli.config_paths).
@@ -61,6 +63,8 @@ config::Map load_layers(const CommandLine& cli);
 // `section` is "station" or "vehicle": the run keys live there.
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli);
+// `telemetry.live` (optional section; absent = off). Fails naming the key on a bad value.
+live::LiveConfig load_live(const config::Map& root);
 transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
                                const transport::Qos& defaults);
 
