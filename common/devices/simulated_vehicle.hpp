@@ -41,6 +41,7 @@ class SimulatedVehicle final : public VehiclePlatform {
   std::optional<PlatformTruth> truth() const override {
     return PlatformTruth{contact_.in_contact, contact_.tau_ext_S, contact_.f_tip_W};
   }
+  std::optional<PlatformScene> scene() const override;
   DeviceReport report() const override { return {"simulated", true, {}, 0}; }
 
   const sim::OmavState& state() const { return omav_.state(); }

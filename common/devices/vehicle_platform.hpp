@@ -44,12 +44,21 @@ struct PlatformTruth {
   Vec3 tip_force_W = Vec3::Zero();           // true force of the wall on the tip, in W [N]
 };
 
+// What a viewer can draw of the platform: the tool and, if known, the surface it touches.
+struct PlatformScene {
+  Vec3 r_ST_S = Vec3(0.6, 0, 0);  // tool tip from the CoM, in S [m]
+  bool has_wall = false;
+  Vec3 wall_normal_W = -Vec3::UnitX();  // unit, out of the wall, in W
+  Vec3 wall_point_W = Vec3::Zero();     // a point of the wall surface, in W [m]
+};
+
 class VehiclePlatform {
  public:
   virtual ~VehiclePlatform() = default;
   virtual PlatformReading read(double t) = 0;  // t: vehicle steady clock [s]
   virtual void write(double t, const PlatformCommand& command) = 0;
   virtual std::optional<PlatformTruth> truth() const { return std::nullopt; }
+  virtual std::optional<PlatformScene> scene() const { return std::nullopt; }
   virtual DeviceReport report() const = 0;
 };
 

@@ -47,24 +47,25 @@ struct LinkCounters {
   std::uint64_t delayed = 0;
 };
 
+// Time-domain passivity at one link port (passivity/tdpa.hpp).
 struct PassivityPort {
-  double power_W = 0.0;
-  double observed_J = 0.0;
-  double damping = 0.0;
-  double dissipated_J = 0.0;
-  double energy_in_J = 0.0;
+  double power_W = 0.0;       // power into the link this step [W]
+  double observed_J = 0.0;    // observed energy W = remote in - local out [J]
+  double damping = 0.0;       // station: alpha [N s/m]; vehicle: beta [m/(N s)]
+  double dissipated_J = 0.0;  // by the passivity controller, cumulative [J]
+  double energy_in_J = 0.0;   // into the link, cumulative [J]
 };
 
 struct StationPassivity {
   std::int64_t stamp_ns = 0;
   PassivityPort port;
-  double energy_out_J = 0.0;
+  double energy_out_J = 0.0;  // out of the link at the station, cumulative [J]
 };
 
 struct VehiclePassivity {
   std::int64_t stamp_ns = 0;
   PassivityPort port;
-  double drift_m = 0.0;
+  double drift_m = 0.0;  // |linear reference drift| caused by the controller [m]
 };
 
 struct StationCounters {
@@ -74,15 +75,16 @@ struct StationCounters {
   std::uint64_t state_accepted = 0;
   std::uint64_t state_rejected = 0;
   std::uint64_t feedback_deadline_missed = 0;
-  std::uint64_t intended_axis = 0;
-  std::uint64_t armed = 0;
-  std::uint64_t status = 0;
+  std::uint64_t intended_axis = 0;  // the operator's intended axis + 2: 0 not known, 1 none, 2..7 x..yaw
+  std::uint64_t armed = 0;          // 0 | 1
+  std::uint64_t status = 0;         // station::StationStatus
 };
 
+// In-band round trip of the control loop, measured by the station from the Feedback echo.
 struct RoundTrip {
   std::int64_t stamp_ns = 0;
-  double rtt_s = 0.0;
-  double held_s = 0.0;
+  double rtt_s = 0.0;   // Reference sent -> its echo back, minus the vehicle's hold time [s]
+  double held_s = 0.0;  // how long the vehicle held the echoed Reference before echoing it [s]
 };
 
 }  // namespace teleop::log::signals

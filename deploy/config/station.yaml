@@ -78,3 +78,10 @@ validation:                     # received samples outside these are rejected an
   writer_handover_s: 0.25        # a second writer is heard only after the session writer was silent this long (> feedback.timeout_s)
   feedback: {force_abs_max_N: 200, torque_abs_max_Nm: 100}
   state: {position_abs_max_m: 1000, linear_speed_max_mps: 20, angular_speed_max_radps: 20}
+
+telemetry:
+  live:                         # Foxglove WebSocket live view (docs/live.md); off by default
+    enabled: false
+    bind: 127.0.0.1             # this machine only; 0.0.0.0 to serve the network
+    port: 8766                  # vehicle 8765, station 8766: both may run on one machine
+    rate_hz: 50                 # per channel

@@ -62,3 +62,10 @@ dds:
 validation:                     # received samples outside these are rejected and counted
   writer_handover_s: 0.25        # a second writer is heard only after the session writer was silent this long (> reference_timeout_s)
   reference: {position_abs_max_m: 1000, linear_speed_max_mps: 2, angular_speed_max_radps: 2}
+
+telemetry:
+  live:                         # Foxglove WebSocket live view (docs/live.md); off by default
+    enabled: false
+    bind: 127.0.0.1             # this machine only; 0.0.0.0 to serve the network
+    port: 8765                  # vehicle 8765, station 8766: both may run on one machine
+    rate_hz: 50                 # per channel

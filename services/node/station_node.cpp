@@ -1,5 +1,6 @@
 #include "station_node.hpp"
 
+#include "foxglove_scene.hpp"
 #include "transport/transport.hpp"
 
 namespace teleop::service {
@@ -13,8 +14,10 @@ struct StationNode::Channels {
   log::ChannelId<log::signals::Twist> handle_twist;
   log::ChannelId<log::signals::Wrench> human, human_active, fb_total, fb_interaction;
   log::ChannelId<log::signals::ModeSignal> mode;
-  log::ChannelId<log::signals::Twist> passivity;
-  log::ChannelId<log::signals::Counters> counters;
+  log::ChannelId<log::signals::StationPassivity> passivity;
+  log::ChannelId<log::signals::StationCounters> counters;
+  log::ChannelId<log::signals::RoundTrip> round_trip;
+  log::ChannelId<log::foxglove::FrameTransforms> tf;  // M -> H, for the 3D panel
 
   Channels(SessionLog& log, std::uint32_t id) {
     reference = log.channel<msgs::Reference>(transport::topic_name(id, "reference") + "/sent");
@@ -27,11 +30,10 @@ struct StationNode::Channels {
     fb_total = log.channel<log::signals::Wrench>("station/feedback_total_M", {{"frame", "M"}});
     fb_interaction = log.channel<log::signals::Wrench>("station/feedback_interaction_M", {{"frame", "M"}});
     mode = log.channel<log::signals::ModeSignal>("station/mode");
-    passivity = log.channel<log::signals::Twist>(
-        "station/passivity", {{"fields", "power_W, observed_J, damping, dissipated_J, energy_in_J, energy_out_J"}});
-    counters = log.channel<log::signals::Counters>(
-        "station/counters", {{"names", "feedback_accepted,feedback_rejected,state_accepted,state_rejected,"
-                                       "feedback_deadline_missed,intended_axis,armed,status"}});
+    passivity = log.channel<log::signals::StationPassivity>("station/passivity");
+    counters = log.channel<log::signals::StationCounters>("station/counters");
+    round_trip = log.channel<log::signals::RoundTrip>("station/round_trip");
+    tf = log.channel<log::foxglove::FrameTransforms>("station/tf");
   }
 };
 
@@ -60,7 +62,7 @@ StationNode::StationNode(const StationConfig& config, std::unique_ptr<devices::H
       device_(std::move(device)),
       ports_(ports),
       core_(config.core),
-      log_(config.common.run.log),
+      log_(config.common.run.log, config.common.live, "station"),
       ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)) {}
 
 StationNode::~StationNode() = default;
@@ -125,21 +127,34 @@ void StationNode::record(std::int64_t now, const station::StationOutput& out) {
   log_.wrench(ch_->fb_interaction, now, out.fb.interaction_M);
   const log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), out.reference.anchor_id};
   log_.record(ch_->mode, mode, now, now);
-  if (config_.core.passivity.mode != passivity::Mode::kOff)
-    log_.twist(ch_->passivity, now,
-               (math::Vec6() << out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
-                out.passivity_port.dissipated_J, out.passivity_port.energy_in_J, out.passivity_port.energy_out_J)
-                   .finished());
+  if (config_.core.passivity.mode != passivity::Mode::kOff) {
+    const log::signals::StationPassivity p{now,
+                                           {out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
+                                            out.passivity_port.dissipated_J, out.passivity_port.energy_in_J},
+                                           out.passivity_port.energy_out_J};
+    log_.record(ch_->passivity, p, now, now);
+  }
+  if (fresh_fb_ && out.round_trip >= 0)
+    log_.record(ch_->round_trip, log::signals::RoundTrip{now, out.round_trip, latest_fb_.echo_held_ns * 1e-9}, now, now);
+  if (cycles_ % 10 == 0) {
+    log::foxglove::FrameTransforms t;
+    scene::add_transform(t, scene::frame_transform(now, "M", "H", handle_.X_MH));
+    log_.record(ch_->tf, t, now, now);
+  }
   if (cycles_ % 20 == 0) record_counters(now, out);
 }
 
 void StationNode::record_counters(std::int64_t now, const station::StationOutput& out) {
   const runtime::InboxCounts fb = ports_.feedback->counts(), st = ports_.state->counts();
-  log::signals::Counters c;
-  c.stamp_ns = now;
-  c.values = {fb.accepted(), fb.rejected(), st.accepted(), st.rejected(), fb.deadline_missed,
-              static_cast<std::uint64_t>(device_->intended_axis(now * 1e-9) + 1), core_.armed() ? 1u : 0u,
-              static_cast<std::uint64_t>(out.status)};
+  const log::signals::StationCounters c{now,
+                                        fb.accepted(),
+                                        fb.rejected(),
+                                        st.accepted(),
+                                        st.rejected(),
+                                        fb.deadline_missed,
+                                        static_cast<std::uint64_t>(device_->intended_axis(now * 1e-9) + 2),
+                                        core_.armed() ? 1u : 0u,
+                                        static_cast<std::uint64_t>(out.status)};
   log_.record(ch_->counters, c, now, now);
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "foxglove_scene.hpp"
 #include "transport/transport.hpp"
 
 namespace teleop::service {
@@ -11,9 +12,13 @@ struct VehicleNode::Channels {
   log::ChannelId<msgs::Feedback> feedback;
   log::ChannelId<msgs::VehicleState> state;
   log::ChannelId<log::signals::Pose> pose, reference_pose;
-  log::ChannelId<log::signals::Twist> twist, error, error_twist, passivity;
+  log::ChannelId<log::signals::Twist> twist, error, error_twist;
+  log::ChannelId<log::signals::VehiclePassivity> passivity;
   log::ChannelId<log::signals::Wrench> contact, control;
   log::ChannelId<log::signals::ModeSignal> mode;
+  // Foxglove-native, for the 3D panel (docs/live.md).
+  log::ChannelId<log::foxglove::FrameTransforms> tf;
+  log::ChannelId<log::foxglove::SceneUpdate> arrow, wall, tool;
 
   Channels(SessionLog& log, std::uint32_t id) {
     reference = log.channel<msgs::Reference>(transport::topic_name(id, "reference") + "/received");
@@ -29,8 +34,11 @@ struct VehicleNode::Channels {
     error_twist = log.channel<log::signals::Twist>("vehicle/tracking_error_twist_S",
                                                    {{"frame", "S"}, {"fields", "e_v[3] m/s, e_w[3] rad/s"}});
     mode = log.channel<log::signals::ModeSignal>("vehicle/mode");
-    passivity = log.channel<log::signals::Twist>(
-        "vehicle/passivity", {{"fields", "power_W, observed_J, damping, dissipated_J, energy_in_J, drift_m"}});
+    passivity = log.channel<log::signals::VehiclePassivity>("vehicle/passivity");
+    tf = log.channel<log::foxglove::FrameTransforms>("vehicle/tf");
+    arrow = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
+    wall = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/wall");
+    tool = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
   }
 };
 
@@ -40,8 +48,9 @@ VehicleNode::VehicleNode(const VehicleConfig& config, std::unique_ptr<devices::V
       platform_(std::move(platform)),
       ports_(ports),
       core_(config.core),
-      log_(config.common.run.log),
+      log_(config.common.run.log, config.common.live, "vehicle"),
       ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)),
+      scene_(platform_->scene()),
       state_every_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(config.common.realtime.rate_hz / config.state_rate_hz)))) {}
 
@@ -123,12 +132,36 @@ void VehicleNode::record(std::int64_t now, const vehicle::VehicleOutput& out, bo
   log_.twist(ch_->error_twist, now, out.error.twist());
   const log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), core_.anchor_id()};
   log_.record(ch_->mode, mode, now, now);
-  if (config_.core.passivity.mode != passivity::Mode::kOff)
-    log_.twist(ch_->passivity, now,
-               (math::Vec6() << out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
-                out.passivity_port.dissipated_J, out.passivity_port.energy_in_J,
-                out.passivity_drift.drift_S.head<3>().norm())
-                   .finished());
+  if (config_.core.passivity.mode != passivity::Mode::kOff) {
+    const log::signals::VehiclePassivity p{now,
+                                           {out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
+                                            out.passivity_port.dissipated_J, out.passivity_port.energy_in_J},
+                                           out.passivity_drift.drift_S.head<3>().norm()};
+    log_.record(ch_->passivity, p, now, now);
+  }
+  record_scene(now, out);
+}
+
+// The 3D view: frames at 100 Hz, the contact force at 50 Hz, the wall and the tool at 1 Hz.
+void VehicleNode::record_scene(std::int64_t now, const vehicle::VehicleOutput& out) {
+  const math::Vec3 r_ST_S = scene_ ? scene_->r_ST_S : math::Vec3::Zero();
+  if (cycles_ % 10 == 0) {
+    log::foxglove::FrameTransforms t;
+    math::SE3 X_S_tip;
+    X_S_tip.p = r_ST_S;
+    scene::add_transform(t, scene::frame_transform(now, "W", "S", reading_.X_WS));
+    scene::add_transform(t, scene::frame_transform(now, "W", "Sref", out.X_WSref));
+    scene::add_transform(t, scene::frame_transform(now, "S", "tip", X_S_tip));
+    log_.record(ch_->tf, t, now, now);
+  }
+  // The force the tool exerts on the structure (the reaction of the measured contact wrench).
+  if (cycles_ % 20 == 0)
+    log_.record(ch_->arrow, scene::wrench_arrow(now, r_ST_S, -reading_.wrench_ext_S.head<3>()), now, now);
+  if (scene_ && cycles_ % 1000 == 0) {
+    if (scene_->has_wall)
+      log_.record(ch_->wall, scene::wall(now, scene_->wall_normal_W, scene_->wall_point_W), now, now);
+    log_.record(ch_->tool, scene::tool_rod(now, r_ST_S), now, now);
+  }
 }
 
 bool VehicleNode::finished(std::int64_t now_ns) const {

@@ -48,6 +48,7 @@ class VehicleNode {
   void drain();
   vehicle::VehicleInput input(double t) const;
   void record(std::int64_t now_ns, const vehicle::VehicleOutput& out, bool sent_state);
+  void record_scene(std::int64_t now_ns, const vehicle::VehicleOutput& out);
   void track_extremes(const vehicle::VehicleOutput& out);
 
   VehicleConfig config_;
@@ -58,6 +59,7 @@ class VehicleNode {
   std::string recording_;
   struct Channels;
   std::unique_ptr<Channels> ch_;
+  std::optional<devices::PlatformScene> scene_;  // what the 3D view draws
 
   msgs::Reference latest_ref_;
   bool have_ref_ = false;

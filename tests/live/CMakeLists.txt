@@ -12,5 +12,6 @@ find_program(TELEOP_NODE node)
 teleop_add_gtest(live_view_test SOURCES live_view_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
 target_compile_definitions(live_view_test PRIVATE TELEOP_NODE="${TELEOP_NODE}"
   TELEOP_LIVE_CLIENT="${PROJECT_SOURCE_DIR}/tests/tools/live_client.mjs"
-  TELEOP_LIVE_FEED="$<TARGET_FILE:live_feed>")
-add_dependencies(live_view_test live_feed)
+  TELEOP_LIVE_FEED="$<TARGET_FILE:live_feed>" TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TELEOP_VEHICLE="$<TARGET_FILE:teleop-vehicle>" TELEOP_STATION="$<TARGET_FILE:teleop-station>")
+add_dependencies(live_view_test live_feed teleop-vehicle teleop-station)

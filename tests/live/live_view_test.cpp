@@ -187,6 +187,55 @@ TEST_F(LiveView, RealClientDecodesFeedbackPoseAnd3DChannels) {
 
 // The recorded MCAP of the same run: Foxglove's decoder reads every channel (omgidl_decode
 // exits 1 on the first schema or message it cannot decode) and the 3D channels are there.
+// The real vehicle service (its node records the channels; the live server serves them)
+// with a real station pushing it against the wall, both over Cyclone DDS on loopback.
+TEST_F(LiveView, RunningVehicleServesFeedbackAnd3DChannels) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("live_vehicle_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string overlay = dir + "/live.yaml";
+  std::FILE* f = std::fopen(overlay.c_str(), "w");
+  std::fputs("telemetry: {live: {enabled: true, port: 0}}\n", f);  // an ephemeral port, printed
+  std::fclose(f);
+  const std::string src = TELEOP_SOURCE_DIR;
+  const std::string common = " --vendor cyclonedds --domain 139 ";
+  Process vehicle(std::string(TELEOP_VEHICLE) + " --config " + src + "/deploy/config/vehicle.yaml --config " + overlay +
+                  common + "--world " + src + "/tests/integration/scenarios/push_short.world.yaml --duration 14 2>&1");
+  std::string url;
+  for (std::string line = vehicle.line(); !line.empty() && url.empty(); line = vehicle.line()) {
+    const auto at = line.find("ws://");
+    if (at != std::string::npos) url = line.substr(at, line.find_first_of(" \n", at) - at);
+  }
+  ASSERT_FALSE(url.empty()) << "the vehicle did not announce its live view";
+  Process station(std::string(TELEOP_STATION) + " --config " + src + "/deploy/config/station.yaml" + common +
+                  "--scenario " + src + "/tests/integration/scenarios/push_short.yaml --duration 10 > /dev/null 2>&1");
+  // Approach from ~1 s (arming), contact after ~5 s of approach, then the 6 N push.
+  auto client = start_client(url, 9.0, std::string("--topics ") + kFeedback + "," + kPose + "," + kTf + "," + kArrow);
+  int code = -1;
+  const json out = parse(client->rest(&code));
+  ASSERT_EQ(code, 0) << out.dump();
+  EXPECT_EQ(out["subprotocol"], "foxglove.websocket.v1");
+  const json& rx = out["received"];
+  expect_rate(rx, kFeedback, "/header/stamp_ns");
+  const auto& poses = rx[kPose]["samples"];
+  ASSERT_FALSE(poses.empty());
+  const double moved = poses.back()["p"][0].get<double>() - poses.front()["p"][0].get<double>();
+  double max_push = 0;
+  for (const auto& fb : rx[kFeedback]["samples"]) max_push = std::max(max_push, -fb["wrench_ext_S"][0].get<double>());
+  double longest_arrow = 0;
+  for (const auto& u : rx[kArrow]["samples"])
+    for (const auto& a : u["entities"][0]["arrows"]) longest_arrow = std::max(longest_arrow, a["shaft_length"].get<double>());
+  std::printf("[figures] running vehicle: moved %.3f m along x, max push %.2f N, arrow %.3f m\n", moved, max_push,
+              longest_arrow);
+  EXPECT_GT(moved, 0.2);        // the 0.4 m approach, mostly
+  EXPECT_GT(max_push, 5.0);     // the operator's 6 N push reached through contact
+  EXPECT_GT(longest_arrow, 0.2);  // 0.05 m/N x > 5 N
+  const auto& tf = rx[kTf]["samples"];
+  ASSERT_FALSE(tf.empty());
+  EXPECT_EQ(tf[0]["transforms"][0]["child_frame_id"], "S");
+  EXPECT_EQ(tf[0]["transforms"][1]["child_frame_id"], "Sref");
+  std::filesystem::remove_all(dir);
+}
+
 TEST_F(LiveView, RecordedLogDecodesWithFoxglovesDecoderIncluding3DChannels) {
   char dir[] = "/tmp/live_view_XXXXXX";
   ASSERT_NE(::mkdtemp(dir), nullptr);
