@@ -41,8 +41,13 @@ fi
 # Independent MCAP reader and Foxglove's own client/decoder for the log and live-view tests
 # (tests/tools has the lockfile).
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if [ -f "$here/tests/tools/package.json" ] && { [ ! -d "$here/tests/tools/node_modules/@mcap/core" ] ||
-     [ ! -d "$here/tests/tools/node_modules/@foxglove/ws-protocol" ]; }; then
+tools="$here/tests/tools"
+# Every dependency the lockfile names must be there (a new one in package.json reinstalls).
+npm_missing() {
+  (cd "$tools" && node -e 'const fs = require("fs"); const p = JSON.parse(fs.readFileSync("package.json"));
+    process.exit(Object.keys(p.dependencies || {}).every(d => fs.existsSync("node_modules/" + d)) ? 1 : 0)')
+}
+if [ -f "$tools/package.json" ] && npm_missing; then
   echo "setup: installing npm test tools"
-  (cd "$here/tests/tools" && npm ci --no-audit --no-fund --loglevel=error)
+  (cd "$tools" && npm ci --no-audit --no-fund --loglevel=error)
 fi

@@ -126,6 +126,9 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
     config::one_of(m, "vendor", m.required<std::string>("vendor"), {"fastdds", "cyclonedds", "inproc"});
   }
   c.dds = config::load_participant(dds);
+  c.qos.reference = load_stream_qos(dds, "reference", c.qos.reference);
+  c.qos.feedback = load_stream_qos(dds, "feedback", c.qos.feedback);
+  c.qos.state = load_stream_qos(dds, "state", c.qos.state);
   if (cli.vendor) c.dds.vendor = transport::vendor_from_string(*cli.vendor);
   if (cli.domain) {
     if (*cli.domain > 232) throw config::ConfigError("--domain " + std::to_string(*cli.domain) + " must be <= 232");

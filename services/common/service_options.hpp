@@ -49,10 +49,18 @@ struct RunConfig {
   std::string log;          // MCAP path, "" = no recording
 };
 
+// The three streams' QoS, `dds.qos.{reference,feedback,state}` (both sides read all three).
+struct StreamQos {
+  transport::Qos reference = transport::high_rate_qos();
+  transport::Qos feedback = transport::high_rate_qos();
+  transport::Qos state = transport::state_qos();
+};
+
 // Common sections, loaded strictly from the root map; CLI overrides applied after.
 struct CommonConfig {
   RunConfig run;
   transport::ParticipantConfig dds;
+  StreamQos qos;
   runtime::RealtimeConfig realtime;
   live::LiveConfig live;  // telemetry.live: {enabled, bind, port, rate_hz}
 };

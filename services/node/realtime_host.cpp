@@ -8,11 +8,11 @@ namespace teleop::service {
 
 StationDds::StationDds(const StationConfig& c)
     : participant_(transport::make_participant(c.common.dds)),
-      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.reference_qos, bell_,
+      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.common.qos.reference, bell_,
                  c.link.for_stream("reference"), {c.link.release_priority}),
-      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.feedback_qos,
+      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.common.qos.feedback,
                 c.common.run.vehicle_id, c.feedback_limits, c.writer_handover_ns),
-      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.state_qos,
+      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.common.qos.state,
              c.common.run.vehicle_id, c.state_limits, c.writer_handover_ns),
       publisher_(bell_) {
   publisher_.add(reference_);
@@ -20,11 +20,11 @@ StationDds::StationDds(const StationConfig& c)
 
 VehicleDds::VehicleDds(const VehicleConfig& c)
     : participant_(transport::make_participant(c.common.dds)),
-      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.feedback_qos, bell_,
+      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.common.qos.feedback, bell_,
                 c.link.for_stream("feedback"), {c.link.release_priority}),
-      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.state_qos, bell_,
+      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.common.qos.state, bell_,
              c.link.for_stream("vehicle_state"), {c.link.release_priority}),
-      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.reference_qos,
+      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.common.qos.reference,
                  c.common.run.vehicle_id, c.reference_limits, c.writer_handover_ns),
       publisher_(bell_) {
   publisher_.add(feedback_);

@@ -4,7 +4,10 @@
 // node.cycle(); the main thread waits, prints the node's notices and stops everything in
 // order when the node is finished or SIGINT/SIGTERM arrives.
 
+#include <cstdio>
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "runtime/dds_bridge.hpp"
 #include "station_node.hpp"
@@ -60,6 +63,26 @@ LoopSummary run_realtime(Node& node, runtime::PublisherThread& publisher) {
       node.config().common.realtime, publisher, [&](std::int64_t t) { node.cycle(t); },
       [&](std::int64_t t) { return node.finished(t); }, [&] { return node.take_notice(); },
       [&](std::int64_t t) { node.stop(t); });
+}
+
+// A service: the node on its DDS side under the real-time host. Prints `banner(node)`, runs
+// until the node is finished or a stop signal, then prints its exit summary (and writes it
+// to --summary). Returns the exit code.
+template <class Dds, class Node, class Config, class Device>
+int run_service(const Config& config, std::unique_ptr<Device> device, const CommandLine& cli,
+                const std::function<std::string(const Node&)>& banner) {
+  Dds dds(config);
+  Node node(config, std::move(device), dds.ports());
+  std::printf("%s, %s\n", banner(node).c_str(),
+              node.recording_status().empty() ? "recording off" : node.recording_status().c_str());
+  std::fflush(stdout);
+  const double t0 = runtime::monotonic_ns() * 1e-9;
+  const LoopSummary loop = run_realtime(node, dds.publisher());
+  auto summary = node.summary(loop, runtime::monotonic_ns() * 1e-9 - t0);
+  summary.security = dds.security();
+  print(stdout, summary);
+  if (cli.summary) write_yaml(*cli.summary, summary);
+  return kExitOk;
 }
 
 }  // namespace teleop::service

@@ -21,10 +21,6 @@ StationSetup load_station(const config::Map& root, const CommandLine& cli) {
   StationSetup setup;
   StationConfig& c = setup.config;
   c.common = load_common(root, "station", cli);
-  const config::Map dds = root.child("dds");
-  c.reference_qos = load_stream_qos(dds, "reference", c.reference_qos);
-  c.feedback_qos = load_stream_qos(dds, "feedback", c.feedback_qos);
-  c.state_qos = load_stream_qos(dds, "state", c.state_qos);
   c.core.vehicle_id = c.common.run.vehicle_id;
   c.core.passivity = load_passivity(root.child("station"), c.core.passivity);
 

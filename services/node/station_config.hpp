@@ -25,9 +25,6 @@ namespace teleop::service {
 
 struct StationConfig {
   CommonConfig common;
-  transport::Qos reference_qos = transport::high_rate_qos();
-  transport::Qos feedback_qos = transport::high_rate_qos();
-  transport::Qos state_qos = transport::state_qos();
   station::StationParams core;
   safety::FeedbackLimits feedback_limits;
   safety::StateLimits state_limits;

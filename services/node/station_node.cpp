@@ -102,8 +102,7 @@ void StationNode::cycle(std::int64_t now_ns) {
   const double t = now_ns * 1e-9;
   drain();
   handle_ = device_->read(t);
-  if (!handle_.ok) device_faults_.fetch_add(1, std::memory_order_relaxed);
-  device_ok_.store(handle_.ok, std::memory_order_relaxed);
+  health_.note(handle_.ok);
   const station::StationOutput& out = core_.step(input(t, handle_));
   out_ = &out;
   device_->write(t, handle_.ok ? out.tau_fb_M : math::Wrench::Zero());
@@ -176,11 +175,8 @@ void StationNode::stop(std::int64_t now_ns) {
 }
 
 std::string StationNode::take_notice() {
-  const bool ok = device_ok_.load(std::memory_order_relaxed);
-  if (ok == reported_ok_) return "";
-  reported_ok_ = ok;
-  return ok ? "station: the device reads again; re-arm to continue"
-            : "station: device fault (" + device_->report().backend + "): sending hold, feedback off";
+  return health_.take_notice("station: device fault (" + device_->report().backend + "): sending hold, feedback off",
+                             "station: the device reads again; re-arm to continue");
 }
 
 StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) const {
@@ -192,7 +188,7 @@ StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) cons
   s.state = ports_.state->counts();
   s.references_sent = ports_.reference->published();
   s.arms = arms_;
-  s.device_faults = device_faults_.load();
+  s.device_faults = health_.faults();
   s.max_contact_force_N = max_contact_force_;
   const auto& coupling = core_.coupling().summary();
   for (int a = 0; a < 6; ++a)

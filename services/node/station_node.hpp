@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "device_health.hpp"
 #include "runtime/ports.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "session_log.hpp"
@@ -79,9 +80,7 @@ class StationNode {
   bool was_armed_ = false;
   double max_contact_force_ = 0.0;
   runtime::MicrosHistogram rtt_us_;
-  std::atomic<std::uint64_t> device_faults_{0};
-  std::atomic<bool> device_ok_{true};
-  bool reported_ok_ = true;
+  DeviceHealth health_;
 };
 
 }  // namespace teleop::service

@@ -8,10 +8,6 @@ VehicleSetup load_vehicle(const config::Map& root, const CommandLine& cli) {
   VehicleSetup setup;
   VehicleConfig& c = setup.config;
   c.common = load_common(root, "vehicle", cli);
-  const config::Map dds = root.child("dds");
-  c.reference_qos = load_stream_qos(dds, "reference", c.reference_qos);
-  c.feedback_qos = load_stream_qos(dds, "feedback", c.feedback_qos);
-  c.state_qos = load_stream_qos(dds, "state", c.state_qos);
   c.core.vehicle_id = c.common.run.vehicle_id;
 
   const config::Map v = root.child("vehicle");

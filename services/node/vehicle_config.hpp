@@ -25,9 +25,6 @@ namespace teleop::service {
 
 struct VehicleConfig {
   CommonConfig common;
-  transport::Qos reference_qos = transport::high_rate_qos();
-  transport::Qos feedback_qos = transport::high_rate_qos();
-  transport::Qos state_qos = transport::state_qos();
   double state_rate_hz = 50.0;
   vehicle::VehicleParams core;
   safety::ReferenceLimits reference_limits;

@@ -88,8 +88,7 @@ void VehicleNode::cycle(std::int64_t now_ns) {
   const double t = now_ns * 1e-9;
   drain();
   reading_ = platform_->read(t);
-  if (!reading_.ok) platform_faults_.fetch_add(1, std::memory_order_relaxed);
-  platform_ok_.store(reading_.ok, std::memory_order_relaxed);
+  health_.note(reading_.ok);
   const vehicle::VehicleOutput& out = core_.step(input(t));
   out_ = &out;
   devices::PlatformCommand cmd;
@@ -175,11 +174,8 @@ void VehicleNode::stop(std::int64_t) {
 }
 
 std::string VehicleNode::take_notice() {
-  const bool ok = platform_ok_.load(std::memory_order_relaxed);
-  if (ok == reported_ok_) return "";
-  reported_ok_ = ok;
-  return ok ? "vehicle: the platform reads again; holding until the station re-arms"
-            : "vehicle: platform fault (" + platform_->report().backend + "): holding";
+  return health_.take_notice("vehicle: platform fault (" + platform_->report().backend + "): holding",
+                             "vehicle: the platform reads again; holding until the station re-arms");
 }
 
 VehicleSummary VehicleNode::summary(const LoopSummary& loop, double wall_s) const {
@@ -191,7 +187,7 @@ VehicleSummary VehicleNode::summary(const LoopSummary& loop, double wall_s) cons
   s.anchor = core_.anchor_id();
   s.holds = holds_;
   s.reference_timeouts = core_.reference_timeouts();
-  s.platform_faults = platform_faults_.load();
+  s.platform_faults = health_.faults();
   s.max_contact_force_N = max_contact_force_;
   s.max_pitch_in_contact_deg = max_pitch_rad_ * 180.0 / M_PI;
   s.passivity_on = config_.core.passivity.mode != passivity::Mode::kOff;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "device_health.hpp"
 #include "runtime/ports.hpp"
 #include "session_log.hpp"
 #include "summary.hpp"
@@ -73,9 +74,7 @@ class VehicleNode {
   double max_contact_force_ = 0.0, max_pitch_rad_ = 0.0;
   passivity::PortState passivity_port_;
   passivity::DriftState passivity_drift_;
-  std::atomic<std::uint64_t> platform_faults_{0};
-  std::atomic<bool> platform_ok_{true};
-  bool reported_ok_ = true;
+  DeviceHealth health_;
 };
 
 }  // namespace teleop::service

@@ -4,7 +4,7 @@
 // the vehicle state at a lower rate. Holds its pose when references stop.
 //
 //   teleop-vehicle --config deploy/config/vehicle.yaml [--config overlay.yaml] [--vendor V] ...
-#include <cstdio>
+#include <string>
 
 #include "realtime_host.hpp"
 #include "service_main.hpp"
@@ -18,23 +18,16 @@ const char* kWhat =
     "world, or a flight-controller bridge). Starts in hold, tracks the station's Reference once\n"
     "armed, holds within 100 ms of the last valid one.";
 
+std::string banner(const service::VehicleNode& node) {
+  const auto& c = node.config().common;
+  return "vehicle: vehicle " + std::to_string(c.run.vehicle_id) + ", " + transport::to_string(c.dds.vendor) +
+         " domain " + std::to_string(c.dds.domain_id) + ", platform " + node.platform().report().backend;
+}
+
 int run(const config::Map& root, const service::CommandLine& cli) {
   service::VehicleSetup setup = service::load_vehicle(root, cli);
-  const service::VehicleConfig& cfg = setup.config;
-  service::VehicleDds dds(cfg);
-  service::VehicleNode node(cfg, std::move(setup.platform), dds.ports());
-  std::printf("vehicle: vehicle %u, %s domain %u, platform %s, %s\n", cfg.common.run.vehicle_id,
-              transport::to_string(cfg.common.dds.vendor).c_str(), cfg.common.dds.domain_id,
-              node.platform().report().backend.c_str(),
-              node.recording_status().empty() ? "recording off" : node.recording_status().c_str());
-  std::fflush(stdout);
-  const double t0 = runtime::monotonic_ns() * 1e-9;
-  const service::LoopSummary loop = service::run_realtime(node, dds.publisher());
-  service::VehicleSummary summary = node.summary(loop, runtime::monotonic_ns() * 1e-9 - t0);
-  summary.security = dds.security();
-  service::print(stdout, summary);
-  if (cli.summary) service::write_yaml(*cli.summary, summary);
-  return service::kExitOk;
+  return service::run_service<service::VehicleDds, service::VehicleNode>(setup.config, std::move(setup.platform), cli,
+                                                                        banner);
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ TEST(Scenario, UnknownKeyIsNamed) {
             "axis, direction, value, ramp_s)");
   EXPECT_EQ(error_of(std::string(kBase) + "colour: red\n"),
             "omni.yaml: 'colour' = red is not a known key (known: name, duration_s, trials, "
-            "rest_s, intents, world, vehicle)");
+            "rest_s, intents)");
   // A key valid for another kind is still unknown for this one.
   EXPECT_EQ(error_of(replace(kBase, "kind: release", "kind: release, value: 1")),
             "omni.yaml: 'intents[2].value' = 1 is not a known key (known: start_s, end_s, kind, "
