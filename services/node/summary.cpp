@@ -112,6 +112,7 @@ void visit(V& v, VehicleSummary& s) {
   v.field("platform_faults", s.platform_faults);
   v.field("max_contact_force_N", s.max_contact_force_N);
   v.field("max_pitch_in_contact_deg", s.max_pitch_in_contact_deg);
+  v.field("max_attitude_error_in_contact_deg", s.max_attitude_error_in_contact_deg);
   v.field("passivity_on", s.passivity_on);
   v.field("passivity_dissipated_J", s.passivity_dissipated_J);
   v.field("passivity_max_drift_m", s.passivity_max_drift_m);
@@ -299,10 +300,10 @@ void print(std::FILE* out, const VehicleSummary& s) {
   std::fprintf(out, "vehicle: writer sessions reference=%llu\n", u(s.reference.writer_sessions));
   std::fprintf(out,
                "vehicle: mode=%s anchor=%u holds=%llu reference_timeouts=%llu deadline_missed=%llu "
-               "platform_faults=%llu max |f_contact|=%.2f N max pitch in contact=%.2f deg\n",
+               "platform_faults=%llu max |f_contact|=%.2f N max pitch in contact=%.2f deg (attitude error %.2f deg)\n",
                s.tracking ? "track" : "hold", s.anchor, u(s.holds), u(s.reference_timeouts),
                u(s.reference.deadline_missed), u(s.platform_faults), s.max_contact_force_N,
-               s.max_pitch_in_contact_deg);
+               s.max_pitch_in_contact_deg, s.max_attitude_error_in_contact_deg);
   if (s.passivity_on)
     std::fprintf(out, "vehicle: passivity dissipated=%.3f J max drift=%.3f m %.3f rad\n", s.passivity_dissipated_J,
                  s.passivity_max_drift_m, s.passivity_max_drift_rad);

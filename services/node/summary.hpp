@@ -69,7 +69,10 @@ struct VehicleSummary {
   std::uint32_t anchor = 0;
   std::uint64_t holds = 0, reference_timeouts = 0, platform_faults = 0;
   double max_contact_force_N = 0;
-  double max_pitch_in_contact_deg = 0;  // largest |pitch| while in contact [deg]
+  double max_pitch_in_contact_deg = 0;  // largest |pitch| of S in W while in contact [deg]
+  // Largest |attitude error| e_R (eq. 5, the vehicle against its reference) while in contact:
+  // the part of the pitch the rotational impedance K_v sets [deg].
+  double max_attitude_error_in_contact_deg = 0;
   double passivity_dissipated_J = 0, passivity_max_drift_m = 0, passivity_max_drift_rad = 0;
   bool passivity_on = false;
   std::uint64_t feedback_sent = 0, state_sent = 0;

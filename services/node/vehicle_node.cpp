@@ -114,6 +114,7 @@ void VehicleNode::track_extremes(const vehicle::VehicleOutput& out) {
     // Pitch of S in W (rotation about y, ZYX angles) [rad].
     const double pitch = std::asin(std::clamp(-reading_.X_WS.R(2, 0), -1.0, 1.0));
     max_pitch_rad_ = std::max(max_pitch_rad_, std::abs(pitch));
+    max_attitude_error_rad_ = std::max(max_attitude_error_rad_, out.error.pose().tail<3>().norm());
   }
   passivity_port_ = out.passivity_port;
   passivity_drift_ = out.passivity_drift;
@@ -190,6 +191,7 @@ VehicleSummary VehicleNode::summary(const LoopSummary& loop, double wall_s) cons
   s.platform_faults = health_.faults();
   s.max_contact_force_N = max_contact_force_;
   s.max_pitch_in_contact_deg = max_pitch_rad_ * 180.0 / M_PI;
+  s.max_attitude_error_in_contact_deg = max_attitude_error_rad_ * 180.0 / M_PI;
   s.passivity_on = config_.core.passivity.mode != passivity::Mode::kOff;
   s.passivity_dissipated_J = passivity_port_.dissipated_J;
   s.passivity_max_drift_m = passivity_drift_.max_drift_m;

@@ -71,7 +71,7 @@ class VehicleNode {
   std::int64_t start_ns_ = -1;
   std::uint64_t cycles_ = 0, state_every_ = 20, holds_ = 0;
   msgs::Mode last_mode_ = msgs::Mode::kHold;
-  double max_contact_force_ = 0.0, max_pitch_rad_ = 0.0;
+  double max_contact_force_ = 0.0, max_pitch_rad_ = 0.0, max_attitude_error_rad_ = 0.0;
   passivity::PortState passivity_port_;
   passivity::DriftState passivity_drift_;
   DeviceHealth health_;

@@ -132,8 +132,10 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
     EXPECT_EQ(track.commanded_holds, 0) << "the station disarmed during the scenario";
     EXPECT_GT(track.track_fraction(), 0.95) << track.hold << " hold samples";
     EXPECT_EQ(run.vehicle.reference_timeouts, static_cast<std::uint64_t>(track.watchdog_holds)) << run.vehicle_out;
-    // The deployed rotational impedance keeps the vehicle within a few degrees of level.
-    EXPECT_LT(run.vehicle.max_pitch_in_contact_deg, 5.0) << run.vehicle_out;
+    // The deployed rotational impedance (K_rot 40 N m/rad) lets the friction torque at the
+    // tip (measured up to ~1.9 N m: mu 0.3, the 6 N push plus the slide's dynamics, 0.6 m rod)
+    // turn the vehicle against its reference by <= 1.9 / 40 rad = 2.7 deg; 3.5 deg bound.
+    EXPECT_LT(run.vehicle.max_attitude_error_in_contact_deg, 3.5) << run.vehicle_out;
 
     // Contact reached, and the steady push equals the operator's.
     bool touched = false;

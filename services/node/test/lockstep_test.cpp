@@ -222,10 +222,14 @@ TEST(Lockstep, PushAndSlide) {
   EXPECT_GT(tau_y_up, 0.3);
   EXPECT_LT(tau_y_down, -0.3);
   EXPECT_EQ(mean_over(tr, 3.0, 30.0, [](auto& s) { return s.in_contact ? 1.0 : 0.0; }), 1.0);
-  // The deployed rotational impedance keeps the vehicle within a few degrees of level (Fig. 6).
+  // Translation-only rate control: the reference keeps its attitude, so the pitch is the
+  // vehicle's compliance alone: ~3 N m of friction torque (mu 0.4, 10 N, 0.6 m) over the
+  // deployed K_rot 40 N m/rad is 4.3 deg; within a few degrees, as in the paper's Fig. 6.
   const VehicleSummary v = r->vehicle_summary();
-  std::cout << "max pitch in contact: " << v.max_pitch_in_contact_deg << " deg\n";
+  std::cout << "max pitch in contact: " << v.max_pitch_in_contact_deg << " deg, attitude error "
+            << v.max_attitude_error_in_contact_deg << " deg\n";
   EXPECT_LT(v.max_pitch_in_contact_deg, 5.0);
+  EXPECT_NEAR(v.max_pitch_in_contact_deg, v.max_attitude_error_in_contact_deg, 0.2);
 }
 
 TEST(Lockstep, SameConfigGivesABitIdenticalTrace) {
