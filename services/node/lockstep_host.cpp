@@ -52,6 +52,14 @@ std::vector<std::string> overridden_keys(const std::string& side,
   return out;
 }
 
+void print_overrides(std::FILE* out, const LockstepOverrides& o) {
+  for (const auto& [side, layers] : {std::pair{"station", o.station}, std::pair{"vehicle", o.vehicle}}) {
+    std::fprintf(out, "deployed %s.yaml, overridden:", side);
+    for (const auto& kv : overridden_keys(side, layers)) std::fprintf(out, " %s", kv.c_str());
+    std::fprintf(out, "\n");
+  }
+}
+
 LockstepHost::LockstepHost(const LockstepOverrides& o, bool keep_trace)
     : LockstepHost(load_station(deployed_config("station", o.station), {}), load_vehicle(deployed_config("vehicle", o.vehicle), {}),
                    keep_trace) {}

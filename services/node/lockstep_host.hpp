@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -44,6 +45,10 @@ config::Map deployed_config(const std::string& side, const std::vector<std::pair
 // "key=value", for the suites to print what they override.
 std::vector<std::string> overridden_keys(const std::string& side,
                                          const std::vector<std::pair<std::string, std::string>>& layers);
+
+// Prints what `o` changes of the deployed configs, one line per side ("deployed station.yaml,
+// overridden: key=value ...").
+void print_overrides(std::FILE* out, const LockstepOverrides& o);
 
 // One row of the trace; plain arrays so a recorder can log it field by field.
 struct LockstepSample {

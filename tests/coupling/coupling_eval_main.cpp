@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
   dir_csv << "method,seed,trial,intent,angle_deg,speed_fraction\n";
   static const char* kAxes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
 
+  // What every run changes of the deployed configs (this one: the plain method).
+  service::print_overrides(stdout, overrides(load("deploy/scenarios/omnidirectional.yaml"), Method::kPlain, {}));
   std::printf("coupling_eval: %s operator, %d seeds x %d trials, time to speed = first reach of "
               "%.0f %% of the intended command\n",
               perfect ? "perfect" : "paper-like", seeds, trials, 100 * kSpeedFraction);

@@ -7,6 +7,7 @@
 // program, its benchmark and the gtests.
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 

@@ -96,6 +96,8 @@ int run(int argc, char** argv) {
   for (const auto& c : conditions) condition(c);
   const teleop::sim::Scenario scenario =
       teleop::sim::load_scenario(teleop::stability::scenario_path());
+  // What every point runs: the deployed configs, these keys overridden (this point: 500 ms, 10 % loss, on).
+  teleop::service::print_overrides(stdout, teleop::stability::point_overrides(0.5, teleop::stability::lossy(), true));
 
   std::ofstream csv;
   if (!csv_path.empty()) {
