@@ -42,6 +42,17 @@ inline passivity::PassivityParams load_passivity(const config::Map& section,
   return p;
 }
 
+// `validation.<stream>.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}`:
+// the motion limits of a received pose stream (safety::ReferenceLimits, safety::StateLimits).
+template <class Limits>
+void load_motion_limits(const config::Map& m, Limits& l) {
+  l.position_abs_max_m = config::positive(m, "position_abs_max_m", m.get<double>("position_abs_max_m", l.position_abs_max_m));
+  l.linear_speed_max_mps =
+      config::positive(m, "linear_speed_max_mps", m.get<double>("linear_speed_max_mps", l.linear_speed_max_mps));
+  l.angular_speed_max_radps =
+      config::positive(m, "angular_speed_max_radps", m.get<double>("angular_speed_max_radps", l.angular_speed_max_radps));
+}
+
 // `validation.writer_handover_s` (safety::WriterSession): how long the session writer of an
 // incoming stream must be silent before another writer is heard. Must exceed the watchdog
 // timeout of that stream (`watchdog_key` = `watchdog_s`), so the receiver is in its safe

@@ -16,8 +16,9 @@ class DeviceHealth {
     ok_.store(ok, std::memory_order_relaxed);
   }
   std::uint64_t faults() const { return faults_.load(std::memory_order_relaxed); }
-  // The host's thread: "" unless the health changed since the last call.
-  std::string take_notice(const std::string& fault_line, const std::string& ok_line) {
+  // The host's thread: `fault_line` or `ok_line` when the health changed since the last
+  // call, else "".
+  std::string take_notice(const char* fault_line, const char* ok_line) {
     const bool ok = ok_.load(std::memory_order_relaxed);
     if (ok == reported_ok_) return "";
     reported_ok_ = ok;

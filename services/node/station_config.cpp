@@ -72,15 +72,7 @@ StationSetup load_station(const config::Map& root, const CommandLine& cli) {
       l.torque_abs_max_Nm =
           config::positive(*f, "torque_abs_max_Nm", f->get<double>("torque_abs_max_Nm", l.torque_abs_max_Nm));
     }
-    if (const auto s = v->optional_child("state")) {
-      auto& l = c.state_limits;
-      l.position_abs_max_m =
-          config::positive(*s, "position_abs_max_m", s->get<double>("position_abs_max_m", l.position_abs_max_m));
-      l.linear_speed_max_mps =
-          config::positive(*s, "linear_speed_max_mps", s->get<double>("linear_speed_max_mps", l.linear_speed_max_mps));
-      l.angular_speed_max_radps = config::positive(
-          *s, "angular_speed_max_radps", s->get<double>("angular_speed_max_radps", l.angular_speed_max_radps));
-    }
+    if (const auto s = v->optional_child("state")) load_motion_limits(*s, c.state_limits);
   }
   c.link = load_link(root, {"reference"});
   devices::BackendContext ctx;

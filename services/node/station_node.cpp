@@ -175,7 +175,7 @@ void StationNode::stop(std::int64_t now_ns) {
 }
 
 std::string StationNode::take_notice() {
-  return health_.take_notice("station: device fault (" + device_->report().backend + "): sending hold, feedback off",
+  return health_.take_notice("station: device fault: sending hold, feedback off",
                              "station: the device reads again; re-arm to continue");
 }
 

@@ -38,15 +38,7 @@ VehicleSetup load_vehicle(const config::Map& root, const CommandLine& cli) {
   const auto val = root.optional_child("validation");
   c.writer_handover_ns = load_writer_handover(val, c.core.reference_timeout, "vehicle.reference_timeout_s");
   if (val) {
-    if (const auto r = val->optional_child("reference")) {
-      auto& l = c.reference_limits;
-      l.position_abs_max_m =
-          config::positive(*r, "position_abs_max_m", r->get<double>("position_abs_max_m", l.position_abs_max_m));
-      l.linear_speed_max_mps =
-          config::positive(*r, "linear_speed_max_mps", r->get<double>("linear_speed_max_mps", l.linear_speed_max_mps));
-      l.angular_speed_max_radps = config::positive(
-          *r, "angular_speed_max_radps", r->get<double>("angular_speed_max_radps", l.angular_speed_max_radps));
-    }
+    if (const auto r = val->optional_child("reference")) load_motion_limits(*r, c.reference_limits);
   }
   c.link = load_link(root, {"feedback", "vehicle_state"});
   devices::BackendContext ctx;

@@ -175,7 +175,7 @@ void VehicleNode::stop(std::int64_t) {
 }
 
 std::string VehicleNode::take_notice() {
-  return health_.take_notice("vehicle: platform fault (" + platform_->report().backend + "): holding",
+  return health_.take_notice("vehicle: platform fault: holding",
                              "vehicle: the platform reads again; holding until the station re-arms");
 }
 
