@@ -61,7 +61,7 @@ StationNode::StationNode(const StationConfig& config, std::unique_ptr<devices::H
     : config_(for_device(config, *device)),
       device_(std::move(device)),
       ports_(ports),
-      core_(config.core),
+      core_(config_.core),
       log_(config.common.run.log, config.common.live, "station"),
       ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)) {}
 

@@ -158,5 +158,48 @@ TEST(NodeEquivalence, LockstepAndRealTimeHostsFlyTheSameTrajectory) {
   std::filesystem::remove_all(dir);
 }
 
+// A device that renders no force (a SpaceMouse) runs the station unilaterally: the core the
+// node steps has interaction feedback off, and a faulty reading disarms it (hold references).
+class Unilateral final : public devices::HapticDevice {
+ public:
+  bool ok = true;
+  devices::HandleReading read(double) override {
+    devices::HandleReading r;
+    r.ok = ok;
+    return r;
+  }
+  void write(double, const devices::Wrench& tau) override { last_written = tau; }
+  devices::DeviceButton button(double) override { return devices::DeviceButton::kArm; }
+  devices::DeviceReport report() const override { return {"test", false, {}, 0}; }
+  devices::Wrench last_written = devices::Wrench::Constant(1.0);
+};
+
+TEST(StationNodeDevices, AForcelessDeviceRunsUnilaterallyAndAFaultSendsHold) {
+  auto owned = std::make_unique<Unilateral>();
+  Unilateral* device = owned.get();
+  StationSetup s = load_station(deployed_config("station", {{"t.yaml", "haptic: {simulated: {scenario: " +
+                                                                         source("tests/integration/scenarios/push_short.yaml") + "}}\n"}}),
+                                {});
+  ASSERT_TRUE(s.config.core.feedback.interaction_enabled);  // the deployed file has it on
+  runtime::ReceivePath<msgs::Feedback, safety::FeedbackLimits> fb(1, {}, s.config.writer_handover_ns);
+  runtime::ReceivePath<msgs::VehicleState, safety::StateLimits> st(1, {}, s.config.writer_handover_ns);
+  std::int64_t now = 0;
+  LockstepLink<msgs::Reference> out(link::ImpairmentConfig{}, now);
+  StationNode node(s.config, std::move(owned), {&fb, &st, &out});
+  EXPECT_FALSE(node.core().params().feedback.interaction_enabled);
+  msgs::VehicleState vs;
+  vs.header = {1, 1, 0};
+  st.receive(vs, 9, now);
+  node.cycle(now += 1'000'000);
+  EXPECT_EQ(node.last_output().mode, msgs::Mode::kTrack) << "armed on the device's button";
+  device->ok = false;
+  node.cycle(now += 1'000'000);
+  EXPECT_EQ(node.last_output().mode, msgs::Mode::kHold) << "a faulty reading disarms";
+  EXPECT_EQ(device->last_written, devices::Wrench::Zero()) << "and nothing is rendered";
+  EXPECT_EQ(node.summary({}, 1).device_faults, 1u);
+  EXPECT_EQ(node.take_notice(), "station: device fault: sending hold, feedback off");
+  EXPECT_EQ(node.take_notice(), "");  // once per change
+}
+
 }  // namespace
 }  // namespace teleop::service
