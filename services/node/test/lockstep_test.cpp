@@ -115,21 +115,24 @@ Vec6 xi_ref(const LockstepSample& r) {
   return xi;
 }
 
-// Windows are scenario times (from the first arming).
-// sum |off-axis part of the reference twist| / sum |intended component| over [t0, t1).
+// Calls f(row) for every row in [t0, t1) of scenario time (from the first arming).
+template <class F>
+void for_window(const std::vector<LockstepSample>& trace, double t0, double t1, F f) {
+  const double ta = arm_time(trace);
+  for (const LockstepSample& r : trace)
+    if (r.t >= t0 + ta && r.t < t1 + ta) f(r);
+}
+
+// sum |off-axis part of the reference twist| / sum |intended component| over the window.
 double off_axis_ratio(const std::vector<LockstepSample>& trace, int axis, double t0, double t1) {
   double off = 0.0;
   double on = 0.0;
-  const double ta = arm_time(trace);
-  t0 += ta;
-  t1 += ta;
-  for (const LockstepSample& r : trace) {
-    if (r.t < t0 || r.t >= t1) continue;
+  for_window(trace, t0, t1, [&](const LockstepSample& r) {
     Vec6 xi = xi_ref(r);
     on += std::abs(xi[axis]);
     xi[axis] = 0.0;
     off += xi.norm();
-  }
+  });
   return on > 0.0 ? off / on : -1.0;
 }
 
@@ -137,14 +140,10 @@ template <class F>
 double mean_over(const std::vector<LockstepSample>& trace, double t0, double t1, F f) {
   double sum = 0.0;
   int n = 0;
-  const double ta = arm_time(trace);
-  t0 += ta;
-  t1 += ta;
-  for (const LockstepSample& r : trace) {
-    if (r.t < t0 || r.t >= t1) continue;
+  for_window(trace, t0, t1, [&](const LockstepSample& r) {
     sum += f(r);
     ++n;
-  }
+  });
   return n > 0 ? sum / n : std::nan("");
 }
 
