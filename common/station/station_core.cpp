@@ -111,9 +111,22 @@ const StationOutput& StationCore::step(const StationInput& in) {
     state_.last_state_sequence = vs.header.sequence_number;
   }
 
+  // Round trip of the newest Feedback: its echo of our reference stamp, minus the time the
+  // vehicle held that reference.
+  out.feedback_age = in.feedback != nullptr ? in.t - in.feedback_received_t : -1.0;
+  out.round_trip = -1.0;
+  if (in.feedback != nullptr && in.feedback->echo_sequence != 0) {
+    out.round_trip = in.feedback_received_t -
+                     1e-9 * static_cast<double>(in.feedback->echo_stamp_ns + in.feedback->echo_held_ns);
+  }
+  const double scale = delay_scale_step(params_.delay_scaling, out.delay,
+                                        in.feedback != nullptr && in.feedback->echo_sequence != 0,
+                                        out.round_trip, out.feedback_age, input_ok ? dt : 0.0);
+
   // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
   if (input_ok && dt > 0.0) {
-    const Twist command = decouple(in, control::rate_control_command(params_.rate, in.X_MH), dt);
+    const Twist command =
+        scale * decouple(in, control::rate_control_command(params_.rate, in.X_MH), dt);
     if (state_.armed) state_.ref = control::step_reference(params_.rate, state_.ref, command, dt);
   }
   if (!state_.armed) {
@@ -142,18 +155,10 @@ const StationOutput& StationCore::step(const StationInput& in) {
 
   // Feedback with its watchdog.
   Wrench wrench_ext = Wrench::Zero();
-  out.feedback_age = -1.0;
-  out.round_trip = -1.0;
   out.feedback_gain = 0.0;
   if (in.feedback != nullptr) {
-    out.feedback_age = in.t - in.feedback_received_t;
     out.feedback_gain = watchdog_gain(out.feedback_age);
     for (int i = 0; i < 6; ++i) wrench_ext[i] = in.feedback->wrench_ext_S[i];
-    if (in.feedback->echo_sequence != 0) {
-      out.round_trip = in.feedback_received_t - 1e-9 * static_cast<double>(
-                                                        in.feedback->echo_stamp_ns +
-                                                        in.feedback->echo_held_ns);
-    }
   }
   if (!wrench_ext.allFinite()) {
     wrench_ext.setZero();

@@ -25,6 +25,7 @@
 #include "msgs/messages.hpp"
 #include "passivity/tdpa.hpp"  // passivity hook
 #include "station/coupling_metrics.hpp"
+#include "station/delay_scaling.hpp"
 #include "station/decoupling.hpp"
 
 namespace teleop::station {
@@ -41,6 +42,8 @@ struct StationParams {
   double feedback_timeout = 0.1;       // [s] age at which it is zero
   // Passivity controller on the feedback port (passivity/tdpa.hpp); default off.
   passivity::PassivityParams passivity;
+  // Slows the rate command at a long round trip (delay_scaling.hpp); default off.
+  DelayScalingParams delay_scaling;
   // Decoupling aids (decoupling.hpp; default all off = the paper's method) and the online
   // coupling meter (coupling_metrics.hpp) fed with the reference twist while armed.
   DecouplingParams decoupling;
@@ -85,6 +88,7 @@ struct StationOutput {
   double feedback_gain = 0.0;      // watchdog gain applied to the interaction part [-]
   double feedback_age = -1.0;      // [s], -1 when no feedback yet
   double round_trip = -1.0;        // reference stamp -> feedback receipt minus vehicle hold [s]
+  DelayScalingState delay;         // round-trip estimate and the scale applied to the command
   // Passivity (all zero while params.passivity.mode is kOff).
   double passivity_energy_J = 0.0;      // cumulative energy into the link here (= in Reference) [J]
   passivity::PortStep passivity;        // this step's power, observed energy W, damping

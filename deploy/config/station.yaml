@@ -33,6 +33,12 @@ rate_control:                   # eq. (8)-(9), paper Table I
   w_ref_limit: [1.0, 1.0, 1.0]  # [rad/s] per axis
   a_ref_limit: [2.0, 2.0, 2.0]  # [m/s^2], reference velocity slew
   alpha_ref_limit: [4.0, 4.0, 4.0]
+  delay_scaling:                # slow the command at a long round trip (docs/control.md); no effect below reference_rtt_s
+    enabled: true
+    reference_rtt_s: 0.5        # [s] the command is scaled by reference_rtt_s / measured round trip above this
+    min_scale: 0.05             # [-] floor of the scale; also the scale until a round trip is measured
+    decay_s: 5.0                # [s] a shorter round trip is trusted with this time constant
+    max_rtt_s: 30.0             # [s] a longer measured round trip is an outlier (rejected, counted)
 
 feedback:                       # eq. (10)-(12)
   K_rec: [50, 50, 50, 2, 2, 2]  # [N/m x3, N m/rad x3], paper Table I

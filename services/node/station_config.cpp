@@ -15,6 +15,17 @@ void load_rate_control(const config::Map& rc, control::RateControlParams& r) {
   r.alpha_ref_limit_S = get_vec<3>(rc, "alpha_ref_limit", r.alpha_ref_limit_S);
 }
 
+void load_delay_scaling(const config::Map& d, station::DelayScalingParams& p) {
+  p.enabled = d.get<bool>("enabled", p.enabled);
+  p.reference_rtt_s = config::positive(d, "reference_rtt_s", d.get<double>("reference_rtt_s", p.reference_rtt_s));
+  p.min_scale = config::positive(d, "min_scale", d.get<double>("min_scale", p.min_scale));
+  d.check("min_scale", p.min_scale <= 1.0, p.min_scale, "must be <= 1 (a scale above 1 would speed up a delayed loop)");
+  p.decay_s = config::positive(d, "decay_s", d.get<double>("decay_s", p.decay_s));
+  p.max_rtt_s = d.get<double>("max_rtt_s", p.max_rtt_s);
+  d.check("max_rtt_s", p.max_rtt_s > p.reference_rtt_s, p.max_rtt_s,
+          "must be > rate_control.delay_scaling.reference_rtt_s");
+}
+
 }  // namespace
 
 StationSetup load_station(const config::Map& root, const CommandLine& cli) {
@@ -24,7 +35,10 @@ StationSetup load_station(const config::Map& root, const CommandLine& cli) {
   c.core.vehicle_id = c.common.run.vehicle_id;
   c.core.passivity = load_passivity(root.child("station"), c.core.passivity);
 
-  if (const auto rc = root.optional_child("rate_control")) load_rate_control(*rc, c.core.rate);
+  if (const auto rc = root.optional_child("rate_control")) {
+    load_rate_control(*rc, c.core.rate);
+    if (const auto d = rc->optional_child("delay_scaling")) load_delay_scaling(*d, c.core.delay_scaling);
+  }
   if (const auto fb = root.optional_child("feedback")) {
     auto& f = c.core.feedback;
     f.K_rec = get_vec<6>(*fb, "K_rec", f.K_rec);

@@ -43,9 +43,10 @@ void expect_only_named(const service::LockstepOverrides& o, const Named& named, 
 }
 
 TEST(DeployedConfigGuard, StabilitySuiteChangesOnlyWhatItNames) {
-  for (const bool stabilizer : {false, true})
+  for (const stability::Method& m : stability::methods())
     for (const auto& c : {stability::clean(), stability::jittery(), stability::lossy()})
-      expect_only_named(stability::point_overrides(0.4, c, stabilizer), stability::named_overrides(), "stability");
+      expect_only_named(stability::point_overrides(stability::Point{0.4, c, m, 25000}), stability::named_overrides(),
+                        "stability");
 }
 
 TEST(DeployedConfigGuard, CouplingSuiteChangesOnlyWhatItNames) {
@@ -59,7 +60,7 @@ TEST(DeployedConfigGuard, CouplingSuiteChangesOnlyWhatItNames) {
 
 TEST(DeployedConfigGuard, AnUnnamedOverrideIsCaught) {
   // The guard itself: a suite that also softened the vehicle's stiffness would be reported.
-  service::LockstepOverrides o = stability::point_overrides(0.4, stability::clean(), false);
+  service::LockstepOverrides o = stability::point_overrides(stability::Point{0.4, stability::clean()});
   o.vehicle.push_back({"sneaky.yaml", "vehicle: {impedance: {K: [40, 40, 40, 4, 4, 4]}}\n"});
   const auto ve = unnamed("vehicle", o.vehicle, stability::named_overrides().vehicle);
   ASSERT_EQ(ve.size(), 1u) << join(ve);

@@ -16,3 +16,16 @@ teleop_add_gtest(stability_test SOURCES stability_test.cpp LIBS teleop_stability
                  LABELS stability TIMEOUT 120)
 teleop_add_benchmark(stability_sweep_bench SOURCES stability_sweep_bench.cpp
                      LIBS teleop_stability_suite)
+
+# Three points over real DDS (two processes, the services' impairment layer): 25 kN/m, 10 %
+# loss, 0 / 1 / 2 s round trip. ~25-30 s each; RUN_SERIAL like the other timing-sensitive
+# pair runs (a loop descheduled for > 100 ms holds the vehicle and restarts the transient).
+add_executable(stability_dds_test stability_dds_test.cpp)
+target_link_libraries(stability_dds_test PRIVATE teleop_stability_suite teleop_integration_harness GTest::gtest
+                      GTest::gtest_main Threads::Threads)
+target_compile_options(stability_dds_test PRIVATE ${TELEOP_WARNINGS})
+add_dependencies(stability_dds_test teleop-station teleop-vehicle)
+foreach(point rtt0 rtt1000 rtt2000)
+  teleop_add_gtest_case(stability_dds_${point} stability_dds_test FILTER Points/OverDds.*/${point}
+                        LABELS stability TIMEOUT 150 RUN_SERIAL)
+endforeach()

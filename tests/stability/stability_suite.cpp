@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 
 namespace teleop::stability {
 
@@ -41,101 +43,121 @@ int crossings(const std::vector<double>& x, std::size_t i0, std::size_t i1, doub
 
 }  // namespace
 
+std::vector<Method> methods() {
+  return {{"paper", false, false}, {"tdpa", true, false}, {"scaled", false, true}, {"scaled+tdpa", true, true}};
+}
+
+Method method(const std::string& name) {
+  std::string names;
+  for (const Method& m : methods()) {
+    if (m.name == name) return m;
+    names += (names.empty() ? "" : ", ") + m.name;
+  }
+  throw std::invalid_argument("method '" + name + "' is not one of " + names);
+}
+
 NamedOverrides named_overrides() {
-  return {{"station.passivity.mode", "rate_control.w_max", "haptic.simulated.scenario", "haptic.simulated.operator",
-           "link.impair.reference"},
+  return {{"station.passivity.mode", "rate_control.w_max", "rate_control.delay_scaling.enabled",
+           "haptic.simulated.scenario", "haptic.simulated.operator", "link.impair.reference"},
           {"vehicle.passivity.mode", "platform.simulated.world", "platform.simulated.ft_sensor.seed",
            "link.impair.feedback", "link.impair.vehicle_state"}};
 }
 
-service::LockstepOverrides point_overrides(double rtt_s, const LinkCondition& c, bool stabilizer,
-                                           std::uint64_t seed) {
-  const double one_way = 0.5 * rtt_s;
-  const std::string mode = stabilizer ? "control" : "observe";
+namespace {
+
+// The suite's world inline, with the wall stiffness of the point. The world file keeps one
+// flow mapping per top-level key, so its lines joined are one flow mapping.
+std::string world_inline(double wall_N_per_m) {
+  std::ifstream in(world_path());
+  if (!in) throw std::runtime_error(world_path() + ": cannot open");
+  std::string line, out;
+  int stiffness_keys = 0;
+  const std::string key = "stiffness_N_per_m: ";
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (const auto at = line.find(key); at != std::string::npos) {
+      const auto end = line.find_first_of(",}", at);
+      line = line.substr(0, at + key.size()) + config::format_number(wall_N_per_m) + line.substr(end);
+      ++stiffness_keys;
+    }
+    out += (out.empty() ? "" : ", ") + line;
+  }
+  if (stiffness_keys != 1) throw std::runtime_error(world_path() + ": expected one wall '" + key + "'");
+  return "{" + out + "}";
+}
+
+}  // namespace
+
+service::LockstepOverrides point_overrides(const Point& p) {
+  const double one_way = 0.5 * p.rtt_s;
+  const std::string mode = p.method.tdpa ? "control" : "observe";
   const std::string station =
       "station: {passivity: {mode: " + mode + "}}\n"
-      "rate_control: {w_max: 0}\n"  // the subject is the contact loop along x, not the wrist
+      "rate_control: {w_max: 0, "  // the subject is the contact loop along x, not the wrist
+      "delay_scaling: {enabled: " + (p.method.delay_scaling ? "true" : "false") + "}}\n"
       "haptic: {simulated: {scenario: " + scenario_path() + ", operator: {model: perfect, seed: " +
-      std::to_string(seed) + "}}}\n"
-      "link: {impair: {" + impair("reference", one_way, c, 0x5EF) + "}}\n";
+      std::to_string(p.seed) + "}}}\n"
+      "link: {impair: {" + impair("reference", one_way, p.link, 0x5EF) + "}}\n";
   const std::string vehicle =
       "vehicle: {passivity: {mode: " + mode + "}}\n"
-      "platform: {simulated: {world: " + world_path() + ", ft_sensor: {seed: " + std::to_string(seed * 7919 + 2) + "}}}\n"
-      "link: {impair: {" + impair("feedback", one_way, c, 0xFEED) + ", " + impair("vehicle_state", one_way, c, 0x57A7E) +
-      "}}\n";
+      "platform: {simulated: {world: " + world_inline(p.wall_N_per_m) + ", ft_sensor: {seed: " +
+      std::to_string(p.seed * 7919 + 2) + "}}}\n"
+      "link: {impair: {" + impair("feedback", one_way, p.link, 0xFEED) + ", " +
+      impair("vehicle_state", one_way, p.link, 0x57A7E) + "}}\n";
   return {{{"stability_point.yaml", station}}, {{"stability_point.yaml", vehicle}}};
 }
 
-PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCondition& c,
-                      bool stabilizer, const SuiteSettings& s,
-                      std::vector<std::pair<double, double>>* f_trace) {
-  service::LockstepHost runner(point_overrides(rtt_s, c, stabilizer), false);
-  const std::size_t n = static_cast<std::size_t>(std::llround(sim::total_duration_s(scenario) / runner.dt()));
-  std::vector<double> fx(n, 0.0), energy(n, 0.0);
-  std::vector<unsigned char> contact(n, 0);
-  if (f_trace) f_trace->reserve(f_trace->size() + n);
+PointResult evaluate(const Point& p, const Trace& tr, const SuiteSettings& s) {
   PointResult r;
-  r.rtt_s = rtt_s;
-  r.condition = c.name;
-  r.stabilizer = stabilizer;
+  r.point = p;
+  const std::size_t n = tr.t.size();
+  const double dt = n > 1 ? (tr.t.back() - tr.t.front()) / static_cast<double>(n - 1) : 1e-3;
   double t_contact = -1.0;
   double f_max = 0.0;
-  double w_min = 0.0;
-  const double dt = runner.dt();
-  double t_arm = -1.0;  // scenario time 0: the first arming
-  for (std::size_t i = 0; i < n;) {
-    runner.step();
-    service::LockstepSample x = runner.last_sample();
-    if (t_arm < 0.0 && x.station_mode == msgs::Mode::kTrack) t_arm = x.t;
-    if (t_arm < 0.0) continue;
-    x.t -= t_arm;
-    const double f = -x.tau_ext_S[0];  // the wall pushes along -x_S: push force > 0
-    fx[i] = f;
-    contact[i] = x.in_contact ? 1 : 0;
-    energy[i] = x.pass_station_in_J + x.pass_station_out_J + x.pass_vehicle_in_J +
-                x.pass_vehicle_out_J;
-    if (x.in_contact && t_contact < 0.0) t_contact = x.t;
-    if (x.t < s.push_end_s) f_max = std::max(f_max, std::abs(f));
-    w_min = std::min({w_min, x.pass_station_observed_J, x.pass_vehicle_observed_J});
-    r.max_drift_m = std::max(r.max_drift_m, x.pass_drift_m);
-    if (f_trace) f_trace->emplace_back(x.t, f);
-    ++i;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (tr.in_contact[i] && t_contact < 0.0) t_contact = tr.t[i];
+    if (tr.t[i] < s.push_end_s) f_max = std::max(f_max, std::abs(tr.f_x[i]));
   }
-  const service::LockstepSample& last = runner.last_sample();
-  r.final_drift_m = last.pass_drift_m;
-  r.energy_in_J = last.pass_station_in_J + last.pass_vehicle_in_J;
-  r.dissipated_J = last.pass_station_dissipated_J + last.pass_vehicle_dissipated_J;
-  r.observed_min_J = w_min;
+  r.observed_min_J = tr.observed_min_J;
+  r.max_drift_m = tr.max_drift_m;
+  r.final_drift_m = tr.final_drift_m;
+  r.energy_in_J = tr.energy_in_J;
+  r.dissipated_J = tr.dissipated_J;
+  r.min_delay_scale = tr.min_delay_scale;
   r.overshoot = (f_max - s.push_N) / s.push_N;
 
   auto index = [&](double t) {
-    return std::min(n, static_cast<std::size_t>(std::max(0.0, std::llround(t / dt) * 1.0)));
+    const auto it = std::lower_bound(tr.t.begin(), tr.t.end(), t);
+    return static_cast<std::size_t>(it - tr.t.begin());
   };
   const std::size_t push_end = index(s.push_end_s);
   const std::size_t push_win = index(s.push_end_s - s.osc_window_s);
-  const std::size_t slide_win = index(dt * static_cast<double>(n) - s.osc_window_s);
+  const std::size_t slide_win = n > 0 ? index(tr.t.back() + dt - s.osc_window_s) : 0;
   if (t_contact >= 0.0) {
     const double band = s.settle_band * s.push_N;
     double last_out = t_contact;
     for (std::size_t i = index(t_contact); i < push_end; ++i) {
-      if (std::abs(fx[i] - s.push_N) > band) last_out = static_cast<double>(i) * dt;
+      if (std::abs(tr.f_x[i] - s.push_N) > band) last_out = tr.t[i];
     }
     // Settled only if it stayed in the band for the whole late window.
-    if (last_out < dt * static_cast<double>(push_win)) r.settling_time_s = last_out - t_contact;
+    if (push_win < n && last_out < tr.t[push_win]) r.settling_time_s = last_out - t_contact;
   }
   const double h = s.osc_hysteresis * s.push_N;
-  r.crossings_push = crossings(fx, push_win, push_end, h);
-  r.crossings_slide = crossings(fx, slide_win, n, h);
-  double contact_sum = 0.0, f_sum = 0.0;
+  r.crossings_push = crossings(tr.f_x, push_win, push_end, h);
+  r.crossings_slide = crossings(tr.f_x, slide_win, n, h);
+  double contact_sum = 0.0, f_sum = 0.0, rendered_sum = 0.0;
   for (std::size_t i = push_win; i < push_end; ++i) {
-    contact_sum += contact[i];
-    f_sum += std::abs(fx[i]);
+    contact_sum += tr.in_contact[i];
+    f_sum += std::abs(tr.f_x[i]);
+    rendered_sum += std::abs(tr.f_rendered_x[i]);
   }
   const double m = static_cast<double>(std::max<std::size_t>(1, push_end - push_win));
   r.contact_fraction_late = contact_sum / m;
   r.f_late_mean_N = f_sum / m;
+  r.f_rendered_late_mean_N = rendered_sum / m;
+  r.transparency_error = r.f_late_mean_N > 0.0 ? std::abs(r.f_rendered_late_mean_N - r.f_late_mean_N) / r.f_late_mean_N : 1.0;
   // Steady push only: sliding against friction draws energy through the link legitimately.
-  r.late_energy_J = push_end > push_win ? energy[push_end - 1] - energy[push_win] : 0.0;
+  r.late_energy_J = push_end > push_win ? tr.energy_J[push_end - 1] - tr.energy_J[push_win] : 0.0;
 
   if (t_contact < 0.0) {
     r.why = "no contact";
@@ -156,11 +178,49 @@ PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCon
   return r;
 }
 
+void Trace::add(double t_s, double f, double f_rendered, bool contact, double energy) {
+  t.push_back(t_s);
+  f_x.push_back(f);
+  f_rendered_x.push_back(f_rendered);
+  in_contact.push_back(contact ? 1 : 0);
+  energy_J.push_back(energy);
+}
+
+PointResult run_point(const sim::Scenario& scenario, const Point& p, const SuiteSettings& s,
+                      std::vector<std::pair<double, double>>* f_trace) {
+  service::LockstepHost runner(point_overrides(p), false);
+  const std::size_t n = static_cast<std::size_t>(std::llround(sim::total_duration_s(scenario) / runner.dt()));
+  Trace tr;
+  tr.reserve(n);
+  if (f_trace) f_trace->reserve(f_trace->size() + n);
+  double t_arm = -1.0;  // scenario time 0: the first arming
+  while (tr.t.size() < n) {
+    runner.step();
+    service::LockstepSample x = runner.last_sample();
+    if (t_arm < 0.0 && x.station_mode == msgs::Mode::kTrack) t_arm = x.t;
+    if (t_arm < 0.0) continue;
+    x.t -= t_arm;
+    const double f = -x.tau_ext_S[0];  // the wall pushes along -x_S: push force > 0
+    tr.add(x.t, f, -x.tau_fb_ext_M[0], x.in_contact,
+           x.pass_station_in_J + x.pass_station_out_J + x.pass_vehicle_in_J + x.pass_vehicle_out_J);
+    tr.observed_min_J = std::min({tr.observed_min_J, x.pass_station_observed_J, x.pass_vehicle_observed_J});
+    tr.max_drift_m = std::max(tr.max_drift_m, x.pass_drift_m);
+    const station::DelayScalingState& delay = runner.station().last_output().delay;
+    if (delay.has_estimate) tr.min_delay_scale = std::min(tr.min_delay_scale, delay.scale);
+    if (f_trace) f_trace->emplace_back(x.t, f);
+  }
+  const service::LockstepSample& last = runner.last_sample();
+  tr.final_drift_m = last.pass_drift_m;
+  tr.energy_in_J = last.pass_station_in_J + last.pass_vehicle_in_J;
+  tr.dissipated_J = last.pass_station_dissipated_J + last.pass_vehicle_dissipated_J;
+  return evaluate(p, tr, s);
+}
+
 double max_stable_rtt(const std::vector<PointResult>& sorted_points) {
   double best = -1.0;
   for (const PointResult& p : sorted_points) {
     if (!p.stable) break;
-    best = p.rtt_s;
+    best = p.point.rtt_s;
   }
   return best;
 }

@@ -26,6 +26,26 @@ LinkCondition clean();
 LinkCondition jittery();  // +-10 ms uniform per direction: reorders at 1 kHz
 LinkCondition lossy();    // 10 % Bernoulli loss on every stream
 
+// A way of keeping the contact loop stable over the delay (a config choice of the services):
+// the passivity controller (passivity.mode control on both ports, else observe) and the
+// station's delay-scaled rate control (rate_control.delay_scaling.enabled).
+struct Method {
+  std::string name;  // "paper", "tdpa", "scaled", "scaled+tdpa"
+  bool tdpa = false;
+  bool delay_scaling = false;
+};
+std::vector<Method> methods();                // the four above
+Method method(const std::string& name);       // throws std::invalid_argument naming the choices
+
+// One point of the sweep.
+struct Point {
+  double rtt_s = 0.0;               // round-trip delay (split evenly between directions) [s]
+  LinkCondition link = clean();
+  Method method;                    // default: the paper's method (observer only)
+  double wall_N_per_m = 10000.0;    // wall stiffness (the suite's world otherwise) [N/m]
+  std::uint64_t seed = 1;
+};
+
 struct SuiteSettings {
   double push_N = 10.0;         // the operator's push = the steady contact force [N]
   double push_end_s = 15.0;     // end of the pure push phase [s]
@@ -38,9 +58,7 @@ struct SuiteSettings {
 };
 
 struct PointResult {
-  double rtt_s = 0.0;  // round-trip delay (both directions) [s]
-  std::string condition;
-  bool stabilizer = false;
+  Point point;
   double overshoot = 0.0;          // (max |f_x| - push) / push over the push phase [-]
   double settling_time_s = -1.0;   // first contact -> last time outside the band; -1 = never
   int crossings_push = 0;          // in the last window of the push phase
@@ -53,6 +71,11 @@ struct PointResult {
   double max_drift_m = 0.0;        // largest reference drift caused by the PC [m]
   double final_drift_m = 0.0;      // drift at the end [m]
   double f_late_mean_N = 0.0;      // mean |f_x| over the late push window [N]
+  // Transparency: mean interaction force rendered on the handle along x_M over the same
+  // window [N], and its relative error against the contact force, |rendered - f| / f [-].
+  double f_rendered_late_mean_N = 0.0;
+  double transparency_error = 0.0;
+  double min_delay_scale = 1.0;    // smallest rate-command scale once a round trip was measured [-]
   bool stable = false;
   std::string why;                 // first failed criterion, empty when stable
 };
@@ -67,12 +90,32 @@ struct NamedOverrides {
 };
 NamedOverrides named_overrides();
 
-service::LockstepOverrides point_overrides(double rtt_s, const LinkCondition& c, bool stabilizer,
-                                           std::uint64_t seed = 1);
+service::LockstepOverrides point_overrides(const Point& p);
+
+// What a run of a point leaves to judge it by, in scenario time (0 = the first arming): per
+// step the contact force along the push (> 0 pushing) [N], the interaction force rendered on
+// the handle along x_M [N], true contact, and the cumulative |in| + |out| energy through both
+// link ports [J]; plus the run's passivity and delay-scaling aggregates. Filled by run_point
+// (lockstep) or from two services' recordings (over DDS).
+struct Trace {
+  std::vector<double> t, f_x, f_rendered_x, energy_J;
+  std::vector<unsigned char> in_contact;
+  double observed_min_J = 0.0;  // min over time and ports of W = remote in - local out [J]
+  double max_drift_m = 0.0, final_drift_m = 0.0;
+  double energy_in_J = 0.0, dissipated_J = 0.0;
+  double min_delay_scale = 1.0;
+  void add(double t_s, double f, double f_rendered, bool contact, double energy);
+  void reserve(std::size_t n) {
+    for (auto* v : {&t, &f_x, &f_rendered_x, &energy_J}) v->reserve(n);
+    in_contact.reserve(n);
+  }
+};
+
+// The suite's criteria applied to a trace (see tests/stability/README.md).
+PointResult evaluate(const Point& p, const Trace& trace, const SuiteSettings& s = SuiteSettings{});
 
 // Runs one point. If f_trace is given it receives (t, f_x) of every step (for figures).
-PointResult run_point(const sim::Scenario& scenario, double rtt_s, const LinkCondition& c,
-                      bool stabilizer, const SuiteSettings& s = SuiteSettings{},
+PointResult run_point(const sim::Scenario& scenario, const Point& p, const SuiteSettings& s = SuiteSettings{},
                       std::vector<std::pair<double, double>>* f_trace = nullptr);
 
 // Largest delay d of the sorted points such that every point up to d is stable (-1 if the

@@ -1,12 +1,15 @@
-// Stability sweep: round-trip delay 0..max (default 31 points, 0..1 s) x link condition
-// (clean, jitter, 10 % loss) x stabilizer (off = observer only, on = observer + controller)
-// on push-and-slide against a stiff wall, in lockstep. Prints one row per point and the
-// maximum stable round-trip delay per condition, writes the CSV, and optionally the force
-// traces of chosen delays for tests/stability/plot_stability.py.
+// Stability sweep: round-trip delay 0..max (default 21 points, 0..2 s) x wall stiffness
+// (default 5, 10, 25, 50 kN/m) x link condition (clean, jitter, 10 % loss) x method (paper,
+// tdpa, scaled, scaled+tdpa; stability_suite.hpp) on push-and-slide, in lockstep. Prints one
+// row per point, the maximum stable round trip per (stiffness, method, link), the transparency
+// (rendered vs contact force, late push window) at 0, 250 and 500 ms, writes the CSV and
+// optionally the force traces of chosen delays for tests/stability/plot_stability.py.
 //
-//   stability_sweep [--points 31] [--max-rtt 1.0] [--csv sweep.csv]
-//                   [--conditions clean,jitter,loss10] [--modes off,on]
-//                   [--traces traces.csv --trace-rtts 0,0.1,0.3,0.5,1.0 --trace-condition loss10]
+//   stability_sweep [--points 21] [--max-rtt 2.0] [--csv sweep.csv]
+//                   [--conditions clean,jitter,loss10] [--methods paper,tdpa,scaled,scaled+tdpa]
+//                   [--stiffness 5000,10000,25000,50000]
+//                   [--traces traces.csv --trace-rtts 0,0.5,1,2 --trace-condition loss10
+//                    --trace-stiffness 25000]
 
 #include <chrono>
 #include <cstdio>
@@ -24,6 +27,8 @@
 namespace {
 
 using teleop::stability::LinkCondition;
+using teleop::stability::Method;
+using teleop::stability::Point;
 using teleop::stability::PointResult;
 
 std::vector<std::string> split(const std::string& s) {
@@ -53,13 +58,25 @@ double number(const char* flag, const std::string& v) {
   throw std::invalid_argument(std::string(flag) + ": '" + v + "' is not a number");
 }
 
-int run(int argc, char** argv) {
-  int points = 31;
-  double max_rtt = 1.0;
+struct Options {
+  int points = 21;
+  double max_rtt = 2.0;
   std::string csv_path, traces_path, trace_condition = "loss10";
   std::vector<std::string> conditions = {"clean", "jitter", "loss10"};
-  std::vector<std::string> modes = {"off", "on"};
-  std::vector<double> trace_rtts = {0.0, 0.1, 0.3, 0.5, 1.0};
+  std::vector<Method> methods = teleop::stability::methods();
+  std::vector<double> stiffness = {5000, 10000, 25000, 50000};
+  std::vector<double> trace_rtts = {0.0, 0.5, 1.0, 2.0};
+  double trace_stiffness = 25000;
+};
+
+std::vector<double> numbers(const char* flag, const std::string& v) {
+  std::vector<double> out;
+  for (const auto& x : split(v)) out.push_back(number(flag, x));
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -67,113 +84,142 @@ int run(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--points") {
-      points = static_cast<int>(number("--points", value()));
-      if (points < 2) throw std::invalid_argument("--points: must be >= 2");
+      o.points = static_cast<int>(number("--points", value()));
+      if (o.points < 2) throw std::invalid_argument("--points: must be >= 2");
     } else if (a == "--max-rtt") {
-      max_rtt = number("--max-rtt", value());
-      if (!(max_rtt > 0.0)) throw std::invalid_argument("--max-rtt: must be > 0");
+      o.max_rtt = number("--max-rtt", value());
+      if (!(o.max_rtt > 0.0)) throw std::invalid_argument("--max-rtt: must be > 0");
     } else if (a == "--csv") {
-      csv_path = value();
+      o.csv_path = value();
     } else if (a == "--conditions") {
-      conditions = split(value());
-    } else if (a == "--modes") {
-      modes = split(value());
-      for (const auto& m : modes) {
-        if (m != "off" && m != "on") throw std::invalid_argument("--modes: '" + m + "' is not off or on");
-      }
+      o.conditions = split(value());
+    } else if (a == "--methods") {
+      o.methods.clear();
+      for (const auto& m : split(value())) o.methods.push_back(teleop::stability::method(m));
+    } else if (a == "--stiffness") {
+      o.stiffness = numbers("--stiffness", value());
     } else if (a == "--traces") {
-      traces_path = value();
+      o.traces_path = value();
     } else if (a == "--trace-rtts") {
-      trace_rtts.clear();
-      for (const auto& v : split(value())) trace_rtts.push_back(number("--trace-rtts", v));
+      o.trace_rtts = numbers("--trace-rtts", value());
     } else if (a == "--trace-condition") {
-      trace_condition = value();
-      condition(trace_condition);
+      o.trace_condition = value();
+    } else if (a == "--trace-stiffness") {
+      o.trace_stiffness = number("--trace-stiffness", value());
     } else {
       throw std::invalid_argument("unknown argument '" + a + "' (see the header of stability_sweep.cpp)");
     }
   }
-  for (const auto& c : conditions) condition(c);
-  const teleop::sim::Scenario scenario =
-      teleop::sim::load_scenario(teleop::stability::scenario_path());
-  // What every point runs: the deployed configs, these keys overridden (this point: 500 ms, 10 % loss, on).
-  teleop::service::print_overrides(stdout, teleop::stability::point_overrides(0.5, teleop::stability::lossy(), true));
+  for (const auto& c : o.conditions) condition(c);
+  condition(o.trace_condition);
+  for (const double k : o.stiffness)
+    if (!(k > 0.0)) throw std::invalid_argument("--stiffness: every entry must be > 0");
+  return o;
+}
 
+void print_row(const PointResult& r) {
+  std::printf("%6.0f %7.1f %-6s %-11s %-6s %-20s %9.3f %8.2f %5d %5d %9.3f %10.3f %7.3f %7.3f\n",
+              r.point.wall_N_per_m, r.point.rtt_s * 1e3, r.point.link.name.c_str(), r.point.method.name.c_str(),
+              r.stable ? "yes" : "no", r.stable ? "-" : r.why.c_str(), r.overshoot, r.settling_time_s,
+              r.crossings_push, r.crossings_slide, r.late_energy_J, r.observed_min_J, r.transparency_error,
+              r.min_delay_scale);
+}
+
+void csv_row(std::ostream& csv, const PointResult& r) {
+  csv << r.point.wall_N_per_m << ',' << r.point.rtt_s << ',' << r.point.link.name << ',' << r.point.method.name << ','
+      << (r.stable ? 1 : 0) << ',' << (r.stable ? "" : r.why) << ',' << r.overshoot << ',' << r.settling_time_s << ','
+      << r.crossings_push << ',' << r.crossings_slide << ',' << r.contact_fraction_late << ',' << r.f_late_mean_N
+      << ',' << r.f_rendered_late_mean_N << ',' << r.transparency_error << ',' << r.late_energy_J << ','
+      << r.observed_min_J << ',' << r.energy_in_J << ',' << r.dissipated_J << ',' << r.max_drift_m << ','
+      << r.final_drift_m << ',' << r.min_delay_scale << '\n';
+}
+
+struct Summary {
+  double stiffness;
+  std::string method, condition;
+  double max_rtt, seconds;
+};
+
+std::vector<Summary> sweep(const teleop::sim::Scenario& scenario, const Options& o, std::ostream* csv) {
+  std::printf("%6s %7s %-6s %-11s %-6s %-20s %9s %8s %5s %5s %9s %10s %7s %7s\n", "K_wall", "rtt_ms", "link",
+              "method", "stable", "why", "overshoot", "settle_s", "xpush", "xslid", "lateE_J", "minW_J", "transp",
+              "scale");
+  std::vector<Summary> out;
+  for (const double k : o.stiffness)
+    for (const Method& m : o.methods)
+      for (const auto& cname : o.conditions) {
+        std::vector<PointResult> results;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < o.points; ++i) {
+          const Point p{o.max_rtt * i / (o.points - 1), condition(cname), m, k};
+          results.push_back(teleop::stability::run_point(scenario, p));
+          print_row(results.back());
+          if (csv) csv_row(*csv, results.back());
+        }
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        out.push_back({k, m.name, cname, teleop::stability::max_stable_rtt(results), secs});
+      }
+  return out;
+}
+
+// Rendered vs contact force in the late push window, at the round trips the issue names.
+void print_transparency(const teleop::sim::Scenario& scenario, const Options& o) {
+  std::printf("\ntransparency |rendered - contact| / contact, late push window, link loss10\n");
+  std::printf("%6s %-11s %10s %10s %10s\n", "K_wall", "method", "0_ms", "250_ms", "500_ms");
+  for (const double k : o.stiffness)
+    for (const Method& m : o.methods) {
+      std::printf("%6.0f %-11s", k, m.name.c_str());
+      for (const double rtt : {0.0, 0.25, 0.5}) {
+        const PointResult r = teleop::stability::run_point(scenario, Point{rtt, teleop::stability::lossy(), m, k});
+        std::printf(" %10.4f", r.transparency_error);
+      }
+      std::printf("\n");
+    }
+}
+
+void write_traces(const teleop::sim::Scenario& scenario, const Options& o) {
+  std::ofstream tr(o.traces_path);
+  if (!tr) throw std::runtime_error(o.traces_path + ": cannot open for writing");
+  tr << "rtt_s,method,t,f_x\n";
+  for (const double rtt : o.trace_rtts)
+    for (const Method& m : o.methods) {
+      std::vector<std::pair<double, double>> f;
+      teleop::stability::run_point(scenario, Point{rtt, condition(o.trace_condition), m, o.trace_stiffness}, {}, &f);
+      for (std::size_t i = 0; i < f.size(); i += 5)  // 200 Hz is plenty for the figure
+        tr << rtt << ',' << m.name << ',' << f[i].first << ',' << f[i].second << '\n';
+    }
+  std::printf("force traces (%s, %.0f N/m) -> %s\n", o.trace_condition.c_str(), o.trace_stiffness,
+              o.traces_path.c_str());
+}
+
+int run(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  const teleop::sim::Scenario scenario = teleop::sim::load_scenario(teleop::stability::scenario_path());
+  // What every point runs: the deployed configs, these keys overridden (this point: 1 s, 10 % loss, scaled+tdpa).
+  teleop::service::print_overrides(
+      stdout, teleop::stability::point_overrides(
+                  Point{1.0, teleop::stability::lossy(), teleop::stability::method("scaled+tdpa"), 25000}));
   std::ofstream csv;
-  if (!csv_path.empty()) {
-    csv.open(csv_path);
-    if (!csv) throw std::runtime_error(csv_path + ": cannot open for writing");
-    csv << "rtt_s,condition,stabilizer,stable,why,overshoot,settling_time_s,crossings_push,"
-           "crossings_slide,contact_fraction_late,f_late_mean_N,late_energy_J,observed_min_J,"
-           "energy_in_J,dissipated_J,max_drift_m,final_drift_m\n";
+  if (!o.csv_path.empty()) {
+    csv.open(o.csv_path);
+    if (!csv) throw std::runtime_error(o.csv_path + ": cannot open for writing");
+    csv << "wall_N_per_m,rtt_s,condition,method,stable,why,overshoot,settling_time_s,crossings_push,"
+           "crossings_slide,contact_fraction_late,f_late_mean_N,f_rendered_late_mean_N,transparency_error,"
+           "late_energy_J,observed_min_J,energy_in_J,dissipated_J,max_drift_m,final_drift_m,min_delay_scale\n";
   }
-  std::printf("%-7s %-6s %-3s %-6s %-20s %9s %8s %5s %5s %9s %10s %10s %9s\n", "rtt_ms", "link",
-              "pc", "stable", "why", "overshoot", "settle_s", "xpush", "xslid", "lateE_J",
-              "minW_J", "dissip_J", "drift_m");
-  struct Summary {
-    std::string condition, mode;
-    double max_rtt;
-    double seconds;
-  };
-  std::vector<Summary> summaries;
   const auto t_all = std::chrono::steady_clock::now();
-  for (const auto& cname : conditions) {
-    const LinkCondition c = condition(cname);
-    for (const auto& mode : modes) {
-      const bool pc = mode == "on";
-      std::vector<PointResult> results;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < points; ++k) {
-        const double rtt = max_rtt * k / (points - 1);
-        const PointResult r = teleop::stability::run_point(scenario, rtt, c, pc);
-        results.push_back(r);
-        std::printf("%7.1f %-6s %-3s %-6s %-20s %9.3f %8.2f %5d %5d %9.3f %10.3f %10.3f %9.4f\n",
-                    rtt * 1e3, cname.c_str(), mode.c_str(), r.stable ? "yes" : "no",
-                    r.stable ? "-" : r.why.c_str(), r.overshoot, r.settling_time_s,
-                    r.crossings_push, r.crossings_slide, r.late_energy_J, r.observed_min_J,
-                    r.dissipated_J, r.max_drift_m);
-        if (csv) {
-          csv << rtt << ',' << cname << ',' << (pc ? 1 : 0) << ',' << (r.stable ? 1 : 0) << ','
-              << (r.stable ? "" : r.why) << ',' << r.overshoot << ',' << r.settling_time_s << ','
-              << r.crossings_push << ',' << r.crossings_slide << ',' << r.contact_fraction_late
-              << ',' << r.f_late_mean_N << ',' << r.late_energy_J << ',' << r.observed_min_J
-              << ',' << r.energy_in_J << ',' << r.dissipated_J << ',' << r.max_drift_m << ','
-              << r.final_drift_m << '\n';
-        }
-      }
-      const double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      summaries.push_back({cname, mode, teleop::stability::max_stable_rtt(results), secs});
-    }
-  }
-  const double total =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
-  std::printf("\nmaximum stable round-trip delay (every point up to it stable; sweep 0..%.0f ms, %d points)\n",
-              max_rtt * 1e3, points);
-  std::printf("%-8s %-11s %14s %12s\n", "link", "stabilizer", "max_stable_ms", "sweep_wall_s");
-  for (const Summary& s : summaries) {
-    std::printf("%-8s %-11s %14.1f %12.2f\n", s.condition.c_str(), s.mode.c_str(),
+  const std::vector<Summary> summaries = sweep(scenario, o, csv ? &csv : nullptr);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+  std::printf("\nmaximum stable round trip (every point up to it stable; sweep 0..%.0f ms, %d points)\n",
+              o.max_rtt * 1e3, o.points);
+  std::printf("%6s %-11s %-8s %14s %12s\n", "K_wall", "method", "link", "max_stable_ms", "sweep_wall_s");
+  for (const Summary& s : summaries)
+    std::printf("%6.0f %-11s %-8s %14.1f %12.2f\n", s.stiffness, s.method.c_str(), s.condition.c_str(),
                 s.max_rtt * 1e3, s.seconds);
-  }
-  std::printf("total wall time %.2f s for %zu x %d points x %.0f s simulated\n", total,
-              summaries.size(), points, teleop::sim::total_duration_s(scenario));
-
-  if (!traces_path.empty()) {
-    std::ofstream tr(traces_path);
-    if (!tr) throw std::runtime_error(traces_path + ": cannot open for writing");
-    tr << "rtt_s,stabilizer,t,f_x\n";
-    const LinkCondition c = condition(trace_condition);
-    for (const double rtt : trace_rtts) {
-      for (const bool pc : {false, true}) {
-        std::vector<std::pair<double, double>> f;
-        teleop::stability::run_point(scenario, rtt, c, pc, {}, &f);
-        for (std::size_t i = 0; i < f.size(); i += 5) {  // 200 Hz is plenty for the figure
-          tr << rtt << ',' << (pc ? 1 : 0) << ',' << f[i].first << ',' << f[i].second << '\n';
-        }
-      }
-    }
-    std::printf("force traces (%s) -> %s\n", trace_condition.c_str(), traces_path.c_str());
-  }
+  std::printf("total wall time %.2f s for %zu sweeps x %d points x %.0f s simulated\n", total, summaries.size(),
+              o.points, teleop::sim::total_duration_s(scenario));
+  print_transparency(scenario, o);
+  if (!o.traces_path.empty()) write_traces(scenario, o);
   return 0;
 }
 

@@ -14,6 +14,7 @@ TEST(NoAllocation, StationCoreStepWithDecoupling) {
   params.decoupling.adaptive.enabled = true;
   params.decoupling.snap.enabled = true;
   params.decoupling.lock.enabled = true;
+  params.delay_scaling.enabled = true;
   station::StationCore core(params);
   msgs::VehicleState vs;
   msgs::Feedback fb;
@@ -26,6 +27,8 @@ TEST(NoAllocation, StationCoreStepWithDecoupling) {
   for (int i = 0; i < 6000; ++i) {
     in.t = 0.001 * i;
     in.feedback_received_t = in.t;
+    fb.echo_sequence = 1;  // a round trip of 0: delay scaling runs, at a scale of 1
+    fb.echo_stamp_ns = 1000000LL * i;
     const double phase = (i % 2000) / 2000.0;  // hold, then rest: segments open and close
     in.X_MH.p = phase < 0.6 ? math::Vec3(0.05, 0.012, -0.004) : math::Vec3::Zero();
     in.command = i == 5 ? station::OperatorCommand::kArm

@@ -231,6 +231,27 @@ TEST(Lockstep, PushAndSlide) {
   EXPECT_NEAR(v.max_pitch_in_contact_deg, v.max_attitude_error_in_contact_deg, 0.2);
 }
 
+// The deployed delay-scaled rate control (rate_control.delay_scaling) leaves a short link
+// alone: at a 10 ms round trip (< reference_rtt_s) push-and-slide is the paper's, its contact
+// force within the 0.5 % the large-delay issue allows (measured: equal to ~1e-6 relative,
+// the only difference is the first cycles after arming, before a round trip is measured).
+TEST(Lockstep, DelayScalingLeavesAShortLinkUnchanged) {
+  const std::vector<Layer> scene{{"push.yaml", kPushSlide}, operator_model("paper_like")};
+  std::vector<Layer> paper = scene;
+  paper.push_back({"paper.yaml", "rate_control: {delay_scaling: {enabled: false}}\n"});
+  const auto scaled = run(overrides(scene, {{"wall.yaml", kPushSlideWorld}}));
+  const auto plain = run(overrides(paper, {{"wall.yaml", kPushSlideWorld}}));
+  ASSERT_TRUE(scaled->station().last_output().delay.has_estimate);
+  EXPECT_EQ(scaled->station().last_output().delay.scale, 1.0);
+  for (const auto& [t0, t1] : {std::pair{17.0, 19.5}, std::pair{21.0, 25.0}, std::pair{26.0, 30.0}}) {
+    const double f_scaled = mean_over(scaled->trace(), t0, t1, [](auto& s) { return s.tau_ext_S[0]; });
+    const double f_plain = mean_over(plain->trace(), t0, t1, [](auto& s) { return s.tau_ext_S[0]; });
+    std::cout << "contact force " << t0 << "-" << t1 << " s: scaled " << f_scaled << " N, paper " << f_plain << " N\n";
+    EXPECT_LT(f_plain, -5.0);
+    EXPECT_NEAR(f_scaled, f_plain, 0.005 * std::abs(f_plain));
+  }
+}
+
 TEST(Lockstep, SameConfigGivesABitIdenticalTrace) {
   const Layer six_seconds{"run.yaml", "station: {duration_s: 6}\n"};
   auto csv = [&](int seed) {
