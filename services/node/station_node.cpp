@@ -111,6 +111,7 @@ void StationNode::cycle(std::int64_t now_ns) {
   was_armed_ = core_.armed();
   ports_.reference->offer(out.reference);
   if (fresh_fb_ && out.round_trip >= 0) rtt_us_.add(out.round_trip * 1e6);
+  if (core_.armed() && out.delay.has_estimate) min_scale_armed_ = std::min(min_scale_armed_, out.delay.scale);
   if (have_fb_) max_contact_force_ = std::max(max_contact_force_, Eigen::Map<const math::Vec3>(latest_fb_.wrench_ext_S.data()).norm());
   record(now_ns, out);
   ++cycles_;
@@ -194,6 +195,8 @@ StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) cons
   for (int a = 0; a < 6; ++a)
     if (coupling.axis(a).segments) s.coupling_ratio[a] = coupling.axis(a).ratio_all_mean;
   s.coupling_mean = coupling.mean_ratio_all();
+  const station::DelayScalingState& delay = core_.last_output().delay;
+  s.delay_scaling = {config_.core.delay_scaling.enabled, delay.rtt_est_s, delay.scale, min_scale_armed_, delay.rejected};
   s.link_reference = ports_.reference->link_counters();
   s.device = device_->report();
   s.device.faults = s.device_faults;

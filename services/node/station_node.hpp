@@ -79,6 +79,7 @@ class StationNode {
   std::uint64_t cycles_ = 0, arms_ = 0;
   bool was_armed_ = false;
   double max_contact_force_ = 0.0;
+  double min_scale_armed_ = 1.0;  // smallest delay scale applied while armed
   runtime::MicrosHistogram rtt_us_;
   DeviceHealth health_;
 };

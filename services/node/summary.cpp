@@ -74,6 +74,15 @@ void visit(V& v, SecurityPeers& p) {
 }
 
 template <class V>
+void visit(V& v, DelayScalingSummary& d) {
+  v.field("enabled", d.enabled);
+  v.field("rtt_estimate_s", d.rtt_estimate_s);
+  v.field("scale", d.scale);
+  v.field("min_scale_armed", d.min_scale_armed);
+  v.field("rejected", d.rejected);
+}
+
+template <class V>
 void visit(V& v, Resources& r) {
   v.field("cpu_s", r.cpu_s);
   v.field("wall_s", r.wall_s);
@@ -93,6 +102,7 @@ void visit(V& v, StationSummary& s) {
   v.field("max_contact_force_N", s.max_contact_force_N);
   v.array("coupling_ratio", s.coupling_ratio);
   v.field("coupling_mean", s.coupling_mean);
+  v.section("delay_scaling", s.delay_scaling);
   v.section("link_reference", s.link_reference);
   v.section("device", s.device);
   v.section("security", s.security);
@@ -287,6 +297,9 @@ void print(std::FILE* out, const StationSummary& s) {
   for (int a = 0; a < 6; ++a)
     if (s.coupling_ratio[a] >= 0) std::fprintf(out, " %s=%.3f", kAxes[a], s.coupling_ratio[a]);
   std::fprintf(out, " | mean=%.3f\n", s.coupling_mean);
+  const DelayScalingSummary& d = s.delay_scaling;
+  std::fprintf(out, "station: delay scaling %s rtt_estimate=%.3f s scale=%.3f min_scale_armed=%.3f rejected=%llu\n",
+               d.enabled ? "on" : "off", d.rtt_estimate_s, d.scale, d.min_scale_armed, u(d.rejected));
   std::fprintf(out, "station: link reference %s\n", link_summary(s.link_reference).c_str());
   std::fprintf(out, "station: device %s\n", device_line(s.device).c_str());
   std::fprintf(out, "station: security %s\n", security_line(s.security).c_str());

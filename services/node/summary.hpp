@@ -40,6 +40,14 @@ struct SecurityPeers {
   std::int64_t discovered = 0, authenticated = 0, failed = 0;
 };
 
+// Delay-scaled rate control (station/delay_scaling.hpp): the round-trip estimate and scale at
+// exit, the smallest scale applied while armed, outlier round trips rejected.
+struct DelayScalingSummary {
+  bool enabled = false;
+  double rtt_estimate_s = 0, scale = 1, min_scale_armed = 1;
+  std::uint64_t rejected = 0;
+};
+
 // This process's CPU time and peak RSS over `wall_s` of running.
 Resources process_resources(double wall_s);
 
@@ -54,6 +62,7 @@ struct StationSummary {
   // Off-axis coupling ratio per intended axis (mean over segments; -1: no segment), mean.
   std::array<double, 6> coupling_ratio{{-1, -1, -1, -1, -1, -1}};
   double coupling_mean = -1;
+  DelayScalingSummary delay_scaling;
   link::ImpairmentCounters link_reference;
   devices::DeviceReport device;
   SecurityPeers security;

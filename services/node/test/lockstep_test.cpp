@@ -314,6 +314,29 @@ TEST(Lockstep, BadImpairmentIsNamedWithTheOverlayAndKey) {
   }
 }
 
+// A delay-scaling parameter that would make the scheme meaningless (or speed up a delayed
+// loop) is refused at load, naming the key, the value and the rule.
+TEST(Lockstep, BadDelayScalingIsRefusedWithTheKey) {
+  const struct {
+    const char* yaml;
+    const char* message;
+  } cases[] = {
+      {"{min_scale: 0}", "'rate_control.delay_scaling.min_scale' = 0 must be > 0"},
+      {"{min_scale: 1.5}", "'rate_control.delay_scaling.min_scale' = 1.5 must be <= 1"},
+      {"{reference_rtt_s: -0.1}", "'rate_control.delay_scaling.reference_rtt_s' = -0.1 must be > 0"},
+      {"{decay_s: 0}", "'rate_control.delay_scaling.decay_s' = 0 must be > 0"},
+      {"{max_rtt_s: 0.2}", "'rate_control.delay_scaling.max_rtt_s' = 0.2 must be > rate_control.delay_scaling.reference_rtt_s"},
+  };
+  for (const auto& c : cases) {
+    try {
+      LockstepHost h({{{"bad.yaml", std::string("rate_control: {delay_scaling: ") + c.yaml + "}\n"}}, {{"free.yaml", kFreeFlightWorld}}});
+      ADD_FAILURE() << c.yaml << " was accepted";
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Lockstep, LinkDelayShowsInTheEchoedRoundTrip) {
   LockstepHost r({{delays(0.02, 0.03, "station"), {"omni.yaml", kOmni}, {"run.yaml", "station: {duration_s: 0.5}\n"}},
                   {delays(0.02, 0.03, "vehicle"), {"free.yaml", kFreeFlightWorld}}});
