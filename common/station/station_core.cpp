@@ -114,14 +114,12 @@ const StationOutput& StationCore::step(const StationInput& in) {
   // Round trip of the newest Feedback: its echo of our reference stamp, minus the time the
   // vehicle held that reference.
   out.feedback_age = in.feedback != nullptr ? in.t - in.feedback_received_t : -1.0;
-  out.round_trip = -1.0;
-  if (in.feedback != nullptr && in.feedback->echo_sequence != 0) {
-    out.round_trip = in.feedback_received_t -
-                     1e-9 * static_cast<double>(in.feedback->echo_stamp_ns + in.feedback->echo_held_ns);
-  }
-  const double scale = delay_scale_step(params_.delay_scaling, out.delay,
-                                        in.feedback != nullptr && in.feedback->echo_sequence != 0,
-                                        out.round_trip, out.feedback_age, input_ok ? dt : 0.0);
+  const bool echoed = in.feedback != nullptr && in.feedback->echo_sequence != 0;
+  out.round_trip = echoed ? in.feedback_received_t - 1e-9 * static_cast<double>(in.feedback->echo_stamp_ns +
+                                                                                  in.feedback->echo_held_ns)
+                          : -1.0;
+  const double scale = delay_scale_step(params_.delay_scaling, out.delay, echoed, out.round_trip,
+                                        out.feedback_age, input_ok ? dt : 0.0);
 
   // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
   if (input_ok && dt > 0.0) {

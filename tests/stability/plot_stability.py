@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Figure of the stability suite: contact force vs time for chosen round-trip delays, without
-and with the passivity stabilizer, plus the swept stability map.
+"""Figure of the stability suite: the maximum stable round trip against wall stiffness per
+method and link condition (from the sweep CSV), and the contact force over time at chosen
+round trips per method (from the traces CSV).
 
     build/tests/stability/stability_sweep --csv sweep.csv --traces traces.csv
     /usr/bin/python3 tests/stability/plot_stability.py traces.csv sweep.csv -o stability.png
@@ -36,6 +37,23 @@ def read_csv(path, required):
     return rows
 
 
+def max_stable(rows):
+    """(wall, method, condition) -> largest swept round trip up to which every point is stable [s]."""
+    points = defaultdict(list)
+    for r in rows:
+        points[(float(r["wall_N_per_m"]), r["method"], r["condition"])].append(
+            (float(r["rtt_s"]), r["stable"] == "1"))
+    out = {}
+    for key, pts in points.items():
+        best = -1.0
+        for rtt, stable in sorted(pts):
+            if not stable:
+                break
+            best = rtt
+        out[key] = best
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("traces", help="--traces output of stability_sweep")
@@ -44,48 +62,57 @@ def main():
     a = ap.parse_args()
 
     traces = defaultdict(lambda: ([], []))
-    for r in read_csv(a.traces, ["rtt_s", "stabilizer", "t", "f_x"]):
-        key = (float(r["rtt_s"]), r["stabilizer"] == "1")
+    for r in read_csv(a.traces, ["rtt_s", "method", "t", "f_x"]):
+        key = (float(r["rtt_s"]), r["method"])
         traces[key][0].append(float(r["t"]))
         traces[key][1].append(float(r["f_x"]))
     rtts = sorted({k[0] for k in traces})
+    methods = sorted({k[1] for k in traces})
 
-    n_rows = 2 if a.sweep else 1
-    fig, axes = plt.subplots(n_rows, 2, figsize=(13, 4.2 * n_rows), squeeze=False)
-    for col, pc in enumerate([False, True]):
-        ax = axes[0][col]
-        for rtt in rtts:
-            t, f = traces[(rtt, pc)]
-            ax.plot(t, f, lw=0.9, label=f"{rtt * 1e3:.0f} ms")
-        ax.axhline(10.0, color="k", lw=0.6, ls="--")
-        ax.set_title(f"contact force, stabilizer {'on' if pc else 'off'}")
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("push force on the wall [N]")
-        ax.legend(title="round trip", fontsize=8)
-        ax.grid(alpha=0.3)
+    n_plots = len(rtts) + (1 if a.sweep else 0)
+    cols = 2
+    rows_n = (n_plots + cols - 1) // cols
+    fig, axes = plt.subplots(rows_n, cols, figsize=(13, 4.0 * rows_n), squeeze=False)
+    flat = [ax for row in axes for ax in row]
+    k = 0
     if a.sweep:
-        rows = read_csv(a.sweep, ["rtt_s", "condition", "stabilizer", "stable", "overshoot"])
-        for col, (metric, label) in enumerate([("overshoot", "force overshoot [-]"),
-                                               ("observed_min_J", "min observed W [J]")]):
-            ax = axes[1][col]
-            series = defaultdict(list)
-            for r in rows:
-                series[(r["condition"], r["stabilizer"] == "1")].append(
-                    (float(r["rtt_s"]), float(r[metric]), r["stable"] == "1"))
-            for (cond, pc), pts in sorted(series.items()):
-                pts.sort()
-                x = [p[0] * 1e3 for p in pts]
-                y = [p[1] for p in pts]
-                line, = ax.plot(x, y, ls="-" if pc else ":", label=f"{cond}, pc {'on' if pc else 'off'}")
-                ax.plot([p[0] * 1e3 for p in pts if not p[2]], [p[1] for p in pts if not p[2]], "x",
-                        color=line.get_color())
-            ax.set_xlabel("round-trip delay [ms]  (x = unstable)")
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
+        ax = flat[k]
+        k += 1
+        for (method, cond), pts in sorted(group_by_method(max_stable(read_csv(
+                a.sweep, ["wall_N_per_m", "rtt_s", "condition", "method", "stable"]))).items()):
+            pts.sort()
+            ax.plot([p[0] / 1e3 for p in pts], [max(p[1], 0) * 1e3 for p in pts], marker="o",
+                    ls={"clean": "-", "jitter": "--", "loss10": ":"}.get(cond, "-"), label=f"{method}, {cond}")
+        ax.set_xscale("log")
+        ax.set_xlabel("wall stiffness [kN/m]")
+        ax.set_ylabel("max stable round trip [ms]")
+        ax.set_title("maximum stable round trip (top of the sweep = stable everywhere)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+    for rtt in rtts:
+        ax = flat[k]
+        k += 1
+        for method in methods:
+            t, f = traces[(rtt, method)]
+            ax.plot(t, f, lw=0.9, label=method)
+        ax.axhline(10.0, color="k", lw=0.6, ls="--")
+        ax.set_title(f"contact force at {rtt * 1e3:.0f} ms round trip")
+        ax.set_xlabel("t [s] (0 = armed)")
+        ax.set_ylabel("push force on the wall [N]")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    for ax in flat[k:]:
+        ax.axis("off")
     fig.tight_layout()
-    fig.savefig(a.output, dpi=120)
+    fig.savefig(a.output, dpi=110)
     print(f"wrote {a.output}")
+
+
+def group_by_method(best):
+    series = defaultdict(list)
+    for (wall, method, cond), rtt in best.items():
+        series[(method, cond)].append((wall, rtt))
+    return series
 
 
 if __name__ == "__main__":
