@@ -107,73 +107,74 @@ service::LockstepOverrides point_overrides(const Point& p) {
   return {{{"stability_point.yaml", station}}, {{"stability_point.yaml", vehicle}}};
 }
 
+namespace {
+
+// The first failed criterion, "" when stable (the order is the README's).
+std::string verdict(const PointResult& r, bool contact, const SuiteSettings& s) {
+  if (!contact) return "no contact";
+  if (r.crossings_push > s.osc_max_crossings) return "oscillating (push)";
+  if (r.crossings_slide > s.osc_max_crossings) return "oscillating (slide)";
+  if (r.contact_fraction_late < 1.0) return "contact lost";
+  if (!(r.overshoot < s.overshoot_max)) return "overshoot";
+  if (r.settling_time_s < 0.0) return "not settled";
+  if (r.late_energy_J > s.late_energy_max_J) return "energy flowing";
+  return "";
+}
+
+// Means over the late push window [i0, i1): contact fraction, |f|, |rendered f|.
+void late_window(const Trace& tr, std::size_t i0, std::size_t i1, PointResult& r) {
+  double contact_sum = 0.0, f_sum = 0.0, rendered_sum = 0.0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    contact_sum += tr.in_contact[i];
+    f_sum += std::abs(tr.f_x[i]);
+    rendered_sum += std::abs(tr.f_rendered_x[i]);
+  }
+  const double m = static_cast<double>(std::max<std::size_t>(1, i1 - i0));
+  r.contact_fraction_late = contact_sum / m;
+  r.f_late_mean_N = f_sum / m;
+  r.f_rendered_late_mean_N = rendered_sum / m;
+  r.transparency_error =
+      r.f_late_mean_N > 0.0 ? std::abs(r.f_rendered_late_mean_N - r.f_late_mean_N) / r.f_late_mean_N : 1.0;
+  // Steady push only: sliding against friction draws energy through the link legitimately.
+  r.late_energy_J = i1 > i0 ? tr.energy_J[i1 - 1] - tr.energy_J[i0] : 0.0;
+}
+
+}  // namespace
+
 PointResult evaluate(const Point& p, const Trace& tr, const SuiteSettings& s) {
   PointResult r;
   r.point = p;
-  const std::size_t n = tr.t.size();
-  const double dt = n > 1 ? (tr.t.back() - tr.t.front()) / static_cast<double>(n - 1) : 1e-3;
-  double t_contact = -1.0;
-  double f_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (tr.in_contact[i] && t_contact < 0.0) t_contact = tr.t[i];
-    if (tr.t[i] < s.push_end_s) f_max = std::max(f_max, std::abs(tr.f_x[i]));
-  }
   r.observed_min_J = tr.observed_min_J;
   r.max_drift_m = tr.max_drift_m;
   r.final_drift_m = tr.final_drift_m;
   r.energy_in_J = tr.energy_in_J;
   r.dissipated_J = tr.dissipated_J;
   r.min_delay_scale = tr.min_delay_scale;
-  r.overshoot = (f_max - s.push_N) / s.push_N;
-
-  auto index = [&](double t) {
-    const auto it = std::lower_bound(tr.t.begin(), tr.t.end(), t);
-    return static_cast<std::size_t>(it - tr.t.begin());
-  };
+  const std::size_t n = tr.t.size();
+  auto index = [&](double t) { return static_cast<std::size_t>(std::lower_bound(tr.t.begin(), tr.t.end(), t) - tr.t.begin()); };
   const std::size_t push_end = index(s.push_end_s);
   const std::size_t push_win = index(s.push_end_s - s.osc_window_s);
+  const double dt = n > 1 ? (tr.t.back() - tr.t.front()) / static_cast<double>(n - 1) : 1e-3;
   const std::size_t slide_win = n > 0 ? index(tr.t.back() + dt - s.osc_window_s) : 0;
-  if (t_contact >= 0.0) {
-    const double band = s.settle_band * s.push_N;
-    double last_out = t_contact;
-    for (std::size_t i = index(t_contact); i < push_end; ++i) {
-      if (std::abs(tr.f_x[i] - s.push_N) > band) last_out = tr.t[i];
-    }
+
+  const auto first_contact = std::find(tr.in_contact.begin(), tr.in_contact.end(), 1);
+  const bool contact = first_contact != tr.in_contact.end();
+  const std::size_t i_contact = static_cast<std::size_t>(first_contact - tr.in_contact.begin());
+  double f_max = 0.0;
+  for (std::size_t i = 0; i < push_end; ++i) f_max = std::max(f_max, std::abs(tr.f_x[i]));
+  r.overshoot = (f_max - s.push_N) / s.push_N;
+  if (contact) {
+    double last_out = tr.t[i_contact];
+    for (std::size_t i = i_contact; i < push_end; ++i)
+      if (std::abs(tr.f_x[i] - s.push_N) > s.settle_band * s.push_N) last_out = tr.t[i];
     // Settled only if it stayed in the band for the whole late window.
-    if (push_win < n && last_out < tr.t[push_win]) r.settling_time_s = last_out - t_contact;
+    if (push_win < n && last_out < tr.t[push_win]) r.settling_time_s = last_out - tr.t[i_contact];
   }
   const double h = s.osc_hysteresis * s.push_N;
   r.crossings_push = crossings(tr.f_x, push_win, push_end, h);
   r.crossings_slide = crossings(tr.f_x, slide_win, n, h);
-  double contact_sum = 0.0, f_sum = 0.0, rendered_sum = 0.0;
-  for (std::size_t i = push_win; i < push_end; ++i) {
-    contact_sum += tr.in_contact[i];
-    f_sum += std::abs(tr.f_x[i]);
-    rendered_sum += std::abs(tr.f_rendered_x[i]);
-  }
-  const double m = static_cast<double>(std::max<std::size_t>(1, push_end - push_win));
-  r.contact_fraction_late = contact_sum / m;
-  r.f_late_mean_N = f_sum / m;
-  r.f_rendered_late_mean_N = rendered_sum / m;
-  r.transparency_error = r.f_late_mean_N > 0.0 ? std::abs(r.f_rendered_late_mean_N - r.f_late_mean_N) / r.f_late_mean_N : 1.0;
-  // Steady push only: sliding against friction draws energy through the link legitimately.
-  r.late_energy_J = push_end > push_win ? tr.energy_J[push_end - 1] - tr.energy_J[push_win] : 0.0;
-
-  if (t_contact < 0.0) {
-    r.why = "no contact";
-  } else if (r.crossings_push > s.osc_max_crossings) {
-    r.why = "oscillating (push)";
-  } else if (r.crossings_slide > s.osc_max_crossings) {
-    r.why = "oscillating (slide)";
-  } else if (r.contact_fraction_late < 1.0) {
-    r.why = "contact lost";
-  } else if (!(r.overshoot < s.overshoot_max)) {
-    r.why = "overshoot";
-  } else if (r.settling_time_s < 0.0) {
-    r.why = "not settled";
-  } else if (r.late_energy_J > s.late_energy_max_J) {
-    r.why = "energy flowing";
-  }
+  late_window(tr, push_win, push_end, r);
+  r.why = verdict(r, contact, s);
   r.stable = r.why.empty();
   return r;
 }
