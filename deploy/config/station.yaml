@@ -35,7 +35,7 @@ rate_control:                   # eq. (8)-(9), paper Table I
   alpha_ref_limit: [4.0, 4.0, 4.0]
   delay_scaling:                # slow the command at a long round trip (docs/control.md); no effect below reference_rtt_s
     enabled: true
-    reference_rtt_s: 0.5        # [s] the command is scaled by reference_rtt_s / measured round trip above this
+    reference_rtt_s: 0.45       # [s] the command is scaled by reference_rtt_s / measured round trip above this
     min_scale: 0.05             # [-] floor of the scale; also the scale until a round trip is measured
     decay_s: 5.0                # [s] a shorter round trip is trusted with this time constant
     max_rtt_s: 30.0             # [s] a longer measured round trip is an outlier (rejected, counted)

@@ -58,6 +58,7 @@ Method method(const std::string& name) {
 
 NamedOverrides named_overrides() {
   return {{"station.passivity.mode", "rate_control.w_max", "rate_control.delay_scaling.enabled",
+           "rate_control.delay_scaling.reference_rtt_s",
            "haptic.simulated.scenario", "haptic.simulated.operator", "link.impair.reference"},
           {"vehicle.passivity.mode", "platform.simulated.world", "platform.simulated.ft_sensor.seed",
            "link.impair.feedback", "link.impair.vehicle_state"}};
@@ -94,7 +95,8 @@ service::LockstepOverrides point_overrides(const Point& p) {
   const std::string station =
       "station: {passivity: {mode: " + mode + "}}\n"
       "rate_control: {w_max: 0, "  // the subject is the contact loop along x, not the wrist
-      "delay_scaling: {enabled: " + (p.method.delay_scaling ? "true" : "false") + "}}\n"
+      "delay_scaling: {enabled: " + (p.method.delay_scaling ? "true" : "false") +
+      (p.reference_rtt_s > 0.0 ? ", reference_rtt_s: " + config::format_number(p.reference_rtt_s) : "") + "}}\n"
       "haptic: {simulated: {scenario: " + scenario_path() + ", operator: {model: perfect, seed: " +
       std::to_string(p.seed) + "}}}\n"
       "link: {impair: {" + impair("reference", one_way, p.link, 0x5EF) + "}}\n";

@@ -44,6 +44,7 @@ struct Point {
   Method method;                    // default: the paper's method (observer only)
   double wall_N_per_m = 10000.0;    // wall stiffness (the suite's world otherwise) [N/m]
   std::uint64_t seed = 1;
+  double reference_rtt_s = 0.0;     // delay scaling's reference round trip; 0 = the deployed one [s]
 };
 
 struct SuiteSettings {

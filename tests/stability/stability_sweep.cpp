@@ -7,7 +7,7 @@
 //
 //   stability_sweep [--points 21] [--max-rtt 2.0] [--csv sweep.csv]
 //                   [--conditions clean,jitter,loss10] [--methods paper,tdpa,scaled,scaled+tdpa]
-//                   [--stiffness 5000,10000,25000,50000]
+//                   [--stiffness 5000,10000,25000,50000] [--reference-rtt S (delay scaling's; tuning)]
 //                   [--traces traces.csv --trace-rtts 0,0.5,1,2 --trace-condition loss10
 //                    --trace-stiffness 25000]
 
@@ -67,6 +67,7 @@ struct Options {
   std::vector<double> stiffness = {5000, 10000, 25000, 50000};
   std::vector<double> trace_rtts = {0.0, 0.5, 1.0, 2.0};
   double trace_stiffness = 25000;
+  double reference_rtt = 0.0;  // 0 = the deployed rate_control.delay_scaling.reference_rtt_s
 };
 
 std::vector<double> numbers(const char* flag, const std::string& v) {
@@ -104,6 +105,9 @@ Options parse(int argc, char** argv) {
       o.trace_rtts = numbers("--trace-rtts", value());
     } else if (a == "--trace-condition") {
       o.trace_condition = value();
+    } else if (a == "--reference-rtt") {
+      o.reference_rtt = number("--reference-rtt", value());
+      if (!(o.reference_rtt > 0.0)) throw std::invalid_argument("--reference-rtt: must be > 0");
     } else if (a == "--trace-stiffness") {
       o.trace_stiffness = number("--trace-stiffness", value());
     } else {
@@ -151,7 +155,7 @@ std::vector<Summary> sweep(const teleop::sim::Scenario& scenario, const Options&
         std::vector<PointResult> results;
         const auto t0 = std::chrono::steady_clock::now();
         for (int i = 0; i < o.points; ++i) {
-          const Point p{o.max_rtt * i / (o.points - 1), condition(cname), m, k};
+          const Point p{o.max_rtt * i / (o.points - 1), condition(cname), m, k, 1, o.reference_rtt};
           results.push_back(teleop::stability::run_point(scenario, p));
           print_row(results.back());
           if (csv) csv_row(*csv, results.back());

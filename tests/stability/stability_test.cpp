@@ -85,6 +85,11 @@ TEST(Stability, StabilizerBoundsTheGeneratedEnergyAndTheDriftAtOneSecond) {
 
 TEST(Stability, DelayScaledRateControlIsStableToTwoSecondsOnEveryWall) {
   const Method scaled = method("scaled");
+  const double t_ref = service::deployed_config("station", {})
+                           .child("rate_control")
+                           .child("delay_scaling")
+                           .get<double>("reference_rtt_s", 0.0);
+  ASSERT_GT(t_ref, 0.0);
   int points = 0;
   for (const double wall : {5000.0, 10000.0, 25000.0, 50000.0})
     for (const LinkCondition& c : {clean(), jittery(), lossy()})
@@ -94,8 +99,10 @@ TEST(Stability, DelayScaledRateControlIsStableToTwoSecondsOnEveryWall) {
         EXPECT_TRUE(r.stable) << wall << " N/m " << c.name << " " << rtt << " s: " << r.why << " (overshoot "
                               << r.overshoot << ", settle " << r.settling_time_s << " s)";
         EXPECT_NEAR(r.f_late_mean_N, 10.0, 1.0) << wall << " " << c.name << " " << rtt;  // push = felt force
-        // The scale is reference_rtt_s / rtt above the reference round trip (0.5 s deployed).
-        if (rtt > 0.5) EXPECT_NEAR(r.min_delay_scale, 0.5 / rtt, 0.05 * 0.5 / rtt) << rtt;
+        // The scale is reference_rtt_s / rtt above the reference round trip; the in-band
+        // round trip the station measures is the configured one plus up to a few 1 ms
+        // cycles and the jitter (<= 20 ms), within 5 %.
+        if (rtt > t_ref) EXPECT_NEAR(r.min_delay_scale, t_ref / rtt, 0.05 * t_ref / rtt) << rtt;
       }
   EXPECT_EQ(points, 60);
 }
