@@ -23,14 +23,22 @@ _teleop_log_embed(TELEOP_LOG_SIGNALS_IDL_BYTES ${_log_signals_idl})
 _teleop_log_embed(TELEOP_LOG_FOXGLOVE_IDL_BYTES ${_log_foxglove_idl})
 configure_file(idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp @ONLY)
 
+# Chunk compression (zstd, lz4 frames): Debian's libzstd-dev / liblz4-dev, found through their
+# pkg-config files; only teleop_log links them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TELEOP_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(TELEOP_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
 teleop_add_library(log
   SOURCES
     cdr.cpp
+    compression.cpp
     mcap_format.cpp
     recorder.cpp
     reader.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
-  PUBLIC_DEPS teleop::msgs Threads::Threads)
+  PUBLIC_DEPS teleop::msgs Threads::Threads
+  PRIVATE_DEPS PkgConfig::TELEOP_ZSTD PkgConfig::TELEOP_LZ4)
 
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(test)

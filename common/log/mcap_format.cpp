@@ -66,7 +66,12 @@ void put_string(std::vector<std::uint8_t>& out, std::string_view s) {
   out.insert(out.end(), s.begin(), s.end());
 }
 
-Writer::Writer() { pending_.reserve(1 << 20); }
+Writer::Writer(Compression compression, std::size_t chunk_size)
+    : compressor_(compression), chunk_size_(chunk_size) {
+  if (chunk_size_ == 0) throw std::invalid_argument("mcap: chunk size 0");
+  pending_.reserve(1 << 20);
+  chunk_.reserve(chunk_size_ + 1024);
+}
 
 void Writer::start(std::string_view profile, std::string_view library) {
   pending_.insert(pending_.end(), std::begin(kMagic), std::end(kMagic));
@@ -94,7 +99,7 @@ void Writer::add_schema(std::uint16_t id, std::string_view name, std::string_vie
 void Writer::add_channel(std::uint16_t id, std::uint16_t schema_id, std::string_view topic,
                          std::string_view message_encoding, const Metadata& metadata) {
   if (find_channel(id)) throw std::invalid_argument("mcap: duplicate channel id " + std::to_string(id));
-  ChannelRecord channel{id, schema_id, std::string(topic), std::string(message_encoding), metadata};
+  ChannelRecord channel{id, schema_id, std::string(topic), std::string(message_encoding), metadata, 0, 1, {}};
   channels_.push_back(std::move(channel));
   const auto at = begin_record(pending_, kChannel);
   put_u16(pending_, id);
@@ -121,13 +126,61 @@ void Writer::add_message(std::uint16_t channel_id, std::uint32_t sequence, std::
   if (message_count_ == 0 || log_time_ns < start_time_) start_time_ = log_time_ns;
   if (message_count_ == 0 || log_time_ns > end_time_) end_time_ = log_time_ns;
   ++message_count_;
-  put_u8(pending_, kMessage);
-  put_u64(pending_, 2 + 4 + 8 + 8 + size);
-  put_u16(pending_, channel_id);
-  put_u32(pending_, sequence);
-  put_u64(pending_, log_time_ns);
-  put_u64(pending_, publish_time_ns);
-  pending_.insert(pending_.end(), data, data + size);
+  if (chunk_messages_ == 0 || log_time_ns < chunk_start_) chunk_start_ = log_time_ns;
+  if (chunk_messages_ == 0 || log_time_ns > chunk_end_) chunk_end_ = log_time_ns;
+  ++chunk_messages_;
+  channel->index.emplace_back(log_time_ns, chunk_.size());
+  put_u8(chunk_, kMessage);
+  put_u64(chunk_, 2 + 4 + 8 + 8 + size);
+  put_u16(chunk_, channel_id);
+  put_u32(chunk_, sequence);
+  put_u64(chunk_, log_time_ns);
+  put_u64(chunk_, publish_time_ns);
+  chunk_.insert(chunk_.end(), data, data + size);
+  if (chunk_.size() >= chunk_size_) close_chunk();
+}
+
+void Writer::close_chunk() {
+  if (chunk_messages_ == 0) return;
+  ChunkIndexRecord index{chunk_start_, chunk_end_, bytes_produced(), 0, {}, 0, 0, chunk_.size()};
+  const auto at = begin_record(pending_, kChunk);
+  put_u64(pending_, chunk_start_);
+  put_u64(pending_, chunk_end_);
+  put_u64(pending_, chunk_.size());
+  put_u32(pending_, crc32_update(0, chunk_.data(), chunk_.size()));
+  put_string(pending_, compression_name(compressor_.compression()));
+  const std::size_t records_at = pending_.size();
+  put_u64(pending_, 0);
+  compressor_.compress(chunk_.data(), chunk_.size(), pending_);
+  index.compressed_size = pending_.size() - (records_at + 8);
+  for (int i = 0; i < 8; ++i) {
+    pending_[records_at + i] = static_cast<std::uint8_t>(index.compressed_size >> (8 * i));
+  }
+  end_record(pending_, at);
+  index.length = bytes_produced() - index.offset;
+  write_message_indexes(index);
+  chunk_indexes_.push_back(std::move(index));
+  chunk_.clear();
+  chunk_messages_ = 0;
+}
+
+// One MessageIndex per channel with messages in the chunk, right after it (the spec's order).
+void Writer::write_message_indexes(ChunkIndexRecord& chunk) {
+  const std::uint64_t begin = bytes_produced();
+  for (auto& c : channels_) {
+    if (c.index.empty()) continue;
+    chunk.message_index_offsets.emplace_back(c.id, bytes_produced());
+    const auto at = begin_record(pending_, kMessageIndex);
+    put_u16(pending_, c.id);
+    put_u32(pending_, static_cast<std::uint32_t>(c.index.size() * 16));
+    for (const auto& [time, offset] : c.index) {
+      put_u64(pending_, time);
+      put_u64(pending_, offset);
+    }
+    end_record(pending_, at);
+    c.index.clear();
+  }
+  chunk.message_index_length = bytes_produced() - begin;
 }
 
 void Writer::hash_data_section() noexcept {
@@ -145,12 +198,16 @@ void Writer::consume_pending() noexcept {
 
 void Writer::finish() {
   if (finished_) return;
+  close_chunk();
   hash_data_section();  // the data section is everything before DataEnd, magic included
   finished_ = true;
-  auto at = begin_record(pending_, kDataEnd);
+  const auto at = begin_record(pending_, kDataEnd);
   put_u32(pending_, data_crc_);
   end_record(pending_, at);
+  write_summary_records();
+}
 
+void Writer::write_summary_records() {
   const std::uint64_t summary_start = bytes_produced();
   const std::size_t summary_begin = pending_.size();
   struct Group {
@@ -158,51 +215,74 @@ void Writer::finish() {
     std::uint64_t start, length;
   };
   std::vector<Group> groups;
+  // Runs `write` and records the summary offset of what it wrote, if anything.
+  auto group = [&](Opcode opcode, auto&& write) {
+    const std::uint64_t start = bytes_produced();
+    write();
+    if (bytes_produced() > start) groups.push_back({opcode, start, bytes_produced() - start});
+  };
 
-  std::uint64_t group_start = bytes_produced();
-  for (const auto& s : schemas_) {
-    at = begin_record(pending_, kSchema);
-    put_u16(pending_, s.id);
-    put_string(pending_, s.name);
-    put_string(pending_, s.encoding);
-    put_string(pending_, s.data);
+  group(kSchema, [&] {
+    for (const auto& s : schemas_) {
+      const auto at = begin_record(pending_, kSchema);
+      put_u16(pending_, s.id);
+      put_string(pending_, s.name);
+      put_string(pending_, s.encoding);
+      put_string(pending_, s.data);
+      end_record(pending_, at);
+    }
+  });
+  group(kChannel, [&] {
+    for (const auto& c : channels_) {
+      const auto at = begin_record(pending_, kChannel);
+      put_u16(pending_, c.id);
+      put_u16(pending_, c.schema_id);
+      put_string(pending_, c.topic);
+      put_string(pending_, c.message_encoding);
+      put_metadata(pending_, c.metadata);
+      end_record(pending_, at);
+    }
+  });
+  group(kStatistics, [&] {
+    const auto at = begin_record(pending_, kStatistics);
+    put_u64(pending_, message_count_);
+    put_u16(pending_, static_cast<std::uint16_t>(schemas_.size()));
+    put_u32(pending_, static_cast<std::uint32_t>(channels_.size()));
+    put_u32(pending_, 0);  // attachments
+    put_u32(pending_, 0);  // metadata
+    put_u32(pending_, static_cast<std::uint32_t>(chunk_indexes_.size()));
+    put_u64(pending_, start_time_);
+    put_u64(pending_, end_time_);
+    put_u32(pending_, static_cast<std::uint32_t>(channels_.size() * (2 + 8)));
+    for (const auto& c : channels_) {
+      put_u16(pending_, c.id);
+      put_u64(pending_, c.message_count);
+    }
     end_record(pending_, at);
-  }
-  if (!schemas_.empty()) groups.push_back({kSchema, group_start, bytes_produced() - group_start});
-
-  group_start = bytes_produced();
-  for (const auto& c : channels_) {
-    at = begin_record(pending_, kChannel);
-    put_u16(pending_, c.id);
-    put_u16(pending_, c.schema_id);
-    put_string(pending_, c.topic);
-    put_string(pending_, c.message_encoding);
-    put_metadata(pending_, c.metadata);
-    end_record(pending_, at);
-  }
-  if (!channels_.empty()) groups.push_back({kChannel, group_start, bytes_produced() - group_start});
-
-  group_start = bytes_produced();
-  at = begin_record(pending_, kStatistics);
-  put_u64(pending_, message_count_);
-  put_u16(pending_, static_cast<std::uint16_t>(schemas_.size()));
-  put_u32(pending_, static_cast<std::uint32_t>(channels_.size()));
-  put_u32(pending_, 0);  // attachments
-  put_u32(pending_, 0);  // metadata
-  put_u32(pending_, 0);  // chunks
-  put_u64(pending_, start_time_);
-  put_u64(pending_, end_time_);
-  put_u32(pending_, static_cast<std::uint32_t>(channels_.size() * (2 + 8)));
-  for (const auto& c : channels_) {
-    put_u16(pending_, c.id);
-    put_u64(pending_, c.message_count);
-  }
-  end_record(pending_, at);
-  groups.push_back({kStatistics, group_start, bytes_produced() - group_start});
+  });
+  group(kChunkIndex, [&] {
+    for (const auto& c : chunk_indexes_) {
+      const auto at = begin_record(pending_, kChunkIndex);
+      put_u64(pending_, c.start_time);
+      put_u64(pending_, c.end_time);
+      put_u64(pending_, c.offset);
+      put_u64(pending_, c.length);
+      put_u32(pending_, static_cast<std::uint32_t>(c.message_index_offsets.size() * (2 + 8)));
+      for (const auto& [channel, offset] : c.message_index_offsets) {
+        put_u16(pending_, channel);
+        put_u64(pending_, offset);
+      }
+      put_u64(pending_, c.message_index_length);
+      put_string(pending_, compression_name(compressor_.compression()));
+      put_u64(pending_, c.compressed_size);
+      put_u64(pending_, c.uncompressed_size);
+      end_record(pending_, at);
+    }
+  });
 
   const std::uint64_t summary_offset_start = bytes_produced();
   for (const auto& g : groups) {
-    at = begin_record(pending_, kSummaryOffset);
+    const auto at = begin_record(pending_, kSummaryOffset);
     put_u8(pending_, g.opcode);
     put_u64(pending_, g.start);
     put_u64(pending_, g.length);

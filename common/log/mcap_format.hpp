@@ -3,15 +3,21 @@
 // writer thread and by `teleop-log recover`. Written from the public MCAP specification
 // (https://mcap.dev/spec): little endian; a record is opcode (uint8) + content length
 // (uint64) + content; strings are uint32 length + bytes; maps are uint32 byte length +
-// entries. We write no chunks: messages sit directly in the data section, so a file cut at
-// any byte is a valid prefix plus at most one torn record.
+// entries. Messages go into Chunk records (optionally compressed), each followed by one
+// MessageIndex per channel it holds; Schema and Channel records stay outside chunks, so a
+// file cut at any byte is a valid prefix of complete chunks plus at most one torn record.
+// finish() writes the summary a viewer seeks with: schemas, channels, statistics and one
+// ChunkIndex per chunk (time range, offset, where its message indexes are).
 
 #include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
+
+#include "log/compression.hpp"
 
 namespace teleop::log::mcap {
 
@@ -42,11 +48,16 @@ using Metadata = std::map<std::string, std::string>;
 std::uint32_t crc32_update(std::uint32_t crc, const std::uint8_t* data, std::size_t size) noexcept;
 
 // Builds a file in memory, record by record; the owner moves bytes out with pending() /
-// consume_pending(). Keeps what the summary needs (schemas, channels, statistics) and the
-// running CRC of the data section.
+// consume_pending(). Messages collect in the open chunk, which is compressed and moved to
+// pending() when it reaches `chunk_size` uncompressed bytes or the owner calls close_chunk().
+// Keeps what the summary needs (schemas, channels, statistics, chunk indexes) and the running
+// CRC of the data section.
 class Writer {
  public:
-  Writer();
+  static constexpr std::size_t kDefaultChunkSize = 1 << 20;
+
+  explicit Writer(Compression compression = Compression::kNone,
+                  std::size_t chunk_size = kDefaultChunkSize);
 
   void start(std::string_view profile, std::string_view library);
   void add_schema(std::uint16_t id, std::string_view name, std::string_view encoding,
@@ -56,13 +67,19 @@ class Writer {
   // `sequence` of 0 means: number messages per channel, 1, 2, ...
   void add_message(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
                    std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t size);
-  // DataEnd, summary (schemas, channels, statistics), summary offsets, footer, magic.
+  // Moves the open chunk (if it holds a message) and its message indexes to pending().
+  void close_chunk();
+  // DataEnd, summary (schemas, channels, statistics, chunk indexes), summary offsets, footer,
+  // magic; closes the open chunk first.
   void finish();
 
   const std::vector<std::uint8_t>& pending() const noexcept { return pending_; }
   void consume_pending() noexcept;
   std::uint64_t bytes_produced() const noexcept { return consumed_ + pending_.size(); }
   std::uint64_t message_count() const noexcept { return message_count_; }
+  // Messages in the open chunk (not in pending() yet).
+  std::uint64_t open_chunk_messages() const noexcept { return chunk_messages_; }
+  std::uint64_t chunk_count() const noexcept { return chunk_indexes_.size(); }
   bool finished() const noexcept { return finished_; }
 
  private:
@@ -76,10 +93,19 @@ class Writer {
     Metadata metadata;
     std::uint64_t message_count = 0;
     std::uint32_t next_sequence = 1;
+    // The open chunk's message index: (log time, offset in the uncompressed records).
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> index;
+  };
+  struct ChunkIndexRecord {
+    std::uint64_t start_time, end_time, offset, length;
+    std::vector<std::pair<std::uint16_t, std::uint64_t>> message_index_offsets;
+    std::uint64_t message_index_length, compressed_size, uncompressed_size;
   };
 
   void hash_data_section() noexcept;
   ChannelRecord* find_channel(std::uint16_t id) noexcept;
+  void write_message_indexes(ChunkIndexRecord& chunk);
+  void write_summary_records();
 
   std::vector<std::uint8_t> pending_;
   std::uint64_t consumed_ = 0;
@@ -90,6 +116,13 @@ class Writer {
   std::vector<ChannelRecord> channels_;
   std::uint64_t message_count_ = 0;
   std::uint64_t start_time_ = 0, end_time_ = 0;
+
+  Compressor compressor_;
+  std::size_t chunk_size_;
+  std::vector<std::uint8_t> chunk_;  // the open chunk's records, uncompressed
+  std::uint64_t chunk_messages_ = 0;
+  std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
+  std::vector<ChunkIndexRecord> chunk_indexes_;
 };
 
 // Little-endian appenders used by the writer (and tests that forge records).

@@ -4,9 +4,11 @@
 #include <cerrno>
 #include <cstring>
 
+#include "log/compression.hpp"
+
 namespace teleop::log {
 
-namespace {
+namespace detail {
 
 // We never write records this large; a bigger length is corruption, not data, and is refused
 // before anything is allocated for it.
@@ -72,6 +74,14 @@ class Cursor {
   std::uint64_t base_;
   std::size_t pos_ = 0;
 };
+
+}  // namespace detail
+
+namespace {
+
+using detail::Cursor;
+using detail::FormatError;
+using detail::kMaxRecordLength;
 
 std::string hex2(unsigned v) {
   char s[8];
@@ -192,6 +202,174 @@ const FileSummary& Reader::summary() {
   return summary_;
 }
 
+// What one pass has seen so far of the data section's definitions.
+struct Reader::Pass {
+  const MessageCallback& callback;
+  std::map<std::uint16_t, std::size_t> channel_index, schema_index;  // id -> summary_ index
+  std::vector<std::uint8_t> records;  // the current chunk, decompressed
+};
+
+void Reader::on_schema(Pass& pass, Cursor& c, std::uint64_t offset) {
+  SchemaInfo schema;
+  schema.id = c.u16("schema id");
+  schema.name = c.string("schema name");
+  schema.encoding = c.string("schema encoding");
+  schema.data = c.string("schema data");
+  if (schema.id == 0) throw FormatError{"schema id 0 is reserved", offset};
+  auto it = pass.schema_index.find(schema.id);
+  if (it == pass.schema_index.end()) {
+    pass.schema_index[schema.id] = summary_.schemas.size();
+    summary_.schemas.push_back(std::move(schema));
+  } else if (summary_.schemas[it->second].name != schema.name) {
+    throw FormatError{"schema " + std::to_string(schema.id) + " redefined", offset};
+  }
+}
+
+void Reader::on_channel(Pass& pass, Cursor& c, std::uint64_t offset) {
+  ChannelInfo channel;
+  channel.id = c.u16("channel id");
+  channel.schema_id = c.u16("channel schema_id");
+  channel.topic = c.string("channel topic");
+  channel.message_encoding = c.string("channel message_encoding");
+  channel.metadata = c.metadata("channel metadata");
+  if (channel.schema_id != 0) {
+    auto sit = pass.schema_index.find(channel.schema_id);
+    if (sit == pass.schema_index.end()) {
+      throw FormatError{"channel " + std::to_string(channel.id) + " refers to unknown schema " +
+                            std::to_string(channel.schema_id),
+                        offset};
+    }
+    channel.schema_name = summary_.schemas[sit->second].name;
+  }
+  auto it = pass.channel_index.find(channel.id);
+  if (it == pass.channel_index.end()) {
+    pass.channel_index[channel.id] = summary_.channels.size();
+    summary_.channels.push_back(std::move(channel));
+  } else if (summary_.channels[it->second].topic != channel.topic ||
+             summary_.channels[it->second].schema_id != channel.schema_id) {
+    throw FormatError{"channel " + std::to_string(channel.id) + " redefined", offset};
+  }
+}
+
+void Reader::on_message(Pass& pass, Cursor& c, std::uint64_t offset) {
+  FileSummary& s = summary_;
+  const std::uint16_t channel_id = c.u16("message channel_id");
+  const std::uint32_t sequence = c.u32("message sequence");
+  const std::uint64_t log_time = c.u64("message log_time");
+  const std::uint64_t publish_time = c.u64("message publish_time");
+  auto it = pass.channel_index.find(channel_id);
+  if (it == pass.channel_index.end()) {
+    throw FormatError{"message on unknown channel " + std::to_string(channel_id), offset};
+  }
+  ChannelInfo& channel = s.channels[it->second];
+  if (s.message_count == 0 || log_time < s.start_time_ns) s.start_time_ns = log_time;
+  if (s.message_count == 0 || log_time > s.end_time_ns) s.end_time_ns = log_time;
+  ++s.message_count;
+  ++channel.message_count;
+  const MessageView view{channel, sequence, log_time, publish_time, c.here(), c.remaining(), offset,
+                         path_};
+  pass.callback(view);
+}
+
+// A Chunk: its header checked against what it holds, the records decompressed, their CRC
+// checked, then each inner record handled as in the data section. Errors inside name the
+// chunk's file offset and the offset within its uncompressed records.
+void Reader::on_chunk(Pass& pass, Cursor& c, std::uint64_t offset) {
+  const std::uint64_t start_time = c.u64("chunk message_start_time");
+  const std::uint64_t end_time = c.u64("chunk message_end_time");
+  const std::uint64_t size = c.u64("chunk uncompressed_size");
+  const std::uint32_t crc = c.u32("chunk uncompressed_crc");
+  const std::string name = c.string("chunk compression");
+  const std::uint64_t compressed = c.u64("chunk records length");
+  mcap::Compression compression{};
+  if (name == "none" || !mcap::parse_compression(name, compression)) {
+    throw FormatError{"chunk compression '" + name + "' is not supported (\"\", zstd, lz4)", offset};
+  }
+  if (compressed != c.remaining()) {
+    throw FormatError{"chunk records length " + std::to_string(compressed) + " but the record holds " +
+                          std::to_string(c.remaining()) + " bytes",
+                      offset};
+  }
+  if (size > kMaxRecordLength) {
+    throw FormatError{"chunk uncompressed_size " + std::to_string(size) +
+                          " exceeds the 256 MiB limit",
+                      offset};
+  }
+  pass.records.resize(static_cast<std::size_t>(size));
+  const std::string error =
+      mcap::decompress(compression, c.here(), c.remaining(), pass.records.data(), pass.records.size());
+  if (!error.empty()) throw FormatError{"chunk: " + error, offset};
+  if (crc != 0 && mcap::crc32_update(0, pass.records.data(), pass.records.size()) != crc) {
+    throw FormatError{"chunk CRC mismatch (uncompressed records)", offset};
+  }
+  try {
+    chunk_records(pass, start_time, end_time, offset);
+  } catch (const FormatError& e) {
+    throw FormatError{"in the chunk: " + e.what + " at offset " + std::to_string(e.offset) +
+                          " of its uncompressed records",
+                      offset};
+  }
+  ++summary_.chunk_count;
+  if (summary_.compression.empty()) summary_.compression = name.empty() ? "none" : name;
+}
+
+// The records of the decompressed chunk; FormatError offsets are within the records.
+void Reader::chunk_records(Pass& pass, std::uint64_t start_time, std::uint64_t end_time,
+                           std::uint64_t chunk_offset) {
+  const std::uint8_t* data = pass.records.data();
+  const std::uint64_t size = pass.records.size();
+  for (std::uint64_t pos = 0; pos < size;) {
+    Cursor prefix(data + pos, static_cast<std::size_t>(size - pos), pos);
+    const std::uint8_t opcode = prefix.u8("record opcode");
+    const std::uint64_t length = prefix.u64("record length");
+    if (length > prefix.remaining()) {
+      throw FormatError{"record length " + std::to_string(length) + " runs past the chunk", pos};
+    }
+    Cursor c(prefix.here(), static_cast<std::size_t>(length), pos + mcap::kRecordPrefix);
+    if (opcode == mcap::kSchema) {
+      on_schema(pass, c, pos);
+    } else if (opcode == mcap::kChannel) {
+      on_channel(pass, c, pos);
+    } else if (opcode == mcap::kMessage) {
+      Cursor times(c.here(), c.remaining(), c.file_offset());
+      times.u16("message channel_id");
+      times.u32("message sequence");
+      const std::uint64_t log_time = times.u64("message log_time");
+      if (log_time < start_time || log_time > end_time) {
+        throw FormatError{"message log_time " + std::to_string(log_time) +
+                              " outside the chunk's range [" + std::to_string(start_time) + ", " +
+                              std::to_string(end_time) + "]",
+                          pos};
+      }
+      on_message(pass, c, chunk_offset);
+    } else if (opcode <= mcap::kDataEnd) {
+      throw FormatError{"record opcode " + hex2(opcode) + " not allowed in a chunk", pos};
+    }
+    pos += mcap::kRecordPrefix + length;
+  }
+}
+
+void Reader::on_data_record(Pass& pass, std::uint8_t opcode, Cursor& c, std::uint64_t offset) {
+  switch (opcode) {
+    case mcap::kHeader:
+      throw FormatError{"second Header record", offset};
+    case mcap::kSchema:
+      on_schema(pass, c, offset);
+      break;
+    case mcap::kChannel:
+      on_channel(pass, c, offset);
+      break;
+    case mcap::kMessage:
+      on_message(pass, c, offset);
+      break;
+    case mcap::kChunk:
+      on_chunk(pass, c, offset);
+      break;
+    default:
+      break;  // MessageIndex, Attachment, Metadata, unknown: skipped, as the spec asks
+  }
+}
+
 void Reader::for_each_message(const MessageCallback& callback) {
   FileSummary& s = summary_;
   s.schemas.clear();
@@ -200,9 +378,9 @@ void Reader::for_each_message(const MessageCallback& callback) {
   s.start_time_ns = s.end_time_ns = 0;
   s.complete = s.has_summary = s.torn_tail = false;
   s.statistics_present = s.statistics_match = false;
-  s.skipped_chunks = 0;
-  std::map<std::uint16_t, std::size_t> channel_index;
-  std::map<std::uint16_t, std::size_t> schema_index;
+  s.chunk_count = 0;
+  s.compression.clear();
+  Pass pass{callback, {}, {}, {}};
 
   // The data section CRC covers every byte before DataEnd, magic and header included.
   std::uint32_t data_crc = 0;
@@ -216,7 +394,7 @@ void Reader::for_each_message(const MessageCallback& callback) {
   std::uint64_t summary_begin = 0;
   std::uint32_t summary_crc = 0;
   bool stats_seen = false;
-  std::uint64_t stats_count = 0;
+  std::uint64_t stats_count = 0, stats_chunks = 0;
   std::map<std::uint16_t, std::uint64_t> stats_channels;
 
   std::uint64_t offset = data_start_;
@@ -281,84 +459,13 @@ void Reader::for_each_message(const MessageCallback& callback) {
       }
 
       if (section == Section::kData) {
-        switch (opcode) {
-          case mcap::kHeader:
-            throw FormatError{"second Header record", offset};
-          case mcap::kSchema: {
-            SchemaInfo schema;
-            schema.id = c.u16("schema id");
-            schema.name = c.string("schema name");
-            schema.encoding = c.string("schema encoding");
-            schema.data = c.string("schema data");
-            if (schema.id == 0) throw FormatError{"schema id 0 is reserved", offset};
-            auto it = schema_index.find(schema.id);
-            if (it == schema_index.end()) {
-              schema_index[schema.id] = s.schemas.size();
-              s.schemas.push_back(std::move(schema));
-            } else if (s.schemas[it->second].name != schema.name) {
-              throw FormatError{"schema " + std::to_string(schema.id) + " redefined", offset};
-            }
-            break;
-          }
-          case mcap::kChannel: {
-            ChannelInfo channel;
-            channel.id = c.u16("channel id");
-            channel.schema_id = c.u16("channel schema_id");
-            channel.topic = c.string("channel topic");
-            channel.message_encoding = c.string("channel message_encoding");
-            channel.metadata = c.metadata("channel metadata");
-            if (channel.schema_id != 0) {
-              auto sit = schema_index.find(channel.schema_id);
-              if (sit == schema_index.end()) {
-                throw FormatError{"channel " + std::to_string(channel.id) + " refers to unknown schema " +
-                                      std::to_string(channel.schema_id),
-                                  offset};
-              }
-              channel.schema_name = s.schemas[sit->second].name;
-            }
-            auto it = channel_index.find(channel.id);
-            if (it == channel_index.end()) {
-              channel_index[channel.id] = s.channels.size();
-              s.channels.push_back(std::move(channel));
-            } else if (s.channels[it->second].topic != channel.topic ||
-                       s.channels[it->second].schema_id != channel.schema_id) {
-              throw FormatError{"channel " + std::to_string(channel.id) + " redefined", offset};
-            }
-            break;
-          }
-          case mcap::kMessage: {
-            const std::uint16_t channel_id = c.u16("message channel_id");
-            const std::uint32_t sequence = c.u32("message sequence");
-            const std::uint64_t log_time = c.u64("message log_time");
-            const std::uint64_t publish_time = c.u64("message publish_time");
-            auto it = channel_index.find(channel_id);
-            if (it == channel_index.end()) {
-              throw FormatError{"message on unknown channel " + std::to_string(channel_id), offset};
-            }
-            ChannelInfo& channel = s.channels[it->second];
-            if (s.message_count == 0 || log_time < s.start_time_ns) s.start_time_ns = log_time;
-            if (s.message_count == 0 || log_time > s.end_time_ns) s.end_time_ns = log_time;
-            ++s.message_count;
-            ++channel.message_count;
-            const MessageView view{channel,  sequence,    log_time, publish_time,
-                                   c.here(), c.remaining(), offset,  path_};
-            callback(view);
-            break;
-          }
-          case mcap::kDataEnd: {
-            const std::uint32_t crc = c.u32("data_end data_section_crc");
-            if (crc != 0 && crc != data_crc) throw FormatError{"data section CRC mismatch", offset};
-            section = Section::kSummary;
-            summary_begin = next;
-            break;
-          }
-          case mcap::kChunk:
-            ++s.skipped_chunks;
-            break;
-          default:
-            break;  // MessageIndex, Attachment, Metadata, unknown: skipped, as the spec asks
-        }
-        if (section == Section::kData) {
+        if (opcode == mcap::kDataEnd) {
+          const std::uint32_t crc = c.u32("data_end data_section_crc");
+          if (crc != 0 && crc != data_crc) throw FormatError{"data section CRC mismatch", offset};
+          section = Section::kSummary;
+          summary_begin = next;
+        } else {
+          on_data_record(pass, opcode, c, offset);
           data_crc = mcap::crc32_update(data_crc, prefix, sizeof(prefix));
           data_crc = mcap::crc32_update(data_crc, buffer_.data(), buffer_.size());
         }
@@ -372,7 +479,7 @@ void Reader::for_each_message(const MessageCallback& callback) {
             c.u32("statistics channel_count");
             c.u32("statistics attachment_count");
             c.u32("statistics metadata_count");
-            c.u32("statistics chunk_count");
+            stats_chunks = c.u32("statistics chunk_count");
             c.u64("statistics message_start_time");
             c.u64("statistics message_end_time");
             const std::uint32_t n = c.u32("statistics channel_message_counts");
@@ -411,7 +518,7 @@ void Reader::for_each_message(const MessageCallback& callback) {
   s.torn_tail = !s.complete;
   if (stats_seen) {
     s.statistics_present = true;
-    bool match = stats_count == s.message_count;
+    bool match = stats_count == s.message_count && stats_chunks == s.chunk_count;
     for (const auto& ch : s.channels) {
       auto it = stats_channels.find(ch.id);
       const std::uint64_t counted = it == stats_channels.end() ? 0 : it->second;
@@ -439,7 +546,9 @@ RecoverResult recover(const std::string& input, const std::string& output) {
     }
     w.consume_pending();
   };
-  mcap::Writer writer;
+  mcap::Compression compression = mcap::Compression::kNone;
+  mcap::parse_compression(summary.compression, compression);  // "" or "none": none
+  mcap::Writer writer(compression);
   writer.start(summary.profile, summary.library);
   for (const auto& schema : summary.schemas) {
     writer.add_schema(schema.id, schema.name, schema.encoding, schema.data);

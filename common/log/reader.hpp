@@ -1,12 +1,14 @@
 #pragma once
-// Reads MCAP files written by the Recorder (and other unchunked MCAP files) without trusting
-// them: every length is checked against the record and the file, no allocation follows a
-// length larger than the bytes that exist. Three outcomes:
+// Reads MCAP files written by the Recorder (and other MCAP files, chunked -- uncompressed,
+// zstd or lz4 -- or not) without trusting them: every length is checked against the record
+// and the file, no allocation follows a length larger than the bytes that exist or the
+// 256 MiB record limit, and each chunk is checked against its CRC. Three outcomes:
 //   * a complete file (footer + trailing magic, summary checked against its CRC);
 //   * a torn tail (crash while recording): the records before it are delivered and
 //     summary().torn_tail / valid_end tell where the valid data ends;
 //   * garbage: std::runtime_error "<file>: <what> at byte offset N".
-// Records are streamed in file order; chunks (which we never write) are skipped and counted.
+// Records are streamed in file order, a chunk's records when the pass reaches the chunk; the
+// message indexes and the summary's chunk indexes are for seeking readers and not used here.
 
 #include <cstddef>
 #include <cstdint>
@@ -23,6 +25,10 @@
 #include "log/mcap_format.hpp"
 
 namespace teleop::log {
+
+namespace detail {
+class Cursor;
+}
 
 struct SchemaInfo {
   std::uint16_t id = 0;
@@ -50,9 +56,10 @@ struct FileSummary {
   bool has_summary = false;  // a summary section was present and well formed
   bool torn_tail = false;    // the file does not end with footer + magic
   std::uint64_t valid_end = 0;  // end of the last complete record (== file_size if complete)
-  std::uint64_t skipped_chunks = 0;
+  std::uint64_t chunk_count = 0;  // complete chunks read
+  std::string compression;        // of the first chunk: "none", "zstd", "lz4"; "" if no chunk
   bool statistics_present = false;
-  bool statistics_match = false;  // summary statistics equal what the data section holds
+  bool statistics_match = false;  // summary statistics (messages, chunks) equal what was read
 };
 
 struct MessageView {
@@ -61,7 +68,7 @@ struct MessageView {
   std::uint64_t log_time_ns, publish_time_ns;
   const std::uint8_t* data;  // valid during the callback only
   std::size_t size;
-  std::uint64_t offset;  // file offset of the Message record
+  std::uint64_t offset;  // file offset of the Message record, or of the Chunk holding it
   const std::string& file;
 
   // Decodes the payload as T; throws std::runtime_error "<file>: ..." if the channel's
@@ -123,6 +130,14 @@ class Reader {
   const std::string& path() const noexcept { return path_; }
 
  private:
+  struct Pass;
+  void on_data_record(Pass& pass, std::uint8_t opcode, detail::Cursor& c, std::uint64_t offset);
+  void on_schema(Pass& pass, detail::Cursor& c, std::uint64_t offset);
+  void on_channel(Pass& pass, detail::Cursor& c, std::uint64_t offset);
+  void on_message(Pass& pass, detail::Cursor& c, std::uint64_t offset);
+  void on_chunk(Pass& pass, detail::Cursor& c, std::uint64_t offset);
+  void chunk_records(Pass& pass, std::uint64_t start_time, std::uint64_t end_time,
+                     std::uint64_t chunk_offset);
   void require_channel(std::string_view topic) const;
   [[noreturn]] void garbage(const std::string& what, std::uint64_t offset) const;
   bool read_at(std::uint64_t offset, void* out, std::size_t size);
@@ -141,8 +156,9 @@ class Reader {
   std::vector<std::uint8_t> buffer_;
 };
 
-// Rewrites a (possibly torn) recording into a complete file: every complete record kept,
-// summary and footer written. Throws std::runtime_error on garbage or I/O errors.
+// Rewrites a (possibly torn) recording into a complete, indexed file: every message of every
+// complete chunk (or unchunked record) kept, in chunks compressed as the input's first chunk
+// (uncompressed for an unchunked input), then the summary, chunk indexes and footer. Throws std::runtime_error on garbage or I/O errors.
 struct RecoverResult {
   std::uint64_t messages = 0;
   bool was_torn = false;

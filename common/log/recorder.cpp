@@ -12,8 +12,7 @@ namespace teleop::log {
 namespace {
 
 constexpr std::string_view kLibrary = "teleop_log 0.1";
-// A larger backlog is written at once, even before the flush interval, to bound memory.
-constexpr std::size_t kEagerWriteBytes = 256 * 1024;
+constexpr std::size_t kMinChunkSize = 4 * 1024, kMaxChunkSize = 64 << 20;
 constexpr std::size_t kMaxChannels = 1024;
 
 std::size_t round_up_pow2(std::size_t n) {
@@ -41,6 +40,10 @@ std::unique_ptr<Recorder> Recorder::open(const std::string& path, RecorderOption
                                 std::to_string(options.ring_capacity) +
                                 " must be in [2, 16777216] slots");
   }
+  if (options.chunk_size < kMinChunkSize || options.chunk_size > kMaxChunkSize) {
+    throw std::invalid_argument("recorder: 'chunk_size' = " + std::to_string(options.chunk_size) +
+                                " must be in [4096, 67108864] bytes");
+  }
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     const int err = errno;
@@ -51,7 +54,10 @@ std::unique_ptr<Recorder> Recorder::open(const std::string& path, RecorderOption
 }
 
 Recorder::Recorder(std::string path, int fd, RecorderOptions options)
-    : path_(std::move(path)), fd_(fd), options_(options) {
+    : path_(std::move(path)),
+      fd_(fd),
+      options_(options),
+      writer_(options.compression, options.chunk_size) {
   slots_.resize(round_up_pow2(options_.ring_capacity));
   mask_ = slots_.size() - 1;
   writer_.start("", kLibrary);
@@ -125,9 +131,8 @@ void Recorder::run() {
   // the ring (8192 slots by default) holds 400 ms of 20 channels at 1 kHz, far more.
   const auto poll = std::max<std::chrono::milliseconds>(options_.flush_interval / 2,
                                                         std::chrono::milliseconds(1));
-  auto last_write = Clock::now();
-  auto last_sync = last_write;
-  std::uint64_t written_messages = 0;  // in writer_, not yet flushed
+  auto last_close = Clock::now();
+  auto last_sync = last_close;
   std::vector<PendingChannel> channels;
   for (;;) {
     const bool stopping = stop_.load(std::memory_order_acquire);
@@ -158,19 +163,20 @@ void Recorder::run() {
       writer_.add_message(slot.channel, 0, static_cast<std::uint64_t>(slot.log_time_ns),
                           static_cast<std::uint64_t>(slot.publish_time_ns), slot.data.data(),
                           slot.size);
-      ++written_messages;
     }
     tail_.store(tail, std::memory_order_release);
 
     const auto now = Clock::now();
-    if (ok && !writer_.pending().empty() &&
-        (stopping || now - last_write >= options_.flush_interval ||
-         writer_.pending().size() >= kEagerWriteBytes)) {
-      if (write_pending()) {
-        flushed_.fetch_add(written_messages, std::memory_order_release);
-        written_messages = 0;
-      }
-      last_write = now;
+    if (ok && (stopping || now - last_close >= options_.flush_interval)) {
+      writer_.close_chunk();
+      last_close = now;
+    }
+    // pending() holds the chunks closed (by the deadline above or by size while draining)
+    // and new Schema/Channel records.
+    if (!failed_.load(std::memory_order_relaxed) && !writer_.pending().empty() &&
+        write_pending()) {
+      flushed_.store(writer_.message_count() - writer_.open_chunk_messages(),
+                     std::memory_order_release);
     }
     if (ok && options_.fsync_interval.count() > 0 && now - last_sync >= options_.fsync_interval) {
       ::fdatasync(fd_);

@@ -2,12 +2,14 @@
 // Crash-safe session recording in MCAP. The 1 kHz thread calls record(), which encodes the
 // sample (CDR) straight into a slot of a preallocated single-producer/single-consumer ring
 // and returns: no lock, no allocation, no system call. A writer thread drains the ring into
-// MCAP Message records and write()s them at least every flush interval, so a SIGKILL loses
-// at most the last flush interval and leaves a valid prefix (see Reader / recover()).
-// An optional MessageSink (the live view) sees the same channels and samples, from the
-// writer thread. A clean close() appends DataEnd, the summary (schemas, channels, statistics) and the
-// footer. A write error (disk full, I/O error) stops recording, never the caller: record()
-// keeps returning quickly and stats().failed says why.
+// the open MCAP chunk; at least every flush interval (or when the chunk reaches chunk_size)
+// it closes the chunk -- compresses it, appends its message indexes -- and write()s it, so a
+// SIGKILL loses at most the open chunk and leaves a valid prefix of complete chunks (see
+// Reader / recover()). An optional MessageSink (the live view) sees the same channels and
+// samples, from the writer thread. A clean close() appends DataEnd, the summary (schemas,
+// channels, statistics, chunk indexes) and the footer, so a viewer seeks by time without
+// scanning the file. A write error (disk full, I/O error) stops recording, never the
+// caller: record() keeps returning quickly and stats().failed says why.
 //
 // Threads: setup (open, add_channel, close) from any one thread; record() from ONE producer
 // thread at a time (it is the ring's single producer). Several real-time threads that must
@@ -31,8 +33,14 @@
 namespace teleop::log {
 
 struct RecorderOptions {
-  // write() at least this often; must be in (0, 100] ms: it bounds what a crash loses.
+  // Close the open chunk and write() it at least this often; must be in (0, 100] ms: it
+  // bounds what a crash loses.
   std::chrono::milliseconds flush_interval{50};
+  // Chunk compression, done on the writer thread (choice measured in docs/logging.md).
+  mcap::Compression compression = mcap::Compression::kZstd;
+  // A chunk is also closed when its uncompressed records reach this many bytes (bounds the
+  // writer's memory and the loss at rates far above ours); in [4 KiB, 64 MiB].
+  std::size_t chunk_size = mcap::Writer::kDefaultChunkSize;
   // fdatasync() this often so a power loss also loses little; 0 = never.
   std::chrono::milliseconds fsync_interval{1000};
   // Ring slots (rounded up to a power of two); each holds one encoded sample.
@@ -46,7 +54,7 @@ struct RecorderStats {
   std::uint64_t recorded = 0;  // samples accepted by record()
   std::uint64_t dropped = 0;   // samples refused because the ring was full
   std::uint64_t refused_after_failure = 0;  // samples refused because recording had failed
-  std::uint64_t flushed = 0;   // samples whose bytes reached the kernel (write() returned)
+  std::uint64_t flushed = 0;   // samples whose chunk reached the kernel (write() returned)
   std::uint64_t bytes_flushed = 0;
   bool failed = false;
   std::string failure;  // why recording stopped, e.g. "write to 'x.mcap' failed: No space..."

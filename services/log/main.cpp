@@ -104,7 +104,8 @@ int info(const std::string& file) {
   const double duration = s.message_count ? 1e-9 * static_cast<double>(s.end_time_ns - s.start_time_ns) : 0;
   std::printf("duration    %.6f s (log time %" PRIu64 " .. %" PRIu64 " ns)\n", duration,
               s.start_time_ns, s.end_time_ns);
-  if (s.skipped_chunks) std::printf("chunks      %" PRIu64 " skipped (not supported)\n", s.skipped_chunks);
+  std::printf("chunks      %" PRIu64 "%s%s%s\n", s.chunk_count, s.chunk_count ? " (compression " : "",
+              s.compression.c_str(), s.chunk_count ? ")" : "");
   std::printf("channels    %zu\n", s.channels.size());
   std::printf("  %4s  %-32s %-32s %-8s %10s\n", "id", "topic", "schema", "encoding", "messages");
   for (const auto& c : s.channels) {

@@ -6,9 +6,10 @@
 //    schemas:[{id, name, encoding}], messageCounts:{topic: n}, statisticsCounts:{topic: n}}
 // messageCounts come from streaming every record (McapStreamReader); when the file has a
 // summary, channels/schemas/statistics are also read through McapIndexedReader, and the two
-// views must agree. Exit code 1 (message on stderr) if either reader rejects the file.
+// views must agree, also the messages read back through the chunk and message indexes. Exit code 1 (message on stderr) if either reader rejects the file.
 import { readFileSync } from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { loadDecompressHandlers } from "@mcap/support";
 
 function fail(message) {
   process.stderr.write(`mcap_check: ${message}\n`);
@@ -28,8 +29,10 @@ try {
   fail(`${file}: ${error.message}`);
 }
 
+// Chunks may be zstd or lz4 compressed: the codecs Foxglove itself loads (@mcap/support).
+const decompressHandlers = await loadDecompressHandlers();
 // Stream every record: counts messages per topic and checks the record structure.
-const stream = new McapStreamReader({ validateCrcs: true });
+const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
 const streamChannels = new Map();
 const streamSchemas = new Map();
 const streamCounts = new Map();
@@ -55,7 +58,7 @@ if (complete) {
     read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)),
   };
   try {
-    indexed = await McapIndexedReader.Initialize({ readable });
+    indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
   } catch (error) {
     if (!/not indexed/.test(error.message)) fail(`${file}: indexed reader: ${error.message}`);
   }
@@ -80,6 +83,29 @@ if (indexed) {
     const s = indexed.channelsById.get(id);
     if (!s || s.topic !== c.topic || s.schemaId !== c.schemaId) {
       fail(`${file}: summary channel ${id} differs from the data section`);
+    }
+  }
+}
+
+if (indexed) {
+  // Reading every message through the chunk and message indexes must give what streaming
+  // gave, in log-time order: the indexes point at the right records.
+  const indexedCounts = new Map();
+  let lastTime = -1n;
+  try {
+    for await (const m of indexed.readMessages({ validateCrcs: true })) {
+      if (m.logTime < lastTime) fail(`${file}: indexed reader: messages out of log-time order`);
+      lastTime = m.logTime;
+      const topic = indexed.channelsById.get(m.channelId).topic;
+      indexedCounts.set(topic, (indexedCounts.get(topic) ?? 0) + 1);
+    }
+  } catch (error) {
+    fail(`${file}: indexed reader: ${error.message}`);
+  }
+  for (const topic of new Set([...streamCounts.keys(), ...indexedCounts.keys()])) {
+    if (streamCounts.get(topic) !== indexedCounts.get(topic)) {
+      fail(`${file}: ${topic}: ${indexedCounts.get(topic) ?? 0} messages through the indexes, ` +
+        `${streamCounts.get(topic) ?? 0} streamed`);
     }
   }
 }

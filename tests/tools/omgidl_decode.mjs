@@ -7,6 +7,7 @@
 // Exit code 1 (message on stderr) if a schema does not parse or a message does not decode.
 import { readFileSync } from "node:fs";
 import { McapStreamReader } from "@mcap/core";
+import { loadDecompressHandlers } from "@mcap/support";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 
@@ -33,13 +34,15 @@ export function readerFor(schemaName, schemaText, where) {
   }
 }
 
-function main() {
+async function main() {
   const file = process.argv[2];
   if (!file) {
     process.stderr.write("usage: omgidl_decode.mjs FILE\n");
     process.exit(2);
   }
-  const stream = new McapStreamReader({ validateCrcs: true });
+  // Chunks may be zstd or lz4 compressed: the codecs Foxglove itself loads (@mcap/support).
+  const decompressHandlers = await loadDecompressHandlers();
+  const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   stream.append(readFileSync(file));
   const schemas = new Map();
   const channels = new Map();
@@ -70,4 +73,4 @@ function main() {
   process.stdout.write(toJson(out) + "\n");
 }
 
-if (import.meta.url === `file://${process.argv[1]}`) main();
+if (import.meta.url === `file://${process.argv[1]}`) await main();

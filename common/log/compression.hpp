@@ -1,0 +1,45 @@
+#pragma once
+// Chunk compression of MCAP files: the spec's "zstd" (a zstd frame) and "lz4" (an LZ4 frame,
+// not a raw block), or none (""). The compressor keeps its context between chunks so the
+// writer thread allocates nothing per chunk but the output's growth.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace teleop::log::mcap {
+
+enum class Compression : std::uint8_t { kNone, kZstd, kLz4 };
+
+// The spec's name: "", "zstd", "lz4".
+std::string_view compression_name(Compression c) noexcept;
+// Accepts the spec's names and "none" (a config value cannot be an empty string in every
+// format); returns false for anything else.
+bool parse_compression(std::string_view name, Compression& out) noexcept;
+
+class Compressor {
+ public:
+  explicit Compressor(Compression compression);
+  ~Compressor();
+  Compressor(const Compressor&) = delete;
+  Compressor& operator=(const Compressor&) = delete;
+
+  Compression compression() const noexcept { return compression_; }
+  // Appends the compressed form of [data, data + size) to `out`. Throws std::runtime_error
+  // naming the codec if it fails (only on a library bug or memory exhaustion).
+  void compress(const std::uint8_t* data, std::size_t size, std::vector<std::uint8_t>& out);
+
+ private:
+  Compression compression_;
+  void* context_ = nullptr;  // ZSTD_CCtx* or LZ4F_cctx*
+};
+
+// Decompresses a chunk's records into exactly `out_size` bytes at `out`. Returns "" on
+// success, else what is wrong ("zstd: ...", "lz4: ...", "decompressed to N bytes, the chunk
+// says M"); never writes past out + out_size.
+std::string decompress(Compression compression, const std::uint8_t* data, std::size_t size,
+                       std::uint8_t* out, std::size_t out_size);
+
+}  // namespace teleop::log::mcap
