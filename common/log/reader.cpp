@@ -251,7 +251,9 @@ void Reader::on_channel(Pass& pass, Cursor& c, std::uint64_t offset) {
   }
 }
 
-void Reader::on_message(Pass& pass, Cursor& c, std::uint64_t offset) {
+// `offset` names the record in errors; `view_offset` is the file offset the view reports
+// (the record's, or its chunk's).
+void Reader::on_message(Pass& pass, Cursor& c, std::uint64_t offset, std::uint64_t view_offset) {
   FileSummary& s = summary_;
   const std::uint16_t channel_id = c.u16("message channel_id");
   const std::uint32_t sequence = c.u32("message sequence");
@@ -266,8 +268,8 @@ void Reader::on_message(Pass& pass, Cursor& c, std::uint64_t offset) {
   if (s.message_count == 0 || log_time > s.end_time_ns) s.end_time_ns = log_time;
   ++s.message_count;
   ++channel.message_count;
-  const MessageView view{channel, sequence, log_time, publish_time, c.here(), c.remaining(), offset,
-                         path_};
+  const MessageView view{channel,  sequence,      log_time,    publish_time,
+                         c.here(), c.remaining(), view_offset, path_};
   pass.callback(view);
 }
 
@@ -341,7 +343,7 @@ void Reader::chunk_records(Pass& pass, std::uint64_t start_time, std::uint64_t e
                               std::to_string(end_time) + "]",
                           pos};
       }
-      on_message(pass, c, chunk_offset);
+      on_message(pass, c, pos, chunk_offset);
     } else if (opcode <= mcap::kDataEnd) {
       throw FormatError{"record opcode " + hex2(opcode) + " not allowed in a chunk", pos};
     }
@@ -360,7 +362,7 @@ void Reader::on_data_record(Pass& pass, std::uint8_t opcode, Cursor& c, std::uin
       on_channel(pass, c, offset);
       break;
     case mcap::kMessage:
-      on_message(pass, c, offset);
+      on_message(pass, c, offset, offset);
       break;
     case mcap::kChunk:
       on_chunk(pass, c, offset);

@@ -134,7 +134,7 @@ class Reader {
   void on_data_record(Pass& pass, std::uint8_t opcode, detail::Cursor& c, std::uint64_t offset);
   void on_schema(Pass& pass, detail::Cursor& c, std::uint64_t offset);
   void on_channel(Pass& pass, detail::Cursor& c, std::uint64_t offset);
-  void on_message(Pass& pass, detail::Cursor& c, std::uint64_t offset);
+  void on_message(Pass& pass, detail::Cursor& c, std::uint64_t offset, std::uint64_t view_offset);
   void on_chunk(Pass& pass, detail::Cursor& c, std::uint64_t offset);
   void chunk_records(Pass& pass, std::uint64_t start_time, std::uint64_t end_time,
                      std::uint64_t chunk_offset);

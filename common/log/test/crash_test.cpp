@@ -1,6 +1,6 @@
-// SIGKILL a recording process at random points: everything flushed before the kill is read
-// back intact, the torn tail is detected, and recover() yields a complete file that the
-// reference reader (@mcap/core) accepts.
+// SIGKILL a recording process at random points between chunk writes: every chunk written
+// before the kill is read back intact, the torn tail is detected, and recover() yields a
+// complete, indexed file that the reference reader (@mcap/core) accepts.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -9,21 +9,22 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <random>
 #include <string>
 
 #include "crash_samples.hpp"
 #include "log/reader.hpp"
+#include "log/recorder.hpp"
 #include "node_check.hpp"
 #include "temp_dir.hpp"
 
 namespace teleop::log {
 namespace {
 
-// Starts the writer, lets it run `run_for`, SIGKILLs it; returns the last "flushed N" it
-// printed (lines already in the pipe at the kill count: they were printed before it).
-std::uint64_t run_and_kill(const std::string& path, std::chrono::milliseconds run_for) {
+// Starts the writer, waits until it has announced `flushes` chunk writes, SIGKILLs it;
+// returns the last "flushed N" it printed (lines already in the pipe at the kill count: they
+// were printed before it). The kill lands at a random point of the writer's flush cycle.
+std::uint64_t run_and_kill(const std::string& path, const char* compression, int flushes) {
   int fds[2];
   if (::pipe(fds) != 0) return 0;
   const pid_t pid = ::fork();
@@ -31,7 +32,7 @@ std::uint64_t run_and_kill(const std::string& path, std::chrono::milliseconds ru
     ::dup2(fds[1], STDOUT_FILENO);
     ::close(fds[0]);
     ::close(fds[1]);
-    ::execl(TELEOP_LOG_CRASH_WRITER, TELEOP_LOG_CRASH_WRITER, path.c_str(), nullptr);
+    ::execl(TELEOP_LOG_CRASH_WRITER, TELEOP_LOG_CRASH_WRITER, path.c_str(), compression, nullptr);
     ::_exit(127);
   }
   ::close(fds[1]);
@@ -45,8 +46,16 @@ std::uint64_t run_and_kill(const std::string& path, std::chrono::milliseconds ru
     text.append(buffer, static_cast<std::size_t>(n));
     return true;
   };
-  const auto deadline = std::chrono::steady_clock::now() + run_for;
-  while (std::chrono::steady_clock::now() < deadline) read_some(5);
+  auto lines = [&] {
+    int n = 0;
+    for (char ch : text) n += ch == '\n';
+    return n;
+  };
+  // 10 s per line is far beyond the 50 ms flush interval: only a writer that stopped
+  // flushing fails here.
+  while (lines() < flushes && read_some(10000)) {
+  }
+  EXPECT_GE(lines(), flushes) << "the writer stopped announcing flushes";
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -85,23 +94,31 @@ std::uint64_t check_prefix(const std::string& path) {
   return k;
 }
 
-TEST(CrashSafety, SigkillAtRandomPointsLosesNothingFlushed) {
+TEST(CrashSafety, SigkillBetweenChunkWritesLosesOnlyTheOpenChunk) {
   test::TempDir dir;
+  const char* const compressions[] = {"zstd", "lz4", "none"};
   for (std::uint32_t seed = 1; seed <= 5; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
+    const char* compression = compressions[seed % 3];
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", " + compression);
     std::mt19937 rng(seed);
-    const auto run_for = std::chrono::milliseconds(150 + rng() % 550);
+    const int flushes = 2 + static_cast<int>(rng() % 6);
     const std::string path = dir.file("crash" + std::to_string(seed) + ".mcap");
-    const std::uint64_t flushed = run_and_kill(path, run_for);
-    ASSERT_GT(flushed, 0u) << "the writer reported no flush in " << run_for.count() << " ms";
+    const std::uint64_t flushed = run_and_kill(path, compression, flushes);
+    ASSERT_GT(flushed, 0u);
 
     Reader reader(path);
     const FileSummary s = reader.summary();
     EXPECT_TRUE(s.torn_tail);
     EXPECT_FALSE(s.complete);
     EXPECT_FALSE(s.has_summary);
+    EXPECT_EQ(s.compression, compression);
+    // One chunk per announced flush at least (a line may be overtaken by the next write).
+    EXPECT_GE(s.chunk_count, static_cast<std::uint64_t>(flushes));
+    // Whatever follows the last complete chunk is one torn record, at most one chunk: the
+    // 50 ms interval holds 100 messages, far below the 1 MiB chunk bound.
+    EXPECT_LT(s.file_size - s.valid_end, RecorderOptions{}.chunk_size);
     const std::uint64_t found = check_prefix(path);
-    EXPECT_GE(found, flushed);
+    EXPECT_GE(found, flushed) << "messages announced as written are missing";
     EXPECT_EQ(found, s.message_count);
 
     const std::string fixed = dir.file("crash" + std::to_string(seed) + ".recovered.mcap");
@@ -112,7 +129,8 @@ TEST(CrashSafety, SigkillAtRandomPointsLosesNothingFlushed) {
     const FileSummary t = again.summary();
     EXPECT_TRUE(t.complete);
     EXPECT_TRUE(t.has_summary);
-    EXPECT_TRUE(t.statistics_match);
+    EXPECT_TRUE(t.statistics_match);  // messages and chunks
+    EXPECT_EQ(t.compression, compression);
     EXPECT_EQ(check_prefix(fixed), found);
 
     if (test::node_available()) {
@@ -129,23 +147,29 @@ TEST(CrashSafety, SigkillAtRandomPointsLosesNothingFlushed) {
   }
 }
 
-// A torn file cut inside a record (not just between flushes) is recovered too.
-TEST(CrashSafety, RecoverKeepsEveryCompleteRecordOfACutFile) {
+// A file cut inside a chunk (a kill during its write()) keeps every earlier chunk.
+TEST(CrashSafety, RecoverKeepsEveryCompleteChunkOfACutFile) {
   test::TempDir dir;
   const std::string path = dir.file("cut.mcap");
-  const std::uint64_t flushed = run_and_kill(path, std::chrono::milliseconds(300));
-  ASSERT_GT(flushed, 0u);
-  Reader reader(path);
-  const std::uint64_t size = reader.summary().file_size;
-  ASSERT_EQ(::truncate(path.c_str(), static_cast<off_t>(size - 17)), 0);
+  ASSERT_GT(run_and_kill(path, "zstd", 4), 0u);
+  // A message's offset is its chunk's: find the last chunk and what precedes it.
+  std::uint64_t last_chunk = 0, before_last = 0, total = 0;
+  Reader(path).for_each_message([&](const MessageView& m) {
+    if (m.offset != last_chunk) before_last = total;
+    last_chunk = m.offset;
+    ++total;
+  });
+  ASSERT_GT(before_last, 0u) << "needs two chunks at least";
+  ASSERT_EQ(::truncate(path.c_str(), static_cast<off_t>(last_chunk + 100)), 0);
   Reader cut(path);
   const FileSummary s = cut.summary();
   EXPECT_TRUE(s.torn_tail);
-  EXPECT_LT(s.valid_end, size - 17);
-  const std::uint64_t found = check_prefix(path);
+  EXPECT_EQ(s.valid_end, last_chunk);
+  EXPECT_EQ(s.message_count, before_last);
+  EXPECT_EQ(check_prefix(path), before_last);
   const std::string fixed = dir.file("cut.recovered.mcap");
-  EXPECT_EQ(recover(path, fixed).messages, found);
-  EXPECT_EQ(check_prefix(fixed), found);
+  EXPECT_EQ(recover(path, fixed).messages, before_last);
+  EXPECT_EQ(check_prefix(fixed), before_last);
 }
 
 }  // namespace

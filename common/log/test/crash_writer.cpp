@@ -1,7 +1,8 @@
 // Test helper for log_crash_test: records at 1 kHz until killed and prints, after every
-// flush it observes, "flushed N" (N = messages whose bytes reached the kernel). Samples are
-// a pure function of their index so the test can check what it reads back.
-//   usage: log_crash_writer FILE
+// chunk write it observes, "flushed N" (N = messages whose chunk reached the kernel).
+// Samples are a pure function of their index so the test can check what it reads back.
+//   usage: log_crash_writer FILE [COMPRESSION]   ("none", "zstd", "lz4"; default: the
+//   recorder's default)
 #include <unistd.h>
 
 #include <chrono>
@@ -13,11 +14,13 @@
 
 int main(int argc, char** argv) {
   using namespace teleop;
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: log_crash_writer FILE\n");
+  log::RecorderOptions options;
+  if (argc < 2 || argc > 3 ||
+      (argc == 3 && !log::mcap::parse_compression(argv[2], options.compression))) {
+    std::fprintf(stderr, "usage: log_crash_writer FILE [none|zstd|lz4]\n");
     return 2;
   }
-  auto rec = log::Recorder::open(argv[1]);
+  auto rec = log::Recorder::open(argv[1], options);
   auto ref = rec->add_channel<msgs::Reference>("station/reference");
   auto fb = rec->add_channel<msgs::Feedback>("vehicle/feedback");
   std::uint64_t last_reported = 0;

@@ -159,21 +159,148 @@ TEST_F(ReaderRobustness, GarbageAndNonMcapFilesAreNamedErrors) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), path + ": not an MCAP file (bad magic) at byte offset 0");
   }
-  // A message on a channel that was never defined.
-  std::vector<char> copy = bytes_;
-  spit(path, copy, copy.size());
-  Reader probe(path);
-  std::uint64_t first_message = 0;
-  probe.for_each_message([&](const MessageView& m) {
-    if (first_message == 0) first_message = m.offset;
-  });
-  copy[first_message + 9] = 0x77;  // channel id low byte
-  spit(path, copy, copy.size());
-  std::vector<msgs::Ping> pings;
-  std::string error;
-  EXPECT_FALSE(read_all(path, pings, error));
-  EXPECT_EQ(error, path + ": message on unknown channel 119 at byte offset " +
-                       std::to_string(first_message));
+}
+
+// Damaged chunks: each forged fault gives an error naming the fault and the chunk's offset.
+class ChunkFaults : public ::testing::Test {
+ protected:
+  // A two-channel file with one chunk; returns its bytes and the chunk's file offset.
+  std::vector<char> make(mcap::Compression compression, std::uint64_t& chunk) {
+    const std::string path = dir_.file("chunk.mcap");
+    RecorderOptions options;
+    options.compression = compression;
+    test::SampleMaker make(3);
+    {
+      auto rec = Recorder::open(path, options);
+      auto ping = rec->add_channel<msgs::Ping>("link/ping");
+      auto mode = rec->add_channel<signals::ModeSignal>("vehicle/mode");
+      for (std::int64_t i = 1; i <= 20; ++i) {
+        EXPECT_TRUE(rec->record(ping, make.ping(static_cast<std::uint64_t>(i)), i, i));
+        EXPECT_TRUE(rec->record(mode, make.mode(), i, i));
+      }
+      EXPECT_TRUE(rec->close());
+    }
+    Reader reader(path);
+    reader.for_each_message([&](const MessageView& m) { chunk = m.offset; });
+    EXPECT_EQ(reader.summary().chunk_count, 1u);
+    return slurp(path);
+  }
+  // Reads the forged bytes; returns the error ("" if none).
+  std::string read(const std::vector<char>& bytes) {
+    const std::string path = dir_.file("forged.mcap");
+    spit(path, bytes, bytes.size());
+    try {
+      Reader reader(path);
+      reader.for_each_message([](const MessageView&) {});
+      return "";
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what()).substr(path.size() + 2);  // without "<path>: "
+    }
+  }
+  static void put_u64(std::vector<char>& b, std::uint64_t at, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) b[at + i] = static_cast<char>(v >> (8 * i));
+  }
+  static std::uint64_t get_u64(const std::vector<char>& b, std::uint64_t at) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= std::uint64_t{static_cast<unsigned char>(b[at + i])} << (8 * i);
+    return v;
+  }
+  // Chunk layout (spec): prefix 9, start 8, end 8, uncompressed_size 8, crc 4, compression
+  // (4 + n), records length 8, records.
+  static constexpr std::uint64_t kSize = 9 + 16, kCrc = kSize + 8, kName = kCrc + 4;
+  static std::uint64_t records_length_at(mcap::Compression c) {
+    return kName + 4 + mcap::compression_name(c).size();
+  }
+  static std::string at(std::uint64_t chunk) { return " at byte offset " + std::to_string(chunk); }
+
+  test::TempDir dir_{true};
+};
+
+TEST_F(ChunkFaults, EveryCompressionReadsBack) {
+  for (auto c : {mcap::Compression::kNone, mcap::Compression::kZstd, mcap::Compression::kLz4}) {
+    std::uint64_t chunk = 0;
+    EXPECT_EQ(read(make(c, chunk)), "") << mcap::compression_name(c);
+  }
+}
+
+TEST_F(ChunkFaults, BadCrcIsNamed) {
+  std::uint64_t chunk = 0;
+  auto bytes = make(mcap::Compression::kNone, chunk);
+  const std::uint64_t records = chunk + records_length_at(mcap::Compression::kNone) + 8;
+  bytes[records + 40] ^= 0x10;  // inside the first message's payload
+  EXPECT_EQ(read(bytes), "chunk CRC mismatch (uncompressed records)" + at(chunk));
+}
+
+TEST_F(ChunkFaults, UnknownCompressionIsNamed) {
+  std::uint64_t chunk = 0;
+  auto bytes = make(mcap::Compression::kZstd, chunk);
+  bytes[chunk + kName + 4 + 3] = 'x';  // "zstx"
+  EXPECT_EQ(read(bytes), "chunk compression 'zstx' is not supported (\"\", zstd, lz4)" + at(chunk));
+}
+
+TEST_F(ChunkFaults, LyingSizesAreNamed) {
+  for (auto c : {mcap::Compression::kNone, mcap::Compression::kZstd, mcap::Compression::kLz4}) {
+    SCOPED_TRACE(std::string(mcap::compression_name(c)));
+    std::uint64_t chunk = 0;
+    const auto good = make(c, chunk);
+    const std::uint64_t size = get_u64(good, chunk + kSize);
+    auto bytes = good;
+    put_u64(bytes, chunk + kSize, size + 1);  // more than the records decompress to
+    const std::string more = read(bytes);
+    EXPECT_NE(more.find("bytes, the chunk says " + std::to_string(size + 1)), std::string::npos) << more;
+    EXPECT_NE(more.find(at(chunk)), std::string::npos) << more;
+    bytes = good;
+    put_u64(bytes, chunk + kSize, size - 1);  // fewer: the codec must not write past them
+    const std::string fewer = read(bytes);
+    EXPECT_EQ(fewer.rfind("chunk: ", 0), 0u) << fewer;
+    EXPECT_NE(fewer.find(at(chunk)), std::string::npos) << fewer;
+    bytes = good;
+    put_u64(bytes, chunk + kSize, std::uint64_t{1} << 40);  // refused before allocating
+    EXPECT_EQ(read(bytes), "chunk uncompressed_size 1099511627776 exceeds the 256 MiB limit" + at(chunk));
+    bytes = good;
+    const std::uint64_t length_at = chunk + records_length_at(c);
+    const std::uint64_t length = get_u64(bytes, length_at);
+    put_u64(bytes, length_at, length + 1);
+    EXPECT_EQ(read(bytes), "chunk records length " + std::to_string(length + 1) +
+                               " but the record holds " + std::to_string(length) + " bytes" + at(chunk));
+  }
+}
+
+TEST_F(ChunkFaults, DamagedCompressedRecordsAreNamed) {
+  for (auto c : {mcap::Compression::kZstd, mcap::Compression::kLz4}) {
+    SCOPED_TRACE(std::string(mcap::compression_name(c)));
+    std::uint64_t chunk = 0;
+    const auto good = make(c, chunk);
+    const std::uint64_t records = chunk + records_length_at(c) + 8;
+    for (std::uint64_t k = 0; k < get_u64(good, records - 8); k += 7) {
+      auto bytes = good;
+      bytes[records + k] ^= 0x5A;
+      const std::string error = read(bytes);
+      // A codec error, or records that decompress but fail the CRC.
+      EXPECT_TRUE(error.rfind("chunk: ", 0) == 0 || error.rfind("chunk CRC mismatch", 0) == 0)
+          << "flip at " << k << ": " << error;
+      EXPECT_NE(error.find(at(chunk)), std::string::npos) << error;
+    }
+  }
+}
+
+TEST_F(ChunkFaults, BadRecordInsideAChunkNamesBothOffsets) {
+  std::uint64_t chunk = 0;
+  auto bytes = make(mcap::Compression::kNone, chunk);
+  for (int i = 0; i < 4; ++i) bytes[chunk + kCrc + i] = 0;  // CRC 0: "not computed"
+  const std::uint64_t records = chunk + records_length_at(mcap::Compression::kNone) + 8;
+  auto unknown_channel = bytes;
+  unknown_channel[records + 9] = 0x77;  // the first message's channel id (low byte)
+  EXPECT_EQ(read(unknown_channel), "in the chunk: message on unknown channel 119 at offset 0 of "
+                                   "its uncompressed records" + at(chunk));
+  auto too_long = bytes;
+  put_u64(too_long, records + 1, 1 << 20);  // the first message's length
+  EXPECT_EQ(read(too_long), "in the chunk: record length 1048576 runs past the chunk at offset 0 "
+                            "of its uncompressed records" + at(chunk));
+  auto early = bytes;
+  put_u64(early, records + 9 + 6, 0);  // the first message's log time: before the chunk's start
+  EXPECT_EQ(read(early), "in the chunk: message log_time 0 outside the chunk's range [1, 20] at "
+                         "offset 0 of its uncompressed records" + at(chunk));
 }
 
 TEST(ReaderMissingFile, NamesTheFile) {
