@@ -1,8 +1,10 @@
 // Independent validity check: tests/tools/mcap_check.mjs reads our files with the reference
-// TypeScript MCAP reader and must see the channels, schemas and counts we wrote.
+// TypeScript MCAP reader and must see the channels, schemas and counts we wrote; mcap_seek.mjs
+// seeks to a time window through our indexes as a viewer does.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "log/recorder.hpp"
 #include "node_check.hpp"
@@ -72,7 +74,7 @@ TEST_F(McapCheck, FoxgloveDecoderReadsNamedPassivityAndCounterFields) {
     rec->record(co, signals::StationCounters{9, 101, 2, 53, 4, 5, 3, 1, 2}, 9, 9);
     ASSERT_TRUE(rec->close());
   }
-  const auto result = test::run_node_tool(TELEOP_OMGIDL_DECODE, path);
+  const auto result = test::run_node_tool(TELEOP_OMGIDL_DECODE, {path});
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find(
                 "\"last\":{\"stamp_ns\":7,\"port\":{\"power_W\":1.5,\"observed_J\":2.25,\"damping\":3,"
@@ -90,6 +92,52 @@ TEST_F(McapCheck, FoxgloveDecoderReadsNamedPassivityAndCounterFields) {
                 "\"intended_axis\":3,\"armed\":1,\"status\":2}"),
             std::string::npos)
       << result.output;
+}
+
+TEST_F(McapCheck, IndexedReaderSeeksToAWindowWithoutScanningTheFile) {
+  // 6 s of log time at 1 kHz on three channels, in 16 KiB chunks (zstd, the default): about
+  // 150 chunks, so a seek that reads only the summary and the window's chunks reads a small
+  // fraction of the file.
+  const std::string path = dir_.file("seek.mcap");
+  constexpr std::uint64_t kSteps = 6000, kStep = 1000000;  // ns
+  RecorderOptions options;
+  options.chunk_size = 16 * 1024;
+  options.ring_capacity = 3 * kSteps;  // recorded faster than 1 kHz: the ring holds it all
+  {
+    auto rec = Recorder::open(path, options);
+    auto a = rec->add_channel<msgs::Reference>("station/reference");
+    auto b = rec->add_channel<msgs::VehicleState>("vehicle/state");
+    auto c = rec->add_channel<signals::Wrench>("station/feedback_wrench");
+    test::SampleMaker make(9);
+    for (std::uint64_t i = 1; i <= kSteps; ++i) {
+      const auto t = static_cast<std::int64_t>(i * kStep);
+      ASSERT_TRUE(rec->record(a, make.reference(i), t, t));
+      ASSERT_TRUE(rec->record(b, make.vehicle_state(i), t, t));
+      ASSERT_TRUE(rec->record(c, make.wrench(), t, t));
+    }
+    ASSERT_TRUE(rec->close());
+  }
+  // The 101 steps 3.000 s .. 3.100 s (inclusive bounds) on each channel.
+  const std::uint64_t start = 3000 * kStep, end = 3100 * kStep;
+  const auto result = test::run_node_tool(TELEOP_MCAP_SEEK, {path, std::to_string(start),
+                                                             std::to_string(end)});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto out = nlohmann::json::parse(result.output);
+  EXPECT_EQ(out["count"], 3 * 101);
+  EXPECT_EQ(out["firstTime"], start);
+  EXPECT_EQ(out["lastTime"], end);
+  const double file_size = out["fileSize"], bytes_read = out["bytesRead"];
+  const double chunks = out["chunks"];
+  std::printf("[figures] indexed seek: %.0f of %.0f bytes read (%.1f %%) in %d reads; %d of %.0f "
+              "chunks overlap the window\n",
+              bytes_read, file_size, 100 * bytes_read / file_size, out["reads"].get<int>(),
+              out["chunksRead"].get<int>(), chunks);
+  EXPECT_GT(chunks, 100);
+  // The window's 303 samples (~60 KB of records uncompressed) span at most 5 chunks of 16 KiB; the
+  // summary holds a chunk index (~100 B) per chunk and the schemas. Everything else -- the
+  // other ~98 % of the chunks -- must stay unread: 10 % of the file is a loose bound on that.
+  EXPECT_LE(out["chunksRead"].get<int>(), 5);
+  EXPECT_LT(bytes_read, 0.10 * file_size);
 }
 
 TEST_F(McapCheck, ReferenceReaderRefusesADamagedSummary) {

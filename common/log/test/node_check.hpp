@@ -1,11 +1,13 @@
 #pragma once
-// Runs a node tool of tests/tools on a file: mcap_check.mjs (the reference @mcap/core reader)
-// or omgidl_decode.mjs (Foxglove's omgidl decoder on every message).
+// Runs a node tool of tests/tools on a file: mcap_check.mjs (the reference @mcap/core reader),
+// omgidl_decode.mjs (Foxglove's omgidl decoder on every message) or mcap_seek.mjs (an indexed
+// read of a time window).
 
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace teleop::log::test {
 
@@ -16,10 +18,12 @@ struct NodeResult {
 
 inline bool node_available() { return std::string(TELEOP_NODE).find('/') != std::string::npos; }
 
-inline NodeResult run_node_tool(const std::string& script, const std::string& file) {
+// `args` are quoted with '...': test paths and numbers, never a quote inside.
+inline NodeResult run_node_tool(const std::string& script, const std::vector<std::string>& args) {
   NodeResult r;
-  const std::string command =
-      std::string("'") + TELEOP_NODE + "' '" + script + "' '" + file + "' 2>&1";
+  std::string command = std::string("'") + TELEOP_NODE + "' '" + script + "'";
+  for (const auto& a : args) command += " '" + a + "'";
+  command += " 2>&1";
   std::FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
   char buffer[4096];
@@ -31,7 +35,7 @@ inline NodeResult run_node_tool(const std::string& script, const std::string& fi
 }
 
 inline NodeResult run_mcap_check(const std::string& file) {
-  return run_node_tool(TELEOP_MCAP_CHECK, file);
+  return run_node_tool(TELEOP_MCAP_CHECK, {file});
 }
 
 }  // namespace teleop::log::test

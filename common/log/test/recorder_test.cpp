@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <chrono>
 #include <thread>
 
@@ -179,6 +181,14 @@ TEST(Recorder, BadOptionsNameTheOption) {
         << e.what();
   }
   o.flush_interval = 50ms;
+  o.chunk_size = 100;
+  try {
+    Recorder::open(dir.file("x.mcap"), o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "recorder: 'chunk_size' = 100 must be in [4096, 67108864] bytes");
+  }
+  o.chunk_size = RecorderOptions{}.chunk_size;
   o.ring_capacity = 1;
   EXPECT_THROW(Recorder::open(dir.file("x.mcap"), o), std::invalid_argument);
   auto rec = Recorder::open(dir.file("y.mcap"));
@@ -232,6 +242,45 @@ TEST(Recorder, RingOverflowIsCountedNeverSilent) {
   }
   Reader reader(path);
   EXPECT_EQ(reader.summary().message_count, recorded);
+}
+
+TEST(Recorder, AFullChunkIsClosedBeforeTheFlushInterval) {
+  test::TempDir dir;
+  const std::string path = dir.file("chunks.mcap");
+  RecorderOptions o;
+  o.flush_interval = 100ms;
+  o.chunk_size = 4096;
+  o.ring_capacity = 4096;
+  {
+    auto rec = Recorder::open(path, o);
+    auto ch = rec->add_channel<msgs::Ping>("link/ping");
+    test::SampleMaker make(4);
+    for (std::uint64_t i = 1; i <= 2000; ++i) {
+      ASSERT_TRUE(rec->record(ch, make.ping(i), static_cast<std::int64_t>(i), 0));
+    }
+    ASSERT_TRUE(rec->close());
+  }
+  // Messages per chunk (a message's offset is its chunk's).
+  std::map<std::uint64_t, std::uint64_t> per_chunk;
+  std::uint64_t record_size = 0;
+  Reader reader(path);
+  reader.for_each_message([&](const MessageView& m) {
+    ++per_chunk[m.offset];
+    record_size = mcap::kRecordPrefix + 22 + m.size;  // Ping: fixed size
+  });
+  // The size bound closes a chunk at the first message that reaches 4096 bytes. Only a
+  // timed close or close() itself ends a chunk short: recording the 2000 samples takes far
+  // less than the 100 ms interval, so at most one timed close falls inside it.
+  const std::uint64_t full = (4096 + record_size - 1) / record_size;
+  std::uint64_t short_chunks = 0;
+  for (const auto& [offset, n] : per_chunk) {
+    EXPECT_LE(n, full) << "chunk at " << offset;
+    short_chunks += n < full;
+  }
+  EXPECT_LE(short_chunks, 2u) << per_chunk.size() << " chunks of at most " << full;
+  EXPECT_GE(per_chunk.size(), 2000 / full);
+  EXPECT_EQ(reader.summary().chunk_count, per_chunk.size());
+  EXPECT_TRUE(reader.summary().statistics_match);
 }
 
 TEST(Recorder, DataReachesTheFileWithinTheFlushIntervalWithoutClose) {
