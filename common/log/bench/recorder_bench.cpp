@@ -2,6 +2,11 @@
 // Reports the CPU of producer + writer thread as % of one core, the time the producer
 // spends inside record() (p50, p99, p99.9, max), drops, and file size per minute.
 //   usage: log_recorder_bench [seconds=10] [channels=20] [file=/tmp/teleop_log_bench.mcap]
+//                             [compression=zstd|lz4|none]
+// Second mode, for real data: rewrites the messages of a recorded FILE into chunks of
+// CHUNK_KIB KiB with each compression and reports size per minute of log time and the
+// writer's CPU (chunking + compression + indexes) per minute of log time.
+//   usage: log_recorder_bench --rechunk FILE [chunk_kib=140]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -13,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "log/reader.hpp"
 #include "log/recorder.hpp"
 
 namespace {
@@ -36,19 +42,82 @@ std::int64_t now_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
+struct Sample {
+  std::uint16_t channel;
+  std::uint32_t sequence;
+  std::uint64_t log_time, publish_time;
+  std::vector<std::uint8_t> data;
+};
+
+// Writes `samples` through an mcap::Writer; returns the file size, adds the thread CPU.
+std::uint64_t write_chunked(const teleop::log::FileSummary& s, const std::vector<Sample>& samples,
+                            teleop::log::mcap::Compression compression, std::size_t chunk_size,
+                            double& cpu) {
+  const double cpu0 = thread_cpu_s();
+  teleop::log::mcap::Writer w(compression, chunk_size);
+  w.start(s.profile, s.library);
+  for (const auto& schema : s.schemas) w.add_schema(schema.id, schema.name, schema.encoding, schema.data);
+  for (const auto& c : s.channels) {
+    w.add_channel(c.id, c.schema_id, c.topic, c.message_encoding, c.metadata);
+  }
+  for (const auto& m : samples) {
+    w.add_message(m.channel, m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());
+    if (w.pending().size() > (1u << 20)) w.consume_pending();
+  }
+  w.finish();
+  w.consume_pending();
+  cpu += thread_cpu_s() - cpu0;
+  return w.bytes_produced();
+}
+
+int rechunk(const std::string& input, std::size_t chunk_kib) {
+  using namespace teleop::log;
+  Reader reader(input);
+  std::vector<Sample> samples;
+  reader.for_each_message([&](const MessageView& m) {
+    samples.push_back({m.channel.id, m.sequence, m.log_time_ns, m.publish_time_ns,
+                       std::vector<std::uint8_t>(m.data, m.data + m.size)});
+  });
+  const FileSummary s = reader.summary();
+  const double minutes = 1e-9 * static_cast<double>(s.end_time_ns - s.start_time_ns) / 60.0;
+  std::printf("log_recorder_bench --rechunk %s: %zu messages on %zu channels, %.2f min of log "
+              "time, %.1f MB as read (%.1f MB/min)\n",
+              input.c_str(), samples.size(), s.channels.size(), minutes, s.file_size / 1e6,
+              s.file_size / 1e6 / minutes);
+  for (auto c : {mcap::Compression::kNone, mcap::Compression::kLz4, mcap::Compression::kZstd}) {
+    double cpu = 0;
+    const int runs = 3;  // CPU: the mean of 3 runs (one run is ~0.1 s, near the clock's noise)
+    std::uint64_t size = 0;
+    for (int r = 0; r < runs; ++r) size = write_chunked(s, samples, c, chunk_kib * 1024, cpu);
+    const auto name = mcap::compression_name(c);
+    std::printf("  %-5s %9.1f MB  %6.1f MB/min  %.2fx smaller than unchunked  writer CPU %.0f ms "
+                "per minute of log (%.2f %% of one core)\n",
+                name.empty() ? "none" : std::string(name).c_str(), size / 1e6, size / 1e6 / minutes,
+                static_cast<double>(s.file_size) / static_cast<double>(size),
+                1e3 * cpu / runs / minutes, 100 * cpu / runs / (minutes * 60));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace teleop;
+  if (argc > 2 && std::string(argv[1]) == "--rechunk") {
+    return rechunk(argv[2], argc > 3 ? static_cast<std::size_t>(std::atoi(argv[3])) : 140);
+  }
   const int seconds = argc > 1 ? std::atoi(argv[1]) : 10;
   const int channels = argc > 2 ? std::atoi(argv[2]) : 20;
   const std::string path = argc > 3 ? argv[3] : "/tmp/teleop_log_bench.mcap";
-  if (seconds <= 0 || channels <= 0) {
-    std::fprintf(stderr, "usage: log_recorder_bench [seconds>0] [channels>0] [file]\n");
+  log::RecorderOptions options;
+  if (seconds <= 0 || channels <= 0 ||
+      (argc > 4 && !log::mcap::parse_compression(argv[4], options.compression))) {
+    std::fprintf(stderr, "usage: log_recorder_bench [seconds>0] [channels>0] [file] [zstd|lz4|none]\n"
+                         "       log_recorder_bench --rechunk FILE [chunk_kib]\n");
     return 2;
   }
 
-  auto rec = log::Recorder::open(path);
+  auto rec = log::Recorder::open(path, options);
   // A realistic mix: a third each of Reference (140 B), Feedback (108 B), Wrench (60 B).
   std::vector<log::ChannelId<msgs::Reference>> refs;
   std::vector<log::ChannelId<msgs::Feedback>> fbs;
@@ -120,8 +189,10 @@ int main(int argc, char** argv) {
     const auto i = static_cast<std::size_t>(p * static_cast<double>(durations_ns.size() - 1));
     return durations_ns[i] / 1000.0;
   };
-  std::printf("log_recorder_bench: %d channels x 1 kHz for %.1f s (%llu samples)\n", channels,
-              wall, static_cast<unsigned long long>(stats.recorded));
+  const auto compression = log::mcap::compression_name(options.compression);
+  std::printf("log_recorder_bench: %d channels x 1 kHz for %.1f s (%llu samples), chunks %s\n",
+              channels, wall, static_cast<unsigned long long>(stats.recorded),
+              compression.empty() ? "uncompressed" : std::string(compression).c_str());
   std::printf("  dropped             %llu\n", static_cast<unsigned long long>(stats.dropped));
   std::printf("  failed              %s\n", stats.failed ? stats.failure.c_str() : "no");
   std::printf("  CPU producer+writer %.2f %% of one core (producer thread %.2f %%, rest %.2f %%)\n",
