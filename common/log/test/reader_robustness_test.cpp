@@ -303,6 +303,72 @@ TEST_F(ChunkFaults, BadRecordInsideAChunkNamesBothOffsets) {
                          "offset 0 of its uncompressed records" + at(chunk));
 }
 
+// Recordings of earlier versions hold Message records directly in the data section (no
+// chunks, no summary here): still read, and recover() turns them into indexed files.
+TEST(ReaderUnchunked, EarlierUnchunkedFilesAreReadAndRecoveredIntoChunks) {
+  test::TempDir dir;
+  test::SampleMaker make(5);
+  const msgs::Ping pings[] = {make.ping(1), make.ping(2)};
+  std::vector<std::uint8_t> f(std::begin(mcap::kMagic), std::end(mcap::kMagic));
+  auto record = [&](mcap::Opcode opcode, const std::vector<std::uint8_t>& content) {
+    mcap::put_u8(f, opcode);
+    mcap::put_u64(f, content.size());
+    f.insert(f.end(), content.begin(), content.end());
+  };
+  std::vector<std::uint8_t> c;
+  mcap::put_string(c, "");
+  mcap::put_string(c, "teleop_log 0.1");
+  record(mcap::kHeader, c);
+  c.clear();
+  mcap::put_u16(c, 1);
+  mcap::put_string(c, std::string(LogType<msgs::Ping>::kSchemaName));
+  mcap::put_string(c, "omgidl");
+  mcap::put_string(c, "struct Ping {};");
+  record(mcap::kSchema, c);
+  c.clear();
+  mcap::put_u16(c, 1);
+  mcap::put_u16(c, 1);
+  mcap::put_string(c, "link/ping");
+  mcap::put_string(c, "cdr");
+  mcap::put_u32(c, 0);  // no metadata
+  record(mcap::kChannel, c);
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    c.clear();
+    mcap::put_u16(c, 1);
+    mcap::put_u32(c, i + 1);
+    mcap::put_u64(c, 100 + i);
+    mcap::put_u64(c, 100 + i);
+    std::uint8_t payload[256];
+    const std::size_t n = cdr::encode(pings[i], payload, sizeof(payload));
+    c.insert(c.end(), payload, payload + n);
+    record(mcap::kMessage, c);
+  }
+  record(mcap::kDataEnd, {0, 0, 0, 0});  // CRC 0: not computed
+  record(mcap::kFooter, std::vector<std::uint8_t>(20, 0));
+  f.insert(f.end(), std::begin(mcap::kMagic), std::end(mcap::kMagic));
+  const std::string path = dir.file("old.mcap");
+  spit(path, std::vector<char>(f.begin(), f.end()), f.size());
+
+  std::vector<msgs::Ping> read;
+  Reader reader(path);
+  reader.for_each<msgs::Ping>("link/ping", [&](const msgs::Ping& p, const MessageView&) {
+    read.push_back(p);
+  });
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_EQ(read[0], pings[0]);
+  EXPECT_EQ(read[1], pings[1]);
+  EXPECT_TRUE(reader.summary().complete);
+  EXPECT_EQ(reader.summary().chunk_count, 0u);
+
+  const std::string fixed = dir.file("old.recovered.mcap");
+  EXPECT_EQ(recover(path, fixed).messages, 2u);
+  Reader again(fixed);
+  EXPECT_EQ(again.summary().chunk_count, 1u);
+  EXPECT_EQ(again.summary().compression, "none");
+  EXPECT_TRUE(again.summary().statistics_match);
+  EXPECT_EQ(again.summary().message_count, 2u);
+}
+
 TEST(ReaderMissingFile, NamesTheFile) {
   try {
     Reader reader("/nonexistent/teleop.mcap");

@@ -64,6 +64,7 @@ TEST_F(Cli, InfoListsChannelsCountsAndDuration) {
   EXPECT_NE(r.out.find("torn tail   no"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("messages    4"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("duration    2.000000 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" (compression zstd)\n"), std::string::npos) << r.out;  // the default
   EXPECT_NE(r.out.find("vehicle/feedback"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("teleop_msgs::Feedback"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("teleop_signals::ModeSignal"), std::string::npos) << r.out;
