@@ -79,7 +79,6 @@ class Writer {
   std::uint64_t message_count() const noexcept { return message_count_; }
   // Messages in the open chunk (not in pending() yet).
   std::uint64_t open_chunk_messages() const noexcept { return chunk_messages_; }
-  std::uint64_t chunk_count() const noexcept { return chunk_indexes_.size(); }
   bool finished() const noexcept { return finished_; }
 
  private:

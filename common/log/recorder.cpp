@@ -12,6 +12,8 @@ namespace teleop::log {
 namespace {
 
 constexpr std::string_view kLibrary = "teleop_log 0.1";
+// Smaller chunks compress poorly and multiply the index records; larger ones are memory no
+// recording of ours needs (the reader refuses records over 256 MiB).
 constexpr std::size_t kMinChunkSize = 4 * 1024, kMaxChunkSize = 64 << 20;
 constexpr std::size_t kMaxChannels = 1024;
 
