@@ -27,9 +27,31 @@ LZ4F_preferences_t lz4_preferences(std::size_t size) {
   return p;
 }
 
-std::string zstd_decompress(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
-                            std::size_t out_size) {
-  const std::size_t n = ZSTD_decompress(out, out_size, data, size);
+// "" if the frame's declared size allows growing the output to `out_size`: a frame declaring
+// more is refused; one declaring less (or nothing) may be followed by more frames, so the
+// claim is only held to kMaxRatio times the input.
+std::string check_claim(const char* codec, bool known, std::uint64_t declared, std::size_t size,
+                        std::size_t out_size) {
+  if (known && declared > out_size) {
+    return std::string(codec) + ": the frame holds " + std::to_string(declared) +
+           " bytes, the chunk says " + std::to_string(out_size);
+  }
+  if (!(known && declared == out_size) && out_size / kMaxRatio > size) {
+    return std::string(codec) + ": the chunk says " + std::to_string(out_size) + " bytes from " +
+           std::to_string(size) + " compressed (over " + std::to_string(kMaxRatio) +
+           "x) and the frame does not declare them";
+  }
+  return "";
+}
+
+std::string zstd_decompress(const std::uint8_t* data, std::size_t size, std::size_t out_size,
+                            std::vector<std::uint8_t>& out) {
+  const unsigned long long declared = ZSTD_getFrameContentSize(data, size);
+  if (declared == ZSTD_CONTENTSIZE_ERROR) return "zstd: not a zstd frame";
+  std::string error = check_claim("zstd", declared != ZSTD_CONTENTSIZE_UNKNOWN, declared, size, out_size);
+  if (!error.empty()) return error;
+  out.resize(out_size);
+  const std::size_t n = ZSTD_decompress(out.data(), out.size(), data, size);
   if (ZSTD_isError(n)) return std::string("zstd: ") + ZSTD_getErrorName(n);
   if (n != out_size) {
     return "zstd: decompressed to " + std::to_string(n) + " bytes, the chunk says " +
@@ -38,36 +60,46 @@ std::string zstd_decompress(const std::uint8_t* data, std::size_t size, std::uin
   return "";
 }
 
-std::string lz4_decompress(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
-                           std::size_t out_size) {
-  LZ4F_dctx* ctx = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) {
-    return "lz4: cannot create a decompression context";
-  }
-  std::size_t in_pos = 0, out_pos = 0, hint = 1;
-  std::string error;
-  while (hint != 0 && error.empty()) {
+std::string lz4_frame(LZ4F_dctx* ctx, const std::uint8_t* data, std::size_t size,
+                      std::size_t out_size, std::vector<std::uint8_t>& out) {
+  LZ4F_frameInfo_t info{};
+  std::size_t in_pos = size;
+  const std::size_t header = LZ4F_getFrameInfo(ctx, &info, data, &in_pos);
+  if (LZ4F_isError(header)) return std::string("lz4: ") + LZ4F_getErrorName(header);
+  std::string error = check_claim("lz4", info.contentSize != 0, info.contentSize, size, out_size);
+  if (!error.empty()) return error;
+  out.resize(out_size);
+  std::size_t out_pos = 0, hint = header;
+  while (hint != 0) {
     std::size_t in_n = size - in_pos, out_n = out_size - out_pos;
-    hint = LZ4F_decompress(ctx, out + out_pos, &out_n, data + in_pos, &in_n, nullptr);
+    hint = LZ4F_decompress(ctx, out.data() + out_pos, &out_n, data + in_pos, &in_n, nullptr);
     in_pos += in_n;
     out_pos += out_n;
-    if (LZ4F_isError(hint)) {
-      error = std::string("lz4: ") + LZ4F_getErrorName(hint);
-    } else if (hint != 0 && in_n == 0 && out_n == 0) {
+    if (LZ4F_isError(hint)) return std::string("lz4: ") + LZ4F_getErrorName(hint);
+    if (hint != 0 && in_n == 0 && out_n == 0) {
       // No progress: either the input ended inside the frame or the output is full.
-      error = in_pos == size ? "lz4: frame truncated"
-                             : "lz4: decompresses to more than the chunk's " +
-                                   std::to_string(out_size) + " bytes";
+      return in_pos == size ? "lz4: frame truncated"
+                            : "lz4: decompresses to more than the chunk's " +
+                                  std::to_string(out_size) + " bytes";
     }
   }
-  LZ4F_freeDecompressionContext(ctx);
-  if (!error.empty()) return error;
   if (in_pos != size) return "lz4: " + std::to_string(size - in_pos) + " bytes after the frame";
   if (out_pos != out_size) {
     return "lz4: decompressed to " + std::to_string(out_pos) + " bytes, the chunk says " +
            std::to_string(out_size);
   }
   return "";
+}
+
+std::string lz4_decompress(const std::uint8_t* data, std::size_t size, std::size_t out_size,
+                           std::vector<std::uint8_t>& out) {
+  LZ4F_dctx* ctx = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) {
+    return "lz4: cannot create a decompression context";
+  }
+  const std::string error = lz4_frame(ctx, data, size, out_size, out);
+  LZ4F_freeDecompressionContext(ctx);
+  return error;
 }
 
 }  // namespace
@@ -146,17 +178,17 @@ void Compressor::compress(const std::uint8_t* data, std::size_t size,
 }
 
 std::string decompress(Compression compression, const std::uint8_t* data, std::size_t size,
-                       std::uint8_t* out, std::size_t out_size) {
+                       std::size_t out_size, std::vector<std::uint8_t>& out) {
   switch (compression) {
-    case Compression::kZstd: return zstd_decompress(data, size, out, out_size);
-    case Compression::kLz4: return lz4_decompress(data, size, out, out_size);
+    case Compression::kZstd: return zstd_decompress(data, size, out_size, out);
+    case Compression::kLz4: return lz4_decompress(data, size, out_size, out);
     case Compression::kNone: break;
   }
   if (size != out_size) {
     return "uncompressed chunk holds " + std::to_string(size) + " bytes, the chunk says " +
            std::to_string(out_size);
   }
-  if (size > 0) std::copy(data, data + size, out);
+  out.assign(data, data + size);
   return "";
 }
 

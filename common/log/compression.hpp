@@ -36,10 +36,12 @@ class Compressor {
   void* context_ = nullptr;  // ZSTD_CCtx* or LZ4F_cctx*
 };
 
-// Decompresses a chunk's records into exactly `out_size` bytes at `out`. Returns "" on
-// success, else what is wrong ("zstd: ...", "lz4: ...", "decompressed to N bytes, the chunk
-// says M"); never writes past out + out_size.
+// Decompresses a chunk's records into `out`, which must come out exactly `out_size` bytes.
+// Returns "" on success, else what is wrong ("zstd: ...", "lz4: ...", "... the chunk says
+// M"). The size claim is checked before `out` grows: against the size the (first) zstd/lz4
+// frame header declares, and unless that matches, against kMaxRatio times the input.
+inline constexpr std::size_t kMaxRatio = 1024;
 std::string decompress(Compression compression, const std::uint8_t* data, std::size_t size,
-                       std::uint8_t* out, std::size_t out_size);
+                       std::size_t out_size, std::vector<std::uint8_t>& out);
 
 }  // namespace teleop::log::mcap

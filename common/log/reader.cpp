@@ -297,9 +297,8 @@ void Reader::on_chunk(Pass& pass, Cursor& c, std::uint64_t offset) {
                           " exceeds the 256 MiB limit",
                       offset};
   }
-  pass.records.resize(static_cast<std::size_t>(size));
-  const std::string error =
-      mcap::decompress(compression, c.here(), c.remaining(), pass.records.data(), pass.records.size());
+  const std::string error = mcap::decompress(compression, c.here(), c.remaining(),
+                                             static_cast<std::size_t>(size), pass.records);
   if (!error.empty()) throw FormatError{"chunk: " + error, offset};
   if (crc != 0 && mcap::crc32_update(0, pass.records.data(), pass.records.size()) != crc) {
     throw FormatError{"chunk CRC mismatch (uncompressed records)", offset};

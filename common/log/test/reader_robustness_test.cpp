@@ -254,6 +254,18 @@ TEST_F(ChunkFaults, LyingSizesAreNamed) {
     const std::string fewer = read(bytes);
     EXPECT_EQ(fewer.rfind("chunk: ", 0), 0u) << fewer;
     EXPECT_NE(fewer.find(at(chunk)), std::string::npos) << fewer;
+    if (c != mcap::Compression::kNone) {
+      // Under the record limit but far beyond what the frame declares: refused before the
+      // output grows (else every such input would cost a 200 MiB allocation).
+      bytes = good;
+      put_u64(bytes, chunk + kSize, 200u << 20);
+      const std::string claim = read(bytes);
+      EXPECT_EQ(claim.rfind("chunk: " + std::string(mcap::compression_name(c)) +
+                                ": the chunk says 209715200 bytes from ",
+                            0),
+                0u)
+          << claim;
+    }
     bytes = good;
     put_u64(bytes, chunk + kSize, std::uint64_t{1} << 40);  // refused before allocating
     EXPECT_EQ(read(bytes), "chunk uncompressed_size 1099511627776 exceeds the 256 MiB limit" + at(chunk));
