@@ -64,6 +64,10 @@ validation:                     # received samples outside these are rejected an
   reference: {position_abs_max_m: 1000, linear_speed_max_mps: 2, angular_speed_max_radps: 2}
 
 telemetry:
+  record:                       # the MCAP log (docs/logging.md): chunked, indexed
+    compression: zstd           # none | zstd | lz4, per chunk, on the recorder's writer thread
+    chunk_size: 1048576         # [bytes] a chunk closes at this size ...
+    flush_interval_ms: 50       # ... or this often: what a crash can lose
   live:                         # Foxglove WebSocket live view (docs/live.md); off by default
     enabled: false
     bind: 127.0.0.1             # this machine only; 0.0.0.0 to serve the network

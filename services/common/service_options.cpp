@@ -111,6 +111,22 @@ live::LiveConfig load_live(const config::Map& root) {
   return c;
 }
 
+log::RecorderOptions load_record(const config::Map& root) {
+  log::RecorderOptions o;
+  const auto telemetry = root.optional_child("telemetry");
+  const auto m = telemetry ? telemetry->optional_child("record") : std::nullopt;
+  if (!m) return o;
+  const std::string name = config::one_of(*m, "compression", m->get<std::string>("compression", "zstd"),
+                                          {"none", "zstd", "lz4"});
+  log::mcap::parse_compression(name, o.compression);  // one_of checked the name
+  o.chunk_size = static_cast<std::size_t>(
+      config::in_range(*m, "chunk_size", m->get<double>("chunk_size", static_cast<double>(o.chunk_size)),
+                       4096.0, 64.0 * 1024 * 1024));
+  o.flush_interval = std::chrono::milliseconds(config::in_range(
+      *m, "flush_interval_ms", m->get<int>("flush_interval_ms", static_cast<int>(o.flush_interval.count())), 1, 100));
+  return o;
+}
+
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli) {
   CommonConfig c;
@@ -143,6 +159,7 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
     rt->check("cpu", c.realtime.cpu >= -1, c.realtime.cpu, "must be >= -1");
   }
   c.live = load_live(root);
+  c.record = load_record(root);
   if (cli.vehicle_id) c.run.vehicle_id = *cli.vehicle_id;
   if (cli.duration_s) c.run.duration_s = *cli.duration_s;
   if (cli.log) c.run.log = *cli.log;

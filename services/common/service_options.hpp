@@ -16,6 +16,7 @@
 #include "config/dds_config.hpp"
 #include "config/yaml_map.hpp"
 #include "live/live_config.hpp"
+#include "log/recorder.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "transport/transport.hpp"
 
@@ -63,6 +64,7 @@ struct CommonConfig {
   StreamQos qos;
   runtime::RealtimeConfig realtime;
   live::LiveConfig live;  // telemetry.live: {enabled, bind, port, rate_hz}
+  log::RecorderOptions record;  // telemetry.record: {compression, chunk_size, flush_interval_ms}
 };
 
 // The layered config of the command line: Map::load_files(cli.config_paths).
@@ -73,6 +75,8 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli);
 // `telemetry.live` (optional section; absent = off). Fails naming the key on a bad value.
 live::LiveConfig load_live(const config::Map& root);
+// `telemetry.record` (optional section; absent = the recorder's defaults, docs/logging.md).
+log::RecorderOptions load_record(const config::Map& root);
 transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
                                const transport::Qos& defaults);
 

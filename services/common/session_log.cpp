@@ -3,7 +3,7 @@
 namespace teleop::service {
 
 SessionLog::SessionLog(const std::string& path, const live::LiveConfig& live,
-                       const std::string& name)
+                       const std::string& name, log::RecorderOptions options)
     : path_(path) {
   if (live.enabled) {
     live_where_ = live.bind + ":" + std::to_string(live.port);
@@ -18,7 +18,6 @@ SessionLog::SessionLog(const std::string& path, const live::LiveConfig& live,
     }
   }
   if (path.empty() && !live_) return;
-  log::RecorderOptions options;
   options.sink = live_.get();
   try {
     recorder_ = log::Recorder::open(path.empty() ? "/dev/null" : path, options);

@@ -23,7 +23,7 @@ class SessionLog {
  public:
   // Never throws: a recorder that cannot open is reported on stderr and in status().
   explicit SessionLog(const std::string& path, const live::LiveConfig& live = {},
-                      const std::string& name = "teleop");
+                      const std::string& name = "teleop", log::RecorderOptions options = {});
   bool active() const { return recorder_ != nullptr; }
   log::Recorder* recorder() { return recorder_.get(); }
   live::LiveServer* live_server() { return live_.get(); }

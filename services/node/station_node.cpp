@@ -62,7 +62,7 @@ StationNode::StationNode(const StationConfig& config, std::unique_ptr<devices::H
       device_(std::move(device)),
       ports_(ports),
       core_(config_.core),
-      log_(config.common.run.log, config.common.live, "station"),
+      log_(config.common.run.log, config.common.live, "station", config.common.record),
       ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)) {}
 
 StationNode::~StationNode() = default;

@@ -48,7 +48,7 @@ VehicleNode::VehicleNode(const VehicleConfig& config, std::unique_ptr<devices::V
       platform_(std::move(platform)),
       ports_(ports),
       core_(config.core),
-      log_(config.common.run.log, config.common.live, "vehicle"),
+      log_(config.common.run.log, config.common.live, "vehicle", config.common.record),
       ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)),
       scene_(platform_->scene()),
       state_every_(static_cast<std::uint64_t>(

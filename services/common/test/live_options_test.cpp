@@ -1,4 +1,5 @@
-// telemetry.live in a service config, and SessionLog starting (or not) the live view.
+// telemetry.live and telemetry.record in a service config, and SessionLog starting (or not)
+// the live view.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -53,6 +54,47 @@ TEST(LiveOptions, BadValuesNameFileKeyValueAndRule) {
   };
   for (const auto& c : cases) {
     EXPECT_EQ(error_of(std::string("telemetry:\n  live: ") + c.live + "\n"), c.message) << c.live;
+  }
+}
+
+// telemetry.record: the recorder's chunking and compression (docs/logging.md).
+log::RecorderOptions load_rec(const std::string& yaml) {
+  const auto root = config::Map::from_string(yaml, "vehicle.yaml");
+  auto o = load_record(root);
+  root.finish();
+  return o;
+}
+
+TEST(RecordOptions, AbsentSectionKeepsTheRecordersDefaultsEveryKeyIsRead) {
+  const log::RecorderOptions defaults;
+  const auto d = load_rec("{}\n");
+  EXPECT_EQ(d.compression, defaults.compression);
+  EXPECT_EQ(d.chunk_size, defaults.chunk_size);
+  EXPECT_EQ(d.flush_interval, defaults.flush_interval);
+  const auto o = load_rec("telemetry:\n  record: {compression: lz4, chunk_size: 65536, flush_interval_ms: 20}\n");
+  EXPECT_EQ(o.compression, log::mcap::Compression::kLz4);
+  EXPECT_EQ(o.chunk_size, 65536u);
+  EXPECT_EQ(o.flush_interval, std::chrono::milliseconds(20));
+  EXPECT_EQ(load_rec("telemetry:\n  record: {compression: none}\n").compression, log::mcap::Compression::kNone);
+}
+
+TEST(RecordOptions, BadValuesNameFileKeyValueAndRule) {
+  const struct {
+    const char* record;
+    const char* message;
+  } cases[] = {
+      {"{compression: gzip}", "vehicle.yaml: 'telemetry.record.compression' = 'gzip' must be one of none | zstd | lz4"},
+      {"{chunk_size: 100}", "vehicle.yaml: 'telemetry.record.chunk_size' = 100 must be in [4096, 67108864]"},
+      {"{flush_interval_ms: 500}", "vehicle.yaml: 'telemetry.record.flush_interval_ms' = 500 must be in [1, 100]"},
+  };
+  for (const auto& c : cases) {
+    std::string what = "(no error)";
+    try {
+      load_rec(std::string("telemetry:\n  record: ") + c.record + "\n");
+    } catch (const config::ConfigError& e) {
+      what = e.what();
+    }
+    EXPECT_EQ(what, c.message) << c.record;
   }
 }
 
