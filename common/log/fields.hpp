@@ -157,6 +157,8 @@ void visit_fields(S& s, V& v) {
   v("stamp_ns", s.stamp_ns);
   v("rtt_s", s.rtt_s);
   v("held_s", s.held_s);
+  v("rtt_estimate_s", s.rtt_estimate_s);
+  v("delay_scale", s.delay_scale);
 }
 
 // Foxglove schemas (idl/foxglove.idl). Bounded strings and sequences are visited like any

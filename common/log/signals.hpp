@@ -85,6 +85,8 @@ struct RoundTrip {
   std::int64_t stamp_ns = 0;
   double rtt_s = 0.0;   // Reference sent -> its echo back, minus the vehicle's hold time [s]
   double held_s = 0.0;  // how long the vehicle held the echoed Reference before echoing it [s]
+  double rtt_estimate_s = 0.0;  // delay scaling's round-trip estimate (station/delay_scaling.hpp) [s]
+  double delay_scale = 1.0;     // the scale applied to the rate command this cycle [-]
 };
 
 }  // namespace teleop::log::signals

@@ -135,7 +135,10 @@ void StationNode::record(std::int64_t now, const station::StationOutput& out) {
     log_.record(ch_->passivity, p, now, now);
   }
   if (fresh_fb_ && out.round_trip >= 0)
-    log_.record(ch_->round_trip, log::signals::RoundTrip{now, out.round_trip, latest_fb_.echo_held_ns * 1e-9}, now, now);
+    log_.record(ch_->round_trip,
+                log::signals::RoundTrip{now, out.round_trip, latest_fb_.echo_held_ns * 1e-9, out.delay.rtt_est_s,
+                                        out.delay.scale},
+                now, now);
   if (cycles_ % 10 == 0) {
     log::foxglove::FrameTransforms t;
     scene::add_transform(t, scene::frame_transform(now, "M", "H", handle_.X_MH));

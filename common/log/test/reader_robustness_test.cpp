@@ -73,7 +73,7 @@ class ReaderRobustness : public ::testing::Test {
 TEST_F(ReaderRobustness, TruncationAtEveryByteOffset) {
   // A small file: ~1.5 KB of records plus both IDL texts twice (data section and summary).
   ASSERT_GT(bytes_.size(), 1000u);
-  ASSERT_LT(bytes_.size(), 20000u);
+  ASSERT_LT(bytes_.size(), 25000u);  // keeps the every-offset loop (quadratic in the size) short
   const std::string cut = dir_.file("cut.mcap");
   std::size_t previous_count = 0;
   for (std::size_t size = 0; size < bytes_.size(); ++size) {
