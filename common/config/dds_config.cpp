@@ -109,6 +109,14 @@ transport::ParticipantConfig load_participant(const Map& m) {
   c.loopback_only = m.get<bool>("loopback_only", c.loopback_only);
   c.peers = m.get<std::vector<std::string>>("peers", {});
   c.interfaces = m.get<std::vector<std::string>>("interfaces", {});
+  c.max_pairs = positive(m, "max_pairs", m.get<std::uint32_t>("max_pairs", c.max_pairs));
+  const std::uint64_t slots = 2ULL * c.max_pairs + transport::kToolParticipants;  // no wrap-around
+  const std::uint32_t limit = transport::participant_slot_limit(c.domain_id);
+  m.check("max_pairs", slots <= limit, c.max_pairs,
+          "needs " + std::to_string(slots) + " participant slots (2 per pair + " +
+              std::to_string(transport::kToolParticipants) + "); domain " + std::to_string(c.domain_id) +
+              " has " + std::to_string(limit) + " on one host (RTPS port mapping), so at most " +
+              std::to_string((limit - transport::kToolParticipants) / 2) + " pairs");
   c.fastdds_profiles_file = m.get<std::string>("fastdds_profiles_file", "");
   c.fastdds_participant_profile = m.get<std::string>("fastdds_participant_profile", "");
   c.cyclonedds_config = m.get<std::string>("cyclonedds_config", "");

@@ -8,6 +8,9 @@
 //     loopback_only: false
 //     peers: [192.168.1.20]      # unicast discovery peers
 //     interfaces: []
+//     max_pairs: 10              # station/vehicle pairs on this host and domain: sizes the
+//                                # participant slots (2 per pair + 4) searched for peers with
+//                                # unicast discovery; the same on every service of the domain
 //     fastdds_profiles_file: ""  # vendor XML passthrough
 //     fastdds_participant_profile: ""
 //     cyclonedds_config: ""      # <CycloneDDS> XML text or file:// URI

@@ -47,12 +47,15 @@ bool Doorbell::wait(std::int64_t timeout_ns) {
   while (sem_timedwait(&sem_, &ts) != 0) {
     if (errno != EINTR) return false;
   }
+  // An RMW: it synchronises with the ring() it clears, so the flush after it sees that offer.
+  pending_.exchange(false, std::memory_order_acq_rel);
   return true;
 }
 
 void PublisherThread::start() {
   stop_ = false;
   thread_ = std::thread([this] {
+    name_this_thread("dds-publish");
     while (!stop_.load(std::memory_order_relaxed)) {
       bell_.wait(10'000'000);
       for (auto* box : boxes_) box->flush();

@@ -98,17 +98,23 @@ class Inbox final : public InPort<T> {
   std::unique_ptr<transport::Subscriber<T>> subscriber_;
 };
 
-// Wakes the publisher thread; sem_post never blocks.
+// Wakes the publisher thread; never blocks. Rings coalesce until the publisher has woken:
+// a vehicle offering feedback and state in one cycle costs one wake-up, not two (the second
+// post used to wake the thread again to find both slots already flushed).
 class Doorbell {
  public:
   Doorbell() { sem_init(&sem_, 0, 0); }
   ~Doorbell() { sem_destroy(&sem_); }
-  void ring() { sem_post(&sem_); }
-  // Waits up to timeout_ns; true if rung.
+  void ring() {
+    if (!pending_.exchange(true, std::memory_order_acq_rel)) sem_post(&sem_);
+  }
+  // Waits up to timeout_ns; true if rung. Clears the ring before returning, so what is
+  // offered after the caller's next reads rings again.
   bool wait(std::int64_t timeout_ns);
 
  private:
   sem_t sem_;
+  std::atomic<bool> pending_{false};
 };
 
 class OutboxBase {

@@ -29,6 +29,8 @@ std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
 }
 
+void name_this_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
+
 MicrosHistogram::MicrosHistogram() : bins_(kBins + 1, 0) {}
 
 void MicrosHistogram::add(double us) {
@@ -104,6 +106,7 @@ void RealtimeLoop::stop() {
 }
 
 void RealtimeLoop::run() {
+  name_this_thread("rt-loop");
   const auto period = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
   Tick tick;
   tick.dt_s = static_cast<double>(period) * 1e-9;

@@ -88,6 +88,11 @@ class RealtimeLoop {
   std::string warnings_;
 };
 
+// Names the calling thread (<= 15 characters; `top -H`, /proc/PID/task/TID/comm): the cost
+// breakdown (docs/cost.md) attributes CPU time per thread by these names. New threads
+// inherit the name of the thread that creates them.
+void name_this_thread(const char* name);
+
 // CLOCK_MONOTONIC now [ns]: the steady clock every service uses for its own watchdogs.
 std::int64_t monotonic_ns();
 

@@ -2,7 +2,7 @@
 # is chosen at run time. Each backend folder adds its own sources to this one target and
 # links its generated IDL code privately, so no vendor type or header leaks to users.
 teleop_add_library(transport
-  SOURCES transport.cpp peer_authentication.cpp
+  SOURCES transport.cpp peer_authentication.cpp participant_slots.cpp
   PUBLIC_DEPS teleop::msgs Threads::Threads)
 add_subdirectory(inproc)
 add_subdirectory(fastdds)

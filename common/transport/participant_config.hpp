@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "transport/participant_slots.hpp"
+
 namespace teleop::transport {
 
 enum class Vendor { kFastDds, kCycloneDds, kInProc };
@@ -60,6 +62,9 @@ struct ParticipantConfig {
   std::vector<std::string> peers;
   // Network interfaces to use (addresses or names). Empty = the vendor's default.
   std::vector<std::string> interfaces;
+  // Station/vehicle pairs this host runs on this domain: sizes the participant slots every
+  // service searches for peers (participant_slots.hpp). The same on every service of a domain.
+  std::uint32_t max_pairs = kDefaultMaxPairs;
 
   // Vendor XML passthrough. Fast DDS: an XML profiles file and the participant profile name
   // in it to use. Cyclone: a <CycloneDDS> XML string, or "file://..." URI(s), appended after
@@ -78,6 +83,10 @@ struct ParticipantConfig {
 
   SecurityConfig security;
 };
+
+// Unicast discovery (loopback_only or peers): peers are looked for at fixed ports, within the
+// participant slots of dds.max_pairs (participant_slots.hpp).
+inline bool unicast_discovery(const ParticipantConfig& c) { return c.loopback_only || !c.peers.empty(); }
 
 // The in-process transport on `domain` (unit tests, benchmarks): no sockets, no discovery.
 inline ParticipantConfig inproc_config(std::uint32_t domain) {

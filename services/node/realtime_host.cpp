@@ -1,5 +1,7 @@
 #include "realtime_host.hpp"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -47,6 +49,12 @@ Quantiles quantiles(const runtime::MicrosHistogram& h) {
 }
 }  // namespace
 
+std::string this_thread_name() {
+  char name[16] = {};
+  pthread_getname_np(pthread_self(), name, sizeof name);
+  return name;
+}
+
 LoopSummary loop_summary(const runtime::LoopStats& s) {
   LoopSummary l;
   l.cycles = s.cycles;
@@ -68,8 +76,10 @@ LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread
     cycle(tick.now_ns);
     if (finished(tick.now_ns)) done.store(true, std::memory_order_relaxed);
   });
+  // 50 wake-ups a second: notices and stop requests are for people and supervisors, and
+  // 200 (5 ms) cost about as much as the node's step (docs/cost.md).
   while (!done.load() && !stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (const std::string line = notice(); !line.empty()) std::printf("%s\n", line.c_str()), std::fflush(stdout);
   }
   loop.stop();

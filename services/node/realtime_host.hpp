@@ -50,6 +50,7 @@ class VehicleDds {
 };
 
 LoopSummary loop_summary(const runtime::LoopStats& s);
+std::string this_thread_name();
 
 // Runs `cycle` on the loop until `finished` or a stop signal; then `stop`, then the
 // publisher's last flush. Returns the loop's statistics.
@@ -71,8 +72,15 @@ LoopSummary run_realtime(Node& node, runtime::PublisherThread& publisher) {
 template <class Dds, class Node, class Config, class Device>
 int run_service(const Config& config, std::unique_ptr<Device> device, const CommandLine& cli,
                 const std::function<std::string(const Node&)>& banner) {
+  // Threads inherit their creator's name: the vendor's and the node's (recorder, device)
+  // are told apart in the cost breakdown (docs/cost.md); the main thread keeps the
+  // process's name (ps, pgrep).
+  const std::string process_name = this_thread_name();
+  runtime::name_this_thread("dds-vendor");
   Dds dds(config);
+  runtime::name_this_thread("node-aux");
   Node node(config, std::move(device), dds.ports());
+  runtime::name_this_thread(process_name.c_str());
   std::printf("%s, %s\n", banner(node).c_str(),
               node.recording_status().empty() ? "recording off" : node.recording_status().c_str());
   std::fflush(stdout);

@@ -28,6 +28,7 @@ dds:
   loopback_only: true
   peers: [10.0.0.2]
   wire_drop_probability: 0.1
+  max_pairs: 16
 )", "vehicle.yaml");
   const auto c = load_participant(m.child("dds"));
   m.finish();
@@ -37,6 +38,23 @@ dds:
   EXPECT_TRUE(c.loopback_only);
   EXPECT_EQ(c.peers, std::vector<std::string>{"10.0.0.2"});
   EXPECT_DOUBLE_EQ(c.wire_drop_probability, 0.1);
+  EXPECT_EQ(c.max_pairs, 16u);
+}
+
+TEST(DdsConfig, MaxPairsDefaultsAndFitsTheDomainsPorts) {
+  const Map m = Map::from_string("dds: {vendor: cyclonedds, domain_id: 91}\n", "station.yaml");
+  EXPECT_EQ(load_participant(m.child("dds")).max_pairs, transport::kDefaultMaxPairs);
+  EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 1, max_pairs: 0}\n"),
+            "vehicle.yaml: 'dds.max_pairs' = 0 must be > 0");
+  // 120 indexes per domain (ports 7400 + 250 d + 10 .. + 249): 58 pairs + 4 tools.
+  EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 91, max_pairs: 58}\n"), "");
+  EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 91, max_pairs: 59}\n"),
+            "vehicle.yaml: 'dds.max_pairs' = 59 needs 122 participant slots (2 per pair + 4); domain 91 "
+            "has 120 on one host (RTPS port mapping), so at most 58 pairs");
+  // Domain 232 ends at port 65535: 63 indexes.
+  EXPECT_EQ(error_of("dds: {vendor: fastdds, domain_id: 232, max_pairs: 30}\n"),
+            "vehicle.yaml: 'dds.max_pairs' = 30 needs 64 participant slots (2 per pair + 4); domain 232 "
+            "has 63 on one host (RTPS port mapping), so at most 29 pairs");
 }
 
 TEST(DdsConfig, QosOverridesOnlyWhatIsGiven) {

@@ -327,7 +327,8 @@ class DomainRegistry {
     return registry;
   }
 
-  void acquire(dds_domainid_t id, const std::string& xml) {
+  // `config`: the participant's, for the slot check when the domain is created here.
+  void acquire(dds_domainid_t id, const std::string& xml, const ParticipantConfig& config) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = domains_.find(id);
     if (it != domains_.end()) {
@@ -339,9 +340,16 @@ class DomainRegistry {
       ++it->second.users;
       return;
     }
+    // Cyclone's own refusal is a bare "Failed to find a free participant index".
+    const auto slot_taken = [&] {
+      return unicast_discovery(config) &&
+             !free_participant_index(config.domain_id, participant_slots(config.max_pairs));
+    };
+    if (slot_taken()) throw std::runtime_error(slots_exhausted(config.domain_id, config.max_pairs));
     Entry e;
     e.xml = xml;
     const dds_entity_t domain = dds_create_domain(id, xml.c_str());
+    if (domain < 0 && slot_taken()) throw std::runtime_error(slots_exhausted(config.domain_id, config.max_pairs));
     if (domain >= 0) {
       e.handle = domain;
       e.owned = true;
@@ -378,7 +386,7 @@ class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const ParticipantConfig& config) : domain_id_(config.domain_id) {
     const std::string xml = cyclonedds::domain_config(config);
-    DomainRegistry::instance().acquire(domain_id_, xml);
+    DomainRegistry::instance().acquire(domain_id_, xml, config);
     QosPtr qos(dds_create_qos());
     dds_qset_entity_name(qos.get(), config.name.c_str());
     participant_ = dds_create_participant(domain_id_, qos.get(), nullptr);

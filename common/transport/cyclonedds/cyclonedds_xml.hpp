@@ -9,8 +9,9 @@
 //     multicast discovery cannot be relied upon there.
 //   * peers (any mode): unicast discovery, AllowMulticast=false. With unicast discovery
 //     Cyclone needs well-known ports: ParticipantIndex=auto, MaxAutoParticipantIndex
-//     kMaxAutoParticipantIndex; both vendors use the standard RTPS port mapping, so a Fast
-//     DDS participant with loopback initial peers finds us and we find it.
+//     participant_slots(max_pairs) - 1 (transport/participant_slots.hpp); both vendors use
+//     the standard RTPS port mapping, so a Fast DDS participant with loopback initial peers
+//     finds us and we find it.
 //   * LeaseDuration 10 s: our own watchdogs do safety, the lease only cleans up.
 //   * Internal/HeartbeatInterval: Cyclone has no per-writer heartbeat setting, so the
 //     reliable heartbeat period is a domain setting (kDomainHeartbeatMs).
@@ -30,7 +31,6 @@
 
 namespace teleop::transport::cyclonedds {
 
-inline constexpr int kMaxAutoParticipantIndex = 20;
 inline constexpr int kLeaseDurationS = 10;
 inline constexpr int kDomainHeartbeatMs = 20;
 

@@ -51,9 +51,6 @@ using frtps::types::ReturnCode_t;
 // watchdogs (DESIGN.md §3), so the lease is long enough never to drop a peer on a busy VM.
 constexpr std::int32_t kParticipantLeaseS = 10;
 constexpr std::uint32_t kAnnouncementPeriodNs = 500'000'000;  // + 1 s = 1.5 s
-// Initial peers with port 0 expand to this many participant indices per address. Covers
-// several processes with several participants each on one host and Cyclone's auto index.
-constexpr std::uint32_t kInitialPeersRange = 16;
 
 Duration_t to_duration(Nanos d) {
   const auto ns = std::max<std::int64_t>(d.count(), 0);
@@ -351,7 +348,8 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& c) {
   } else {
     udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   }
-  udp->maxInitialPeersRange = kInitialPeersRange;
+  // Initial peers with port 0 expand to the participant slots of dds.max_pairs per address.
+  udp->maxInitialPeersRange = participant_slots(c.max_pairs);
   if (c.loopback_only)
     udp->interfaceWhiteList = {"127.0.0.1"};
   else
@@ -386,35 +384,16 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& c) {
 
 // Fast DDS 2.9.1 numbers automatic participant ids with a per-process counter that never
 // goes down, so a process that creates and destroys participants (tests, reconnects) soon
-// listens beyond the initial-peers port range and is never discovered. We hand out the
-// lowest index free in this process instead; a clash with another process is resolved by
-// Fast DDS moving to the next port, which stays inside the range.
-class ParticipantIndex {
- public:
-  ParticipantIndex() {
-    std::lock_guard<std::mutex> lock(mutex());
-    while (used().count(index_)) ++index_;
-    used().insert(index_);
-  }
-  ~ParticipantIndex() {
-    std::lock_guard<std::mutex> lock(mutex());
-    used().erase(index_);
-  }
-  ParticipantIndex(const ParticipantIndex&) = delete;
-  ParticipantIndex& operator=(const ParticipantIndex&) = delete;
-  std::int32_t value() const { return index_; }
-
- private:
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-  static std::set<std::int32_t>& used() {
-    static std::set<std::int32_t> s;
-    return s;
-  }
-  std::int32_t index_ = 0;
-};
+// listens beyond the initial-peers port range and is never discovered. We take the lowest
+// index free on this host instead (participant_slots.hpp); a clash with a participant
+// starting at the same instant is resolved by Fast DDS moving to the next port. With unicast
+// discovery an index beyond the slots of dds.max_pairs would never be found: refused.
+std::int32_t participant_index(const ParticipantConfig& c) {
+  const auto index = free_participant_index(c.domain_id, participant_slot_limit(c.domain_id));
+  if (unicast_discovery(c) && (!index || *index >= participant_slots(c.max_pairs)))
+    throw std::runtime_error(slots_exhausted(c.domain_id, c.max_pairs));
+  return index ? static_cast<std::int32_t>(*index) : -1;  // -1: Fast DDS chooses
+}
 
 // Intraprocess delivery is a process-wide Fast DDS setting: the last participant created
 // decides it. Off whenever shared memory is off, so in-process tests really use the wire.
@@ -469,7 +448,7 @@ class Core {
                                     c.fastdds_participant_profile +
                                     "' given without a profiles file");
       dds::DomainParticipantQos qos = participant_qos(c);
-      qos.wire_protocol().participant_id = index_.value();
+      qos.wire_protocol().participant_id = participant_index(c);
       add_security(qos, c.security);
       participant_ = factory->create_participant(domain, qos, listener_.get(), dds::StatusMask::none());
       if (!participant_)
@@ -563,7 +542,6 @@ class Core {
   // Only with security; they outlive participant_ (deleted first, in destroy()).
   std::unique_ptr<AuthenticationMonitor> monitor_;
   std::unique_ptr<AuthenticationListener> listener_;
-  ParticipantIndex index_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
