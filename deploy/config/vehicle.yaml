@@ -54,9 +54,15 @@ dds:
   domain_id: 0
   participant_name: vehicle
   loopback_only: true
+  max_pairs: 10                 # pairs on this host and domain: 2 participant slots each + 4
+                                # (docs/cost.md); the same in every service of the domain
+  # deadline_ms 0 (off) on the 1 kHz streams: the vendors' deadline timers are restarted on
+  # every sample (Fast DDS: 25 -> 11 % of a core per service, docs/cost.md); the watchdogs
+  # (vehicle.reference_timeout_s, feedback.timeout_s) do the safety. A reader still asking for
+  # 5 ms matches no writer of this config: update both services' configs together.
   qos:
-    reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}
-    feedback: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 5}
+    reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}
+    feedback: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}
     state: {reliability: reliable, history: keep_last, depth: 4, heartbeat_ms: 20}
 
 validation:                     # received samples outside these are rejected and counted

@@ -133,6 +133,13 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
   if (cli.domain) {
     if (*cli.domain > 232) throw config::ConfigError("--domain " + std::to_string(*cli.domain) + " must be <= 232");
     c.dds.domain_id = *cli.domain;
+    const std::uint32_t limit = transport::participant_slot_limit(c.dds.domain_id);
+    if (transport::participant_slots(c.dds.max_pairs) > limit)
+      throw config::ConfigError("--domain " + std::to_string(*cli.domain) + ": 'dds.max_pairs' = " +
+                                std::to_string(c.dds.max_pairs) + " needs " +
+                                std::to_string(transport::participant_slots(c.dds.max_pairs)) +
+                                " participant slots; domain " + std::to_string(*cli.domain) + " has " +
+                                std::to_string(limit) + " on one host");
   }
   if (const auto rt = root.optional_child("realtime")) {
     c.realtime.rate_hz = config::positive(*rt, "rate_hz", rt->get<double>("rate_hz", c.realtime.rate_hz));

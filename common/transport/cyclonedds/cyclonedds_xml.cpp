@@ -111,7 +111,7 @@ std::string domain_config(const ParticipantConfig& config) {
   xml << "</General><Discovery>";
   if (unicast_discovery) {
     xml << "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>"
-        << participant_slots(config.max_pairs) - 1 << "</MaxAutoParticipantIndex><Peers>";
+        << participant_slots(config.max_pairs) << "</MaxAutoParticipantIndex><Peers>";
     for (const auto& peer : peers) xml << "<Peer address=\"" << peer << "\"/>";
     xml << "</Peers>";
   }

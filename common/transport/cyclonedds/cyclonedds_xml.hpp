@@ -9,7 +9,9 @@
 //     multicast discovery cannot be relied upon there.
 //   * peers (any mode): unicast discovery, AllowMulticast=false. With unicast discovery
 //     Cyclone needs well-known ports: ParticipantIndex=auto, MaxAutoParticipantIndex
-//     participant_slots(max_pairs) - 1 (transport/participant_slots.hpp); both vendors use
+//     participant_slots(max_pairs) (transport/participant_slots.hpp): Cyclone 0.10 picks an
+//     index below it (measured: with indexes 0..22 taken and the maximum 23 it fails), so the
+//     indexes are 0..slots-1, the same as Fast DDS's initial-peers range; both vendors use
 //     the standard RTPS port mapping, so a Fast DDS participant with loopback initial peers
 //     finds us and we find it.
 //   * LeaseDuration 10 s: our own watchdogs do safety, the lease only cleans up.

@@ -47,11 +47,11 @@ TEST(CycloneXml, LoopbackProfileIsUnicastOnLoopbackWithoutShm) {
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos) << xml;
-  // Default dds.max_pairs 10: 24 slots, indexes 0..23.
-  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>23</MaxAutoParticipantIndex>"),
+  // Default dds.max_pairs 10: 24 slots, indexes 0..23 (Cyclone picks one below the maximum).
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>24</MaxAutoParticipantIndex>"),
             std::string::npos);
   c.max_pairs = 16;
-  EXPECT_NE(cyclonedds::domain_config(c).find("<MaxAutoParticipantIndex>35</MaxAutoParticipantIndex>"),
+  EXPECT_NE(cyclonedds::domain_config(c).find("<MaxAutoParticipantIndex>36</MaxAutoParticipantIndex>"),
             std::string::npos);
   EXPECT_NE(xml.find("<LeaseDuration>10 s</LeaseDuration>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<SharedMemory><Enable>false</Enable></SharedMemory>"), std::string::npos);
