@@ -53,6 +53,7 @@ bool Doorbell::wait(std::int64_t timeout_ns) {
 }
 
 void PublisherThread::start() {
+  if (boxes_.empty()) return;
   stop_ = false;
   thread_ = std::thread([this] {
     name_this_thread("dds-publish");

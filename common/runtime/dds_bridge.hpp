@@ -5,8 +5,14 @@
 //              listener (vendor thread) with the receive time on this process's steady
 //              clock. Rejected samples never leave the listener: they are counted by verdict.
 //              The 1 kHz thread drains the queue each cycle.
-//   Outbox<T>: an OutPort: single-slot mailbox the 1 kHz thread fills (never blocks); the
-//              PublisherThread publishes the newest value. The 1 kHz thread never calls DDS.
+//   Outbox<T>: an OutPort. Reliable streams: a single-slot mailbox the 1 kHz thread fills
+//              (never blocks); the PublisherThread publishes the newest value, because a
+//              reliable write may wait up to max_blocking_time for acknowledgements.
+//              Best-effort streams: published by the 1 kHz thread itself in offer(): such a
+//              write never waits for a peer (nor does the link layer's, which queues), and
+//              handing it over cost a publisher-thread wake-up per sample, 2-3 % of a core
+//              per service at 1 kHz (docs/cost.md). The 1 kHz thread calls no other DDS
+//              function.
 
 #include <semaphore.h>
 
@@ -121,6 +127,7 @@ class OutboxBase {
  public:
   virtual ~OutboxBase() = default;
   virtual void flush() = 0;  // publisher thread
+  virtual bool needs_thread() const = 0;  // false: offer() publishes itself
 };
 
 template <class T>
@@ -131,7 +138,7 @@ class Outbox final : public OutboxBase, public OutPort<T> {
   Outbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
          Doorbell& bell, const link::ImpairmentConfig& impairment = {},
          link::ReleaseThreadOptions release = {})
-      : bell_(bell) {
+      : bell_(bell), direct_(qos.reliability == transport::Reliability::kBestEffort) {
     auto raw = participant.create_publisher<T>(topic, qos,
                                                [this](const transport::Event& e) { events_.count(e); });
     auto impaired = link::impair(std::move(raw), impairment, release);
@@ -140,39 +147,52 @@ class Outbox final : public OutboxBase, public OutPort<T> {
   }
   // 1 kHz thread.
   void offer(const T& sample) override {
+    if (direct_) {
+      offered_.fetch_add(1, std::memory_order_relaxed);
+      publish(sample);
+      return;
+    }
     slot_.write(sample);
     bell_.ring();
   }
   void flush() override {
     T sample;
-    if (slot_.read(sample)) {
-      if (publisher_->publish(sample)) published_.fetch_add(1, std::memory_order_relaxed);
-      else failed_.fetch_add(1, std::memory_order_relaxed);
-    }
+    if (slot_.read(sample)) publish(sample);
   }
+  bool needs_thread() const override { return !direct_; }
   std::uint64_t published() const override { return published_.load(std::memory_order_relaxed); }
-  std::uint64_t offered() const { return slot_.writes(); }
+  std::uint64_t offered() const { return direct_ ? offered_.load(std::memory_order_relaxed) : slot_.writes(); }
   std::uint64_t failed() const { return failed_.load(std::memory_order_relaxed); }
   const EventCounters& events() const { return events_; }
   std::int32_t matched() const { return publisher_->matched_count(); }
   link::ImpairmentCounters link_counters() const override { return impaired_->counters(); }
 
  private:
+  void publish(const T& sample) {
+    if (publisher_->publish(sample)) published_.fetch_add(1, std::memory_order_relaxed);
+    else failed_.fetch_add(1, std::memory_order_relaxed);
+  }
+
   Doorbell& bell_;
+  const bool direct_;  // best effort: offer() publishes
   TripleBuffer<T> slot_;
   link::ImpairedPublisher<T>* impaired_ = nullptr;  // owned by publisher_
   std::unique_ptr<transport::Publisher<T>> publisher_;
   EventCounters events_;
+  std::atomic<std::uint64_t> offered_{0};  // direct_ only; else slot_.writes()
   std::atomic<std::uint64_t> published_{0};
   std::atomic<std::uint64_t> failed_{0};
 };
 
-// Drains every outbox when rung (and at least every 10 ms).
+// Drains every outbox that needs it when rung (and at least every 10 ms); no thread at all
+// when none does (a station: its only stream, the reference, is best effort).
 class PublisherThread {
  public:
   explicit PublisherThread(Doorbell& bell) : bell_(bell) {}
   ~PublisherThread() { stop(); }
-  void add(OutboxBase& box) { boxes_.push_back(&box); }
+  void add(OutboxBase& box) {
+    if (box.needs_thread()) boxes_.push_back(&box);
+  }
   void start();
   void stop();
 

@@ -1,7 +1,8 @@
 #pragma once
 // The real-time runner: one dedicated thread runs `step` at a fixed rate on an absolute
 // deadline (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC, so sleep error never
-// accumulates). It never calls DDS: services hand samples across with TripleBuffer.
+// accumulates). The loop knows nothing of DDS: a service's step hands received samples over
+// from queues and publishes only best-effort streams itself (runtime/dds_bridge.hpp).
 //
 // Optional SCHED_FIFO priority, mlockall and CPU affinity come from config; if the process
 // is not permitted, a warning is printed once and the loop runs anyway.
