@@ -76,8 +76,8 @@ LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread
     cycle(tick.now_ns);
     if (finished(tick.now_ns)) done.store(true, std::memory_order_relaxed);
   });
-  // 50 wake-ups a second: notices and stop requests are for people and supervisors, and
-  // 200 (5 ms) cost about as much as the node's step (docs/cost.md).
+  // 50 wake-ups a second (was 200): notices and stop requests are for people and
+  // supervisors; this thread costs 0.11-0.19 % of a core (docs/cost.md).
   while (!done.load() && !stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (const std::string line = notice(); !line.empty()) std::printf("%s\n", line.c_str()), std::fflush(stdout);
