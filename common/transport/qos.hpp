@@ -30,14 +30,16 @@ struct Qos {
   Nanos heartbeat_period = std::chrono::milliseconds(20);  // reliable writers only
 };
 
-// 1 kHz streams (Reference, Feedback): the newest sample is all that matters.
+// 1 kHz streams (Reference, Feedback): the newest sample is all that matters. No deadline:
+// the vendors restart their deadline timers on every sample (Fast DDS: 25 -> 11 % of a core
+// per service at 1 kHz, docs/cost.md) and the services' watchdogs do the safety; as the
+// deployed configs, so a peer built on this default matches their writers.
 inline Qos high_rate_qos() {
   Qos q;
   q.reliability = Reliability::kBestEffort;
   q.durability = Durability::kVolatile;
   q.history = HistoryKind::kKeepLast;
   q.depth = 1;
-  q.deadline = std::chrono::milliseconds(5);
   return q;
 }
 

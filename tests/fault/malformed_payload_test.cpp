@@ -6,9 +6,9 @@
 // the well-formed followers are counted as wrong_vehicle (so the reader still works after
 // the garbage) and, where the vendor reports it, the malformed ones as vendor rejections.
 //
-// The vehicle runs its deployed config (5 ms reference deadline); the rogue offers the same
-// deadline (--deadline-ms 5), else the vendors would refuse the match as incompatible QoS and
-// the payloads would never arrive.
+// The rogue offers a 5 ms deadline (--deadline-ms 5): a reader asking for any deadline of at
+// least that (or none, as the deployed config) matches it, else the vendors would refuse the
+// match as incompatible QoS and the payloads would never arrive.
 #include <cstdio>
 #include <thread>
 
