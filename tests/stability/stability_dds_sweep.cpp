@@ -11,34 +11,18 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dds_point.hpp"
+#include "sweep_args.hpp"
 
 namespace {
 
 using namespace teleop::stability;
 
-std::vector<double> numbers(const std::string& flag, const std::string& v) {
-  std::vector<double> out;
-  std::stringstream ss(v);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) throw std::invalid_argument(flag + ": '" + item + "' is not a number");
-    out.push_back(x);
-  }
-  return out;
-}
+using args::numbers;
 
 int run(int argc, char** argv) {
   std::vector<double> walls = {5000, 10000, 25000, 50000}, rtts = {0, 0.5, 1.0, 1.5, 2.0};

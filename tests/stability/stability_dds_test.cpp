@@ -28,12 +28,13 @@ TEST_P(OverDds, TwentyFiveKilonewtonWallWithLossIsStable) {
   ASSERT_EQ(run.station_rc, 0) << run.station_output;
   ASSERT_EQ(run.vehicle_rc, 0) << run.vehicle_output;
   ASSERT_GT(run.trace.t.size(), 0u) << "the station never armed:\n" << run.station_output;
-  const double duration_s = sim::total_duration_s(sim::load_scenario(scenario_path()));
+  const sim::Scenario scenario = sim::load_scenario(scenario_path());
+  const double duration_s = sim::total_duration_s(scenario);
   // The recording covers the scenario at 1 kHz; a loop stall skips cycles, so not exactly.
   EXPECT_GT(run.trace.t.back(), duration_s - 0.5);
   // A run disturbed by a loop stall was run once more; this one is asserted whatever happened.
   const PointResult& r = run.result;
-  const PointResult lockstep = run_point(sim::load_scenario(scenario_path()), p);
+  const PointResult lockstep = run_point(scenario, p);
   std::printf("[figures] over DDS %s (%s station, %s vehicle): %s overshoot %.3f settle %.2f s crossings %d/%d "
               "late energy %.3f J f_late %.2f N rendered %.2f N | lockstep: %s overshoot %.3f settle %.2f s "
               "f_late %.2f N\n",

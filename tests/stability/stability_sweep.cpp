@@ -16,13 +16,13 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sim/scenario.hpp"
 #include "stability_suite.hpp"
+#include "sweep_args.hpp"
 
 namespace {
 
@@ -30,32 +30,15 @@ using teleop::stability::LinkCondition;
 using teleop::stability::Method;
 using teleop::stability::Point;
 using teleop::stability::PointResult;
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
+using teleop::stability::args::number;
+using teleop::stability::args::numbers;
+using teleop::stability::args::split;
 
 LinkCondition condition(const std::string& name) {
   if (name == "clean") return teleop::stability::clean();
   if (name == "jitter") return teleop::stability::jittery();
   if (name == "loss10") return teleop::stability::lossy();
   throw std::invalid_argument("--conditions: '" + name + "' is not one of clean, jitter, loss10");
-}
-
-double number(const char* flag, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
-    if (used == v.size()) return x;
-  } catch (const std::exception&) {
-  }
-  throw std::invalid_argument(std::string(flag) + ": '" + v + "' is not a number");
 }
 
 struct Options {
@@ -69,12 +52,6 @@ struct Options {
   double trace_stiffness = 25000;
   double reference_rtt = 0.0;  // 0 = the deployed rate_control.delay_scaling.reference_rtt_s
 };
-
-std::vector<double> numbers(const char* flag, const std::string& v) {
-  std::vector<double> out;
-  for (const auto& x : split(v)) out.push_back(number(flag, x));
-  return out;
-}
 
 Options parse(int argc, char** argv) {
   Options o;
