@@ -49,13 +49,12 @@ struct EventCounters {
 template <class T, class Limits>
 class Inbox final : public InPort<T> {
  public:
-  // `writer_handover_ns`: safety::WriterSession (a second writer is heard only after the
-  // session writer has been silent that long).
+  // `timing`: safety::WriterSession (a second writer is heard only after the session writer
+  // has been silent that long) and safety::LateFilter.
   Inbox(transport::Participant& participant, const std::string& topic, const transport::Qos& qos,
-        std::uint32_t vehicle_id, const Limits& limits,
-        std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs,
+        std::uint32_t vehicle_id, const Limits& limits, const safety::ReceiveTiming& timing = {},
         std::size_t queue_capacity = 256)
-      : path_(vehicle_id, limits, writer_handover_ns, queue_capacity) {
+      : path_(vehicle_id, limits, timing, queue_capacity) {
     subscriber_ = participant.create_subscriber<T>(topic, qos, [this](const transport::Event& e) {
       events_.count(e);
       if (e.kind == transport::EventKind::kDataAvailable) on_data();

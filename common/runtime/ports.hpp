@@ -71,9 +71,9 @@ class OutPort {
 template <class T, class Limits>
 class ReceivePath final : public InPort<T> {
  public:
-  ReceivePath(std::uint32_t vehicle_id, const Limits& limits, std::int64_t writer_handover_ns,
+  ReceivePath(std::uint32_t vehicle_id, const Limits& limits, const safety::ReceiveTiming& timing,
               std::size_t queue_capacity = 256)
-      : validator_(vehicle_id, limits, writer_handover_ns), queue_(queue_capacity) {}
+      : validator_(vehicle_id, limits, timing), queue_(queue_capacity) {}
 
   // Producer side; `now_ns` is the receiver's clock.
   safety::Verdict receive(const T& sample, std::uint64_t writer_id, std::int64_t now_ns) {

@@ -1,6 +1,8 @@
 #include "safety/validation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace teleop::safety {
 namespace {
@@ -18,6 +20,15 @@ bool within(const std::array<double, N>& a, std::size_t from, std::size_t to, do
     if (std::abs(a[i]) > limit) return false;
   return true;
 }
+
+// a - b, clamped to the int64 range (stamps are the peer's: any value).
+std::int64_t saturating_sub(std::int64_t a, std::int64_t b) {
+  std::int64_t d;
+  if (!__builtin_sub_overflow(a, b, &d)) return d;
+  return b < 0 ? std::numeric_limits<std::int64_t>::max() : std::numeric_limits<std::int64_t>::min();
+}
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - (a % b < 0 ? 1 : 0); }
 
 bool unit(const std::array<double, 4>& q, double tol) {
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -38,6 +49,7 @@ const char* to_string(Verdict v) {
     case Verdict::kBadMode: return "bad_mode";
     case Verdict::kStaleSequence: return "stale_sequence";
     case Verdict::kForeignWriter: return "foreign_writer";
+    case Verdict::kLate: return "late";
     case Verdict::kCount: break;
   }
   return "unknown";
@@ -117,12 +129,32 @@ bool SequenceTracker::accept(std::uint64_t writer_id, std::uint64_t sequence) {
 void SequenceTracker::reset() { entries_ = {}; }
 
 bool WriterSession::admit(std::uint64_t writer_id, std::int64_t now_ns) {
-  if (bound_ && writer_id != writer_id_ && now_ns - last_heard_ns_ <= handover_after_ns_) return false;
+  if (!would_admit(writer_id, now_ns)) return false;
   if (!bound_ || writer_id != writer_id_) ++sessions_;
   bound_ = true;
   writer_id_ = writer_id;
   last_heard_ns_ = now_ns;
   return true;
+}
+
+void LateFilter::restart(std::uint64_t writer_id, std::int64_t bucket) {
+  started_ = true;
+  writer_id_ = writer_id;
+  newest_bucket_ = bucket;
+  min_delay_ns_.fill(std::numeric_limits<std::int64_t>::max());
+}
+
+bool LateFilter::late(std::uint64_t writer_id, std::int64_t stamp_ns, std::int64_t now_ns) {
+  const std::int64_t delay = saturating_sub(now_ns, stamp_ns);
+  const std::int64_t bucket = floor_div(now_ns, kBucketNs);
+  if (!started_ || writer_id != writer_id_ || stamp_ns < last_stamp_ns_ || bucket - newest_bucket_ >= kBuckets)
+    restart(writer_id, bucket);
+  last_stamp_ns_ = stamp_ns;
+  while (newest_bucket_ < bucket) slot(++newest_bucket_) = std::numeric_limits<std::int64_t>::max();  // left the window
+  std::int64_t& newest = slot(newest_bucket_);
+  newest = std::min(newest, delay);
+  const std::int64_t fastest = *std::min_element(min_delay_ns_.begin(), min_delay_ns_.end());
+  return saturating_sub(delay, fastest) > late_after_ns_;
 }
 
 }  // namespace teleop::safety

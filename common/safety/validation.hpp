@@ -5,10 +5,12 @@
 // within the configured limits, its sequence number is newer than the last one seen from the
 // same writer, and it comes from the stream's session writer (WriterSession below: one writer
 // at a time commands a stream; another is heard only after the first has been silent longer
-// than the receiver's watchdog). A rejected sample is counted by reason and dropped: nothing
-// of it is applied. Stamps are the sender's clock and are never compared with ours here; freshness is
-// the receiver's watchdog business (its own steady clock), so a sender whose clock jumps can
-// neither fake freshness nor cause a false timeout.
+// than the receiver's watchdog), and it is not late (LateFilter below: it did not wait much
+// longer on the way than the stream's recent samples did). A rejected sample is counted by
+// reason and dropped: nothing of it is applied. A stamp (the sender's clock) is never compared
+// with our clock itself, only receive - stamp with its own recent minimum, so no clock
+// synchronisation between hosts is needed; freshness of the stream as a whole is the
+// receiver's watchdog business (its own steady clock).
 
 #include <array>
 #include <cstdint>
@@ -27,6 +29,7 @@ enum class Verdict : std::uint8_t {
   kBadMode,
   kStaleSequence,  // sequence <= last seen from this writer (duplicate or old)
   kForeignWriter,  // valid, but not from the session writer while that one is alive
+  kLate,           // waited longer on the way than the stream's recent samples (LateFilter)
   kCount
 };
 
@@ -105,6 +108,10 @@ class WriterSession {
   // True if `writer_id` may command the stream now (and then it is, or becomes, the session
   // writer, heard at `now_ns`).
   bool admit(std::uint64_t writer_id, std::int64_t now_ns);
+  // What admit() would say, without hearing the writer.
+  bool would_admit(std::uint64_t writer_id, std::int64_t now_ns) const {
+    return !bound_ || writer_id == writer_id_ || now_ns - last_heard_ns_ > handover_after_ns_;
+  }
   // Writers that held the session so far (1 for an undisturbed session, +1 per handover).
   std::uint64_t sessions() const { return sessions_; }
   std::int64_t handover_after_ns() const { return handover_after_ns_; }
@@ -117,21 +124,71 @@ class WriterSession {
   std::uint64_t sessions_ = 0;
 };
 
-// Content check, then sequence check, then the writer session; counts the verdict. The
-// sequence is recorded for every sample whose content passed (a foreign writer's duplicates
-// are stale too); only accepted samples keep the session writer alive.
+// Whether a sample arrives late, without synchronised clocks. receive - stamp is the
+// sample's one-way delay plus the offset between the sender's and the receiver's steady
+// clocks, which is constant up to drift. Its minimum over the last seconds is that offset plus
+// the fastest delay seen. A sample whose receive - stamp exceeds that minimum by more than
+// `late_after_ns` (the receiver's watchdog timeout) waited that much longer than the fastest
+// of its predecessors: in a socket backlog behind a stalled process, or a queue in the
+// network. Applied, it would be an old command presented as a new one.
+//
+// The window is the current and the kBuckets - 1 previous whole seconds of the receiver's
+// clock. That is long enough to remember the normal delay across a stall of several seconds,
+// and short enough for drift not to matter (< 100 ppm: < 1 ms). A delay that rises for good by
+// more than `late_after_ns` (a new route) is refused until the window has forgotten the old
+// one, at most kBuckets s; the receiver is in its safe state meanwhile. A new writer, a
+// silence as long as the window, or a stamp older than the writer's previous one starts a new
+// window: a backlog's stamps still rise sample by sample, while a sender clock that jumped
+// back (a steady clock does not, a faulty one may) would otherwise pass for a delay of the
+// jump's size. No allocation.
+class LateFilter {
+ public:
+  static constexpr std::int64_t kDefaultLateAfterNs = 100000000;  // 0.1 s, the deployed watchdogs
+  static constexpr int kBuckets = 8;
+  static constexpr std::int64_t kBucketNs = 1000000000;  // 1 s
+
+  explicit LateFilter(std::int64_t late_after_ns = kDefaultLateAfterNs) : late_after_ns_(late_after_ns) {}
+  // Notes the sample's delay, then true if it is late against the window (itself included).
+  bool late(std::uint64_t writer_id, std::int64_t stamp_ns, std::int64_t now_ns);
+  std::int64_t late_after_ns() const { return late_after_ns_; }
+
+ private:
+  void restart(std::uint64_t writer_id, std::int64_t bucket);
+  std::int64_t& slot(std::int64_t bucket) {
+    return min_delay_ns_[static_cast<std::size_t>(((bucket % kBuckets) + kBuckets) % kBuckets)];
+  }
+
+  std::int64_t late_after_ns_;
+  bool started_ = false;
+  std::uint64_t writer_id_ = 0;
+  std::int64_t last_stamp_ns_ = 0;
+  std::int64_t newest_bucket_ = 0;
+  std::array<std::int64_t, kBuckets> min_delay_ns_{};  // by bucket index mod kBuckets
+};
+
+// The receiver's timing rules of one stream.
+struct ReceiveTiming {
+  std::int64_t writer_handover_ns = WriterSession::kDefaultHandoverNs;  // validation.writer_handover_s
+  std::int64_t late_after_ns = LateFilter::kDefaultLateAfterNs;         // the stream's watchdog timeout
+};
+
+// Content check, then sequence check, then the writer session, then lateness; counts the
+// verdict. The sequence is recorded for every sample whose content passed (a foreign writer's
+// duplicates are stale too); the delay of every sample the session would admit; only
+// accepted samples keep the session writer alive.
 template <class T, class Limits>
 class Validator {
  public:
-  Validator(std::uint32_t vehicle_id, const Limits& limits,
-            std::int64_t handover_after_ns = WriterSession::kDefaultHandoverNs)
-      : vehicle_id_(vehicle_id), limits_(limits), session_(handover_after_ns) {}
+  Validator(std::uint32_t vehicle_id, const Limits& limits, const ReceiveTiming& timing = {})
+      : vehicle_id_(vehicle_id), limits_(limits), session_(timing.writer_handover_ns), late_(timing.late_after_ns) {}
   // `now_ns`: the receiver's steady clock when the sample was taken.
   Verdict validate(const T& sample, std::uint64_t writer_id, std::int64_t now_ns) {
     Verdict v = check(sample, vehicle_id_, limits_);
     if (v == Verdict::kAccepted && !sequences_.accept(writer_id, sample.header.sequence_number))
       v = Verdict::kStaleSequence;
-    if (v == Verdict::kAccepted && !session_.admit(writer_id, now_ns)) v = Verdict::kForeignWriter;
+    if (v == Verdict::kAccepted && !session_.would_admit(writer_id, now_ns)) v = Verdict::kForeignWriter;
+    if (v == Verdict::kAccepted && late_.late(writer_id, sample.header.stamp_ns, now_ns)) v = Verdict::kLate;
+    if (v == Verdict::kAccepted) session_.admit(writer_id, now_ns);
     counters_.count(v);
     return v;
   }
@@ -143,6 +200,7 @@ class Validator {
   Limits limits_;
   SequenceTracker sequences_;
   WriterSession session_;
+  LateFilter late_;
   RejectCounters counters_;
 };
 

@@ -53,12 +53,15 @@ void load_motion_limits(const config::Map& m, Limits& l) {
       config::positive(m, "angular_speed_max_radps", m.get<double>("angular_speed_max_radps", l.angular_speed_max_radps));
 }
 
-// `validation.writer_handover_s` (safety::WriterSession): how long the session writer of an
-// incoming stream must be silent before another writer is heard. Must exceed the watchdog
-// timeout of that stream (`watchdog_key` = `watchdog_s`), so the receiver is in its safe
-// state before a new writer can command it. Returns nanoseconds.
-inline std::int64_t load_writer_handover(const std::optional<config::Map>& validation, double watchdog_s,
-                                         const std::string& watchdog_key) {
+// The receive timing of an incoming stream whose watchdog timeout is `watchdog_key` =
+// `watchdog_s`. `validation.writer_handover_s` (safety::WriterSession): how long the session
+// writer must be silent before another writer is heard. It must exceed the watchdog timeout,
+// so the receiver is in its safe state before a new writer can command it. A sample is late
+// (safety::LateFilter) when it waited more than the watchdog timeout longer than the
+// stream's fastest recent samples: the age at which the watchdog gives a stream up is the
+// one at which a sample is given up.
+inline safety::ReceiveTiming load_receive_timing(const std::optional<config::Map>& validation, double watchdog_s,
+                                                 const std::string& watchdog_key) {
   double s = static_cast<double>(safety::WriterSession::kDefaultHandoverNs) * 1e-9;
   if (validation) {
     s = config::positive(*validation, "writer_handover_s", validation->get<double>("writer_handover_s", s));
@@ -68,7 +71,7 @@ inline std::int64_t load_writer_handover(const std::optional<config::Map>& valid
     throw config::ConfigError("validation.writer_handover_s (default " + std::to_string(s) + " s) must be > " +
                               watchdog_key + " (" + std::to_string(watchdog_s) + " s): set it");
   }
-  return static_cast<std::int64_t>(std::llround(s * 1e9));
+  return {static_cast<std::int64_t>(std::llround(s * 1e9)), static_cast<std::int64_t>(std::llround(watchdog_s * 1e9))};
 }
 
 }  // namespace teleop::service

@@ -73,11 +73,11 @@ LockstepHost::LockstepHost(StationSetup station, VehicleSetup vehicle, bool keep
   feedback_link_ = std::make_unique<LockstepLink<msgs::Feedback>>(vc.link.for_stream("feedback"), now_ns_);
   state_link_ = std::make_unique<LockstepLink<msgs::VehicleState>>(vc.link.for_stream("vehicle_state"), now_ns_);
   reference_in_ = std::make_unique<runtime::ReceivePath<msgs::Reference, safety::ReferenceLimits>>(
-      vc.common.run.vehicle_id, vc.reference_limits, vc.writer_handover_ns);
+      vc.common.run.vehicle_id, vc.reference_limits, vc.receive_timing);
   feedback_in_ = std::make_unique<runtime::ReceivePath<msgs::Feedback, safety::FeedbackLimits>>(
-      sc.common.run.vehicle_id, sc.feedback_limits, sc.writer_handover_ns);
+      sc.common.run.vehicle_id, sc.feedback_limits, sc.receive_timing);
   state_in_ = std::make_unique<runtime::ReceivePath<msgs::VehicleState, safety::StateLimits>>(
-      sc.common.run.vehicle_id, sc.state_limits, sc.writer_handover_ns);
+      sc.common.run.vehicle_id, sc.state_limits, sc.receive_timing);
   station_ = std::make_unique<StationNode>(sc, std::move(station.device),
                                            StationPorts{feedback_in_.get(), state_in_.get(), reference_link_.get()});
   vehicle_ = std::make_unique<VehicleNode>(vc, std::move(vehicle.platform),

@@ -13,9 +13,9 @@ StationDds::StationDds(const StationConfig& c)
       reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.common.qos.reference, bell_,
                  c.link.for_stream("reference"), {c.link.release_priority}),
       feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.common.qos.feedback,
-                c.common.run.vehicle_id, c.feedback_limits, c.writer_handover_ns),
+                c.common.run.vehicle_id, c.feedback_limits, c.receive_timing),
       state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.common.qos.state,
-             c.common.run.vehicle_id, c.state_limits, c.writer_handover_ns),
+             c.common.run.vehicle_id, c.state_limits, c.receive_timing),
       publisher_(bell_) {
   publisher_.add(reference_);
 }
@@ -27,7 +27,7 @@ VehicleDds::VehicleDds(const VehicleConfig& c)
       state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.common.qos.state, bell_,
              c.link.for_stream("vehicle_state"), {c.link.release_priority}),
       reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.common.qos.reference,
-                 c.common.run.vehicle_id, c.reference_limits, c.writer_handover_ns),
+                 c.common.run.vehicle_id, c.reference_limits, c.receive_timing),
       publisher_(bell_) {
   publisher_.add(feedback_);
   publisher_.add(state_);

@@ -78,7 +78,7 @@ StationSetup load_station(const config::Map& root, const CommandLine& cli) {
     }
   }
   const auto val = root.optional_child("validation");
-  c.writer_handover_ns = load_writer_handover(val, c.core.feedback_timeout, "feedback.timeout_s");
+  c.receive_timing = load_receive_timing(val, c.core.feedback_timeout, "feedback.timeout_s");
   if (const auto& v = val) {
     if (const auto f = v->optional_child("feedback")) {
       auto& l = c.feedback_limits;

@@ -28,7 +28,7 @@ struct StationConfig {
   station::StationParams core;
   safety::FeedbackLimits feedback_limits;
   safety::StateLimits state_limits;
-  std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs;  // validation.writer_handover_s
+  safety::ReceiveTiming receive_timing;  // validation.writer_handover_s; late after the watchdog timeout
   LinkConfig link;  // impairment of the outgoing reference stream
 };
 

@@ -36,7 +36,7 @@ VehicleSetup load_vehicle(const config::Map& root, const CommandLine& cli) {
   // does, sim/omav.hpp), so the law must not add it again.
   imp.g_W.setZero();
   const auto val = root.optional_child("validation");
-  c.writer_handover_ns = load_writer_handover(val, c.core.reference_timeout, "vehicle.reference_timeout_s");
+  c.receive_timing = load_receive_timing(val, c.core.reference_timeout, "vehicle.reference_timeout_s");
   if (val) {
     if (const auto r = val->optional_child("reference")) load_motion_limits(*r, c.reference_limits);
   }

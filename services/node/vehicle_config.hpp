@@ -28,7 +28,7 @@ struct VehicleConfig {
   double state_rate_hz = 50.0;
   vehicle::VehicleParams core;
   safety::ReferenceLimits reference_limits;
-  std::int64_t writer_handover_ns = safety::WriterSession::kDefaultHandoverNs;  // validation.writer_handover_s
+  safety::ReceiveTiming receive_timing;  // validation.writer_handover_s; late after the watchdog timeout
   LinkConfig link;  // impairment of the outgoing feedback and vehicle_state streams
 };
 

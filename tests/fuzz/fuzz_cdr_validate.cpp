@@ -15,12 +15,16 @@
 //   * the Validator accepts a content-valid sample exactly when its sequence is newer than
 //     the last seen from that writer and the writer holds the session (safety::WriterSession:
 //     the session writer, or any writer once the session writer has been silent longer than
-//     the handover time); stale first, then foreign_writer; its counters add up.
+//     the handover time) and the sample is not late (safety::LateFilter, modelled plainly
+//     below); stale first, then foreign_writer, then late; its counters add up.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fuzz_support.hpp"
 #include "log/cdr.hpp"
@@ -138,7 +142,7 @@ void check_single(const std::uint8_t* data, std::size_t size) {
   if constexpr (Checked<T>::value) {
     const typename Checked<T>::Limits limits{};
     const Verdict v = safety::check(sample, kVehicleId, limits);
-    if (static_cast<int>(v) < 0 || v >= Verdict::kCount || v == Verdict::kStaleSequence ||
+    if (static_cast<int>(v) < 0 || v >= Verdict::kCount || v == Verdict::kStaleSequence || v == Verdict::kLate ||
         v == Verdict::kForeignWriter)
       finding("check returned verdict %d", static_cast<int>(v));
     const int expected = rules(sample, limits);
@@ -149,13 +153,46 @@ void check_single(const std::uint8_t* data, std::size_t size) {
   }
 }
 
+// safety::LateFilter's documented rule, written out with a list instead of buckets: the
+// delay (receive - stamp, clamped to int64) of each sample since the window started, late when
+// more than the limit above the smallest received in the current or the 7 previous whole
+// seconds; a new writer, a stamp below the previous one, or 8 s without a sample restart it.
+struct LateModel {
+  static constexpr std::int64_t kSecondNs = 1000000000;
+  std::int64_t limit_ns;
+  bool started = false;
+  std::uint8_t writer = 0;
+  std::int64_t last_stamp = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> window;  // (second received, delay)
+
+  static std::int64_t clamped(__int128 d) {
+    const __int128 lo = std::numeric_limits<std::int64_t>::min(), hi = std::numeric_limits<std::int64_t>::max();
+    return static_cast<std::int64_t>(d < lo ? lo : d > hi ? hi : d);
+  }
+  bool late(std::uint8_t w, std::int64_t stamp, std::int64_t now) {
+    const std::int64_t second = now / kSecondNs;  // now >= 0 here
+    if (!started || w != writer || stamp < last_stamp || second - window.back().first >= 8) window.clear();
+    started = true;
+    writer = w;
+    last_stamp = stamp;
+    const std::int64_t delay = clamped(static_cast<__int128>(now) - stamp);
+    window.emplace_back(second, delay);
+    std::int64_t fastest = delay;
+    for (const auto& [s, d] : window)
+      if (s > second - 8 && d < fastest) fastest = d;
+    return static_cast<__int128>(delay) - fastest > limit_ns;
+  }
+};
+
 template <class T>
 void check_sequence(const std::uint8_t* data, std::size_t size) {
   if constexpr (Checked<T>::value) {
     const typename Checked<T>::Limits limits{};
     constexpr std::int64_t kStepNs = 20000000;       // record byte bits 3-7
     constexpr std::int64_t kHandoverNs = 250000000;  // not a multiple of the step
-    safety::Validator<T, typename Checked<T>::Limits> validator(kVehicleId, limits, kHandoverNs);
+    constexpr std::int64_t kLateNs = 100000000;      // 5 steps
+    safety::Validator<T, typename Checked<T>::Limits> validator(kVehicleId, limits, {kHandoverNs, kLateNs});
+    LateModel late{kLateNs};
     const std::size_t payload = log::cdr::encoded_size<T>();
     std::array<bool, 8> seen{};
     std::array<std::uint64_t, 8> last{};
@@ -178,7 +215,10 @@ void check_sequence(const std::uint8_t* data, std::size_t size) {
       } else {
         const bool newer = !seen[writer] || seq > last[writer];
         const bool admitted = !bound || writer == session_writer || now - heard > kHandoverNs;
-        const Verdict want = !newer ? Verdict::kStaleSequence : admitted ? Verdict::kAccepted : Verdict::kForeignWriter;
+        const Verdict want = !newer      ? Verdict::kStaleSequence
+                             : !admitted ? Verdict::kForeignWriter
+                             : late.late(writer, sample.header.stamp_ns, now) ? Verdict::kLate
+                                                                               : Verdict::kAccepted;
         if (v != want)
           finding("writer %u sequence %llu after %llu (session writer %u heard %lld ns ago): validate said %s, "
                   "not %s",

@@ -60,7 +60,7 @@ TEST(DeployedConfigGuard, CouplingSuiteChangesOnlyWhatItNames) {
 
 TEST(DeployedConfigGuard, AnUnnamedOverrideIsCaught) {
   // The guard itself: a suite that also softened the vehicle's stiffness would be reported.
-  service::LockstepOverrides o = stability::point_overrides(stability::Point{0.4, stability::clean()});
+  service::LockstepOverrides o = stability::point_overrides(stability::Point{0.4, stability::clean(), stability::Method{}});
   o.vehicle.push_back({"sneaky.yaml", "vehicle: {impedance: {K: [40, 40, 40, 4, 4, 4]}}\n"});
   const auto ve = unnamed("vehicle", o.vehicle, stability::named_overrides().vehicle);
   ASSERT_EQ(ve.size(), 1u) << join(ve);

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include <thread>
 
 #include "harness.hpp"
+#include "transport/transport.hpp"
 
 namespace teleop::scale {
 namespace {
@@ -196,7 +198,11 @@ bool PairResult::contact() const {
   return station.max_contact_force_N >= 3.0 && vehicle.max_contact_force_N >= 3.0;
 }
 std::uint64_t PairResult::rejects() const {
-  return vehicle.reference.rejected() + station.feedback.rejected() + station.state.rejected();
+  return vehicle.reference.rejected() + station.feedback.rejected() + station.state.rejected() - late();
+}
+std::uint64_t PairResult::late() const {
+  const auto v = safety::Verdict::kLate;
+  return vehicle.reference.rejected(v) + station.feedback.rejected(v) + station.state.rejected(v);
 }
 std::uint64_t PairResult::cross_talk() const {
   const auto v = safety::Verdict::kWrongVehicle;
@@ -283,13 +289,14 @@ double overrun_pct(const service::LoopSummary& l) {
 std::string pair_table(const PairsRun& run) {
   std::ostringstream out;
   char line[320];
-  out << "pair | exit st/ve | contact | rejects | x-talk | sessions | RTT p50/p99 us | overruns st/ve % | "
+  out << "pair | exit st/ve | contact | rejects | late | x-talk | sessions | RTT p50/p99 us | overruns st/ve % | "
          "CPU st/ve % | armed s\n";
   double rtt50 = 0, rtt99 = 0, over = 0, cpu = 0;
   for (const auto& r : run.pairs) {
-    std::snprintf(line, sizeof line, "%4u | %d/%d | %s | %llu | %llu | %llu | %.0f/%.0f | %.2f/%.2f | %.1f/%.1f | %.2f\n",
+    std::snprintf(line, sizeof line, "%4u | %d/%d | %s | %llu | %llu | %llu | %llu | %.0f/%.0f | %.2f/%.2f | %.1f/%.1f | %.2f\n",
                   r.id, r.station_rc, r.vehicle_rc, r.contact() ? "yes" : "NO",
-                  static_cast<unsigned long long>(r.rejects()), static_cast<unsigned long long>(r.cross_talk()),
+                  static_cast<unsigned long long>(r.rejects()), static_cast<unsigned long long>(r.late()),
+                  static_cast<unsigned long long>(r.cross_talk()),
                   static_cast<unsigned long long>(r.writer_sessions()), r.station.rtt_us.p50, r.station.rtt_us.p99,
                   overrun_pct(r.station.loop), overrun_pct(r.vehicle.loop), r.station_cost.percent,
                   r.vehicle_cost.percent, r.armed_after_s);
@@ -328,6 +335,68 @@ std::string thread_table(const PairsRun& run) {
   }
   std::snprintf(line, sizeof line, "%-15s | %6.2f | %6.2f\n", "total", ts, tv);
   out << line;
+  return out.str();
+}
+
+namespace {
+
+// Per accepted reference: its delay (receive - stamp) minus the smallest delay of the
+// references accepted in the 7 s before it. safety::LateFilter's window holds at least those
+// (and the late ones, slower still), so a receiver that applies no late sample keeps this at
+// or below its limit. Returns the largest [ms].
+double max_excess_delay_ms(const std::vector<integration::Stamped<msgs::Reference>>& received) {
+  constexpr std::int64_t kWindowNs = 7'000'000'000;
+  std::deque<std::pair<std::int64_t, std::int64_t>> fastest;  // (receive, delay), delays rising
+  std::int64_t worst = 0;
+  for (const auto& r : received) {
+    const std::int64_t delay = r.log_ns - r.value.header.stamp_ns;
+    while (!fastest.empty() && fastest.back().second >= delay) fastest.pop_back();
+    fastest.emplace_back(r.log_ns, delay);
+    while (fastest.front().first <= r.log_ns - kWindowNs) fastest.pop_front();
+    worst = std::max(worst, delay - fastest.front().second);
+  }
+  return static_cast<double>(worst) * 1e-6;
+}
+
+}  // namespace
+
+OverloadReport overload_report(const PairResult& pair, const PairsRun& run) {
+  integration::Recording vlog(pair.vehicle_log);
+  const auto& mode = vlog.channel<log::signals::ModeSignal>("vehicle/mode");
+  const auto& received = vlog.channel<msgs::Reference>(transport::topic_name(pair.id, "reference") + "/received");
+  vlog.read();
+  OverloadReport o;
+  o.track = integration::track_report(mode, received, run.hog_from_ns - 1'000'000'000, run.hog_to_ns + 3'000'000'000);
+  o.max_excess_delay_ms = max_excess_delay_ms(received);
+  for (std::size_t i = 1; i < received.size(); ++i) {
+    const msgs::Reference &a = received[i - 1].value, &b = received[i].value;
+    o.in_order = o.in_order && b.header.sequence_number > a.header.sequence_number;
+    o.max_age_ms = std::max(o.max_age_ms, static_cast<double>(received[i].log_ns - b.header.stamp_ns) * 1e-6);
+    if (a.mode != msgs::Mode::kTrack || b.mode != msgs::Mode::kTrack || a.anchor_id != b.anchor_id) continue;
+    const double dt = static_cast<double>(b.header.stamp_ns - a.header.stamp_ns) * 1e-9;
+    for (int k = 0; k < 3; ++k) o.max_reference_speed_mps = std::max(o.max_reference_speed_mps, std::abs(b.p_ref_W[k] - a.p_ref_W[k]) / dt);
+  }
+  for (const auto& m : mode)
+    if (m.log_ns >= run.hog_to_ns && m.value.mode == 1) {
+      o.tracking_after_ms = static_cast<double>(m.log_ns - run.hog_to_ns) * 1e-6;
+      break;
+    }
+  return o;
+}
+
+std::string overload_table(const PairsRun& run) {
+  std::ostringstream out;
+  out << "pair | holds watchdog/commanded/unexplained | max ref gap ms | in order | max age ms | over fastest ms | "
+         "late refused | max ref speed m/s | tracking after hog ms\n";
+  char line[240];
+  for (const auto& r : run.pairs) {
+    const OverloadReport o = overload_report(r, run);
+    std::snprintf(line, sizeof line, "%4u | %d/%d/%d | %.1f | %s | %.1f | %.1f | %llu | %.3f | %.0f\n", r.id,
+                  o.track.watchdog_holds, o.track.commanded_holds, o.track.unexplained_holds,
+                  o.track.max_reference_gap_ms, o.in_order ? "yes" : "NO", o.max_age_ms, o.max_excess_delay_ms,
+                  static_cast<unsigned long long>(r.late()), o.max_reference_speed_mps, o.tracking_after_ms);
+    out << line;
+  }
   return out.str();
 }
 

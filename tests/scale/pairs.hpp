@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "harness.hpp"
 #include "summary.hpp"
 
 namespace teleop::scale {
@@ -48,7 +49,8 @@ struct PairResult {
   double armed_after_s = -1;  // first station/mode track after the first launch (-1: never / not recorded)
   std::string station_log, vehicle_log, station_out, vehicle_out;  // paths
   bool contact() const;            // both ends saw >= 3 N (half the scenarios' 6 N push)
-  std::uint64_t rejects() const;   // every verdict but accepted, all three streams
+  std::uint64_t rejects() const;   // every verdict but accepted and late, all three streams
+  std::uint64_t late() const;      // late verdicts (safety::LateFilter: a stall's backlog), all three streams
   std::uint64_t cross_talk() const;  // wrong_vehicle verdicts, all three streams
   std::uint64_t writer_sessions() const;  // the three streams' sum (3 if undisturbed)
 };
@@ -67,5 +69,19 @@ PairsRun run_pairs(const PairsOptions& o);
 std::string pair_table(const PairsRun& run);
 // Per thread name: mean % of one core over the stations and over the vehicles.
 std::string thread_table(const PairsRun& run);
+
+// What a pair's vehicle did around the hog (PairsOptions::hog_at_s), from its recording, over
+// [hog start - 1 s, hog end + 3 s]. docs/cost.md "Overload".
+struct OverloadReport {
+  integration::TrackReport track;   // holds by cause, largest reference gap
+  bool in_order = true;             // accepted references' sequence numbers rise
+  double max_age_ms = 0;            // receive - stamp of an accepted reference (one host, one clock)
+  double max_excess_delay_ms = 0;   // that minus the fastest of the 7 s before it (safety::LateFilter)
+  double max_reference_speed_mps = 0;  // per axis, between consecutive track references of one anchor
+  double tracking_after_ms = -1;    // the first vehicle/mode track after the hog's end (-1: never)
+};
+OverloadReport overload_report(const PairResult& pair, const PairsRun& run);
+// One line per pair of the report.
+std::string overload_table(const PairsRun& run);
 
 }  // namespace teleop::scale

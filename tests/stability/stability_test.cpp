@@ -102,7 +102,9 @@ TEST(Stability, DelayScaledRateControlIsStableToTwoSecondsOnEveryWall) {
         // The scale is reference_rtt_s / rtt above the reference round trip; the in-band
         // round trip the station measures is the configured one plus up to a few 1 ms
         // cycles and the jitter (<= 20 ms), within 5 %.
-        if (rtt > t_ref) EXPECT_NEAR(r.min_delay_scale, t_ref / rtt, 0.05 * t_ref / rtt) << rtt;
+        if (rtt > t_ref) {
+          EXPECT_NEAR(r.min_delay_scale, t_ref / rtt, 0.05 * t_ref / rtt) << rtt;
+        }
       }
   EXPECT_EQ(points, 60);
 }

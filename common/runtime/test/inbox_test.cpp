@@ -16,7 +16,7 @@ using namespace std::chrono_literals;
 
 msgs::Reference reference(std::uint64_t seq, std::uint32_t anchor) {
   msgs::Reference r;
-  r.header = {1, seq, 0};
+  r.header = {1, seq, monotonic_ns()};
   r.q_W_Sref = {1, 0, 0, 0};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = anchor;
@@ -35,7 +35,7 @@ TEST(Inbox, ASecondWriterReachesNothingUntilTheSessionWriterFallsSilent) {
   auto stranger = transport::make_participant(transport::inproc_config(11));
   constexpr std::int64_t kHandoverNs = 300'000'000;  // 300 ms: far above any stall of this loop
   Inbox<msgs::Reference, safety::ReferenceLimits> inbox(*vehicle, "teleop/v1/reference",
-                                                        transport::high_rate_qos(), 1, {}, kHandoverNs);
+                                                        transport::high_rate_qos(), 1, {}, {kHandoverNs});
   auto legit = station->create_publisher<msgs::Reference>("teleop/v1/reference", transport::high_rate_qos());
   auto rogue = stranger->create_publisher<msgs::Reference>("teleop/v1/reference", transport::high_rate_qos());
 

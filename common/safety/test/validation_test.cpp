@@ -7,9 +7,9 @@
 namespace teleop::safety {
 namespace {
 
-msgs::Reference good_reference(std::uint64_t seq) {
+msgs::Reference good_reference(std::uint64_t seq, std::int64_t stamp_ns = 1000) {
   msgs::Reference r;
-  r.header = {3, seq, 1000};
+  r.header = {3, seq, stamp_ns};
   r.p_ref_W = {1, 2, 3};
   r.v_ref_S = {0.5, 0, 0};
   r.mode = msgs::Mode::kTrack;
@@ -76,7 +76,7 @@ TEST(Validation, SequenceMustIncreasePerWriter) {
   EXPECT_EQ(v.session().sessions(), 2u);
   EXPECT_EQ(v.counters().summary(),
             "accepted=3 wrong_vehicle=0 non_finite=0 out_of_range=0 bad_quaternion=0 bad_mode=0 "
-            "stale_sequence=2 foreign_writer=0");
+            "stale_sequence=2 foreign_writer=0 late=0");
 }
 
 TEST(Validation, RejectedContentDoesNotAdvanceTheSequence) {
@@ -89,12 +89,12 @@ TEST(Validation, RejectedContentDoesNotAdvanceTheSequence) {
 }
 
 TEST(Validation, ASecondWriterIsRefusedWhileTheSessionWriterIsAlive) {
-  ReferenceValidator v(3, ReferenceLimits{}, 250 * kMs);
+  ReferenceValidator v(3, ReferenceLimits{}, {250 * kMs});
   EXPECT_EQ(v.validate(good_reference(10), 1, 0), Verdict::kAccepted);  // writer 1 holds the session
   // Writer 2, valid content and a higher sequence, interleaved with writer 1 at 1 kHz: refused.
   for (int k = 1; k <= 400; ++k) {
-    EXPECT_EQ(v.validate(good_reference(1000 + k), 2, k * kMs), Verdict::kForeignWriter) << k;
-    EXPECT_EQ(v.validate(good_reference(10 + k), 1, k * kMs), Verdict::kAccepted) << k;
+    EXPECT_EQ(v.validate(good_reference(1000 + k, k * kMs), 2, k * kMs), Verdict::kForeignWriter) << k;
+    EXPECT_EQ(v.validate(good_reference(10 + k, k * kMs), 1, k * kMs), Verdict::kAccepted) << k;
   }
   // Its duplicates are stale first (sequence is tracked per writer), not foreign.
   EXPECT_EQ(v.validate(good_reference(1400), 2, 401 * kMs), Verdict::kStaleSequence);
@@ -111,6 +111,86 @@ TEST(Validation, ASecondWriterIsRefusedWhileTheSessionWriterIsAlive) {
   EXPECT_EQ(v.validate(good_reference(411), 1, 651 * kMs), Verdict::kForeignWriter);
   EXPECT_EQ(v.session().sessions(), 2u);
   EXPECT_EQ(v.counters().by_verdict[static_cast<std::size_t>(Verdict::kForeignWriter)], 402u);
+}
+
+// A writer whose clock reads `offset_ns` against ours (any value: no clock synchronisation),
+// on a link of `delay_ns`, sending at 1 kHz from `from_ms`.
+struct Sender {
+  std::int64_t offset_ns = 0;
+  std::uint64_t seq = 0;
+  msgs::Reference at(std::int64_t sent_ns) { return good_reference(++seq, sent_ns + offset_ns); }
+};
+
+TEST(LateFilter, ABacklogOlderThanTheWatchdogIsLateAndFreshSamplesPassAgain) {
+  ReferenceValidator v(3, ReferenceLimits{}, {250 * kMs, 100 * kMs});
+  Sender s{-7'000'000 * kMs};  // the sender's clock is 7000 s behind ours
+  constexpr std::int64_t kLinkNs = 2 * kMs;
+  for (std::int64_t t = 0; t < 100; ++t) ASSERT_EQ(v.validate(s.at(t * kMs), 1, t * kMs + kLinkNs), Verdict::kAccepted);
+  // We stall from 100 ms to 1000 ms; what was sent meanwhile arrives in one burst at 1000 ms.
+  int late = 0, accepted = 0;
+  for (std::int64_t t = 100; t < 1000; ++t) {
+    const Verdict got = v.validate(s.at(t * kMs), 1, 1000 * kMs);
+    // Waited 1000 - t ms, against 2 ms before: late exactly when that is 100 ms more.
+    EXPECT_EQ(got, (1000 - t) - 2 > 100 ? Verdict::kLate : Verdict::kAccepted) << "sent at " << t << " ms";
+    (got == Verdict::kLate ? late : accepted)++;
+  }
+  EXPECT_EQ(late, 798);      // sent at 100 .. 897 ms
+  EXPECT_EQ(accepted, 102);  // sent at 898 .. 999 ms: they waited <= 102 ms
+  for (std::int64_t t = 1000; t < 1100; ++t)
+    ASSERT_EQ(v.validate(s.at(t * kMs), 1, t * kMs + kLinkNs), Verdict::kAccepted) << t;
+  EXPECT_EQ(v.counters().by_verdict[static_cast<std::size_t>(Verdict::kLate)], 798u);
+}
+
+TEST(LateFilter, AConstantDelayOfAnySizeAndJitterBelowTheLimitAreNeverLate) {
+  for (const std::int64_t offset : {std::numeric_limits<std::int64_t>::min() / 2, std::int64_t{0},
+                                    std::numeric_limits<std::int64_t>::max() / 2}) {
+    LateFilter f(100 * kMs);
+    for (std::int64_t t = 0; t < 20000; ++t) {
+      const std::int64_t jitter = (t * 7919) % (100 * kMs + 1);  // 0 .. 100 ms
+      ASSERT_FALSE(f.late(1, t * kMs + offset, t * kMs + 1500 * kMs + jitter)) << t;  // 1.5 s link
+    }
+  }
+}
+
+TEST(LateFilter, ADelayThatRisesForGoodIsRefusedUntilTheWindowForgetsTheOldOne) {
+  LateFilter f(100 * kMs);
+  for (std::int64_t t = 0; t < 2000; ++t) ASSERT_FALSE(f.late(1, t * kMs, t * kMs));
+  // From 2 s on every sample waits 300 ms more (a new route). The delays received in second 1
+  // stay in the window (the current whole second and the 7 before it) until 9 s.
+  for (std::int64_t t = 2000; t < 8700; ++t) ASSERT_TRUE(f.late(1, t * kMs, t * kMs + 300 * kMs)) << t;
+  EXPECT_FALSE(f.late(1, 8700 * kMs, 9000 * kMs));
+  EXPECT_FALSE(f.late(1, 8701 * kMs, 9001 * kMs));
+}
+
+TEST(LateFilter, AStampThatGoesBackIsAClockJumpNotADelay) {
+  LateFilter f(100 * kMs);
+  constexpr std::int64_t kHour = 3'600'000 * kMs;
+  for (std::int64_t t = 0; t < 1000; ++t) ASSERT_FALSE(f.late(1, t * kMs, t * kMs));
+  for (std::int64_t t = 1000; t < 2000; ++t) ASSERT_FALSE(f.late(1, t * kMs + kHour, t * kMs)) << "+1 h, " << t;
+  for (std::int64_t t = 2000; t < 3000; ++t) ASSERT_FALSE(f.late(1, t * kMs, t * kMs)) << "back, " << t;
+  // A backlog after it is still seen: its stamps rise.
+  EXPECT_TRUE(f.late(1, 3000 * kMs, 3500 * kMs));
+}
+
+TEST(LateFilter, ANewWriterOrALongSilenceStartsANewWindow) {
+  LateFilter f(100 * kMs);
+  for (std::int64_t t = 0; t < 100; ++t) ASSERT_FALSE(f.late(1, t * kMs, t * kMs));
+  EXPECT_FALSE(f.late(2, 0, 200 * kMs)) << "another host's clock: its own window";
+  EXPECT_FALSE(f.late(2, kMs, 201 * kMs));
+  EXPECT_TRUE(f.late(2, 2 * kMs, 400 * kMs));
+  // Silent for the whole window (8 s): what comes then has nothing to be compared with.
+  EXPECT_FALSE(f.late(2, 3 * kMs, 9000 * kMs));
+}
+
+TEST(LateFilter, LateSamplesDoNotKeepTheSessionAlive) {
+  ReferenceValidator v(3, ReferenceLimits{}, {250 * kMs, 100 * kMs});
+  ASSERT_EQ(v.validate(good_reference(1, 0), 1, 0), Verdict::kAccepted);
+  // Writer 1 is heard only through a backlog 500 ms old.
+  for (std::uint64_t k = 2; k <= 100; ++k)
+    ASSERT_EQ(v.validate(good_reference(k, static_cast<std::int64_t>(k) * kMs), 1, 500 * kMs + k * kMs), Verdict::kLate);
+  // Last accepted at 0: writer 2 is heard after 250 ms.
+  EXPECT_EQ(v.validate(good_reference(1, 0), 2, 600 * kMs), Verdict::kAccepted);
+  EXPECT_EQ(v.session().sessions(), 2u);
 }
 
 TEST(Validation, TheSessionWriterResumesAfterAnySilence) {

@@ -181,8 +181,8 @@ TEST(StationNodeDevices, AForcelessDeviceRunsUnilaterallyAndAFaultSendsHold) {
                                                                          source("tests/integration/scenarios/push_short.yaml") + "}}\n"}}),
                                 {});
   ASSERT_TRUE(s.config.core.feedback.interaction_enabled);  // the deployed file has it on
-  runtime::ReceivePath<msgs::Feedback, safety::FeedbackLimits> fb(1, {}, s.config.writer_handover_ns);
-  runtime::ReceivePath<msgs::VehicleState, safety::StateLimits> st(1, {}, s.config.writer_handover_ns);
+  runtime::ReceivePath<msgs::Feedback, safety::FeedbackLimits> fb(1, {}, s.config.receive_timing);
+  runtime::ReceivePath<msgs::VehicleState, safety::StateLimits> st(1, {}, s.config.receive_timing);
   std::int64_t now = 0;
   LockstepLink<msgs::Reference> out(link::ImpairmentConfig{}, now);
   StationNode node(s.config, std::move(owned), {&fb, &st, &out});
