@@ -1,7 +1,5 @@
 #include "runtime/dds_bridge.hpp"
 
-#include <time.h>
-
 #include <cerrno>
 
 namespace teleop::runtime {
@@ -38,18 +36,11 @@ std::string InboxCounts::summary() const {
   return s + " queue_overflow=" + std::to_string(queue_overflow) + " vendor_rejected=" + std::to_string(vendor_rejected);
 }
 
-bool Doorbell::wait(std::int64_t timeout_ns) {
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);  // sem_timedwait takes CLOCK_REALTIME
-  const std::int64_t t = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec + timeout_ns;
-  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000LL);
-  ts.tv_nsec = static_cast<long>(t % 1'000'000'000LL);
-  while (sem_timedwait(&sem_, &ts) != 0) {
-    if (errno != EINTR) return false;
+void Doorbell::wait() {
+  while (sem_wait(&sem_) != 0 && errno == EINTR) {
   }
   // An RMW: it synchronises with the ring() it clears, so the flush after it sees that offer.
   pending_.exchange(false, std::memory_order_acq_rel);
-  return true;
 }
 
 void PublisherThread::start() {
@@ -58,7 +49,7 @@ void PublisherThread::start() {
   thread_ = std::thread([this] {
     name_this_thread("dds-publish");
     while (!stop_.load(std::memory_order_relaxed)) {
-      bell_.wait(10'000'000);
+      bell_.wait();
       for (auto* box : boxes_) box->flush();
     }
     for (auto* box : boxes_) box->flush();  // last values out before the entities go

@@ -113,9 +113,10 @@ class Doorbell {
   void ring() {
     if (!pending_.exchange(true, std::memory_order_acq_rel)) sem_post(&sem_);
   }
-  // Waits up to timeout_ns; true if rung. Clears the ring before returning, so what is
-  // offered after the caller's next reads rings again.
-  bool wait(std::int64_t timeout_ns);
+  // Waits until rung. Clears the ring before returning, so what is offered after the
+  // caller's next reads rings again: no offer is left unflushed, so no periodic wake-up is
+  // needed (it cost 100 wake-ups/s: docs/cost.md).
+  void wait();
 
  private:
   sem_t sem_;
@@ -183,7 +184,7 @@ class Outbox final : public OutboxBase, public OutPort<T> {
   std::atomic<std::uint64_t> failed_{0};
 };
 
-// Drains every outbox that needs it when rung (and at least every 10 ms); no thread at all
+// Drains every outbox that needs it when rung (stop() rings too); no thread at all
 // when none does (a station: its only stream, the reference, is best effort).
 class PublisherThread {
  public:

@@ -107,13 +107,20 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
       continue;
     }
 
-    // Zero rejects in all three streams, and each one actually flowed.
+    // Zero rejects in all three streams, and each one actually flowed. A late sample
+    // (safety::LateFilter) is the backlog of a stall over the 100 ms watchdog, which the
+    // vehicle then also sees as a reference gap; without such a gap none may be late.
     const runtime::InboxCounts& fb = run.station.feedback;
     const runtime::InboxCounts& st = run.station.state;
     const runtime::InboxCounts& ref = run.vehicle.reference;
-    EXPECT_EQ(fb.rejected(), 0u) << run.station_out;
-    EXPECT_EQ(st.rejected(), 0u) << run.station_out;
-    EXPECT_EQ(ref.rejected(), 0u) << run.vehicle_out;
+    constexpr auto kLate = safety::Verdict::kLate;
+    EXPECT_EQ(fb.rejected() - fb.rejected(kLate), 0u) << run.station_out;
+    EXPECT_EQ(st.rejected() - st.rejected(kLate), 0u) << run.station_out;
+    EXPECT_EQ(ref.rejected() - ref.rejected(kLate), 0u) << run.vehicle_out;
+    if (track.max_reference_gap_ms <= 100.0) {
+      EXPECT_EQ(fb.rejected(kLate) + st.rejected(kLate) + ref.rejected(kLate), 0u)
+          << "late samples without a stall\n" << run.station_out << run.vehicle_out;
+    }
     // The inbox queue only overflows if the loop does not drain it for many periods: a
     // stalled process, which the reference gap shows; otherwise no valid sample may be lost.
     if (track.max_reference_gap_ms < 50) {

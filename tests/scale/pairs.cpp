@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "harness.hpp"
+#include "runtime/realtime_loop.hpp"
 #include "transport/transport.hpp"
 
 namespace teleop::scale {
@@ -240,15 +241,23 @@ PairsRun run_pairs(const PairsOptions& o) {
   const std::int64_t w0 = t_last + static_cast<std::int64_t>(o.window_from_s * 1e9);
   const std::int64_t w1 = w0 + static_cast<std::int64_t>(o.window_s * 1e9);
   std::vector<Snapshot> before(2 * pairs.size()), after(2 * pairs.size());
+  Snapshot floor_before;
+  runtime::RealtimeLoop floor_loop({});
+  if (o.floor) floor_loop.start([](const runtime::Tick&) {});
   sleep_until(w0);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     before[2 * i] = snapshot(pairs[i].station_proc->pid());
     before[2 * i + 1] = snapshot(pairs[i].vehicle_proc->pid());
   }
+  if (o.floor) floor_before = snapshot(getpid());
   sleep_until(w1);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     after[2 * i] = snapshot(pairs[i].station_proc->pid());
     after[2 * i + 1] = snapshot(pairs[i].vehicle_proc->pid());
+  }
+  if (o.floor) {
+    run.floor_pct = cost_between(floor_before, snapshot(getpid()), static_cast<double>(w1 - w0) * 1e-9).by_thread["rt-loop"];
+    floor_loop.stop();
   }
 
   for (auto& p : pairs) p.station_proc->wait(std::chrono::seconds(90));
@@ -310,6 +319,10 @@ std::string pair_table(const PairsRun& run) {
                 "worst: RTT p50 %.0f us, p99 %.0f us, overruns %.2f %%, CPU %.1f %% of a core; all armed after %.2f s\n",
                 rtt50, rtt99, over, cpu, run.all_armed_after_s);
   out << line;
+  if (run.floor_pct >= 0) {
+    std::snprintf(line, sizeof line, "floor: an empty 1 kHz loop cost %.2f %% of a core in the same window\n", run.floor_pct);
+    out << line;
+  }
   return out.str();
 }
 

@@ -33,6 +33,7 @@ struct PairsOptions {
   double hog_at_s = -1;       // > 0: a SCHED_FIFO hog on every CPU from then ...
   double hog_s = 2;           // ... for this long (after the last launch)
   std::string dir;            // where logs and summaries go (required)
+  bool floor = false;         // also run an empty 1 kHz loop here over the window (PairsRun::floor_pct)
 };
 
 struct ProcessCost {
@@ -59,6 +60,9 @@ struct PairsRun {
   std::vector<PairResult> pairs;
   double all_armed_after_s = -1;  // the last pair's armed_after_s (-1 if one never armed)
   double hog_cpu_s = 0;           // CPU the hog got (both cores)
+  // An empty 1 kHz RealtimeLoop in the benchmark's process over the same window: what the
+  // wake-ups alone cost in these minutes (on this VM that varies by 2x), % of one core; -1: off.
+  double floor_pct = -1;
   std::int64_t hog_from_ns = 0, hog_to_ns = 0;  // CLOCK_MONOTONIC, the services' log clock
 };
 

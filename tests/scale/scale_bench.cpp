@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
   setenv("TELEOP_BINARY_DIR", TELEOP_BINARY_DIR, 0);
   PairsOptions o;
   o.domain = 227;
+  o.floor = true;
   bool threads = false;
   int max_pairs = 0;
   std::string out;
