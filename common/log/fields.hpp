@@ -123,13 +123,13 @@ void visit_fields(S& s, V& v) {
   v("damping", s.damping);
   v("dissipated_J", s.dissipated_J);
   v("energy_in_J", s.energy_in_J);
+  v("energy_out_J", s.energy_out_J);
 }
 
 template <class S, class V, IfStruct<S, signals::StationPassivity> = 0>
 void visit_fields(S& s, V& v) {
   v("stamp_ns", s.stamp_ns);
   v.nested("port", s.port);
-  v("energy_out_J", s.energy_out_J);
 }
 
 template <class S, class V, IfStruct<S, signals::VehiclePassivity> = 0>

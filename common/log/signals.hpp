@@ -54,12 +54,12 @@ struct PassivityPort {
   double damping = 0.0;       // station: alpha [N s/m]; vehicle: beta [m/(N s)]
   double dissipated_J = 0.0;  // by the passivity controller, cumulative [J]
   double energy_in_J = 0.0;   // into the link, cumulative [J]
+  double energy_out_J = 0.0;  // out of the link, cumulative [J]
 };
 
 struct StationPassivity {
   std::int64_t stamp_ns = 0;
   PassivityPort port;
-  double energy_out_J = 0.0;  // out of the link at the station, cumulative [J]
 };
 
 struct VehiclePassivity {

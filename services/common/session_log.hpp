@@ -16,8 +16,14 @@
 #include "log/recorder.hpp"
 #include "log/signals.hpp"
 #include "math/lie.hpp"
+#include "passivity/tdpa.hpp"
 
 namespace teleop::service {
+
+// The passivity layer's step and port book-keeping as the recorded signal.
+inline log::signals::PassivityPort passivity_signal(const passivity::PortStep& step, const passivity::PortState& port) {
+  return {step.power_W, step.observed_J, step.damping, port.dissipated_J, port.energy_in_J, port.energy_out_J};
+}
 
 class SessionLog {
  public:

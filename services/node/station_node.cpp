@@ -128,10 +128,7 @@ void StationNode::record(std::int64_t now, const station::StationOutput& out) {
   const log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), out.reference.anchor_id};
   log_.record(ch_->mode, mode, now, now);
   if (config_.core.passivity.mode != passivity::Mode::kOff) {
-    const log::signals::StationPassivity p{now,
-                                           {out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
-                                            out.passivity_port.dissipated_J, out.passivity_port.energy_in_J},
-                                           out.passivity_port.energy_out_J};
+    const log::signals::StationPassivity p{now, passivity_signal(out.passivity, out.passivity_port)};
     log_.record(ch_->passivity, p, now, now);
   }
   if (fresh_fb_ && out.round_trip >= 0)

@@ -134,8 +134,7 @@ void VehicleNode::record(std::int64_t now, const vehicle::VehicleOutput& out, bo
   log_.record(ch_->mode, mode, now, now);
   if (config_.core.passivity.mode != passivity::Mode::kOff) {
     const log::signals::VehiclePassivity p{now,
-                                           {out.passivity.power_W, out.passivity.observed_J, out.passivity.damping,
-                                            out.passivity_port.dissipated_J, out.passivity_port.energy_in_J},
+                                           passivity_signal(out.passivity, out.passivity_port),
                                            out.passivity_drift.drift_S.head<3>().norm()};
     log_.record(ch_->passivity, p, now, now);
   }

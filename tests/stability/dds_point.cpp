@@ -52,8 +52,6 @@ Trace trace_of(const std::string& station_log, const std::string& vehicle_log, d
   Trace tr;
   if (t_arm < 0) return tr;
   std::size_t ir = 0, is = 0, iv = 0, ic = 0;
-  double vehicle_out_J = 0.0;
-  std::int64_t last_power_ns = -1;
   for (const auto& c : contact) {
     const double t = 1e-9 * static_cast<double>(c.log_ns - t_arm);
     if (t < 0.0) continue;
@@ -62,13 +60,8 @@ Trace trace_of(const std::string& station_log, const std::string& vehicle_log, d
     const auto* sp = at_or_before(st_pass, is, c.log_ns);
     const auto* vp = at_or_before(ve_pass, iv, c.log_ns);
     const auto* fb = at_or_before(sent, ic, c.log_ns);
-    if (vp != nullptr) {
-      if (last_power_ns >= 0 && vp->port.power_W < 0.0)
-        vehicle_out_J -= vp->port.power_W * 1e-9 * static_cast<double>(c.log_ns - last_power_ns);
-      last_power_ns = c.log_ns;
-    }
-    const double energy = (sp ? sp->port.energy_in_J + sp->energy_out_J : 0.0) +
-                          (vp ? vp->port.energy_in_J : 0.0) + vehicle_out_J;
+    const double energy = (sp ? sp->port.energy_in_J + sp->port.energy_out_J : 0.0) +
+                          (vp ? vp->port.energy_in_J + vp->port.energy_out_J : 0.0);
     tr.add(t, -c.value.wrench[0], r ? -r->wrench[0] : 0.0, fb != nullptr && fb->in_contact, energy);
     tr.observed_min_J = std::min({tr.observed_min_J, sp ? sp->port.observed_J : 0.0, vp ? vp->port.observed_J : 0.0});
   }

@@ -6,8 +6,7 @@
 // (three points in CI) and stability_dds_sweep (the grid, a separate command).
 //
 // Differences from lockstep, by construction: the force judged is the vehicle's F/T reading
-// (recorded), not the simulator's truth (not recorded); the energy out of the link at the
-// vehicle is integrated from its recorded port power. Both loops run at 1 kHz in real time.
+// (recorded), not the simulator's truth (not recorded). Both loops run at 1 kHz in real time.
 
 #include <cstdint>
 #include <string>

@@ -69,8 +69,8 @@ TEST_F(McapCheck, FoxgloveDecoderReadsNamedPassivityAndCounterFields) {
     auto st = rec->add_channel<signals::StationPassivity>("station/passivity");
     auto ve = rec->add_channel<signals::VehiclePassivity>("vehicle/passivity");
     auto co = rec->add_channel<signals::StationCounters>("station/counters");
-    rec->record(st, signals::StationPassivity{7, {1.5, 2.25, 3.0, 4.75, 5.5}, 6.25}, 7, 7);
-    rec->record(ve, signals::VehiclePassivity{8, {-1.5, 0.25, 0.5, 1.0, 2.0}, 0.125}, 8, 8);
+    rec->record(st, signals::StationPassivity{7, {1.5, 2.25, 3.0, 4.75, 5.5, 6.25}}, 7, 7);
+    rec->record(ve, signals::VehiclePassivity{8, {-1.5, 0.25, 0.5, 1.0, 2.0, 2.75}, 0.125}, 8, 8);
     rec->record(co, signals::StationCounters{9, 101, 2, 53, 4, 5, 3, 1, 2}, 9, 9);
     ASSERT_TRUE(rec->close());
   }
@@ -78,12 +78,12 @@ TEST_F(McapCheck, FoxgloveDecoderReadsNamedPassivityAndCounterFields) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find(
                 "\"last\":{\"stamp_ns\":7,\"port\":{\"power_W\":1.5,\"observed_J\":2.25,\"damping\":3,"
-                "\"dissipated_J\":4.75,\"energy_in_J\":5.5},\"energy_out_J\":6.25}"),
+                "\"dissipated_J\":4.75,\"energy_in_J\":5.5,\"energy_out_J\":6.25}}"),
             std::string::npos)
       << result.output;
   EXPECT_NE(result.output.find(
                 "\"last\":{\"stamp_ns\":8,\"port\":{\"power_W\":-1.5,\"observed_J\":0.25,\"damping\":0.5,"
-                "\"dissipated_J\":1,\"energy_in_J\":2},\"drift_m\":0.125}"),
+                "\"dissipated_J\":1,\"energy_in_J\":2,\"energy_out_J\":2.75},\"drift_m\":0.125}"),
             std::string::npos)
       << result.output;
   EXPECT_NE(result.output.find(
