@@ -113,8 +113,8 @@ TEST(Validation, ASecondWriterIsRefusedWhileTheSessionWriterIsAlive) {
   EXPECT_EQ(v.counters().by_verdict[static_cast<std::size_t>(Verdict::kForeignWriter)], 402u);
 }
 
-// A writer whose clock reads `offset_ns` against ours (any value: no clock synchronisation),
-// on a link of `delay_ns`, sending at 1 kHz from `from_ms`.
+// A writer whose clock reads `offset_ns` against ours (any value: no clock synchronisation);
+// at(t) is its next sample, sent at our time t.
 struct Sender {
   std::int64_t offset_ns = 0;
   std::uint64_t seq = 0;
