@@ -44,6 +44,9 @@ struct InboxCounts {
     return n;
   }
   std::uint64_t rejected(safety::Verdict v) const { return by_verdict[static_cast<std::size_t>(v)]; }
+  // Refused for what they are (content, sequence, writer), not for when they came: a late
+  // sample is a stall's backlog (safety::LateFilter), counted by rejected(kLate).
+  std::uint64_t rejected_invalid() const { return rejected() - rejected(safety::Verdict::kLate); }
   // "accepted=5 wrong_vehicle=0 ... queue_overflow=0 vendor_rejected=0"
   std::string summary() const;
 };

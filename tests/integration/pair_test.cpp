@@ -114,9 +114,9 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
     const runtime::InboxCounts& st = run.station.state;
     const runtime::InboxCounts& ref = run.vehicle.reference;
     constexpr auto kLate = safety::Verdict::kLate;
-    EXPECT_EQ(fb.rejected() - fb.rejected(kLate), 0u) << run.station_out;
-    EXPECT_EQ(st.rejected() - st.rejected(kLate), 0u) << run.station_out;
-    EXPECT_EQ(ref.rejected() - ref.rejected(kLate), 0u) << run.vehicle_out;
+    EXPECT_EQ(fb.rejected_invalid(), 0u) << run.station_out;
+    EXPECT_EQ(st.rejected_invalid(), 0u) << run.station_out;
+    EXPECT_EQ(ref.rejected_invalid(), 0u) << run.vehicle_out;
     if (track.max_reference_gap_ms <= 100.0) {
       EXPECT_EQ(fb.rejected(kLate) + st.rejected(kLate) + ref.rejected(kLate), 0u)
           << "late samples without a stall\n" << run.station_out << run.vehicle_out;

@@ -199,7 +199,7 @@ bool PairResult::contact() const {
   return station.max_contact_force_N >= 3.0 && vehicle.max_contact_force_N >= 3.0;
 }
 std::uint64_t PairResult::rejects() const {
-  return vehicle.reference.rejected() + station.feedback.rejected() + station.state.rejected() - late();
+  return vehicle.reference.rejected_invalid() + station.feedback.rejected_invalid() + station.state.rejected_invalid();
 }
 std::uint64_t PairResult::late() const {
   const auto v = safety::Verdict::kLate;
