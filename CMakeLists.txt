@@ -20,6 +20,13 @@ option(TELEOP_BUILD_TESTS "Build unit and integration tests" ON)
 option(TELEOP_BUILD_BENCHMARKS "Build benchmark programs" ON)
 option(TELEOP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 
+# ccache, where installed, makes rebuilds and parallel work trees cheap; nothing needs it.
+find_program(TELEOP_CCACHE ccache)
+if(TELEOP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${TELEOP_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${TELEOP_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
 include(TeleopHelpers)
 

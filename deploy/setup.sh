@@ -14,6 +14,7 @@ packages=(
   clang libclang-rt-14-dev
   libspnav-dev spacenavd dpkg-dev fakeroot
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev libzstd-dev liblz4-dev
+  libmujoco-dev
 
 )
 # Node.js and npm may come from the machine image rather than Debian; only ask apt for them
