@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "control/models.hpp"
+#include "stats/percentiles.hpp"
 
 namespace teleop::identify {
 namespace {
@@ -374,12 +375,7 @@ std::array<double, NX + 1> equation_error_start(const AxisSeries& a,
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
-}
+double median(std::vector<double> v) { return stats::quantile_in_place(v, 0.5); }
 
 class ProgressForwarder : public ceres::IterationCallback {
  public:

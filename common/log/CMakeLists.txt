@@ -43,4 +43,4 @@ teleop_add_library(log
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(test)
 endif()
-teleop_add_benchmark(log_recorder_bench SOURCES bench/recorder_bench.cpp LIBS teleop::log)
+teleop_add_benchmark(log_recorder_bench SOURCES bench/recorder_bench.cpp LIBS teleop::log teleop::stats)

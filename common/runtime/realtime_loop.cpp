@@ -13,8 +13,6 @@
 namespace teleop::runtime {
 namespace {
 
-constexpr std::size_t kBins = 50'000;  // 1 us each
-
 void sleep_until(std::int64_t t_ns) {
   timespec ts{static_cast<time_t>(t_ns / 1'000'000'000LL), static_cast<long>(t_ns % 1'000'000'000LL)};
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
@@ -30,28 +28,6 @@ std::int64_t monotonic_ns() {
 }
 
 void name_this_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
-
-MicrosHistogram::MicrosHistogram() : bins_(kBins + 1, 0) {}
-
-void MicrosHistogram::add(double us) {
-  if (!(us >= 0)) us = 0;
-  const std::size_t i = us >= static_cast<double>(kBins) ? kBins : static_cast<std::size_t>(us);
-  ++bins_[i];
-  ++count_;
-  sum_ += us;
-  if (us > max_) max_ = us;
-}
-
-double MicrosHistogram::percentile(double q) const {
-  if (count_ == 0) return 0.0;
-  const auto target = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
-  std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < bins_.size(); ++i) {
-    seen += bins_[i];
-    if (seen >= target && seen > 0) return i == kBins ? max_ : static_cast<double>(i + 1);
-  }
-  return max_;
-}
 
 std::string LoopStats::summary() const {
   char buf[320];

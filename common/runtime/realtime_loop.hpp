@@ -7,7 +7,8 @@
 // Optional SCHED_FIFO priority, mlockall and CPU affinity come from config; if the process
 // is not permitted, a warning is printed once and the loop runs anyway.
 //
-// Statistics, kept in fixed-size histograms (no allocation while running):
+// Statistics, kept in stats::LogHistogram (fixed size, no allocation while running, within
+// 0.2 % of the exact percentiles up to 134 s):
 //   wake lateness   = actual wake-up - scheduled deadline
 //   period jitter   = |actual period - nominal period|
 //   overruns        = cycles whose step finished after the next deadline (missed cycles are
@@ -20,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "stats/histogram.hpp"
+
 namespace teleop::runtime {
 
 struct RealtimeConfig {
@@ -29,29 +32,13 @@ struct RealtimeConfig {
   int cpu = -1;            // -1 = no affinity
 };
 
-// Histogram of durations in microseconds: 1 us bins up to 50 ms, then an overflow bin.
-class MicrosHistogram {
- public:
-  MicrosHistogram();
-  void add(double us);
-  std::uint64_t count() const { return count_; }
-  double percentile(double q) const;  // upper edge of the bin holding the q-quantile
-  double max() const { return max_; }
-  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
-
- private:
-  std::vector<std::uint32_t> bins_;
-  std::uint64_t count_ = 0;
-  double max_ = 0, sum_ = 0;
-};
-
 struct LoopStats {
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;
   std::uint64_t missed_cycles = 0;
-  MicrosHistogram wake_lateness_us;
-  MicrosHistogram period_jitter_us;
-  MicrosHistogram step_duration_us;
+  stats::LogHistogram wake_lateness_us;
+  stats::LogHistogram period_jitter_us;
+  stats::LogHistogram step_duration_us;
   std::string summary() const;  // one line with p50/p99/p99.9 and overrun %
 };
 

@@ -1,10 +1,14 @@
 #pragma once
 // Percentile summaries for latency and jitter figures (RTT, loop period, release lateness).
-// Nearest-rank percentiles on a copy; O(n log n), for reporting, never for the 1 kHz loop.
+// Exact nearest-rank percentiles on a copy; O(n log n), for reporting, never for the 1 kHz
+// loop (that one feeds stats::LogHistogram, histogram.hpp, which answers the same ranks
+// within a stated relative error). The q-quantile of n samples is the sample of rank
+// ceil(q n) (1-based, at least 1): it is always one of the samples.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -16,11 +20,24 @@ struct Summary {
   double mean = 0, p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, min = 0;
 };
 
+// 0-based index of the nearest-rank q-quantile among n > 0 sorted samples.
+inline std::uint64_t nearest_rank_index(std::uint64_t n, double q) {
+  const double rank = std::ceil(q * static_cast<double>(n));
+  const std::uint64_t i = rank < 1 ? 0 : static_cast<std::uint64_t>(rank) - 1;
+  return std::min(i, n - 1);
+}
+
 inline double nearest_rank(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return 0.0;
-  const double rank = std::ceil(q * static_cast<double>(sorted.size()));
-  const std::size_t i = rank < 1 ? 0 : static_cast<std::size_t>(rank) - 1;
-  return sorted[std::min(i, sorted.size() - 1)];
+  return sorted[static_cast<std::size_t>(nearest_rank_index(sorted.size(), q))];
+}
+
+// Exact nearest-rank q-quantile of unsorted `values`, reordering them (O(n)).
+inline double quantile_in_place(std::vector<double>& values, double q) {
+  if (values.empty()) return 0.0;
+  const auto k = static_cast<std::ptrdiff_t>(nearest_rank_index(values.size(), q));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[static_cast<std::size_t>(k)];
 }
 
 inline Summary summarize(std::vector<double> values) {

@@ -10,6 +10,7 @@
 
 #include "log/reader.hpp"
 #include "log/signals.hpp"
+#include "stats/percentiles.hpp"
 
 namespace teleop::identify_tool {
 namespace {
@@ -109,11 +110,7 @@ struct SkippedTicks {
   }
 };
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
+double median_of(std::vector<double> v) { return stats::quantile_in_place(v, 0.5); }
 
 // One run onto the uniform grid tau_0 + j dt. States (sampled at the ticks) are linearly
 // interpolated. Inputs are what acts over each tick interval (piecewise constant, as the

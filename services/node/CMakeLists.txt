@@ -17,3 +17,9 @@ if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(node_equivalence_test SOURCES test/node_test.cpp LIBS teleop::node TIMEOUT 120)
   target_compile_definitions(node_equivalence_test PRIVATE TELEOP_NODE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TELEOP_BUILD_TESTS)
+  # Two processes over DDS (domain 172), ~10 s: the summary's round-trip percentiles at 2 s.
+  teleop_add_gtest(rtt_summary_test SOURCES test/rtt_summary_test.cpp
+                   LIBS teleop::node teleop::log teleop::stats teleop::test_support LABELS integration dds TIMEOUT 120)
+  add_dependencies(rtt_summary_test teleop-station teleop-vehicle)
+endif()

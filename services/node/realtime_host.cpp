@@ -43,12 +43,6 @@ SecurityPeers security_of(const transport::Participant& p) {
 SecurityPeers StationDds::security() const { return security_of(*participant_); }
 SecurityPeers VehicleDds::security() const { return security_of(*participant_); }
 
-namespace {
-Quantiles quantiles(const runtime::MicrosHistogram& h) {
-  return {h.count(), h.percentile(0.5), h.percentile(0.99), h.percentile(0.999), h.max()};
-}
-}  // namespace
-
 std::string this_thread_name() {
   char name[16] = {};
   pthread_getname_np(pthread_self(), name, sizeof name);
@@ -60,9 +54,9 @@ LoopSummary loop_summary(const runtime::LoopStats& s) {
   l.cycles = s.cycles;
   l.overruns = s.overruns;
   l.missed = s.missed_cycles;
-  l.period_jitter_us = quantiles(s.period_jitter_us);
-  l.wake_late_us = quantiles(s.wake_lateness_us);
-  l.step_us = quantiles(s.step_duration_us);
+  l.period_jitter_us = quantiles_of(s.period_jitter_us);
+  l.wake_late_us = quantiles_of(s.wake_lateness_us);
+  l.step_us = quantiles_of(s.step_duration_us);
   return l;
 }
 

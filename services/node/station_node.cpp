@@ -184,7 +184,7 @@ StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) cons
   StationSummary s;
   s.vehicle_id = config_.common.run.vehicle_id;
   s.loop = loop;
-  s.rtt_us = {rtt_us_.count(), rtt_us_.percentile(0.5), rtt_us_.percentile(0.99), rtt_us_.percentile(0.999), rtt_us_.max()};
+  s.rtt_us = quantiles_of(rtt_us_);
   s.feedback = ports_.feedback->counts();
   s.state = ports_.state->counts();
   s.references_sent = ports_.reference->published();

@@ -80,7 +80,7 @@ class StationNode {
   bool was_armed_ = false;
   double max_contact_force_ = 0.0;
   double min_scale_armed_ = 1.0;  // smallest delay scale applied while armed
-  runtime::MicrosHistogram rtt_us_;
+  stats::LogHistogram rtt_us_;  // round trips of fresh Feedback echoes [us]
   DeviceHealth health_;
 };
 

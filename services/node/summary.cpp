@@ -268,6 +268,10 @@ unsigned long long u(std::uint64_t v) { return static_cast<unsigned long long>(v
 
 }  // namespace
 
+Quantiles quantiles_of(const stats::LogHistogram& h) {
+  return {h.count(), h.percentile(0.5), h.percentile(0.99), h.percentile(0.999), h.max()};
+}
+
 Resources process_resources(double wall_s) {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);

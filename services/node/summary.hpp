@@ -14,14 +14,17 @@
 #include "devices/haptic_device.hpp"
 #include "link/impairment_model.hpp"
 #include "runtime/ports.hpp"
+#include "stats/histogram.hpp"
 
 namespace teleop::service {
 
-// Quantiles of a histogram [us].
+// Quantiles of a histogram [us]: nearest-rank percentiles within stats::LogHistogram's
+// relative error (0.2 %) of the exact ones, to 134 s; max exact.
 struct Quantiles {
   std::uint64_t n = 0;
   double p50 = 0, p99 = 0, p999 = 0, max = 0;
 };
+Quantiles quantiles_of(const stats::LogHistogram& h);
 
 // The host's loop: cycles and timing (the lockstep host reports cycles only).
 struct LoopSummary {

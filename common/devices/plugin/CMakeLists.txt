@@ -9,7 +9,7 @@ add_library(teleop::driver_abi ALIAS teleop_driver_abi)
 
 teleop_add_library(plugin
   SOURCES call_timer.cpp driver_library.cpp plugin_haptic_device.cpp plugin_platform.cpp
-  PUBLIC_DEPS teleop::devices teleop::config teleop::driver_abi
+  PUBLIC_DEPS teleop::devices teleop::config teleop::driver_abi teleop::stats
   PRIVATE_DEPS ${CMAKE_DL_LIBS})
 # The registry (teleop::devices, registry.cpp) lists this backend: a cycle between static
 # libraries, which CMake links as such.

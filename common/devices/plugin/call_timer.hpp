@@ -1,12 +1,12 @@
 #pragma once
-// Times the calls a plugin's read()/write() make on the 1 kHz thread, allocation-free: a fixed
-// histogram (0.1 us bins below 1 ms, 10 us bins up to 100 ms, one overflow bin) for the p50 /
-// p99.9 at exit, and the budget rule: `overrun_limit` consecutive calls over `budget_us` fault
+// Times the calls a plugin's read()/write() make on the 1 kHz thread, allocation-free: a
+// stats::LogHistogram (within 0.2 % of the exact percentiles) for the p50 / p99.9 at exit, and the budget rule: `overrun_limit` consecutive calls over `budget_us` fault
 // the device for the rest of the run.
 
-#include <array>
 #include <chrono>
 #include <cstdint>
+
+#include "stats/histogram.hpp"
 
 namespace teleop::devices {
 
@@ -29,12 +29,10 @@ class CallTimer {
   bool faulted() const { return consecutive_overruns_ >= overrun_limit_; }
   std::uint64_t calls() const { return calls_; }
   std::uint64_t overruns() const { return overruns_; }
-  // Nearest-rank percentile of the recorded durations [us] (upper edge of its bin); 0 if none.
-  double percentile_us(double q) const;
+  // Nearest-rank percentile of the recorded durations [us] (stats::LogHistogram); 0 if none.
+  double percentile_us(double q) const { return durations_us_.percentile(q); }
 
  private:
-  static constexpr int kFineBins = 10000;    // 0.1 us each, [0, 1 ms)
-  static constexpr int kCoarseBins = 9900;   // 10 us each, [1 ms, 100 ms)
   void record(double us);
 
   double budget_us_;
@@ -42,7 +40,7 @@ class CallTimer {
   int consecutive_overruns_ = 0;
   std::uint64_t calls_ = 0;
   std::uint64_t overruns_ = 0;
-  std::array<std::uint32_t, kFineBins + kCoarseBins + 1> bins_{};
+  stats::LogHistogram durations_us_;
 };
 
 }  // namespace teleop::devices

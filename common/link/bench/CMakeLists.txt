@@ -1,2 +1,2 @@
 teleop_add_benchmark(link_release_lateness_bench SOURCES release_lateness_bench.cpp
-  LIBS teleop::link)
+  LIBS teleop::link teleop::stats)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "link/impaired_publisher.hpp"
+#include "stats/percentiles.hpp"
 
 using namespace teleop;
 using link::TimeNs;
@@ -31,12 +32,9 @@ void print_percentiles(const char* what, std::vector<double> us) {
     std::printf("%-34s no samples\n", what);
     return;
   }
-  std::sort(us.begin(), us.end());
-  auto at = [&](double q) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(q * (us.size() - 1) + 0.5))];
-  };
+  const stats::Summary s = stats::summarize(std::move(us));
   std::printf("%-34s n=%zu p50 %8.1f us  p99 %8.1f us  p99.9 %8.1f us  max %8.1f us\n", what,
-              us.size(), at(0.5), at(0.99), at(0.999), us.back());
+              s.count, s.p50, s.p99, s.p999, s.max);
 }
 
 double arg(int argc, char** argv, const char* name, double fallback) {

@@ -20,6 +20,7 @@
 
 #include "log/reader.hpp"
 #include "log/recorder.hpp"
+#include "stats/percentiles.hpp"
 
 namespace {
 
@@ -184,11 +185,7 @@ int main(int argc, char** argv) {
   const auto stats = rec->stats();
   const double size = static_cast<double>(std::filesystem::file_size(path));
 
-  std::sort(durations_ns.begin(), durations_ns.end());
-  auto pct = [&](double p) {
-    const auto i = static_cast<std::size_t>(p * static_cast<double>(durations_ns.size() - 1));
-    return durations_ns[i] / 1000.0;
-  };
+  const stats::Summary record_ns = stats::summarize(std::vector<double>(durations_ns.begin(), durations_ns.end()));
   const auto compression = log::mcap::compression_name(options.compression);
   std::printf("log_recorder_bench: %d channels x 1 kHz for %.1f s (%llu samples), chunks %s\n",
               channels, wall, static_cast<unsigned long long>(stats.recorded),
@@ -202,7 +199,7 @@ int main(int argc, char** argv) {
               "loop, %.2f %%)\n",
               100 * (total_cpu / wall - baseline_cpu), 100 * baseline_cpu);
   std::printf("  record() time       p50 %.2f us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
-              pct(0.5), pct(0.99), pct(0.999), durations_ns.back() / 1000.0);
+              record_ns.p50 / 1000.0, record_ns.p99 / 1000.0, record_ns.p999 / 1000.0, record_ns.max / 1000.0);
   std::printf("  file                %.1f MB, %.1f MB per minute\n", size / 1e6,
               size / 1e6 / wall * 60.0);
   std::filesystem::remove(path);

@@ -121,14 +121,5 @@ TEST(RealtimeLoop, RefusedPriorityIsAWarningNotAFailure) {
   EXPECT_GT(n.load(), 0);  // ran whether or not SCHED_FIFO was granted
 }
 
-TEST(MicrosHistogram, PercentilesAreBinUpperEdges) {
-  MicrosHistogram h;
-  for (int i = 0; i < 1000; ++i) h.add(i < 990 ? 10.2 : 400.0);
-  EXPECT_EQ(h.percentile(0.5), 11.0);
-  EXPECT_EQ(h.percentile(0.99), 11.0);
-  EXPECT_EQ(h.percentile(0.999), 401.0);
-  EXPECT_EQ(h.max(), 400.0);
-}
-
 }  // namespace
 }  // namespace teleop::runtime

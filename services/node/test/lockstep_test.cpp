@@ -344,7 +344,8 @@ TEST(Lockstep, LinkDelayShowsInTheEchoedRoundTrip) {
   // The vehicle tracks only after the state went round and the arm reference arrived.
   EXPECT_TRUE(r.vehicle_summary().tracking);
   EXPECT_EQ(r.trace()[19].vehicle_mode, msgs::Mode::kHold);
-  EXPECT_GE(r.station_summary().rtt_us.p50, 50000.0);  // 20 + 30 ms
+  // 20 + 30 ms on the virtual clock, within the summary histogram's resolution.
+  EXPECT_NEAR(r.station_summary().rtt_us.p50, 50000.0, stats::LogHistogram::kRelativeError * 50000.0);
 }
 
 TEST(Lockstep, WritesCsvAndNamesAnUnwritablePath) {

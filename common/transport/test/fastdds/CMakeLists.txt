@@ -31,7 +31,7 @@ target_compile_definitions(transport_fastdds_rogue_test PRIVATE TEST_DOMAIN_ID=1
 # The raw floor our transport is compared against: ping-pong straight on the Fast DDS API.
 teleop_add_benchmark(fastdds_raw_pingpong
   SOURCES raw_pingpong.cpp fastdds_loopback.cpp
-  LIBS teleop_idl_fastdds fastrtps fastcdr)
+  LIBS teleop_idl_fastdds teleop::stats fastrtps fastcdr)
 
 teleop_add_gtest(transport_fastdds_alloc_test
   SOURCES alloc_test.cpp

@@ -36,6 +36,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "fastdds_loopback.hpp"
+#include "stats/percentiles.hpp"
 #include "teleop_msgsPubSubTypes.h"
 
 namespace {
@@ -105,13 +106,6 @@ class SignalListener final : public fdds::DataReaderListener {
   std::condition_variable cv_;
   bool pending_ = false;
 };
-
-double percentile(std::vector<double>& v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
 
 void usage() {
   std::fprintf(stderr,
@@ -260,15 +254,12 @@ int main(int argc, char** argv) {
           while (next + std::chrono::milliseconds(1) < now) next += std::chrono::milliseconds(1);
         }
       }
-      const std::size_t n = rtt_us.size();
-      std::vector<double> v = rtt_us;
-      const double mx = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+      const teleop::stats::Summary s = teleop::stats::summarize(rtt_us);
       std::printf(
           "fastdds_raw_pingpong mode=%s window=%.1fs samples=%zu lost=%llu (of %llu)\n"
           "  rtt_us p50=%.1f p90=%.1f p99=%.1f p99.9=%.1f max=%.1f\n",
-          mode.c_str(), seconds, n, static_cast<unsigned long long>(lost),
-          static_cast<unsigned long long>(sent), percentile(v, 50), percentile(v, 90),
-          percentile(v, 99), percentile(v, 99.9), mx);
+          mode.c_str(), seconds, s.count, static_cast<unsigned long long>(lost),
+          static_cast<unsigned long long>(sent), s.p50, s.p90, s.p99, s.p999, s.max);
     }
   }
   participant->delete_contained_entities();
