@@ -1,16 +1,23 @@
 // teleop-linkcheck: round-trip time through our transport between two machines (or two
 // processes), paced at a fixed rate or back-to-back. Run the pong side first:
 //
-//   machine B:  teleop-linkcheck --role pong --vendor cyclonedds --domain 7
-//   machine A:  teleop-linkcheck --role ping --vendor fastdds --domain 7 --mode paced
+//   vehicle machine:  teleop-linkcheck --config deploy/config/vehicle.yaml    (answers: pong)
+//   station machine:  teleop-linkcheck --config deploy/config/station.yaml    (pings)
+//   or explicitly:    teleop-linkcheck --role pong --vendor cyclonedds --domain 7
+//                     teleop-linkcheck --role ping --vendor fastdds --domain 7 --mode paced
 //
 // The ping side prints RTT percentiles in microseconds (and a CSV of samples with --csv).
-// RTT is measured on the pinger's own steady clock: no clock synchronisation is needed.
+// RTT is measured on the pinger's own steady clock: no clock synchronisation is needed. After
+// the last ping it waits for the pongs still in flight (up to 1.5 x the largest round trip
+// seen + 0.2 s), so `lost` counts pings never answered, not pings answered late; the pings
+// outstanding when the last one left are reported apart (`in_flight_at_end`).
 //
-// On a secure domain give each side its service's config (`--config`, only its `dds:`
-// section is read, security included): the station's identity pings, the vehicle's answers
-// (deploy/security/make_security.sh grants station-<id> teleop/v<id>/ping and vehicle-<id>
-// teleop/v<id>/pong), with --id <id>.
+// A service config (`--config`, repeatable, later files override) gives the participant (its
+// `dds:` section, security included), the role (a station's config pings, a vehicle's
+// answers: the station's identity is granted teleop/v<id>/ping by
+// deploy/security/make_security.sh, the vehicle's teleop/v<id>/pong) and the topic id
+// (`station.vehicle_id` / `vehicle.vehicle_id`); options override it. `link.impair.ping` /
+// `link.impair.pong` in a config impair this side's outgoing stream (common/link/README.md).
 #include <signal.h>
 #include <time.h>
 
@@ -19,6 +26,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -26,6 +35,8 @@
 #include <vector>
 
 #include "config/dds_config.hpp"
+#include "link/impaired_publisher.hpp"
+#include "link_config.hpp"
 #include "stats/percentiles.hpp"
 #include "transport/transport.hpp"
 
@@ -59,6 +70,9 @@ struct Options {
   std::uint32_t vehicle_id = 0;
   std::string csv;
   std::string label;
+  std::string summary;  // --summary FILE.yaml: the typed result (tests read it)
+  double max_rtt_s = 30;  // how long to wait for the first pong of the final wait (no RTT seen)
+  link::ImpairmentConfig impair;  // this side's outgoing stream (ping or pong)
   // How the ping side waits for the pong: on Subscriber::wait (the condition variable the
   // vendor's listener thread signals, as the services' DDS threads do), or by spinning on
   // take() (no thread hop, one core busy) to measure what that hop costs.
@@ -70,10 +84,14 @@ struct Options {
   std::string late = "skip";  // skip | catchup
 };
 
-const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
-  --config FILE                        take the participant from FILE's dds: section (a
-                                       service config; security included); the options
-                                       below override it
+const char* kUsage = R"(usage: teleop-linkcheck --config station.yaml|vehicle.yaml [options]
+       teleop-linkcheck --role ping|pong [options]
+  --config FILE                        a service config (repeatable, later files override):
+                                       its dds: section (security included) is the
+                                       participant; a station's config pings, a vehicle's
+                                       answers, on its vehicle_id's topics;
+                                       link.impair.ping|pong impairs this side's stream
+  --role ping|pong                     override the role the config implies
   --vendor fastdds|cyclonedds|inproc   DDS vendor of this side (default fastdds)
   --domain N                           DDS domain id (default 0)
   --loopback                           loopback-only profile (127.0.0.1, unicast discovery)
@@ -86,6 +104,10 @@ const char* kUsage = R"(usage: teleop-linkcheck --role ping|pong [options]
   --id N                               topic namespace (default 0: teleop/v0/ping)
   --csv FILE                           write every RTT sample [us]
   --label TEXT                         prefix of the result line
+  --summary FILE                       write the result as YAML (sent, answered, lost,
+                                       in_flight_at_end, rtt_us percentiles, link counters)
+  --max-rtt S                          ping: longest wait for an answer at the end when no
+                                       round trip was measured yet (default 30)
   --wait condvar|spin                  ping: wait on Subscriber::wait (default), or spin
                                        on take() to measure the listener->waiter hop
   --late skip|catchup                  paced ping woken late: skip missed slots (default),
@@ -103,15 +125,32 @@ void split_list(const std::string& csv, std::vector<std::string>& out) {
   }
 }
 
+// The --config files, layered: participant, impairment of `stream`, and the role and id the
+// service config implies ("" / unchanged when it is neither a station's nor a vehicle's).
+void apply_configs(const std::vector<std::string>& paths, Options& o, std::string& config_role) {
+  const config::Map root = config::Map::load_files(paths);
+  if (const auto dds = root.optional_child("dds")) o.dds = config::load_participant(*dds);
+  o.dds.name = "linkcheck";
+  const auto station = root.optional_child("station");
+  const auto vehicle = root.optional_child("vehicle");
+  if (station && vehicle)
+    throw std::invalid_argument("--config: both 'station' and 'vehicle' sections; give one side's config");
+  if (station || vehicle) {
+    config_role = station ? "ping" : "pong";
+    const config::Map& side = station ? *station : *vehicle;
+    if (side.has("vehicle_id")) o.vehicle_id = side.required<std::uint32_t>("vehicle_id");
+  }
+  o.impair = service::load_link(root, {"ping", "pong"}).for_stream(config_role.empty() ? "ping" : config_role);
+}
+
 bool parse(int argc, char** argv, Options& o) {
   o.dds.name = "linkcheck";
-  // The config file first, whatever its position, so that the other options override it.
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) != "--config") continue;
-    const config::Map root = config::Map::load_file(argv[i + 1]);
-    o.dds = config::load_participant(root.child("dds"));  // only dds: is ours to read
-    o.dds.name = "linkcheck";
-  }
+  // The config files first, whatever their position, so that the other options override them.
+  std::vector<std::string> configs;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--config") configs.push_back(argv[i + 1]);
+  std::string config_role;
+  if (!configs.empty()) apply_configs(configs, o, config_role);
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto value = [&]() -> std::string {
@@ -137,10 +176,16 @@ bool parse(int argc, char** argv, Options& o) {
     else if (k == "--id") o.vehicle_id = static_cast<std::uint32_t>(std::stoul(value()));
     else if (k == "--csv") o.csv = value();
     else if (k == "--label") o.label = value();
+    else if (k == "--summary") o.summary = value();
+    else if (k == "--max-rtt") o.max_rtt_s = std::stod(value());
     else throw std::invalid_argument("unknown argument '" + k + "'");
   }
+  if (o.role.empty()) o.role = config_role;
   if (o.role != "ping" && o.role != "pong")
-    throw std::invalid_argument("--role must be ping or pong");
+    throw std::invalid_argument(o.role.empty() ? "no role: give --role ping|pong, or a station's or a vehicle's --config"
+                                               : "--role must be ping or pong");
+  if (!config_role.empty() && o.role != config_role)  // e.g. --role pong on a station config
+    o.impair = service::load_link(config::Map::load_files(configs), {"ping", "pong"}).for_stream(o.role);
   if (o.mode != "paced" && o.mode != "flood")
     throw std::invalid_argument("--mode must be paced or flood");
   if (o.wait != "condvar" && o.wait != "spin")
@@ -148,19 +193,49 @@ bool parse(int argc, char** argv, Options& o) {
   if (o.late != "skip" && o.late != "catchup")
     throw std::invalid_argument("--late must be skip or catchup");
   if (!(o.rate_hz > 0)) throw std::invalid_argument("--rate must be > 0");
+  if (!(o.max_rtt_s > 0)) throw std::invalid_argument("--max-rtt must be > 0");
   return true;
 }
 
 transport::Qos ping_qos() {
   transport::Qos q = transport::high_rate_qos();
   q.deadline.reset();  // idle periods between runs are not an error here
+  // A link that delays (the impairment layer, a loaded peer) releases bursts: a depth of 1
+  // would drop all but the last of a burst in our own reader and count them lost.
+  q.depth = 256;
   return q;
+}
+
+// The typed result, as YAML (tests read it back; scripts may too).
+struct Result {
+  std::string role;
+  std::uint64_t sent = 0, answered = 0, lost = 0, in_flight_at_end = 0, skipped_slots = 0;
+  double waited_s = 0;  // spent waiting for the pongs in flight after the last ping
+  stats::Summary rtt_us;
+  link::ImpairmentCounters link;  // this side's outgoing stream
+};
+
+void write_summary(const std::string& path, const Result& r) {
+  std::ofstream f(path);
+  const double lost_pct = r.sent ? 100.0 * static_cast<double>(r.lost) / static_cast<double>(r.sent) : 0.0;
+  f << "role: " << r.role << "\nsent: " << r.sent << "\nanswered: " << r.answered << "\nlost: " << r.lost
+    << "\nlost_percent: " << lost_pct << "\nin_flight_at_end: " << r.in_flight_at_end
+    << "\nskipped_slots: " << r.skipped_slots << "\nwaited_s: " << r.waited_s << "\nrtt_us:\n  n: " << r.rtt_us.count
+    << "\n  p50: " << r.rtt_us.p50 << "\n  p90: " << r.rtt_us.p90 << "\n  p99: " << r.rtt_us.p99
+    << "\n  p99_9: " << r.rtt_us.p999 << "\n  max: " << r.rtt_us.max << "\nlink:\n  offered: " << r.link.offered
+    << "\n  delivered: " << r.link.delivered << "\n  dropped_loss: " << r.link.dropped_loss
+    << "\n  dropped_outage: " << r.link.dropped_outage << "\n  duplicated: " << r.link.duplicated << "\n";
+  if (!f) throw std::runtime_error(path + ": cannot write the summary");
+}
+
+template <class T>
+std::unique_ptr<link::ImpairedPublisher<T>> publisher(transport::Participant& p, const Options& o, const char* stream) {
+  return link::impair(p.create_publisher<T>(transport::topic_name(o.vehicle_id, stream), ping_qos()), o.impair);
 }
 
 int run_pong(const Options& o) {
   auto participant = transport::make_participant(o.dds);
-  auto pub = participant->create_publisher<msgs::Ping>(transport::topic_name(o.vehicle_id, "pong"),
-                                                       ping_qos());
+  auto pub = publisher<msgs::Ping>(*participant, o, "pong");
   // Answer from the vendor's listener thread, as a raw ping-pong would: no extra thread hop.
   std::mutex m;
   transport::Subscriber<msgs::Ping>* sub_ptr = nullptr;
@@ -184,22 +259,124 @@ int run_pong(const Options& o) {
     std::lock_guard<std::mutex> lock(m);
     sub_ptr = sub.get();
   }
-  std::printf("linkcheck pong: ready (%s, domain %u)\n", transport::to_string(o.dds.vendor).c_str(),
-              o.dds.domain_id);
+  std::printf("linkcheck pong: ready (%s, domain %u, teleop/v%u)\n", transport::to_string(o.dds.vendor).c_str(),
+              o.dds.domain_id, o.vehicle_id);
   std::fflush(stdout);
   while (!g_stop) std::this_thread::sleep_for(50ms);
+  Result r;
+  r.role = "pong";
   {
     std::lock_guard<std::mutex> lock(m);
     sub_ptr = nullptr;
+    r.answered = seq;
   }
+  r.link = pub->counters();
   std::printf("linkcheck pong: answered %llu pings\n", static_cast<unsigned long long>(seq));
+  if (!o.summary.empty()) write_summary(o.summary, r);
   return 0;
+}
+
+// The pinger's bookkeeping: which pings were answered (each once, duplicates ignored) and
+// the round trips of those sent in the measured window.
+class PingBook {
+ public:
+  PingBook(const Options& o, std::int64_t t_measure) : t_measure_(t_measure) {
+    const auto n = static_cast<std::size_t>((o.duration_s + o.warmup_s + 1) * std::max(o.rate_hz, 20000.0));
+    answered_.reserve(n);
+    rtt_us_.reserve(n);
+  }
+  std::uint64_t sent() const { return answered_.size(); }
+  std::uint64_t answered() const { return answered_count_; }
+  std::uint64_t outstanding() const { return sent() - answered_count_; }
+  double max_rtt_s() const { return max_rtt_s_; }
+  const std::vector<double>& rtt_us() const { return rtt_us_; }
+  std::uint64_t on_send() {
+    answered_.push_back(false);
+    return answered_.size();  // sequence numbers 1, 2, ...
+  }
+  void on_pong(const msgs::Ping& in, std::int64_t t) {
+    if (in.echo_sequence < 1 || in.echo_sequence > answered_.size() || answered_[in.echo_sequence - 1]) return;
+    answered_[in.echo_sequence - 1] = true;
+    ++answered_count_;
+    const double rtt_s = (t - in.echo_stamp_ns) * 1e-9;
+    max_rtt_s_ = std::max(max_rtt_s_, rtt_s);
+    if (in.echo_stamp_ns >= t_measure_) rtt_us_.push_back(rtt_s * 1e6);
+  }
+
+ private:
+  std::int64_t t_measure_;
+  std::vector<bool> answered_;
+  std::uint64_t answered_count_ = 0;
+  double max_rtt_s_ = 0;
+  std::vector<double> rtt_us_;
+};
+
+// Paced pings until t_end; returns the slots skipped after late wake-ups.
+std::uint64_t ping_paced(const Options& o, transport::Subscriber<msgs::Ping>& sub, PingBook& book,
+                         const std::function<void()>& send, const std::function<void()>& drain, std::int64_t t_end) {
+  const bool spin = o.wait == "spin";
+  const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate_hz);
+  std::uint64_t skipped = 0;
+  std::int64_t next = now_ns();
+  while (!g_stop && next < t_end) {
+    send();
+    next += period;
+    // Collect pongs until the next send time.
+    while (!g_stop) {
+      drain();
+      const std::int64_t left = next - now_ns();
+      if (left <= 0) break;
+      if (spin) continue;
+      // Nothing outstanding: sleep to the next slot in one go (a timed wait that times out
+      // would be one more wake-up per period, as the raw ping-pong does not have).
+      if (book.outstanding() == 0) {
+        sleep_until_ns(next);
+        continue;
+      }
+      if (left > 200'000) sub.wait(std::chrono::nanoseconds(left - 100'000));
+      else sleep_until_ns(next);
+    }
+    // Woken late (descheduled on a loaded machine): skip the missed slots rather than
+    // send them in a burst, which would measure queueing behind our own pings and lose
+    // them to KEEP_LAST 1 at the pong side, not the link.
+    if (o.late == "catchup") {
+      const std::int64_t give_up = now_ns() + 100'000'000;
+      while (book.outstanding() > 0 && now_ns() < give_up && !g_stop) {
+        if (!spin) sub.wait(10ms);
+        drain();
+      }
+      if (now_ns() > next + 50'000'000) next = now_ns();  // as the raw ping-pong
+      continue;
+    }
+    const std::int64_t late = now_ns() - next;
+    if (late >= period) {
+      skipped += static_cast<std::uint64_t>(late / period);
+      next += (late / period) * period;
+    }
+  }
+  return skipped;
+}
+
+// After the last ping: waits for the pongs in flight, up to 1.5 x the largest round trip
+// seen + 0.2 s of margin (scheduling, jitter beyond the largest seen), or --max-rtt when
+// none came back yet; returns the seconds waited.
+double wait_in_flight(const Options& o, transport::Subscriber<msgs::Ping>& sub, PingBook& book,
+                      const std::function<void()>& drain) {
+  const std::int64_t t0 = now_ns();
+  auto deadline = [&] {
+    const double bound_s = book.max_rtt_s() > 0 ? 1.5 * book.max_rtt_s() + 0.2 : o.max_rtt_s;
+    return t0 + static_cast<std::int64_t>(bound_s * 1e9);
+  };
+  while (book.outstanding() > 0 && now_ns() < deadline() && !g_stop) {
+    sub.wait(10ms);
+    drain();
+  }
+  return (now_ns() - t0) * 1e-9;
 }
 
 int run_ping(const Options& o) {
   auto participant = transport::make_participant(o.dds);
-  auto pub = participant->create_publisher<msgs::Ping>(transport::topic_name(o.vehicle_id, "ping"),
-                                                       ping_qos());
+  auto pub = publisher<msgs::Ping>(*participant, o, "ping");
   auto sub = participant->create_subscriber<msgs::Ping>(
       transport::topic_name(o.vehicle_id, "pong"), ping_qos());
 
@@ -207,112 +384,66 @@ int run_ping(const Options& o) {
   const auto match_until = std::chrono::steady_clock::now() + 30s;
   while ((pub->matched_count() < 1 || sub->matched_count() < 1) && !g_stop) {
     if (std::chrono::steady_clock::now() > match_until) {
-      std::fprintf(stderr, "linkcheck ping: no pong side matched within 30 s\n");
+      std::fprintf(stderr, "linkcheck ping: no pong side matched within 30 s on teleop/v%u (domain %u)\n",
+                   o.vehicle_id, o.dds.domain_id);
       return 1;
     }
     std::this_thread::sleep_for(10ms);
   }
   std::this_thread::sleep_for(300ms);  // let the reverse path settle
 
-  std::vector<double> rtt_us;
-  rtt_us.reserve(static_cast<std::size_t>((o.duration_s + 1) * std::max(o.rate_hz, 20000.0)));
-  const std::int64_t t0 = now_ns();
-  const std::int64_t t_measure = t0 + static_cast<std::int64_t>(o.warmup_s * 1e9);
+  const std::int64_t t_measure = now_ns() + static_cast<std::int64_t>(o.warmup_s * 1e9);
   const std::int64_t t_end = t_measure + static_cast<std::int64_t>(o.duration_s * 1e9);
-  const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate_hz);
-  std::uint64_t seq = 0, sent = 0, received = 0, skipped = 0;
+  PingBook book(o, t_measure);
   auto drain = [&] {
     msgs::Ping in;
-    while (sub->take(in)) {
-      const std::int64_t t = now_ns();
-      ++received;
-      if (in.echo_stamp_ns >= t_measure) rtt_us.push_back((t - in.echo_stamp_ns) * 1e-3);
-    }
+    while (sub->take(in)) book.on_pong(in, now_ns());
   };
   auto send = [&] {
     msgs::Ping p;
-    p.header = {o.vehicle_id, ++seq, now_ns()};
+    p.header = {o.vehicle_id, book.on_send(), now_ns()};
     pub->publish(p);
-    ++sent;
   };
 
+  Result r;
+  r.role = "ping";
   const bool spin = o.wait == "spin";
-  const bool catchup = o.late == "catchup";
   if (o.mode == "paced") {
-    std::int64_t next = now_ns();
-    while (!g_stop && next < t_end) {
-      send();
-      next += period;
-      // Collect pongs until the next send time.
-      while (!g_stop) {
-        drain();
-        const std::int64_t left = next - now_ns();
-        if (left <= 0) break;
-        if (spin) continue;
-        // Nothing outstanding: sleep to the next slot in one go (a timed wait that times out
-        // would be one more wake-up per period, as the raw ping-pong does not have).
-        if (received >= sent) {
-          sleep_until_ns(next);
-          continue;
-        }
-        if (left > 200'000) {
-          sub->wait(std::chrono::nanoseconds(left - 100'000));
-        } else {
-          sleep_until_ns(next);
-        }
-      }
-      // Woken late (descheduled on a loaded machine): skip the missed slots rather than
-      // send them in a burst, which would measure queueing behind our own pings and lose
-      // them to KEEP_LAST 1 at the pong side, not the link.
-      if (catchup) {
-        const std::int64_t give_up = now_ns() + 100'000'000;
-        while (received < sent && now_ns() < give_up && !g_stop) {
-          if (!spin) sub->wait(10ms);
-          drain();
-        }
-        if (now_ns() > next + 50'000'000) next = now_ns();  // as the raw ping-pong
-        continue;
-      }
-      const std::int64_t late = now_ns() - next;
-      if (late >= period) {
-        skipped += static_cast<std::uint64_t>(late / period);
-        next += (late / period) * period;
-      }
-    }
-    const std::int64_t grace = now_ns() + 200'000'000;
-    while (now_ns() < grace && received < sent) {
-      sub->wait(10ms);
-      drain();
-    }
+    r.skipped_slots = ping_paced(o, *sub, book, send, drain, t_end);
   } else {
     while (!g_stop && now_ns() < t_end) {
-      const std::uint64_t before = received;
+      const std::uint64_t before = book.answered();
       send();
       const std::int64_t give_up = now_ns() + 100'000'000;  // a lost ping must not stall us
-      while (received == before && now_ns() < give_up && !g_stop) {
+      while (book.answered() == before && now_ns() < give_up && !g_stop) {
         if (!spin) sub->wait(50ms);
         drain();
       }
     }
   }
-
-  const auto s = stats::summarize(rtt_us);
-  const double lost = sent ? 100.0 * static_cast<double>(sent - std::min(sent, received)) /
-                                 static_cast<double>(sent)
-                           : 0.0;
-  std::printf("%s%s %s%s rtt_us %s lost=%.2f%% sent=%llu skipped_slots=%llu\n",
+  r.in_flight_at_end = book.outstanding();
+  r.waited_s = wait_in_flight(o, *sub, book, drain);
+  r.sent = book.sent();
+  r.answered = book.answered();
+  r.lost = r.sent - r.answered;
+  r.rtt_us = stats::summarize(book.rtt_us());
+  r.link = pub->counters();
+  const double lost = r.sent ? 100.0 * static_cast<double>(r.lost) / static_cast<double>(r.sent) : 0.0;
+  std::printf("%s%s %s%s rtt_us %s lost=%.2f%% sent=%llu skipped_slots=%llu in_flight_at_end=%llu waited=%.2fs\n",
               o.label.empty() ? "" : (o.label + " ").c_str(),
               transport::to_string(o.dds.vendor).c_str(), o.mode.c_str(), spin ? " spin" : "",
-              stats::to_string(s).c_str(), lost, static_cast<unsigned long long>(sent),
-              static_cast<unsigned long long>(skipped));
-  std::printf("RESULT p50=%.1f p90=%.1f p99=%.1f p999=%.1f n=%zu\n", s.p50, s.p90, s.p99, s.p999,
-              s.count);
+              stats::to_string(r.rtt_us).c_str(), lost, static_cast<unsigned long long>(r.sent),
+              static_cast<unsigned long long>(r.skipped_slots), static_cast<unsigned long long>(r.in_flight_at_end),
+              r.waited_s);
+  std::printf("RESULT p50=%.1f p90=%.1f p99=%.1f p999=%.1f n=%zu\n", r.rtt_us.p50, r.rtt_us.p90, r.rtt_us.p99,
+              r.rtt_us.p999, r.rtt_us.count);
   if (!o.csv.empty()) {
     std::ofstream out(o.csv);
     out << "rtt_us\n";
-    for (double v : rtt_us) out << v << "\n";
+    for (double v : book.rtt_us()) out << v << "\n";
   }
-  return s.count > 0 ? 0 : 1;
+  if (!o.summary.empty()) write_summary(o.summary, r);
+  return r.rtt_us.count > 0 ? 0 : 1;
 }
 
 }  // namespace
