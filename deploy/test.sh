@@ -3,6 +3,7 @@
 #   deploy/test.sh                 # everything CI runs
 #   deploy/test.sh -R transport    # extra arguments go to ctest
 set -euo pipefail
+case "${1:-}" in -h|--help) sed -n '2,4p' "$0"; exit 0 ;; esac
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TELEOP_BUILD_DIR:-$here/build}"
 jobs="$(nproc)"
