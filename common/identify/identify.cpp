@@ -126,6 +126,10 @@ struct AxisSeries {
   // Known kinematic offsets of the impedance model (empty = zero), see ImpedanceData:
   // b enters the pose step, c the twist step.
   std::vector<double> b, c;
+  // Per-interval steps [s] (empty = the uniform dt) and the longest single sub-step the
+  // device takes within one (0 = one step per interval). Admittance side only.
+  std::vector<double> h;
+  double max_substep = 0.0;
 };
 
 // The inputs of one step: the force-like input u and the kinematic offsets b, c.
@@ -229,11 +233,13 @@ void decimate(const AxisSeries& a, const std::vector<Segment>& segs, std::size_t
       out.y.push_back(a.y[k]);
       if (!a.y_dot.empty()) out.y_dot.push_back(a.y_dot[k]);
       out.u.push_back(mean_over(a.u, k, end));
+      if (!a.h.empty()) out.h.push_back(mean_over(a.h, k, end) * static_cast<double>(end - k));
       if (!a.b.empty()) out.b.push_back(mean_over(a.b, k, end));
       if (!a.c.empty()) out.c.push_back(mean_over(a.c, k, end));
     }
     out_segs.push_back(d);
   }
+  out.max_substep = 0.0;  // the coarse stage steps each coarse interval at once, as with a uniform dt
 }
 
 inline double scalar_part(double v) { return v; }
@@ -255,6 +261,8 @@ struct SegmentCost {
     using std::exp;
     T theta[kNumParams];
     for (int i = 0; i < kNumParams; ++i) theta[i] = exp(log_theta[i]);
+    if constexpr (NX == 1)
+      if (!series_->h.empty()) return simulate_ticks(theta, x0, residuals);
     const StepMap<NX, T> m = make_step_map<NX>(axis_, theta, dt_);
     T x[NX], nx[NX];
     for (int i = 0; i < NX; ++i) x[i] = x0[i];
@@ -276,6 +284,37 @@ struct SegmentCost {
       for (int i = 0; i < NX; ++i) x[i] = nx[i];
       // A trial step into unstable parameters must fail cleanly, not fill residuals with inf.
       if ((k & 63) == 0 && !(std::abs(scalar_part(x[0])) < 1e100)) return false;
+    }
+    return true;
+  }
+
+  // Backward Euler over the logged tick intervals (NX = 1): each interval in sub-steps of at
+  // most max_substep, the interval's input held, as the device integrates a late tick. The
+  // implicit step is affine in v: v+ = (v + s a0) / (1 - s slope), a = a0 + slope v.
+  template <class T>
+  bool simulate_ticks(const T* theta, const T* x0, T* residuals) const {
+    using V6 = math::Vec6T<T>;
+    V6 M = V6::Ones(), D = V6::Zero(), unit = V6::Zero(), zero = V6::Zero();
+    M(axis_) = theta[0];
+    D(axis_) = theta[1];
+    unit(axis_) = T(1);
+    const T a0_per_u = control::admittance_acceleration<T>(M, D, zero, unit, zero)(axis_);
+    const T slope = control::admittance_acceleration<T>(M, D, unit, zero, zero)(axis_);
+    const double* y = series_->y.data() + seg_.begin;
+    const double* u = series_->u.data() + seg_.begin;
+    const double* h = series_->h.data() + seg_.begin;
+    const double max_sub = series_->max_substep;
+    T v = x0[0];
+    for (std::size_t k = 0; k < seg_.len; ++k) {
+      residuals[k] = huber_residual(T(y[k]) - v, delta_);
+      if (k + 1 == seg_.len) break;
+      const T a0 = a0_per_u * u[k];
+      for (double left = h[k]; left > 1e-9;) {
+        const double sub = max_sub > 0 ? std::min(left, max_sub) : left;
+        v = (v + T(sub) * a0) / (T(1) - T(sub) * slope);
+        left -= sub;
+      }
+      if ((k & 63) == 0 && !(std::abs(scalar_part(v)) < 1e100)) return false;
     }
     return true;
   }
@@ -787,6 +826,12 @@ IdentificationResult identify_admittance(const AdmittanceData& data, const Optio
   check_series(fn, "V_H", data.V_H, n);
   check_series(fn, "tau_H", data.tau_H, n);
   check_series(fn, "tau_fb", data.tau_fb, n);
+  if (!data.h.empty() && data.h.size() != n)
+    throw std::invalid_argument(std::string(fn) + ": h has " + std::to_string(data.h.size()) + " entries, V_H " +
+                                std::to_string(n));
+  for (double hk : data.h)
+    if (!(hk > 0) || !std::isfinite(hk))
+      throw std::invalid_argument(std::string(fn) + ": h holds a step " + std::to_string(hk) + " that is not > 0");
   const auto segs = make_segments(fn, n, data.dt, data.breaks, options);
   std::vector<AxisSeries> axes(6);
   for (int i = 0; i < 6; ++i) {
@@ -796,6 +841,8 @@ IdentificationResult identify_admittance(const AdmittanceData& data, const Optio
       axes[i].y[k] = data.V_H[k](i);
       axes[i].u[k] = data.tau_H[k](i) + data.tau_fb[k](i);
     }
+    axes[i].h = data.h;
+    axes[i].max_substep = options.device_substep_s;
   }
   return run<1>(Side::kAdmittance, axes, segs, data.dt, options);
 }

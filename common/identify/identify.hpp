@@ -33,7 +33,11 @@ using math::Vec6;
 // inputs are the values acting over the interval from sample k to k+1 (the last is unused).
 // The device law fitted: M_adm (V[k+1] - V[k]) / dt + D_adm V[k+1] = tau_H[k] + tau_fb[k].
 struct AdmittanceData {
-  double dt = 0.0;                 // sample period [s]
+  double dt = 0.0;                 // sample period [s] (nominal, when `h` is given)
+  // Optional: the real step of each interval k -> k+1 [s] (the logged tick intervals of a
+  // jittering loop); empty = dt each. The fit then steps each interval as the device did:
+  // in sub-steps of at most Options::device_substep_s with the interval's input held.
+  std::vector<double> h;
   std::vector<Vec6> V_H;           // handle twist [v; w] in H [m/s; rad/s] (the fitted output)
   std::vector<Vec6> tau_H;         // human wrench on the handle over each interval, in H [N; N m]
   std::vector<Vec6> tau_fb;        // rendered feedback wrench over each interval, in H [N; N m]
@@ -90,6 +94,10 @@ struct Options {
   // and a Student t quantile for n - 1 segments, never narrower than the covariance interval.
   // 0 disables it; the interval then comes from the covariance alone.
   int bootstrap_samples = 400;
+  // Longest single step the haptic device integrates (the simulated one: 1 ms; a late tick
+  // is split into such sub-steps plus a remainder); used with AdmittanceData::h. 0 = one
+  // step per interval.
+  double device_substep_s = 0.001;
   unsigned bootstrap_seed = 1;
   // May be empty. Called once per Ceres iteration; never concurrently (serialised when
   // num_threads > 1).

@@ -121,6 +121,7 @@ double median_of(std::vector<double> v) { return stats::quantile_in_place(v, 0.5
 // are returned.
 struct Resampled {
   std::vector<double> tau;
+  std::vector<double> h;  // on_ticks() only: the real length of each interval [s]
   std::vector<std::vector<Vec6>> states, inputs;
 };
 Resampled resample(const std::vector<double>& tau, const std::vector<const std::vector<Vec6>*>& states,
@@ -156,6 +157,24 @@ Resampled resample(const std::vector<double>& tau, const std::vector<const std::
   return out;
 }
 
+// One run as it was ticked: samples j = 0 .. n-2 with the real interval h_j = tau_{j+1} - tau_j
+// each (the layout resample() returns, plus the steps).
+Resampled on_ticks(const std::vector<double>& tau, const std::vector<Vec6>& V, const std::vector<Vec6>& tH,
+                   const std::vector<Vec6>& tF) {
+  Resampled out;
+  out.states.resize(1);
+  out.inputs.resize(2);
+  if (tau.size() < 4) return out;
+  for (std::size_t j = 0; j + 1 < tau.size(); ++j) {
+    out.tau.push_back(tau[j]);
+    out.h.push_back(tau[j + 1] - tau[j]);
+    out.states[0].push_back(V[j]);
+    out.inputs[0].push_back(tH[j]);
+    out.inputs[1].push_back(tF[j]);
+  }
+  return out;
+}
+
 void add_timing(TimingInfo& ti, const std::vector<std::int64_t>& stamps, double stall_s) {
   std::vector<double> d;
   for (std::size_t k = 1; k < stamps.size(); ++k) d.push_back((stamps[k] - stamps[k - 1]) * 1e-9);
@@ -171,8 +190,8 @@ void add_timing(TimingInfo& ti, const std::vector<std::int64_t>& stamps, double 
 
 std::string timing_note(const std::string& side, const TimingInfo& ti, double dt) {
   std::ostringstream os;
-  os << side << ": " << ti.ticks << " ticks, median interval " << fmt(ti.median_dt * 1e3) << " ms (fit dt "
-     << fmt(dt * 1e3) << " ms), max " << fmt(ti.max_dt * 1e3) << " ms, " << ti.late_ticks
+  os << side << ": " << ti.ticks << " ticks, median interval " << fmt(ti.median_dt * 1e3) << " ms ("
+     << (dt > 0 ? "fit dt " + fmt(dt * 1e3) + " ms" : std::string("fitted on the tick intervals")) << "), max " << fmt(ti.max_dt * 1e3) << " ms, " << ti.late_ticks
      << " late (> 1.5 median), " << ti.stalls << " stall(s) cut";
   return os.str();
 }
@@ -376,7 +395,7 @@ HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const 
           tF.push_back(fb_H);
         }
       }
-      const Resampled r = resample(tau, {&V}, {&tH, &tF}, dt);
+      const Resampled r = opt.tick_steps ? on_ticks(tau, V, tH, tF) : resample(tau, {&V}, {&tH, &tF}, dt);
       const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
       if (len >= opt.min_run_s) {
         if (!out.data.V_H.empty()) out.data.breaks.push_back(out.data.V_H.size());
@@ -385,6 +404,7 @@ HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const 
           out.data.V_H.push_back(r.states[0][j]);
           out.data.tau_H.push_back(r.inputs[0][j]);
           out.data.tau_fb.push_back(r.inputs[1][j]);
+          if (opt.tick_steps) out.data.h.push_back(r.h[j]);
         }
       } else if (!tau.empty()) {
         ++dropped;
@@ -397,7 +417,7 @@ HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const 
   if (dropped)
     out.notes.push_back("haptic: dropped " + std::to_string(dropped) + " run(s) between stalls shorter than " +
                         fmt(opt.min_run_s, 1) + " s (" + fmt(dropped_s, 2) + " s in all)");
-  out.notes.push_back(timing_note("haptic", out.timing, dt));
+  out.notes.push_back(timing_note("haptic", out.timing, opt.tick_steps ? 0.0 : dt));
   out.notes.push_back(rms_note("haptic: input tau_H + tau_fb [N; N m]", out.data.tau_H, &out.data.tau_fb));
   if (out.data.V_H.empty())
     throw std::runtime_error("haptic: no run of at least " + fmt(opt.min_run_s, 1) + " s without a stall in the logs");

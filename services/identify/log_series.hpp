@@ -7,8 +7,9 @@
 // Timing, as the simulated devices (and a real driver behind the same interface) produce it:
 // the state read at tick k is the one integrated over the previous tick interval, so state
 // samples live at t_{k-1}; the command computed at tick k acts over the next interval. The
-// samples are re-timed accordingly and resampled onto one uniform grid (the library needs a
-// constant dt; the loop's real period jitters), linear interpolation between the ticks.
+// samples are re-timed accordingly; the haptic side is fitted on its ticks with each interval's
+// real length (LoadOptions::tick_steps), the vehicle side resampled onto one uniform grid
+// (linear interpolation between the ticks; its plant steps the nominal period).
 //
 // Errors (std::runtime_error) name the file and what is missing: a channel, enough samples,
 // the right side. A torn tail is not an error: the valid part is used and a note says so.
@@ -70,6 +71,10 @@ struct LoadOptions {
   double dt = 0.0;          // resampling period [s]; 0 = the median tick interval of the logs
   double stall_s = 0.05;    // a tick interval longer than this breaks the series
   double min_run_s = 3.0;   // runs shorter than this are dropped (too short for a segment)
+  // Haptic side: keep the ticks as they are and give the fit each interval's real length
+  // (AdmittanceData::h), instead of resampling onto the uniform grid: the loop's tick jitter
+  // is then in the model, not an error of it. false = resample (the vehicle always is).
+  bool tick_steps = true;
   bool kinematic_offsets = true;  // vehicle: fill ImpedanceData's pose/twist rate offsets
 };
 

@@ -184,18 +184,28 @@ class ProgressPrinter {
   Side last_side_ = Side::kAdmittance;
 };
 
-std::string cell(double v, int w = 10) {
+std::string cell(double v, int digits = 5) {
   std::ostringstream os;
-  os << std::setw(w) << std::setprecision(5) << v;
+  os << std::setw(std::max(10, digits + 7)) << std::setprecision(digits) << v;
   return os.str();
+}
+
+// Significant digits that resolve a row's interval: its half-width shows in the last two
+// digits, so whether a configured value lies inside can be read off the table.
+int row_digits(const ParameterEstimate& e) {
+  const double half = 0.5 * (e.ci95_high - e.ci95_low);
+  if (!(half > 0) || !std::isfinite(half) || !std::isfinite(e.value)) return 5;
+  const double mag = std::max(std::abs(e.value), half);
+  return std::clamp(static_cast<int>(std::ceil(std::log10(mag / half))) + 2, 5, 15);
 }
 
 void print_table(std::ostream& out, const IdentificationResult& r, const Reference& ref) {
   const bool imp = r.side == Side::kImpedance;
   out << (imp ? "vehicle impedance, eq. (3)  [M: kg | kg m^2, D: N s/m | N m s/rad, K: N/m | N m/rad]"
               : "haptic admittance, eq. (2)  [M: kg | kg m^2, D: N s/m | N m s/rad]")
-      << "\n  95 % interval: " << (r.bootstrap_used ? "segment bootstrap" : "covariance") << "\n";
-  out << "  axis   par      value    std err       ci95 low  ci95 high   configured   error %   nrmse\n";
+      << "\n  95 % interval: " << (r.bootstrap_used ? "segment bootstrap" : "covariance")
+      << "; each row printed with the digits that resolve its interval\n";
+  out << "  axis   par  value  std err  ci95 low  ci95 high  configured  error %  inside  nrmse\n";
   for (int i = 0; i < 6; ++i) {
     const AxisResult& a = r.axes[i];
     if (!a.identifiable) {
@@ -207,17 +217,20 @@ void print_table(std::ostream& out, const IdentificationResult& r, const Referen
     const std::optional<identify::Vec6>* cfg[3] = {imp ? &ref.M_v : &ref.M_adm, imp ? &ref.D_v : &ref.D_adm,
                                                    &ref.K_v};
     for (int p = 0; p < (imp ? 3 : 2); ++p) {
+      const ParameterEstimate& e = *est[p];
+      const int d = row_digits(e);
       out << "  " << std::left << std::setw(6) << (p == 0 ? kAxes[i] : "") << std::right << " " << names[p] << " "
-          << cell(est[p]->value) << " " << cell(est[p]->std_error) << "     " << cell(est[p]->ci95_low) << " "
-          << cell(est[p]->ci95_high);
+          << cell(e.value, d) << " " << cell(e.std_error, 3) << "  " << cell(e.ci95_low, d) << " "
+          << cell(e.ci95_high, d);
       if (cfg[p]->has_value()) {
         const double c = (**cfg[p])(i);
-        out << "   " << cell(c) << "   " << std::setw(7) << std::fixed << std::setprecision(2)
-            << 100.0 * (est[p]->value - c) / c << std::defaultfloat;
+        const bool inside = c >= e.ci95_low && c <= e.ci95_high;
+        out << "  " << cell(c, d) << "  " << std::setw(9) << std::fixed << std::setprecision(4)
+            << 100.0 * (e.value - c) / c << std::defaultfloat << "  " << std::setw(6) << (inside ? "yes" : "NO");
       } else {
-        out << "   " << std::setw(10) << "-" << "   " << std::setw(7) << "-";
+        out << "  " << std::setw(10) << "-" << "  " << std::setw(9) << "-" << "  " << std::setw(6) << "-";
       }
-      if (p == 0) out << "   " << std::setprecision(4) << a.nrmse;
+      if (p == 0) out << "  " << std::setprecision(4) << a.nrmse;
       out << "\n";
     }
   }

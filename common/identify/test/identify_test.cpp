@@ -74,6 +74,36 @@ TEST(Identify, NoiseFreeRecoversParametersWithin0p01Percent) {
   }
 }
 
+// A jittering loop: each tick 1 ms plus up to 0.3 ms late (uniform), the device stepping
+// backward Euler in 1 ms sub-steps plus the remainder with the tick's input held (as
+// SimulatedHapticDevice::write does). Fitted on the logged intervals (AdmittanceData::h) the
+// noise-free fit is exact again; on the nominal dt it is biased (the bias the real services'
+// logs showed before the fit knew the ticks).
+TEST(Identify, AdmittanceFitOnTheTickIntervalsIsExactUnderJitter) {
+  syn::Spec spec;
+  spec.duration = 30.0;
+  AdmittanceData data = syn::make_admittance(spec, kAdm);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> late(0.0, 3e-4);
+  data.h.resize(data.V_H.size());
+  for (double& h : data.h) h = 1e-3 + late(rng);
+  for (std::size_t k = 0; k + 1 < data.V_H.size(); ++k) {
+    const Vec6 u = data.tau_H[k] + data.tau_fb[k];
+    Vec6 v = data.V_H[k];
+    for (double left = data.h[k]; left > 1e-9;) {
+      const double s = std::min(left, 1e-3);
+      v = (kAdm.M.cwiseProduct(v) + s * u).cwiseQuotient(kAdm.M + s * kAdm.D);
+      left -= s;
+    }
+    data.V_H[k + 1] = v;
+  }
+  const auto on_ticks = identify_admittance(data, fast_options());
+  EXPECT_LT(max_of(rel_errors(on_ticks)), 1e-6) << on_ticks.summary();
+  data.h.clear();
+  const auto uniform = identify_admittance(data, fast_options());
+  EXPECT_GT(max_of(rel_errors(uniform)), 100 * max_of(rel_errors(on_ticks))) << uniform.summary();
+}
+
 TEST(Identify, At40dBWithin0p1Percent) {
   syn::Spec spec;
   spec.duration = 30.0;
