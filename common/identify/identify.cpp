@@ -844,7 +844,27 @@ IdentificationResult identify_admittance(const AdmittanceData& data, const Optio
     axes[i].h = data.h;
     axes[i].max_substep = options.device_substep_s;
   }
-  return run<1>(Side::kAdmittance, axes, segs, data.dt, options);
+  IdentificationResult r = run<1>(Side::kAdmittance, axes, segs, data.dt, options);
+  if (data.h.empty() || !(options.device_substep_s > 0)) return r;
+  // A tick longer than a device sub-step was integrated in several sub-steps, each with the
+  // human wrench of its own instant; the log holds only the last one. How the input was
+  // spread inside a tick is therefore not in the data: the fit is repeated with the other
+  // extreme placement (one step per tick) and each interval widened by the difference.
+  for (auto& a : axes) a.max_substep = 0.0;
+  Options quiet = options;
+  quiet.progress = nullptr;
+  const IdentificationResult one_step = run<1>(Side::kAdmittance, axes, segs, data.dt, quiet);
+  for (int i = 0; i < 6; ++i) {
+    AxisResult& a = r.axes[i];
+    if (!a.identifiable || !one_step.axes[i].identifiable) continue;
+    for (auto [e, o] : {std::pair{&a.M, &one_step.axes[i].M}, std::pair{&a.D, &one_step.axes[i].D}}) {
+      const double model_error = std::abs(e->value - o->value);
+      e->ci95_low -= model_error;
+      e->ci95_high += model_error;
+    }
+  }
+  r.fit_seconds += one_step.fit_seconds;
+  return r;
 }
 
 IdentificationResult identify_impedance(const ImpedanceData& data, const Options& options) {

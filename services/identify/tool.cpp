@@ -42,6 +42,7 @@ struct Cli {
   int bootstrap = 400;
   int threads = 2;
   double dt = 0.0;
+  double device_substep_s = 0.001;
   bool quiet = false;
   bool kinematic_offsets = true;
 };
@@ -100,6 +101,10 @@ Cli parse(const std::vector<std::string>& args, bool& help) {
     } else if (a == "--dt") {
       c.dt = number(a, value());
       if (!(c.dt > 0 && c.dt <= 0.1)) throw BadArguments("'--dt' must be in (0, 0.1] s");
+    } else if (a == "--device-substep") {
+      c.device_substep_s = number(a, value());
+      if (!(c.device_substep_s >= 0 && c.device_substep_s <= 0.1))
+        throw BadArguments("'--device-substep' must be in [0, 0.1] s");
     } else if (a == "--quiet") {
       c.quiet = true;
     } else if (a == "--no-kinematic-offsets") {
@@ -424,6 +429,8 @@ std::string usage() {
          "  --bootstrap N     segment bootstrap replicates for the 95 % interval (400; 0 = covariance)\n"
          "  --threads N       worker threads, axes in parallel (2)\n"
          "  --dt S            resampling period [s] (default: the median loop period)\n"
+         "  --device-substep S  longest single step the haptic device takes within a tick [s]\n"
+         "                    (default 0.001, the simulated device; 0 = one step per tick)\n"
          "  --no-kinematic-offsets  vehicle: fit eq. (3) on the error rates alone (shows the bias of\n"
          "                    ignoring the reference's acceleration)\n"
          "  --python EXE      interpreter for the figure (default: /usr/bin/python3, then python3)\n"
@@ -506,6 +513,7 @@ int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostre
   identify::Options opt;
   opt.segment_seconds = cli.segment_s;
   opt.bootstrap_samples = cli.bootstrap;
+  opt.device_substep_s = cli.device_substep_s;
   opt.num_threads = both ? std::max(1, cli.threads / 2) : cli.threads;
   opt.progress = [&](const identify::Progress& p) { progress(p); };
   const auto t0 = std::chrono::steady_clock::now();
