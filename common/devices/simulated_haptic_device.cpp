@@ -31,7 +31,7 @@ HandleReading SimulatedHapticDevice::read(double t) {
   HandleReading r;
   r.X_MH = arm_.state().X_MH;
   r.V_H = arm_.state().V_H;
-  r.tau_H = arm_.state().tau_H;
+  r.tau_H = tau_H_interval_;
   r.tau_H_act = tau_act_;
   return r;
 }
@@ -41,12 +41,18 @@ void SimulatedHapticDevice::write(double t, const Wrench& tau_fb_M) {
   last_write_t_ = t;
   has_last_write_ = true;
   // A late cycle integrates over the real elapsed time, in 1 ms sub-steps for stability.
+  // The human wrench reported is its mean over the interval (each sub-step's weighted by its
+  // length): the input that acted over the tick, whatever the split.
   double left = std::min(dt, 0.1);
+  Wrench impulse = Wrench::Zero();
+  double stepped = 0.0;
   while (left > 1e-9) {
     const double h = std::min(left, 0.001);
-    arm_.step(h, tau_act_, tau_fb_M);
+    impulse += h * arm_.step(h, tau_act_, tau_fb_M).tau_H;
+    stepped += h;
     left -= h;
   }
+  tau_H_interval_ = stepped > 0 ? Wrench(impulse / stepped) : arm_.state().tau_H;
 }
 
 DeviceButton SimulatedHapticDevice::button(double t) {

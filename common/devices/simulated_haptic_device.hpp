@@ -59,6 +59,9 @@ class SimulatedHapticDevice final : public HapticDevice {
   double last_write_t_ = 0.0;
   bool has_last_write_ = false;
   Wrench tau_act_ = Wrench::Zero();
+  // The human wrench over the last write's interval: the sub-steps' wrenches weighted by
+  // their length (what acted over the interval, not the last sub-step's instant) [N; N m].
+  Wrench tau_H_interval_ = Wrench::Zero();
 };
 
 // The `simulated` haptic backend (devices/registry.hpp).

@@ -33,7 +33,8 @@ for r in "${runs[@]}"; do
     --scenario tests/identify/identification_ci.yaml --log "$d/station.mcap" >"$d/station.out" 2>&1
   kill -INT "$vpid"; wait "$vpid"
   "$build/services/identify/teleop-identify" "$d/station.mcap" "$d/vehicle.mcap" --quiet \
-    --compare "$d/station.yaml" --compare "$d/vehicle.yaml" --out "$d/identified.yaml" >"$d/identify.out" 2>&1
+    --compare "$d/station.yaml" --compare "$d/vehicle.yaml" --out "$d/identified.yaml" >"$d/identify.out" 2>&1 ||
+    echo "run $name: teleop-identify exit $? (an axis not identifiable: see $d/identify.out)"
   # Rows: "<axis?> <par> value stderr low high configured error% yes|NO ..." per table.
   h=$(awk '/^haptic admittance/{s=1} /^vehicle impedance/{s=0} s' "$d/identify.out" | grep -cE ' (yes|NO)( |$)' || true)
   hi=$(awk '/^haptic admittance/{s=1} /^vehicle impedance/{s=0} s' "$d/identify.out" | grep -cE ' yes( |$)' || true)
