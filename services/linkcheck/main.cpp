@@ -101,7 +101,8 @@ const char* kUsage = R"(usage: teleop-linkcheck --config station.yaml|vehicle.ya
   --rate HZ                            paced rate (default 1000)
   --duration S                         measured seconds after warm-up (default 10)
   --warmup S                           discarded seconds first (default 2)
-  --id N                               topic namespace (default 0: teleop/v0/ping)
+  --id N                               topic namespace (default: the config's vehicle_id,
+                                       else 0: teleop/v0/ping)
   --csv FILE                           write every RTT sample [us]
   --label TEXT                         prefix of the result line
   --summary FILE                       write the result as YAML (sent, answered, lost,
