@@ -24,10 +24,20 @@ function(teleop_add_library module)
 endfunction()
 
 # teleop_add_gtest_case(<name> <executable> [FILTER <gtest filter>] [LABELS ...] [TIMEOUT s]
-#                       [RUN_SERIAL]): a ctest entry running <executable> (one gtest filter of
-# it, so the cases of one process-spawning program spread over cores). Default timeout 90 s.
+#                       [QUIET | RUN_SERIAL]): a ctest entry running <executable> (one gtest filter
+# of it, so the cases of one process-spawning program spread over cores). Default timeout 90 s.
+# QUIET: a test that needs quiet cores (a 1 kHz station/vehicle pair, a netns pair): label
+# "quiet" and the resource lock teleop_quiet_cores, so no two of them run side by side under
+# ctest -j, while the other tests still run beside them. RUN_SERIAL: nothing beside it (a
+# test that loads every core itself).
+set(TELEOP_QUIET_LOCK teleop_quiet_cores)
+function(teleop_mark_quiet name)
+  set_property(TEST ${name} APPEND PROPERTY LABELS quiet)
+  set_property(TEST ${name} APPEND PROPERTY RESOURCE_LOCK ${TELEOP_QUIET_LOCK})
+endfunction()
+
 function(teleop_add_gtest_case name executable)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "FILTER;TIMEOUT" "LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;QUIET" "FILTER;TIMEOUT" "LABELS" ${ARGN})
   if(ARG_FILTER)
     add_test(NAME ${name} COMMAND ${executable} --gtest_filter=${ARG_FILTER})
   else()
@@ -44,12 +54,15 @@ function(teleop_add_gtest_case name executable)
   if(ARG_RUN_SERIAL)
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
+  if(ARG_QUIET)
+    teleop_mark_quiet(${name})
+  endif()
 endfunction()
 
-# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL]):
+# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [QUIET | RUN_SERIAL]):
 # a gtest executable and its ctest entry (default timeout 120 s).
 function(teleop_add_gtest name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;QUIET" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_options(${name} PRIVATE ${TELEOP_WARNINGS})
@@ -59,6 +72,8 @@ function(teleop_add_gtest name)
   set(serial "")
   if(ARG_RUN_SERIAL)
     set(serial RUN_SERIAL)
+  elseif(ARG_QUIET)
+    set(serial QUIET)
   endif()
   teleop_add_gtest_case(${name} ${name} TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABELS} ${serial})
 endfunction()

@@ -14,10 +14,15 @@
 #   station namespace  teleop-sta-<pid>:  st0 10.77.0.2/24 --+
 #
 # The addresses exist only inside these two namespaces; nothing is routed anywhere else.
-# Output: DIR/vehicle.log, DIR/station.log (default: a fresh folder under /tmp), and a
-# summary on stdout. Exit codes: 0 both services ran and exited 0, 1 a service failed or
-# timed out, 2 bad arguments, 77 cannot create network namespaces (not root / not
-# permitted) -- the netns ctest maps 77 to SKIP.
+# Order: the veth carrier up (within 5 s), the vehicle up (its --ready file exists, within
+# 20 s), then the station; both sides of every stream matched (each service's own view in its
+# --ready file, within 30 s: discovery over the veth takes well under 1 s idle). Each of these
+# fails loudly, naming what did not come.
+# Output: DIR/vehicle.log, DIR/station.log (default: a fresh folder under /tmp), the typed
+# exit summaries DIR/{vehicle,station}_summary.yaml, the ready files
+# DIR/{vehicle,station}_ready.yaml, and a summary on stdout. Exit codes: 0 both services ran
+# and exited 0, 1 a service failed, timed out or never matched, 2 bad arguments, 77 cannot
+# create network namespaces (not root / not permitted) -- the netns ctest maps 77 to SKIP.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -113,10 +118,10 @@ setup_ns() {  # namespace, interface, address
 }
 setup_ns "$ns_vehicle" vh0 "$vehicle_addr"
 setup_ns "$ns_station" st0 "$station_addr"
-for _ in $(seq 50); do  # the veth carrier comes up asynchronously
-  ip -n "$ns_station" link show st0 | grep -q "LOWER_UP" && ip -n "$ns_vehicle" link show vh0 | grep -q "LOWER_UP" && break
-  sleep 0.1
-done
+carrier_up() { ip -n "$ns_station" link show st0 | grep -q "LOWER_UP" && ip -n "$ns_vehicle" link show vh0 | grep -q "LOWER_UP"; }
+# The veth carrier comes up asynchronously (tens of ms); 5 s is a stalled kernel, not a slow one.
+for _ in $(seq 50); do carrier_up && break; sleep 0.1; done  # poll interval
+carrier_up || { echo "two_hosts: FAIL: the veth carrier (vh0 in $ns_vehicle, st0 in $ns_station) is not up after 5 s" >&2; exit 1; }
 {
   echo "== $ns_vehicle"; ip -n "$ns_vehicle" -brief addr
   echo "== $ns_station"; ip -n "$ns_station" -brief addr
@@ -125,12 +130,39 @@ done
 echo "two_hosts: vehicle ($vehicle_vendor) in $ns_vehicle at $vehicle_addr, station ($station_vendor)" \
      "in $ns_station at $station_addr, domain $domain, scenario $scenario"
 cd "$source_dir"
+vehicle_ready="$out_dir/vehicle_ready.yaml" station_ready="$out_dir/station_ready.yaml"
+rm -f "$vehicle_ready" "$station_ready"
+# wait_ready FILE WHO PID BOUND_S [matched]: polls FILE (services/common/ready_file.hpp) until it
+# exists, or until it says every stream matched; fails naming WHO, the bound and, from the
+# file, the streams not matched on that side.
+wait_ready() {
+  local file=$1 who=$2 pid=$3 bound=$4 want=${5:-up}
+  for _ in $(seq $((bound * 20))); do
+    if [[ -f $file ]] && { [[ $want == up ]] || grep -q '^all_matched: true' "$file"; }; then return 0; fi
+    kill -0 "$pid" 2>/dev/null || { echo "two_hosts: FAIL: the $who exited before it was $want (log: $out_dir/$who.log)" >&2; exit 1; }
+    sleep 0.05  # poll interval
+  done
+  if [[ ! -f $file ]]; then
+    echo "two_hosts: FAIL: the $who was not up within $bound s (no ready file $file)" >&2
+  else
+    echo "two_hosts: FAIL: within $bound s, not matched on the $who's side:" \
+         "$(grep 'matched: 0}' "$file" | sed -E 's/.*stream: "([^"]*)", side: ([a-z]*).*/\1 (\2)/' | paste -sd, -)" >&2
+  fi
+  exit 1
+}
 ip netns exec "$ns_vehicle" "$vehicle_bin" --config deploy/config/vehicle.yaml --config "$vehicle_config" \
-  --vendor "$vehicle_vendor" --domain "$domain" --world "$world" --duration "$((timeout_s + 5))" >"$out_dir/vehicle.log" 2>&1 &
+  --vendor "$vehicle_vendor" --domain "$domain" --world "$world" --duration "$((timeout_s + 5))" \
+  --ready "$vehicle_ready" --summary "$out_dir/vehicle_summary.yaml" >"$out_dir/vehicle.log" 2>&1 &
 vehicle_pid=$!
+# A cold start of a service on a loaded 2-core machine: under 1 s idle.
+wait_ready "$vehicle_ready" vehicle "$vehicle_pid" 20
 ip netns exec "$ns_station" "$station_bin" --config deploy/config/station.yaml --config "$station_config" --vendor "$station_vendor" \
-  --domain "$domain" --scenario "$scenario" >"$out_dir/station.log" 2>&1 &
+  --domain "$domain" --scenario "$scenario" \
+  --ready "$station_ready" --summary "$out_dir/station_summary.yaml" >"$out_dir/station.log" 2>&1 &
 station_pid=$!
+wait_ready "$station_ready" station "$station_pid" 30 matched
+wait_ready "$vehicle_ready" vehicle "$vehicle_pid" 30 matched
+echo "two_hosts: every stream matched on both sides"
 
 station_rc=""
 for _ in $(seq $((timeout_s * 10))); do

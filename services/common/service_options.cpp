@@ -55,6 +55,7 @@ CommandLine parse_command_line(int argc, char** argv) {
     else if (k == "--scenario") c.scenario = value();
     else if (k == "--world") c.world = value();
     else if (k == "--summary") c.summary = value();
+    else if (k == "--ready") c.ready = value();
     else if (k == "--duration") {
       const std::string v = value();
       c.duration_s = number(v);
@@ -80,6 +81,7 @@ std::string usage(const std::string& program, const std::string& what) {
          "  --duration S       stop after S seconds (0: when the scenario ends)\n"
          "  --log FILE         record the session to this MCAP file\n"
          "  --summary FILE     write the exit summary there as YAML\n"
+         "  --ready FILE       keep FILE saying which streams have matched a peer (YAML)\n"
          "  --help             this text\n"
          "exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure\n";
 }

@@ -4,7 +4,7 @@
 //
 //   <service> --config deploy/config/<machine>.yaml [--config overlay.yaml ...] [--vendor V]
 //             [--domain N] [--vehicle-id N] [--scenario FILE] [--world FILE] [--duration S]
-//             [--log FILE.mcap] [--summary FILE.yaml]
+//             [--log FILE.mcap] [--summary FILE.yaml] [--ready FILE.yaml]
 //
 // Exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure.
 
@@ -36,6 +36,7 @@ struct CommandLine {
   std::optional<double> duration_s;
   std::optional<std::string> log;
   std::optional<std::string> summary;   // where the exit summary goes as YAML
+  std::optional<std::string> ready;     // the ready signal: streams matched (ready_file.hpp)
   bool help = false;
 };
 

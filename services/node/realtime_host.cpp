@@ -43,6 +43,17 @@ SecurityPeers security_of(const transport::Participant& p) {
 SecurityPeers StationDds::security() const { return security_of(*participant_); }
 SecurityPeers VehicleDds::security() const { return security_of(*participant_); }
 
+std::vector<StreamEnd> StationDds::stream_ends() const {
+  return {{"reference", "writer", reference_.matched()},
+          {"feedback", "reader", feedback_.events().matched.load()},
+          {"vehicle_state", "reader", state_.events().matched.load()}};
+}
+std::vector<StreamEnd> VehicleDds::stream_ends() const {
+  return {{"feedback", "writer", feedback_.matched()},
+          {"vehicle_state", "writer", state_.matched()},
+          {"reference", "reader", reference_.events().matched.load()}};
+}
+
 namespace {
 Quantiles quantiles(const runtime::MicrosHistogram& h) {
   return {h.count(), h.percentile(0.5), h.percentile(0.99), h.percentile(0.999), h.max()};
@@ -68,7 +79,8 @@ LoopSummary loop_summary(const runtime::LoopStats& s) {
 
 LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread& publisher,
                      const std::function<void(std::int64_t)>& cycle, const std::function<bool(std::int64_t)>& finished,
-                     const std::function<std::string()>& notice, const std::function<void(std::int64_t)>& stop) {
+                     const std::function<std::string()>& notice, const std::function<void(std::int64_t)>& stop,
+                     const std::function<void()>& poll) {
   runtime::RealtimeLoop loop(rt);
   std::atomic<bool> done{false};
   publisher.start();
@@ -81,6 +93,7 @@ LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread
   while (!done.load() && !stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (const std::string line = notice(); !line.empty()) std::printf("%s\n", line.c_str()), std::fflush(stdout);
+    if (poll) poll();
   }
   loop.stop();
   stop(runtime::monotonic_ns());  // the loop thread has stopped: this thread is the node's now

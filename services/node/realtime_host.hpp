@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "ready_file.hpp"
 #include "runtime/dds_bridge.hpp"
 #include "station_node.hpp"
 #include "vehicle_node.hpp"
@@ -22,6 +23,7 @@ class StationDds {
   StationPorts ports() { return {&feedback_, &state_, &reference_}; }
   runtime::PublisherThread& publisher() { return publisher_; }
   SecurityPeers security() const;
+  std::vector<StreamEnd> stream_ends() const;  // each stream's matched count, our side
 
  private:
   std::unique_ptr<transport::Participant> participant_;
@@ -39,6 +41,7 @@ class VehicleDds {
   VehiclePorts ports() { return {&reference_, &feedback_, &state_}; }
   runtime::PublisherThread& publisher() { return publisher_; }
   SecurityPeers security() const;
+  std::vector<StreamEnd> stream_ends() const;  // each stream's matched count, our side
 
  private:
   std::unique_ptr<transport::Participant> participant_;
@@ -53,17 +56,19 @@ LoopSummary loop_summary(const runtime::LoopStats& s);
 std::string this_thread_name();
 
 // Runs `cycle` on the loop until `finished` or a stop signal; then `stop`, then the
-// publisher's last flush. Returns the loop's statistics.
+// publisher's last flush. `poll` (if any) runs on the main thread every 20 ms meanwhile.
+// Returns the loop's statistics.
 LoopSummary run_loop(const runtime::RealtimeConfig& rt, runtime::PublisherThread& publisher,
                      const std::function<void(std::int64_t)>& cycle, const std::function<bool(std::int64_t)>& finished,
-                     const std::function<std::string()>& notice, const std::function<void(std::int64_t)>& stop);
+                     const std::function<std::string()>& notice, const std::function<void(std::int64_t)>& stop,
+                     const std::function<void()>& poll = {});
 
 template <class Node>
-LoopSummary run_realtime(Node& node, runtime::PublisherThread& publisher) {
+LoopSummary run_realtime(Node& node, runtime::PublisherThread& publisher, const std::function<void()>& poll = {}) {
   return run_loop(
       node.config().common.realtime, publisher, [&](std::int64_t t) { node.cycle(t); },
       [&](std::int64_t t) { return node.finished(t); }, [&] { return node.take_notice(); },
-      [&](std::int64_t t) { node.stop(t); });
+      [&](std::int64_t t) { node.stop(t); }, poll);
 }
 
 // A service: the node on its DDS side under the real-time host. Prints `banner(node)`, runs
@@ -84,8 +89,15 @@ int run_service(const Config& config, std::unique_ptr<Device> device, const Comm
   std::printf("%s, %s\n", banner(node).c_str(),
               node.recording_status().empty() ? "recording off" : node.recording_status().c_str());
   std::fflush(stdout);
+  std::unique_ptr<ReadyFile> ready;
+  if (cli.ready) {
+    ready = std::make_unique<ReadyFile>(*cli.ready, [&dds] { return dds.stream_ends(); });
+    ready->update();  // the endpoints exist: the first version is the "up" signal
+  }
   const double t0 = runtime::monotonic_ns() * 1e-9;
-  const LoopSummary loop = run_realtime(node, dds.publisher());
+  const LoopSummary loop = run_realtime(node, dds.publisher(), [&] {
+    if (ready) ready->update();
+  });
   auto summary = node.summary(loop, runtime::monotonic_ns() * 1e-9 - t0);
   summary.security = dds.security();
   print(stdout, summary);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "fault_support.hpp"
+#include "summary.hpp"
 
 namespace teleop::fault {
 namespace {
@@ -28,32 +29,38 @@ class ClockJump : public ::testing::TestWithParam<JumpCase> {};
 constexpr const char* kPhases = "0:1.0,3600:1.0,-3600:1.0";  // true stamps, +1 h, -1 h [s:s]
 
 // Runs fault_fake_peer in `mode` (1 s per phase, then silence for 0.8 s) and reads its
-// phase lines ("<who>: phase<k> ..."). Phases are told apart by sequence number: the
-// impostor numbers every publish of the jumping stream.
+// --summary. Phases are told apart by sequence number: the impostor numbers every publish of
+// the jumping stream.
 struct Sender {
   std::string output;
+  PeerSummary summary;
   std::int64_t t_first = 0;         // start of phase 0 [ns, CLOCK_MONOTONIC]
   std::int64_t t_last_publish = 0;  // last publish before the silence
   std::uint64_t end0 = 0, end1 = 0;  // last sequence number of phases 0 and 1
   bool ok = false;
 };
-Sender run_sender(const JumpCase& c, unsigned domain, const char* mode, const char* who, const std::string& dir) {
+// Its phases start once every stream has matched on both sides (the service's side from
+// `service_ready`, its --ready file).
+Sender run_sender(const JumpCase& c, unsigned domain, const char* mode, const std::string& dir,
+                  const std::string& service_ready) {
   Sender s;
+  const std::string summary = dir + "/sender_summary.yaml";
   testing::ChildProcess sender(fake_peer_binary(),
                                {"--vendor", c.sender_vendor, "--domain", std::to_string(domain), "--mode", mode,
-                                "--phases", kPhases, "--linger-s", "0.8"},
+                                "--phases", kPhases, "--linger-s", "0.8", "--peer-ready", service_ready,
+                                "--summary", summary},
                                dir + "/sender.out");
+  // Discovery (fault_fake_peer --wait-s 20, testing::kDiscoveryBound) + 3 s of phases + 0.8 s.
   const int rc = sender.wait(30s);
   s.output = sender.output();
-  const std::string prefix = std::string(who) + ": phase";
-  const auto p0 = integration::parse_counts(s.output, prefix + "0 ");
-  const auto p1 = integration::parse_counts(s.output, prefix + "1 ");
-  const auto p2 = integration::parse_counts(s.output, prefix + "2 ");
-  if (rc != 0 || p0.empty() || p1.empty() || p2.empty()) return s;
-  s.t_first = static_cast<std::int64_t>(p0.at("start_ns"));
-  s.t_last_publish = static_cast<std::int64_t>(p2.at("last_publish_ns"));
-  s.end0 = static_cast<std::uint64_t>(p0.at("published"));
-  s.end1 = s.end0 + static_cast<std::uint64_t>(p1.at("published"));
+  if (rc != 0) return s;
+  s.summary = read_peer_summary(summary);
+  const auto& p = s.summary.phases;
+  if (p.size() != 3) return s;
+  s.t_first = p[0].start_ns;
+  s.t_last_publish = p[2].last_publish_ns;
+  s.end0 = p[0].published;
+  s.end1 = s.end0 + p[1].published;
   s.ok = true;
   return s;
 }
@@ -101,7 +108,7 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const std::string& dir = test_dir.path();
   const ServiceRun vehicle_run = fault_run(c.receiver_vendor, c.domain, 30, dir, "vehicle");
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
-  const Sender sender = run_sender(c, c.domain, "station-clock-jump", "fake-station", dir);
+  const Sender sender = run_sender(c, c.domain, "station-clock-jump", dir, vehicle_run.ready);
   ASSERT_TRUE(sender.ok) << sender.output;
   ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
   const std::int64_t t_first = sender.t_first, t_last_publish = sender.t_last_publish;
@@ -110,8 +117,8 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
   vlog.read();
-  std::printf("[figures] clock jump (%s): sender re-armed %.0f times\n", c.name,
-              integration::parse_counts(sender.output, "fake-station: stopped").at("rearms"));
+  std::printf("[figures] clock jump (%s): sender re-armed %lld times\n", c.name,
+              static_cast<long long>(sender.summary.counts.at("rearms")));
   expect_jumps(skews(received, sender), "clock jump", c.name);
 
   // No false trip: track from shortly after the first reference to the last, no hold between.
@@ -144,10 +151,11 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   EXPECT_LE(h.hold_latency_ns, kWatchdogBoundNs);
   EXPECT_GE(h.hold_latency_ns, kReferenceTimeoutNs) << "held before the timeout";
 
-  const auto counts = integration::parse_counts(vehicle->output(), "vehicle: reference ");
-  const auto status = integration::parse_counts(vehicle->output(), "vehicle: mode=");
-  EXPECT_EQ(integration::rejections(counts), 0) << vehicle->output();
-  EXPECT_EQ(status.at("reference_timeouts"), 1 + report.watchdog_holds) << vehicle->output();
+  const auto summary = service::read_vehicle_summary(vehicle_run.summary);
+  EXPECT_EQ(summary.reference.rejected_invalid(), 0u) << vehicle->output();
+  // Late samples are a receiver stall's backlog: only after a gap over the watchdog timeout.
+  if (report.max_reference_gap_ms <= 100.0) EXPECT_EQ(summary.reference.rejected(safety::Verdict::kLate), 0u);
+  EXPECT_EQ(summary.reference_timeouts, static_cast<std::uint64_t>(1 + report.watchdog_holds)) << vehicle->output();
 }
 
 // The same on the station's side (fault_fake_peer --mode vehicle-clock-jump: a vehicle
@@ -162,7 +170,7 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
   const std::string& dir = test_dir.path();
   const ServiceRun station_run = fault_run(c.receiver_vendor, c.domain + 10, 30, dir, "station");
   auto station = integration::start(Service::kStation, station_run);
-  const Sender sender = run_sender(c, station_run.domain, "vehicle-clock-jump", "fake-vehicle", dir);
+  const Sender sender = run_sender(c, station_run.domain, "vehicle-clock-jump", dir, station_run.ready);
   ASSERT_TRUE(sender.ok) << sender.output;
   ASSERT_EQ(station->stop(), 0) << station->output();
   const std::int64_t t_first = sender.t_first, t_last_publish = sender.t_last_publish;
@@ -214,8 +222,9 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
   EXPECT_TRUE(f.gradual);
   EXPECT_EQ(f.after_max_N, 0.0);
 
-  const auto counts = integration::parse_counts(station->output(), "station: feedback ");
-  EXPECT_EQ(integration::rejections(counts), 0) << station->output();
+  const auto summary = service::read_station_summary(station_run.summary);
+  EXPECT_EQ(summary.feedback.rejected_invalid(), 0u) << station->output();
+  if (max_gap_ns < kFeedbackTimeoutNs) EXPECT_EQ(summary.feedback.rejected(safety::Verdict::kLate), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(ClockJump, ClockJump,

@@ -18,12 +18,21 @@
 //               own anchor id: the most dangerous sample a stranger can send on an open domain.
 //
 //   fault_fake_peer --vendor V --domain N [--vehicle-id 1] --mode station-clock-jump|vehicle-clock-jump
-//                   [--phases 0:1.5,3600:1.5,-3600:1.5] [--linger-s 1] [--wait-s 10]
+//                   [--phases 0:1.5,3600:1.5,-3600:1.5] [--linger-s 1] [--wait-s 20]
+//                   [--ready FILE] [--peer-ready FILE]
 //   fault_fake_peer --vendor V --domain N [--vehicle-id 1] --mode rogue-station
-//                   [--rounds 100] [--rate-hz 500] [--wait-s 10]
+//                   [--rounds 100] [--rate-hz 500] [--wait-s 20] [--ready FILE] [--peer-ready FILE]
+//
+// Before its first phase (or round) every stream has matched on both sides: its own
+// endpoints (tests/support/wait.hpp), and the service's, read from the service's
+// `--ready FILE` given as --peer-ready. --ready FILE: this impostor's own view, the same format.
 //
 // Prints "fake-station: key=value ..." / "fake-vehicle: ..." lines (CLOCK_MONOTONIC ns,
-// counts) for the tests. Exit status: 0 ok, 2 bad usage, 3 no peer in time, 4 setup failure.
+// counts) for people; `--summary FILE` writes the same figures as YAML for the tests
+// (fault_support.hpp: read_peer_summary):
+//   phases: [{offset_s, start_ns, last_publish_ns, published}, ...]   clock-jump modes
+//   counts: {stopped_ns, anchor, sequence, rearms | arms, ...}       rogue: {start_ns, end_ns, valid, ...}
+// Exit status: 0 ok, 2 bad usage, 3 no peer in time, 4 setup failure.
 
 #include <time.h>
 
@@ -38,6 +47,7 @@
 #include <vector>
 
 #include "transport/transport.hpp"
+#include "wait.hpp"
 
 namespace {
 
@@ -70,7 +80,8 @@ struct Options {
   std::string mode;
   std::vector<Phase> phases = {{0, 1.5}, {3600, 1.5}, {-3600, 1.5}};
   double linger_s = 1.0;
-  double wait_s = 10.0;
+  double wait_s = 20.0;  // testing::kDiscoveryBound
+  std::string ready, peer_ready, summary;
   int rounds = 100;
   double rate_hz = 500;
 };
@@ -122,6 +133,9 @@ Options parse(int argc, char** argv) {
     else if (k == "--wait-s") o.wait_s = number(k, value());
     else if (k == "--rounds") o.rounds = static_cast<int>(number(k, value()));
     else if (k == "--rate-hz") o.rate_hz = number(k, value());
+    else if (k == "--ready") o.ready = value();
+    else if (k == "--peer-ready") o.peer_ready = value();
+    else if (k == "--summary") o.summary = value();
     else throw std::invalid_argument("unknown option '" + k + "'");
   }
   if (o.mode != "station-clock-jump" && o.mode != "vehicle-clock-jump" && o.mode != "rogue-station")
@@ -131,6 +145,28 @@ Options parse(int argc, char** argv) {
   if (o.rounds < 1) throw std::invalid_argument("--rounds must be >= 1");
   return o;
 }
+
+// What the run did, as YAML (--summary): the phases, then one map of counts.
+struct PeerSummary {
+  std::string phases, counts;
+  void phase(double offset_s, std::int64_t start_ns, std::int64_t last_ns, std::uint64_t published) {
+    char b[200];
+    std::snprintf(b, sizeof b, "  - {offset_s: %.3f, start_ns: %lld, last_publish_ns: %lld, published: %llu}\n",
+                  offset_s, static_cast<long long>(start_ns), static_cast<long long>(last_ns),
+                  static_cast<unsigned long long>(published));
+    phases += b;
+  }
+  void count(const char* key, long long value) { counts += "  " + std::string(key) + ": " + std::to_string(value) + "\n"; }
+  void write(const std::string& path) const {
+    if (path.empty()) return;
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write --summary '" + path + "'");
+    std::fprintf(f, "phases:%s\n%scounts:%s\n%s", phases.empty() ? " []" : "", phases.c_str(),
+                 counts.empty() ? " {}" : "", counts.c_str());
+    std::fclose(f);
+  }
+};
+PeerSummary g_summary;
 
 // Waits for one sample, polling; false after `wait_s`.
 template <class T>
@@ -147,6 +183,24 @@ bool wait_for(transport::Subscriber<T>& sub, T& out, double wait_s, bool (*wante
     if (got) return true;
     sub.wait(std::chrono::milliseconds(10));
   }
+  return false;
+}
+
+// Both sides of every stream: our `ends` matched (then --ready written), and the service's
+// view (--peer-ready): each of `peer` (stream, at least) matched, or every stream if `peer`
+// is empty. False (and why, on stderr) if not within --wait-s.
+using PeerStreams = std::vector<std::pair<std::string, int>>;
+bool both_sides_matched(const Options& o, const std::vector<testing::LocalEnd>& ends, const PeerStreams& peer = {}) {
+  const auto bound = std::chrono::milliseconds(static_cast<std::int64_t>(o.wait_s * 1000));
+  std::string failure = o.ready.empty() ? testing::wait_matched(ends, bound)
+                                        : testing::wait_matched_and_signal(ends, bound, o.ready);
+  if (failure.empty() && !o.peer_ready.empty() && peer.empty())
+    failure = testing::wait_ready(o.peer_ready, "the service", bound);
+  for (const auto& [stream, at_least] : peer)
+    if (failure.empty() && !o.peer_ready.empty())
+      failure = testing::wait_stream(o.peer_ready, "the service", stream, at_least, bound);
+  if (failure.empty()) return true;
+  std::fprintf(stderr, "fault_fake_peer: %s\n", failure.c_str());
   return false;
 }
 
@@ -177,6 +231,7 @@ void run_phases(const char* who, const std::vector<Phase>& phases, Tick&& tick) 
     std::printf("%s: phase%zu offset_s=%.0f start_ns=%lld last_publish_ns=%lld published=%llu\n", who, k,
                 ph.offset_s, static_cast<long long>(start), static_cast<long long>(last_ns),
                 static_cast<unsigned long long>(published));
+    g_summary.phase(ph.offset_s, start, last_ns, published);
   }
 }
 
@@ -186,6 +241,10 @@ int station_clock_jump(const Options& o, transport::Participant& participant) {
   auto pub = participant.create_publisher<msgs::Reference>(transport::topic_name(o.vehicle_id, "reference"),
                                                            transport::high_rate_qos(),
                                                            [](const transport::Event&) {});
+  if (!both_sides_matched(o, {{"vehicle_state", "reader", [&] { return state_sub->matched_count(); }},
+                              {"reference", "writer", [&] { return pub->matched_count(); }}},
+                          {{"reference", 1}, {"vehicle_state", 1}}))  // no Feedback reader here
+    return 3;
   msgs::VehicleState vs;
   if (!wait_for<msgs::VehicleState>(*state_sub, vs, o.wait_s, [](const msgs::VehicleState&) { return true; })) {
     std::fprintf(stderr, "fault_fake_peer: no VehicleState within %.1f s\n", o.wait_s);
@@ -222,6 +281,10 @@ int station_clock_jump(const Options& o, transport::Participant& participant) {
               static_cast<long long>(monotonic_ns()), r.anchor_id, static_cast<unsigned long long>(sequence),
               static_cast<unsigned long long>(rearms));
   std::fflush(stdout);
+  g_summary.count("anchor", r.anchor_id);
+  g_summary.count("sequence", static_cast<long long>(sequence));
+  g_summary.count("rearms", static_cast<long long>(rearms));
+  g_summary.write(o.summary);
   std::this_thread::sleep_for(std::chrono::duration<double>(o.linger_s));
   return 0;
 }
@@ -240,6 +303,10 @@ int vehicle_clock_jump(const Options& o, transport::Participant& participant) {
   st.header.vehicle_id = o.vehicle_id;
   st.p_W_S = {0.0, 0.0, 1.0};
   st.p_ref_W = st.p_W_S;
+  if (!both_sides_matched(o, {{"reference", "reader", [&] { return ref_sub->matched_count(); }},
+                              {"feedback", "writer", [&] { return fb_pub->matched_count(); }},
+                              {"vehicle_state", "writer", [&] { return state_pub->matched_count(); }}}))
+    return 3;
   msgs::Reference r;
   if (!wait_for<msgs::Reference>(*ref_sub, r, o.wait_s, [](const msgs::Reference&) { return true; })) {
     std::fprintf(stderr, "fault_fake_peer: no Reference within %.1f s\n", o.wait_s);
@@ -292,6 +359,10 @@ int vehicle_clock_jump(const Options& o, transport::Participant& participant) {
               static_cast<long long>(monotonic_ns()), st.anchor_id, static_cast<unsigned long long>(fb_sequence),
               static_cast<unsigned long long>(arms));
   std::fflush(stdout);
+  g_summary.count("anchor", st.anchor_id);
+  g_summary.count("feedback_sequence", static_cast<long long>(fb_sequence));
+  g_summary.count("arms", static_cast<long long>(arms));
+  g_summary.write(o.summary);
   std::this_thread::sleep_for(std::chrono::duration<double>(o.linger_s));
   return 0;
 }
@@ -317,16 +388,12 @@ int rogue_station(const Options& o, transport::Participant& participant) {
                  o.wait_s);
     return 3;
   }
-  // Our writer also matches our own participant's reader: the vehicle's makes two. Then a
-  // margin for the vehicle's side of the discovery (its reader matching our writer).
-  const std::int64_t wait_match_until = monotonic_ns() + static_cast<std::int64_t>(o.wait_s * 1e9);
-  while (pub->matched_count() < 2 && monotonic_ns() < wait_match_until) std::this_thread::sleep_for(5ms);
-  if (pub->matched_count() < 2) {
-    std::fprintf(stderr, "fault_fake_peer: the vehicle's Reference reader did not match within %.1f s\n",
-                 o.wait_s);
+  // Our writer also matches our own participant's reader: the vehicle's makes two. The
+  // vehicle's Reference reader has matched the legit station's writer and ours: two.
+  if (!both_sides_matched(o, {{"reference", "writer (ours and the vehicle's reader)",
+                               [&] { return pub->matched_count() - 1; }}},
+                          {{"reference", 2}}))
     return 3;
-  }
-  std::this_thread::sleep_for(300ms);
   msgs::Reference s;
   const std::int64_t t_start = monotonic_ns();
 
@@ -397,6 +464,13 @@ int rogue_station(const Options& o, transport::Participant& participant) {
               static_cast<unsigned long long>(bad_quaternion), static_cast<unsigned long long>(stale),
               static_cast<unsigned long long>(duplicate));
   std::fflush(stdout);
+  const std::pair<const char*, std::uint64_t> figures[] = {
+      {"valid", valid}, {"non_finite", non_finite}, {"out_of_range", out_of_range}, {"wrong_vehicle", wrong_vehicle},
+      {"bad_quaternion", bad_quaternion}, {"stale", stale}, {"duplicate", duplicate}};
+  g_summary.count("start_ns", t_start);
+  g_summary.count("end_ns", monotonic_ns());
+  for (const auto& [key, n] : figures) g_summary.count(key, static_cast<long long>(n));
+  g_summary.write(o.summary);
   // Let the last samples go out before the participant goes.
   std::this_thread::sleep_for(200ms);
   return 0;

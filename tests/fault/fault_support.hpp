@@ -12,9 +12,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "config/yaml_map.hpp"
 #include "harness.hpp"
 
 namespace teleop::fault {
@@ -192,9 +194,29 @@ inline FadeFigures fade_figures(const std::vector<Stamped<Wrench>>& interaction,
   return f;
 }
 
-// "fake-station: phase1 offset_s=3600 start_ns=..." -> its numbers (parse_counts by prefix).
-inline std::map<std::string, double> line_counts(const std::string& output, const std::string& prefix) {
-  return integration::parse_counts(output, prefix);
+// fault_fake_peer's --summary file: its phases (clock-jump modes) and its counts.
+struct PeerPhase {
+  double offset_s = 0;
+  std::int64_t start_ns = 0, last_publish_ns = 0;
+  std::uint64_t published = 0;
+};
+struct PeerSummary {
+  std::vector<PeerPhase> phases;
+  std::map<std::string, std::int64_t> counts;
+};
+inline PeerSummary read_peer_summary(const std::string& path) {
+  const auto root = config::Map::load_file(path);
+  PeerSummary s;
+  for (const auto& m : root.list("phases")) {
+    s.phases.push_back({m.required<double>("offset_s"), m.required<std::int64_t>("start_ns"),
+                        m.required<std::int64_t>("last_publish_ns"), m.required<std::uint64_t>("published")});
+    m.finish();
+  }
+  const auto counts = root.child("counts");
+  for (const auto& k : counts.keys()) s.counts[k] = counts.required<std::int64_t>(k);
+  counts.finish();
+  root.finish();
+  return s;
 }
 
 }  // namespace teleop::fault

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "fault_support.hpp"
+#include "summary.hpp"
 
 namespace teleop::fault {
 namespace {
@@ -25,18 +26,22 @@ TEST(KillRestart, Station) {
 
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  std::this_thread::sleep_for(3000ms);  // armed, moving towards the board
+  // Kill once the vehicle tracks the station (armed, moving towards the board).
+  ASSERT_GE(integration::wait_logged<ModeSignal>(vehicle_run.log, "vehicle/mode",
+                                                 [](const ModeSignal& m) { return m.mode == kTrack; },
+                                                 integration::kArmBound),
+            0)
+      << "the vehicle never tracked\n" << vehicle->output() << station->output();
   ASSERT_TRUE(station->running()) << station->output();
   const std::int64_t t_kill = monotonic_ns();
   station->signal(SIGKILL);
   EXPECT_EQ(station->wait(2000ms), 128 + SIGKILL);
-  std::this_thread::sleep_for(700ms);
+  std::this_thread::sleep_for(700ms);  // the stimulus: 0.7 s without a station, then a new one
   const std::int64_t t_restart = monotonic_ns();
   auto restarted = integration::start(Service::kStation, restart_run);
   EXPECT_EQ(restarted->wait(20s), 0) << restarted->output();
   ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
-  EXPECT_GE(integration::parse_counts(restarted->output(), "station: references sent=").at("arms"), 1)
-      << restarted->output();
+  EXPECT_GE(service::read_station_summary(restart_run.summary).arms, 1u) << restarted->output();
 
   Recording vlog(vehicle_run.log);
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
@@ -74,11 +79,9 @@ TEST(KillRestart, Station) {
   EXPECT_GT(tracked_after, 1000u);
   // The new writer numbers from 1 again and takes the session over: the old one is silent
   // (safety::WriterSession), so nothing of it is refused.
-  const auto counts = integration::parse_counts(vehicle->output(), "vehicle: reference ");
-  EXPECT_EQ(integration::rejections(counts), 0) << vehicle->output();
-  const auto sessions = integration::parse_counts(vehicle->output(), "vehicle: writer sessions ");
-  ASSERT_FALSE(sessions.empty()) << vehicle->output();
-  EXPECT_EQ(sessions.at("reference"), 2) << "the old and the restarted station";
+  const auto vs = service::read_vehicle_summary(vehicle_run.summary);
+  EXPECT_EQ(vs.reference.rejected_invalid(), 0u) << vehicle->output();
+  EXPECT_EQ(vs.reference.writer_sessions, 2u) << "the old and the restarted station";
 }
 
 TEST(KillRestart, Vehicle) {
@@ -90,12 +93,17 @@ TEST(KillRestart, Vehicle) {
 
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  std::this_thread::sleep_for(6500ms);  // pushing on the board
+  // Kill once the station hears the vehicle pushing on the board (its Feedback in contact).
+  ASSERT_GE(integration::wait_logged<msgs::Feedback>(station_run.log, "teleop/v1/feedback/received",
+                                                     [](const msgs::Feedback& f) { return f.in_contact; },
+                                                     integration::kArmBound + 10s),  // + the approach (~5 s)
+            0)
+      << "the vehicle never reached the board\n" << vehicle->output() << station->output();
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);
   EXPECT_EQ(vehicle->wait(2000ms), 128 + SIGKILL);
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the stimulus: 0.5 s without a vehicle, then a new one
   const std::int64_t t_restart = monotonic_ns();
   auto restarted = integration::start(Service::kVehicle, restart_run);
   EXPECT_EQ(station->wait(20s), 0) << station->output();
@@ -168,12 +176,11 @@ TEST(KillRestart, Vehicle) {
   EXPECT_LT(jump10_m, 0.01);
   EXPECT_GT(tracked_after, 1000u);
   // The station's streams changed writer once each, without refusing the restarted vehicle.
-  const auto sessions = integration::parse_counts(station->output(), "station: writer sessions ");
-  ASSERT_FALSE(sessions.empty()) << station->output();
-  EXPECT_EQ(sessions.at("feedback"), 2) << station->output();
-  EXPECT_EQ(sessions.at("state"), 2) << station->output();
-  for (const char* stream : {"station: feedback ", "station: state "})
-    EXPECT_EQ(integration::parse_counts(station->output(), stream).at("foreign_writer"), 0) << stream;
+  const auto ss = service::read_station_summary(station_run.summary);
+  EXPECT_EQ(ss.feedback.writer_sessions, 2u) << station->output();
+  EXPECT_EQ(ss.state.writer_sessions, 2u) << station->output();
+  EXPECT_EQ(ss.feedback.rejected(safety::Verdict::kForeignWriter), 0u) << "feedback";
+  EXPECT_EQ(ss.state.rejected(safety::Verdict::kForeignWriter), 0u) << "state";
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "fault_support.hpp"
+#include "summary.hpp"
 
 namespace teleop::fault {
 namespace {
@@ -56,15 +57,13 @@ void run_case(const LogCase& c) {
               last_line(vout, "vehicle: ").c_str());
 
   // Control went on: armed, references accepted at the loop rate, no rejects, loop alive.
-  const auto arms = integration::parse_counts(sout, "station: references sent=");
-  const auto refs = integration::parse_counts(vout, "vehicle: reference ");
-  const auto fb = integration::parse_counts(sout, "station: feedback ");
-  ASSERT_FALSE(arms.empty() || refs.empty() || fb.empty()) << sout << vout;
-  EXPECT_GE(arms.at("arms"), 1);
-  EXPECT_GT(refs.at("accepted"), 2500);
-  EXPECT_EQ(integration::rejections(refs), 0);
-  EXPECT_GT(fb.at("accepted"), 2500);
-  EXPECT_EQ(integration::rejections(fb), 0);
+  const auto ss = service::read_station_summary(station_run.summary);
+  const auto vs = service::read_vehicle_summary(vehicle_run.summary);
+  EXPECT_GE(ss.arms, 1u);
+  EXPECT_GT(vs.reference.accepted(), 2500u);
+  EXPECT_EQ(vs.reference.rejected_invalid(), 0u);
+  EXPECT_GT(ss.feedback.accepted(), 2500u);
+  EXPECT_EQ(ss.feedback.rejected_invalid(), 0u);
 }
 
 TEST(LogFailure, CannotOpen_StationProc_VehicleUnderAFile) {

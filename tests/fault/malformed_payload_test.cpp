@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "fault_support.hpp"
+#include "summary.hpp"
 
 namespace teleop::fault {
 namespace {
@@ -38,7 +39,9 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   const ServiceRun station_run = fault_run(c.vehicle_vendor, c.domain, 9, dir, "station", false);
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  std::this_thread::sleep_for(1500ms);
+  // The attack starts on a running session: both sides of every stream matched.
+  ASSERT_EQ(testing::wait_ready(vehicle_run.ready, "the vehicle", testing::kDiscoveryBound, vehicle.get()), "");
+  ASSERT_EQ(testing::wait_ready(station_run.ready, "the station", testing::kDiscoveryBound, station.get()), "");
 
   std::int64_t t_attack[2] = {0, 0};
   const char* modes[] = {"bad-encapsulation", "truncated"};
@@ -58,28 +61,17 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   ASSERT_EQ(vehicle->wait(10s), 0) << vehicle->output();
 
   const std::string out = vehicle->output();
-  const auto counts = integration::parse_counts(out, "vehicle: reference ");
-  ASSERT_FALSE(counts.empty()) << out;
-  std::printf("[figures] malformed (%s): vehicle summary: %s\n", c.name,
-              out.substr(out.find("vehicle: reference "), out.find('\n', out.find("vehicle: reference ")) -
-                                                               out.find("vehicle: reference "))
-                  .c_str());
+  const runtime::InboxCounts counts = service::read_vehicle_summary(vehicle_run.summary).reference;
+  const std::uint64_t wrong_vehicle = counts.rejected(safety::Verdict::kWrongVehicle);
+  std::printf("[figures] malformed (%s): vehicle summary: reference %s\n", c.name, counts.summary().c_str());
   // The followers got through: the reader works after the garbage. Best effort on loopback.
-  EXPECT_GE(counts.at("wrong_vehicle"), 2 * kFollowers - 2) << out;
-  EXPECT_LE(counts.at("wrong_vehicle"), 2 * kFollowers) << out;
+  EXPECT_GE(wrong_vehicle, 2u * kFollowers - 2) << out;
+  EXPECT_LE(wrong_vehicle, 2u * kFollowers) << out;
   // No malformed payload decoded into something that passed, or into a counted verdict other
   // than what the followers explain.
-  EXPECT_EQ(integration::rejections(counts), counts.at("wrong_vehicle")) << out;
-  if (std::string(c.vehicle_vendor) == "fastdds") {
-    // Fast DDS reports the failed deserializations (kSampleRejected); the summary must too.
-    EXPECT_TRUE(counts.count("vendor_rejected"))
-        << "the vehicle's summary does not say that it dropped malformed samples (want 'vendor_rejected=N' on "
-           "the 'vehicle: reference' line)\n"
-        << out;
-    if (counts.count("vendor_rejected")) {
-      EXPECT_GE(counts.at("vendor_rejected"), 1) << out;
-    }
-  }
+  EXPECT_EQ(counts.rejected_invalid(), wrong_vehicle) << out;
+  // Fast DDS reports the failed deserializations (kSampleRejected); the summary must too.
+  if (std::string(c.vehicle_vendor) == "fastdds") EXPECT_GE(counts.vendor_rejected, 1u) << out;
 
   Recording vlog(vehicle_run.log);
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
@@ -89,7 +81,7 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   ASSERT_FALSE(state.empty());
   std::printf("[figures] malformed (%s): vehicle log: last VehicleState references_rejected=%llu\n", c.name,
               static_cast<unsigned long long>(state.back().value.references_rejected));
-  EXPECT_EQ(static_cast<double>(state.back().value.references_rejected), counts.at("wrong_vehicle"));
+  EXPECT_EQ(static_cast<double>(state.back().value.references_rejected), static_cast<double>(wrong_vehicle));
   for (const auto& r : received) ASSERT_EQ(r.value.header.vehicle_id, 1u);
 
   const auto report = integration::track_report(mode, received, t_attack[0], t_attack_end);
@@ -97,6 +89,8 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
               "reference gap %.1f ms\n",
               c.name, (t_attack_end - t_attack[0]) * 1e-9, report.track, report.hold, report.max_reference_gap_ms);
   EXPECT_GT(report.track_fraction(), 0.95) << "the vehicle stopped tracking during the attack";
+  // Late samples are a receiver stall's backlog: only after a reference gap over 100 ms.
+  if (report.max_reference_gap_ms <= 100.0) EXPECT_EQ(counts.rejected(safety::Verdict::kLate), 0u) << out;
   EXPECT_EQ(report.unexplained_holds, 0);
 }
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "fault_support.hpp"
+#include "summary.hpp"
 
 namespace teleop::fault {
 namespace {
@@ -49,17 +50,18 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   ASSERT_EQ(vehicle->wait(5s), 0) << vehicle->output();
 
   // The link layer really took the streams down for the configured time.
-  const auto ref_link = integration::parse_counts(station->output(), "station: link reference ");
-  const auto fb_link = integration::parse_counts(vehicle->output(), "vehicle: link feedback ");
-  std::printf("[figures] %s: link dropped_outage reference=%.0f feedback=%.0f (1 kHz x %.3f s = %.0f)\n", c.name,
-              ref_link.at("dropped_outage"), fb_link.at("dropped_outage"), c.duration_s, c.duration_s * 1000);
+  const auto ref_link = service::read_station_summary(station_run.summary).link_reference;
+  const auto fb_link = service::read_vehicle_summary(vehicle_run.summary).link_feedback;
+  std::printf("[figures] %s: link dropped_outage reference=%llu feedback=%llu (1 kHz x %.3f s = %.0f)\n", c.name,
+              static_cast<unsigned long long>(ref_link.dropped_outage),
+              static_cast<unsigned long long>(fb_link.dropped_outage), c.duration_s, c.duration_s * 1000);
   // At most one sample per 1 kHz cycle of the outage; fewer when the sender's loop stalled
   // (it skips missed cycles), so only a loose lower bound.
-  for (const double dropped : {ref_link.at("dropped_outage"), fb_link.at("dropped_outage")}) {
+  for (const double dropped : {static_cast<double>(ref_link.dropped_outage), static_cast<double>(fb_link.dropped_outage)}) {
     EXPECT_LE(dropped, c.duration_s * 1000 + 5);
     EXPECT_GE(dropped, c.duration_s * 1000 * 0.5);
   }
-  EXPECT_EQ(ref_link.at("dropped_loss"), 0);
+  EXPECT_EQ(ref_link.dropped_loss, 0u);
 
   // --- reference outage, vehicle side ---
   Recording vlog(vehicle_run.log);

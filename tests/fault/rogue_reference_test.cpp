@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "fault_support.hpp"
+#include "summary.hpp"
 
 namespace teleop::fault {
 namespace {
@@ -42,48 +43,48 @@ TEST_P(RogueReferences, NoneAppliedAllCounted) {
   const ServiceRun station_run = fault_run(c.other_vendor, c.domain, 7, dir, "station");
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  std::this_thread::sleep_for(1500ms);
-  // 150 rounds of the seven kinds at 700 samples/s: ~1.5 s of attack while the vehicle moves.
+  ASSERT_EQ(testing::wait_ready(vehicle_run.ready, "the vehicle", testing::kDiscoveryBound, vehicle.get()), "");
+  ASSERT_EQ(testing::wait_ready(station_run.ready, "the station", testing::kDiscoveryBound, station.get()), "");
+  const std::string rogue_summary = dir + "/rogue_summary.yaml";
+  // 150 rounds of the seven kinds at 700 samples/s: ~1.5 s of attack while the vehicle moves
+  // (the rogue starts once the station tracks and the vehicle's reader has matched it).
   testing::ChildProcess rogue(fake_peer_binary(),
                               {"--vendor", c.other_vendor, "--domain", std::to_string(vehicle_run.domain), "--mode",
-                               "rogue-station", "--rounds", "150", "--rate-hz", "700"},
+                               "rogue-station", "--rounds", "150", "--rate-hz", "700", "--peer-ready",
+                               vehicle_run.ready, "--summary", rogue_summary},
                               dir + "/rogue.out");
   ASSERT_EQ(rogue.wait(20s), 0) << rogue.output();
   ASSERT_EQ(station->wait(20s), 0) << station->output();
   ASSERT_EQ(vehicle->wait(10s), 0) << vehicle->output();
 
-  const auto sent = integration::parse_counts(rogue.output(), "fake-station: rogue ");
-  ASSERT_FALSE(sent.empty()) << rogue.output();
-  const auto got = integration::parse_counts(vehicle->output(), "vehicle: reference ");
-  ASSERT_FALSE(got.empty()) << vehicle->output();
-  const auto sessions = integration::parse_counts(vehicle->output(), "vehicle: writer sessions ");
-  ASSERT_FALSE(sessions.empty()) << vehicle->output();
-  std::printf("[figures] rogue sent valid=%.0f non_finite=%.0f out_of_range=%.0f wrong_vehicle=%.0f "
-              "bad_quaternion=%.0f stale=%.0f duplicate=%.0f; vehicle counted accepted=%.0f foreign_writer=%.0f "
-              "non_finite=%.0f out_of_range=%.0f wrong_vehicle=%.0f bad_quaternion=%.0f stale_sequence=%.0f "
-              "queue_overflow=%.0f; writer sessions %.0f\n",
-              sent.at("valid"), sent.at("non_finite"), sent.at("out_of_range"), sent.at("wrong_vehicle"),
-              sent.at("bad_quaternion"), sent.at("stale"), sent.at("duplicate"), got.at("accepted"),
-              got.at("foreign_writer"), got.at("non_finite"), got.at("out_of_range"), got.at("wrong_vehicle"),
-              got.at("bad_quaternion"), got.at("stale_sequence"), got.at("queue_overflow"), sessions.at("reference"));
+  const auto sent = read_peer_summary(rogue_summary).counts;
+  const auto vs = service::read_vehicle_summary(vehicle_run.summary);
+  const runtime::InboxCounts& got = vs.reference;
+  using safety::Verdict;
+  std::printf("[figures] rogue sent valid=%lld non_finite=%lld out_of_range=%lld wrong_vehicle=%lld "
+              "bad_quaternion=%lld stale=%lld duplicate=%lld; vehicle counted %s\n",
+              static_cast<long long>(sent.at("valid")), static_cast<long long>(sent.at("non_finite")),
+              static_cast<long long>(sent.at("out_of_range")), static_cast<long long>(sent.at("wrong_vehicle")),
+              static_cast<long long>(sent.at("bad_quaternion")), static_cast<long long>(sent.at("stale")),
+              static_cast<long long>(sent.at("duplicate")), got.summary().c_str());
   // Every kind counted under its own verdict. Best effort with KEEP_LAST 1 (one instance for
   // both writers) may overwrite a sample before the listener takes it: >= 95 %, never more
   // than was sent (the legit station sends none of these).
-  const std::pair<const char*, double> expected[] = {
-      {"foreign_writer", sent.at("valid")},
-      {"non_finite", sent.at("non_finite")},
-      {"out_of_range", sent.at("out_of_range")},
-      {"wrong_vehicle", sent.at("wrong_vehicle")},
-      {"bad_quaternion", sent.at("bad_quaternion")},
+  const std::pair<Verdict, double> expected[] = {
+      {Verdict::kForeignWriter, sent.at("valid")},
+      {Verdict::kNonFinite, sent.at("non_finite")},
+      {Verdict::kOutOfRange, sent.at("out_of_range")},
+      {Verdict::kWrongVehicle, sent.at("wrong_vehicle")},
+      {Verdict::kBadQuaternion, sent.at("bad_quaternion")},
       // Sequences are tracked per writer: the rogue's own old and repeated numbers are stale.
-      {"stale_sequence", sent.at("stale") + sent.at("duplicate")}};
+      {Verdict::kStaleSequence, sent.at("stale") + sent.at("duplicate")}};
   for (const auto& [verdict, n] : expected) {
-    EXPECT_GE(got.at(verdict), 0.95 * n) << verdict;
-    EXPECT_LE(got.at(verdict), n + 0.0) << verdict;
+    EXPECT_GE(got.rejected(verdict), 0.95 * n) << safety::to_string(verdict);
+    EXPECT_LE(got.rejected(verdict), n) << safety::to_string(verdict);
   }
-  EXPECT_EQ(got.at("bad_mode"), 0);
-  EXPECT_EQ(got.at("queue_overflow"), 0);
-  EXPECT_EQ(sessions.at("reference"), 1) << "the session changed writer";
+  EXPECT_EQ(got.rejected(Verdict::kBadMode), 0u);
+  EXPECT_EQ(got.queue_overflow, 0u);
+  EXPECT_EQ(got.writer_sessions, 1u) << "the session changed writer";
 
   // None applied: every accepted reference is one the legit station sent.
   Recording slog(station_run.log);
@@ -110,11 +111,11 @@ TEST_P(RogueReferences, NoneAppliedAllCounted) {
   EXPECT_GT(legit, 4000u);
   // Every accepted reference is in the log, unless the recorder said it dropped samples (its
   // ring fills when this machine starves the writer thread).
-  const double logged = static_cast<double>(received.size()) + got.at("queue_overflow");
+  const double logged = static_cast<double>(received.size() + got.queue_overflow);
   const double dropped = recorder_dropped(vehicle->output());
   ASSERT_GE(dropped, 0) << vehicle->output();
-  EXPECT_LE(logged, got.at("accepted"));
-  EXPECT_GE(logged + dropped, got.at("accepted")) << "the log lacks accepted references";
+  EXPECT_LE(logged, got.accepted());
+  EXPECT_GE(logged + dropped, got.accepted()) << "the log lacks accepted references";
 
   // The tracked reference never stepped: legit references move < 1 mm per cycle at 1 m/s.
   const auto rogue_start = static_cast<std::int64_t>(sent.at("start_ns"));

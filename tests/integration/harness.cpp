@@ -29,6 +29,7 @@ std::vector<std::string> service_args(Service s, const ServiceRun& run) {
   if (s == Service::kStation && !run.scenario.empty()) a.insert(a.end(), {"--scenario", run.scenario});
   if (s == Service::kVehicle && !run.world.empty()) a.insert(a.end(), {"--world", run.world});
   if (!run.summary.empty()) a.insert(a.end(), {"--summary", run.summary});
+  if (!run.ready.empty()) a.insert(a.end(), {"--ready", run.ready});
   if (run.duration_s > 0) a.insert(a.end(), {"--duration", std::to_string(run.duration_s)});
   if (!run.log.empty()) a.insert(a.end(), {"--log", run.log});
   return a;
@@ -52,6 +53,7 @@ ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const st
   run.log = record ? dir + "/" + name + ".mcap" : "";
   run.output = dir + "/" + name + ".out";
   run.summary = dir + "/" + name + "_summary.yaml";
+  run.ready = dir + "/" + name + "_ready.yaml";
   return run;
 }
 

@@ -19,6 +19,7 @@
 #include "log/signals.hpp"
 #include "msgs/messages.hpp"
 #include "process.hpp"
+#include "wait.hpp"
 
 namespace teleop::integration {
 
@@ -37,6 +38,7 @@ struct ServiceRun {
   std::string scenario;
   std::string world;
   std::string summary;   // --summary FILE ("" = not passed); read back with read_*_summary
+  std::string ready;     // --ready FILE ("" = not passed); wait on it with testing::wait_ready
   double duration_s = 0;  // 0 = not passed
   std::string log;        // MCAP path; "" = not passed
   std::string output;     // where stdout+stderr go (read back with ChildProcess::output())
@@ -100,6 +102,36 @@ class Recording {
   std::vector<std::shared_ptr<void>> keep_;
   log::FileSummary summary_;
 };
+
+// Waits for an event in the recording of a running service: polls `mcap` every 100 ms (the
+// recorder writes a chunk at least every 50 ms; a torn tail is fine) until a sample of
+// `topic` logged at or after `t_from` [ns, CLOCK_MONOTONIC] satisfies `want`. Its log time,
+// or -1 if none within `bound`.
+template <class T>
+std::int64_t wait_logged(const std::string& mcap, const std::string& topic, const std::function<bool(const T&)>& want,
+                         std::chrono::milliseconds bound, std::int64_t t_from = 0) {
+  std::int64_t at = -1;
+  testing::wait_until(
+      [&] {
+        try {
+          Recording rec(mcap);
+          const auto& series = rec.template channel<T>(topic);
+          rec.read();
+          for (const auto& x : series)
+            if (x.log_ns >= t_from && want(x.value)) {
+              at = x.log_ns;
+              return true;
+            }
+        } catch (const std::exception&) {  // not written yet: no header, no channel
+        }
+        return false;
+      },
+      bound, std::chrono::milliseconds(100));
+  return at;
+}
+// Bound for a pair to arm after both are up: discovery (testing::kDiscoveryBound) plus the
+// station's arm (< 1.5 s).
+constexpr std::chrono::milliseconds kArmBound{25000};
 
 // Log time of the first station/mode or vehicle/mode sample in track, or -1.
 std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>& mode);

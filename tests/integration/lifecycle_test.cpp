@@ -108,7 +108,11 @@ TEST_P(StopCleanly, ExitCodeZeroSummaryAndCompleteLog) {
   const ServiceRun station_run = service_run("fastdds", p.domain, scenario_path("push_short.yaml"), 30, dir, "station");
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
-  std::this_thread::sleep_for(3500ms);  // armed and tracking by now
+  ASSERT_GE(wait_logged<log::signals::ModeSignal>(vehicle_run.log, "vehicle/mode",
+                                                  [](const log::signals::ModeSignal& m) { return m.mode == 1; },
+                                                  kArmBound),
+            0)
+      << "the vehicle never tracked\n" << station->output() << vehicle->output();  // armed and tracking
   ASSERT_TRUE(station->running() && vehicle->running()) << station->output() << vehicle->output();
   const auto t_signal = std::chrono::steady_clock::now();
   vehicle->signal(p.vehicle_signal);

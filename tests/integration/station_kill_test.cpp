@@ -42,17 +42,29 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
-  // Discovery + arming take < 1.5 s; at ~3.5 s the vehicle is approaching the board at
-  // ~9 cm/s (free flight), so a reference that jumped at the re-arm would show.
-  std::this_thread::sleep_for(3500ms);
+  // Kill once the vehicle tracks a reference approaching the board (> 5 cm/s of the scenario's
+  // ~9 cm/s, free flight), so a reference that jumped at the re-arm would show.
+  ASSERT_GE(wait_logged<msgs::Reference>(vehicle_run.log, "teleop/v1/reference/received",
+                                         [](const msgs::Reference& r) {
+                                           return r.mode == msgs::Mode::kTrack &&
+                                                  std::hypot(r.v_ref_S[0], r.v_ref_S[1], r.v_ref_S[2]) > 0.05;
+                                         },
+                                         kArmBound + std::chrono::milliseconds(3000)),  // + the ramp to speed
+            0)
+      << "the vehicle never moved towards the board\n" << vehicle->output() << station->output();
   ASSERT_TRUE(station->running()) << station->output();
   const std::int64_t t_kill = monotonic_ns();
   station->signal(SIGKILL);
   EXPECT_EQ(station->wait(2000ms), 128 + SIGKILL);
-  // Restart at once, as a supervisor would (systemd Restart=always): the vehicle is in hold
-  // by then (> 100 ms) but still settling from its approach speed onto the held pose, which
-  // is when a re-arm that anchors anywhere but at the held pose shows as a jump.
-  std::this_thread::sleep_for(150ms);
+  // Restart as soon as the vehicle holds, as a supervisor would (systemd Restart=always): it is
+  // still settling from its approach speed onto the held pose, which is when a re-arm that
+  // anchors anywhere but at the held pose shows as a jump. Bound: the peer-loss bound (200 ms)
+  // plus the log's flush (kLogLossBoundNs), with a margin for a loaded machine.
+  ASSERT_GE(wait_logged<ModeSignal>(vehicle_run.log, "vehicle/mode",
+                                    [](const ModeSignal& m) { return m.mode == 0; },  // hold
+                                    std::chrono::milliseconds(2000), t_kill),
+            0)
+      << "the vehicle did not hold after the kill\n" << vehicle->output();
   auto restarted = start(Service::kStation, restart_run);
   EXPECT_EQ(restarted->wait(20s), 0) << restarted->output();
   ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "harness.hpp"
+#include "summary.hpp"
 
 namespace teleop::integration {
 namespace {
@@ -34,13 +35,22 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     s.vehicle.duration_s = 30;  // safety cap; stopped by the test
     s.vehicle.log = tag + "_vehicle.mcap";
     s.vehicle.output = tag + "_vehicle.out";
+    s.vehicle.summary = tag + "_vehicle_summary.yaml";
+    s.vehicle.ready = tag + "_vehicle_ready.yaml";
     s.station = s.vehicle;
     s.station.vendor = id == 1 ? "cyclonedds" : "fastdds";
     s.station.duration_s = 5;  // arming < 1.5 s, then > 3 s of the approach (~9 cm/s)
     s.station.log = tag + "_station.mcap";
     s.station.output = tag + "_station.out";
+    s.station.summary = tag + "_station_summary.yaml";
+    s.station.ready = tag + "_station_ready.yaml";
   }
   for (auto& s : sides) s.vehicle_proc = start(Service::kVehicle, s.vehicle);
+  // The stations' 5 s start when the vehicles are up (their endpoints exist).
+  for (auto& s : sides)
+    ASSERT_EQ(testing::wait_up(s.vehicle.ready, "vehicle " + std::to_string(s.vehicle.vehicle_id),
+                               testing::kDiscoveryBound, s.vehicle_proc.get()),
+              "");
   for (auto& s : sides) s.station_proc = start(Service::kStation, s.station);
   for (auto& s : sides) EXPECT_EQ(s.station_proc->wait(20s), 0) << s.station_proc->output();
   for (auto& s : sides) EXPECT_EQ(s.vehicle_proc->stop(), 0) << s.vehicle_proc->output();
@@ -52,14 +62,13 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     const std::string other = "teleop/v" + std::to_string(3 - id);
     const std::string station_out = s.station_proc->output(), vehicle_out = s.vehicle_proc->output();
 
-    const auto ref = parse_counts(vehicle_out, "vehicle: reference ");
-    const auto fb = parse_counts(station_out, "station: feedback ");
-    const auto st = parse_counts(station_out, "station: state ");
-    ASSERT_FALSE(ref.empty() || fb.empty() || st.empty()) << station_out << vehicle_out;
-    EXPECT_EQ(ref.at("wrong_vehicle"), 0) << vehicle_out;
-    EXPECT_EQ(fb.at("wrong_vehicle"), 0) << station_out;
-    EXPECT_EQ(st.at("wrong_vehicle"), 0) << station_out;
-    EXPECT_EQ(rejections(ref), 0) << vehicle_out;
+    const auto vs = service::read_vehicle_summary(s.vehicle.summary);
+    const auto ss = service::read_station_summary(s.station.summary);
+    using safety::Verdict;
+    EXPECT_EQ(vs.reference.rejected(Verdict::kWrongVehicle), 0u) << vehicle_out;
+    EXPECT_EQ(ss.feedback.rejected(Verdict::kWrongVehicle), 0u) << station_out;
+    EXPECT_EQ(ss.state.rejected(Verdict::kWrongVehicle), 0u) << station_out;
+    EXPECT_EQ(vs.reference.rejected_invalid(), 0u) << vehicle_out;
 
     Recording vlog(s.vehicle.log), slog(s.station.log);
     const auto& received = vlog.channel<msgs::Reference>(own + "/reference/received");

@@ -39,14 +39,24 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
-  // Arming < 1.5 s after start, contact ~5.5 s and the push from 6 s of the scenario: at
-  // 10 s after start the tool presses on the board with several newtons.
-  std::this_thread::sleep_for(10s);
+  // Kill while the tool presses on the board with several newtons (> 3 N of the scenario's
+  // push; contact at ~5.5 s of it, the push from 6 s).
+  ASSERT_GE(wait_logged<Wrench>(vehicle_run.log, "vehicle/contact_wrench_S",
+                                [](const Wrench& w) { return norm6(w) > 3.0; },
+                                kArmBound + std::chrono::milliseconds(10000)),  // + the approach and push
+            0)
+      << "the vehicle never pushed on the board\n" << vehicle->output() << station->output();
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);
   EXPECT_EQ(vehicle->wait(2000ms), 128 + SIGKILL);
-  std::this_thread::sleep_for(500ms);
+  // The station fades its interaction feedback to zero: the feedback timeout (100 ms) and
+  // the ramp, plus the log's flush; 2 s for a loaded machine.
+  EXPECT_GE(wait_logged<Wrench>(station_run.log, "station/feedback_interaction_M",
+                                [](const Wrench& w) { return norm6(w) == 0.0; }, std::chrono::milliseconds(2000),
+                                t_kill),
+            0)
+      << station->output();
   EXPECT_EQ(station->stop(), 0) << station->output();
 
   // The vehicle's log.

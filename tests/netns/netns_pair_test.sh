@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ctest (label netns): one station + vehicle pair in two network namespaces joined by a veth
 # (deploy/netns/two_hosts.sh) runs a short push-and-slide over the two-machine configs, and
-# must arm, reach contact and reject nothing.
+# must arm, reach contact and reject nothing as invalid (netns_summary_check reads the typed
+# exit summaries).
 #
 #   netns_pair_test.sh BUILD_DIR STATION_VENDOR VEHICLE_VENDOR DOMAIN [CONFIG_SUFFIX]
 #
@@ -37,35 +38,12 @@ show_logs() {
   echo "---- vehicle.log"; cat "$out/vehicle.log" 2>/dev/null
 }
 [[ $rc -eq 0 ]] || fail "two_hosts.sh exited $rc"
-st="$out/station.log" ve="$out/vehicle.log"
 
-# "<name> accepted=N v1=N v2=N ... queue_overflow=N": every verdict but accepted is a reject.
-check_stream() {  # log, prefix, what, min accepted
-  local line accepted rejects
-  line=$(grep -m1 "^$2 accepted=" "$1") || { fail "no '$2 accepted=' line in $(basename "$1")"; return; }
-  accepted=$(sed -E 's/.* accepted=([0-9]+).*/\1/' <<<"$line")
-  rejects=$(sed -E 's/ queue_overflow=[0-9]+//' <<<"$line" | grep -oE '[a-z_]+=[0-9]+' |
-            grep -v '^accepted=' | awk -F= '{ s += $2 } END { print s + 0 }')
-  echo "$3: accepted=$accepted rejected=$rejects"
-  (( accepted >= $4 )) || fail "$3: only $accepted samples accepted (expected >= $4)"
-  (( rejects == 0 )) || fail "$3: $rejects samples rejected: $line"
-}
-check_stream "$st" "station: feedback" "station feedback" 2000
-check_stream "$st" "station: state" "station vehicle_state" 100
-check_stream "$ve" "vehicle: reference" "vehicle reference" 2000
-
-arms=$(sed -nE 's/.*arms=([0-9]+).*/\1/p' "$st" | head -1)
-[[ -n $arms ]] && (( arms >= 1 )) || fail "the station never armed (arms='${arms:-missing}')"
-# The push is 6 N: contact must show several newtons at both ends of the link.
-for f in "$st" "$ve"; do
-  force=$(sed -nE 's/.*max \|f_contact\|=([0-9.]+) N.*/\1/p' "$f" | head -1)
-  awk -v f="${force:-0}" 'BEGIN { exit !(f >= 3.0) }' ||
-    fail "$(basename "$f"): max contact force '${force:-missing}' N < 3 N (no contact reached)"
-  echo "$(basename "$f" .log): max |f_contact| = ${force:-missing} N"
-done
-grep -h "station: rtt_us" "$st" || true
+# The verdict from the typed exit summaries (two_hosts.sh --out writes them).
+"$build_dir/tests/netns/netns_summary_check" "$out/station_summary.yaml" "$out/vehicle_summary.yaml" ||
+  fail "the exit summaries do not show a tracked push without rejects (above)"
 
 if (( failures > 0 )); then show_logs; exit 1; fi
-echo "PASS: $station_vendor station <-> $vehicle_vendor vehicle over a veth (two_machines$suffix configs): armed $arms x, contact, no rejects"
+echo "PASS: $station_vendor station <-> $vehicle_vendor vehicle over a veth (two_machines$suffix configs): armed, contact, no rejects"
 rm -rf "$out"
 exit 0

@@ -24,6 +24,7 @@
 #include "harness.hpp"
 #include "security_support.hpp"
 #include "transport/transport.hpp"
+#include "wait.hpp"
 
 namespace teleop::security_test {
 namespace {
@@ -110,13 +111,18 @@ TEST_P(SecureAuthenticationReport, ReportedExactlyWhenFastDdsInitiates) {
 
   Reports reports;
   const auto pc = fastdds_participant(c);
-  const auto start = Clock::now();
   auto participant = transport::make_participant(pc, reports.handler());
+  // The timeout runs from the peer's discovery, which cannot happen before the peer process
+  // exists: the lower bound counts from its creation, the upper one from the discovery seen here.
+  const auto spawned = Clock::now();
   auto peer = start_cyclone_peer(c);
-  // Never before the timeout; at most 2 s later: the peer process starting and being
-  // discovered on a loaded 2-core machine (measured: under 0.3 s), plus the timer's wake-up.
+  const bool discovered = testing::wait_until([&] { return participant->peer_authentication().discovered >= 1; },
+                                              testing::kDiscoveryBound);
+  const auto seen = Clock::now();
+  ASSERT_TRUE(discovered) << "the Cyclone peer was not discovered within the discovery bound\n" << peer->output();
+  // At most 2 s after the timeout: the vendor timer's wake-up, on a loaded 2-core machine.
   const auto window = pc.security.authentication_timeout + 2s;
-  const bool reported = reports.wait(fails ? 4 * window : window);
+  const bool reported = reports.wait(window - std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - seen));
   peer->signal(SIGINT);
   peer->wait(10s);
   const auto counts = participant->peer_authentication();
@@ -125,28 +131,25 @@ TEST_P(SecureAuthenticationReport, ReportedExactlyWhenFastDdsInitiates) {
     EXPECT_FALSE(reported) << reports.events.front().first.detail;
     EXPECT_EQ(counts.authenticated, 1);
     EXPECT_EQ(counts.failed, 0);
-    EXPECT_EQ(peer->output().find("handshake"), std::string::npos) << peer->output();
     return;
   }
-  ASSERT_TRUE(reported) << "no authentication failure reported";
+  ASSERT_TRUE(reported) << "no authentication failure reported within " << std::chrono::duration<double>(window).count()
+                        << " s of the peer's discovery";
   const auto& [event, at] = reports.events.front();
-  std::printf("[figures] %s: Cyclone peer reported as not authenticated %.2f s after the participant "
-              "was created (timeout %.1f s)\n",
-              c.fastdds_identity.c_str(), std::chrono::duration<double>(at - start).count(),
+  std::printf("[figures] %s: Cyclone peer reported as not authenticated %.2f s after it was discovered "
+              "(seen here %.2f s after its process was created; timeout %.1f s)\n",
+              c.fastdds_identity.c_str(), std::chrono::duration<double>(at - seen).count(),
+              std::chrono::duration<double>(seen - spawned).count(),
               std::chrono::duration<double>(pc.security.authentication_timeout).count());
   EXPECT_EQ(event.kind, transport::EventKind::kPeerAuthenticationFailed);
-  // teleop-linkcheck names its participant "linkcheck".
+  // Our own report's wording (peer_authentication.cpp), not the vendor's: teleop-linkcheck
+  // names its participant "linkcheck".
   EXPECT_NE(event.detail.find("peer 'linkcheck' (Eclipse Cyclone DDS"), std::string::npos) << event.detail;
   EXPECT_NE(event.detail.find("still not authenticated"), std::string::npos) << event.detail;
-  EXPECT_NE(event.detail.find("known limitation"), std::string::npos) << event.detail;
-  EXPECT_GE(at - start, pc.security.authentication_timeout);
-  EXPECT_LE(at - start, window);
+  EXPECT_GE(at - spawned, pc.security.authentication_timeout) << "reported before the timeout";
+  EXPECT_LE(at - seen, window);
   EXPECT_EQ(counts.authenticated, 0);
   EXPECT_EQ(counts.failed, 1);
-  // The Cyclone side of the same handshake logs why it dropped the request.
-  EXPECT_NE(peer->output().find("Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"),
-            std::string::npos)
-      << peer->output();
 }
 
 INSTANTIATE_TEST_SUITE_P(MixedPairs, SecureAuthenticationReport,

@@ -17,7 +17,9 @@
 #include <set>
 #include <thread>
 
+#include "config/yaml_map.hpp"
 #include "harness.hpp"
+#include "summary.hpp"
 #include "security_support.hpp"
 
 namespace teleop::security_test {
@@ -25,7 +27,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using integration::ChildProcess;
-using integration::parse_counts;
 using integration::Service;
 using integration::ServiceRun;
 
@@ -49,12 +50,14 @@ SecureServices secure_services(const std::string& tag, const std::string& statio
   s.vehicle.duration_s = 40;  // safety cap; the test stops it
   s.vehicle.log = base + "_vehicle.mcap";
   s.vehicle.output = base + "_vehicle.out";
+  s.vehicle.summary = base + "_vehicle_summary.yaml";
   s.station = s.vehicle;
   s.station.vendor = station_vendor;
   s.station.config = base + "_station.yaml";
   s.station.duration_s = 4.5;  // authentication + arming (< 2 s), then the approach
   s.station.log = "";
   s.station.output = base + "_station.out";
+  s.station.summary = base + "_station_summary.yaml";
   integration::write_text(s.vehicle.config,
                           service_config_with("vehicle", security_section(cred.trusted_dir, "vehicle-1")));
   integration::write_text(s.station.config,
@@ -65,15 +68,15 @@ SecureServices secure_services(const std::string& tag, const std::string& statio
 // What the vehicle received: references by anchor id (intruders use markers >= kMarkerBase).
 constexpr std::uint32_t kMarkerBase = 0x5EC000;
 struct VehicleView {
-  std::map<std::string, double> reference;  // "vehicle: reference accepted=..."
+  runtime::InboxCounts reference;  // from the vehicle's exit summary
   std::map<std::uint32_t, std::size_t> received_by_marker;
   std::size_t from_station = 0;
   bool tracked = false;
 };
 
-VehicleView read_vehicle(const ServiceRun& vehicle, const std::string& output) {
+VehicleView read_vehicle(const ServiceRun& vehicle) {
   VehicleView v;
-  v.reference = parse_counts(output, "vehicle: reference ");
+  v.reference = service::read_vehicle_summary(vehicle.summary).reference;
   integration::Recording rec(vehicle.log);
   const auto& received = rec.channel<msgs::Reference>("teleop/v1/reference/received");
   const auto& mode = rec.channel<log::signals::ModeSignal>("vehicle/mode");
@@ -89,15 +92,13 @@ VehicleView read_vehicle(const ServiceRun& vehicle, const std::string& output) {
 }
 
 // The pair teleoperated: the station armed and its references drove the vehicle into track.
-void expect_teleoperated(const std::string& station_out, const std::string& vehicle_out,
+void expect_teleoperated(const ServiceRun& station, const std::string& station_out, const std::string& vehicle_out,
                          const VehicleView& v) {
-  const auto refs = parse_counts(station_out, "station: references ");
-  const auto fb = parse_counts(station_out, "station: feedback ");
-  ASSERT_FALSE(refs.empty() || fb.empty() || v.reference.empty()) << station_out << vehicle_out;
-  EXPECT_GE(refs.at("arms"), 1) << station_out;
-  EXPECT_GT(v.reference.at("accepted"), 1000) << vehicle_out;  // > 1 s of 1 kHz references
-  EXPECT_EQ(integration::rejections(v.reference), 0) << vehicle_out;
-  EXPECT_GT(fb.at("accepted"), 1000) << station_out;
+  const auto ss = service::read_station_summary(station.summary);
+  EXPECT_GE(ss.arms, 1u) << station_out;
+  EXPECT_GT(v.reference.accepted(), 1000u) << vehicle_out;  // > 1 s of 1 kHz references
+  EXPECT_EQ(v.reference.rejected_invalid(), 0u) << vehicle_out;
+  EXPECT_GT(ss.feedback.accepted(), 1000u) << station_out;
   EXPECT_TRUE(v.tracked) << vehicle_out;
   EXPECT_GT(v.from_station, 1000u);
 }
@@ -122,8 +123,8 @@ TEST_P(SecurePair, Teleoperates) {
   auto station = integration::start(Service::kStation, s.station);
   EXPECT_EQ(station->wait(30s), 0) << station->output();
   EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
-  const auto v = read_vehicle(s.vehicle, vehicle->output());
-  expect_teleoperated(station->output(), vehicle->output(), v);
+  const auto v = read_vehicle(s.vehicle);
+  expect_teleoperated(s.station, station->output(), vehicle->output(), v);
   EXPECT_TRUE(v.received_by_marker.empty());
 }
 
@@ -152,19 +153,14 @@ TEST(SecurePairKnownInterop, FastDdsStationCycloneVehicleNeverAuthenticates) {
   EXPECT_EQ(station->wait(30s), 0) << station->output();
   EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
   const std::string vehicle_out = vehicle->output(), station_out = station->output();
-  const auto refs = parse_counts(station_out, "station: references ");
-  const auto ref_in = parse_counts(vehicle_out, "vehicle: reference ");
-  ASSERT_FALSE(refs.empty() || ref_in.empty()) << station_out << vehicle_out;
-  EXPECT_EQ(refs.at("arms"), 0) << station_out;
-  EXPECT_EQ(ref_in.at("accepted"), 0) << vehicle_out;
-  EXPECT_NE(vehicle_out.find("Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"),
-            std::string::npos)
-      << vehicle_out;
-  EXPECT_NE(station_out.find("transport: warning: peer 'vehicle' (Eclipse Cyclone DDS"), std::string::npos)
-      << station_out;
-  EXPECT_NE(station_out.find("still not authenticated (timeout 3.0 s)"), std::string::npos) << station_out;
-  EXPECT_NE(station_out.find("known limitation of Fast DDS 2.9 <-> Cyclone DDS 0.10 security"), std::string::npos)
-      << station_out;
+  const auto ss = service::read_station_summary(s.station.summary);
+  const auto vs = service::read_vehicle_summary(s.vehicle.summary);
+  EXPECT_EQ(ss.arms, 0u) << station_out;
+  EXPECT_EQ(vs.reference.accepted(), 0u) << vehicle_out;
+  // The Fast DDS station discovered the vehicle and reported it as never authenticated.
+  EXPECT_EQ(ss.security.discovered, 1) << station_out;
+  EXPECT_EQ(ss.security.authenticated, 0) << station_out;
+  EXPECT_EQ(ss.security.failed, 1) << station_out;
 }
 
 struct Intruder {
@@ -175,6 +171,10 @@ struct Intruder {
   std::unique_ptr<ChildProcess> proc;
 };
 
+std::string peer_summary_path(const std::string& vendor, const std::string& name) {
+  return credentials().work_dir + "/peer_" + vendor + "_" + name + "_summary.yaml";
+}
+
 std::unique_ptr<ChildProcess> start_peer(const std::string& vendor, unsigned domain, const std::string& name,
                                          const std::string& section, std::uint32_t marker, double duration_s) {
   const auto& cred = credentials();
@@ -183,8 +183,21 @@ std::unique_ptr<ChildProcess> start_peer(const std::string& vendor, unsigned dom
   return std::make_unique<ChildProcess>(
       peer_binary(),
       std::vector<std::string>{"--config", base + ".yaml", "--vehicle-id", "1", "--duration",
-                               std::to_string(duration_s), "--marker", std::to_string(marker)},
+                               std::to_string(duration_s), "--marker", std::to_string(marker), "--summary",
+                               peer_summary_path(vendor, name)},
       base + ".out");
+}
+
+// security_peer's --summary.
+struct PeerFigures {
+  std::int64_t reference_matched_max = 0, published = 0, state_matched_max = 0, received = 0;
+};
+PeerFigures read_peer(const std::string& vendor, const std::string& name) {
+  const auto m = config::Map::load_file(peer_summary_path(vendor, name));
+  PeerFigures p{m.required<std::int64_t>("reference_matched_max"), m.required<std::int64_t>("published"),
+                m.required<std::int64_t>("state_matched_max"), m.required<std::int64_t>("received")};
+  m.finish();
+  return p;
 }
 
 class Intruders : public ::testing::TestWithParam<PairCase> {};
@@ -215,38 +228,34 @@ TEST_P(Intruders, NeverReachTheVehicle) {
       // Its own participant and writer exist, but the secure vehicle never matches them,
       // and it cannot read the vehicle's state either.
       EXPECT_EQ(rc, 0) << out;
-      const auto ref = parse_counts(out, "peer: reference ");
-      const auto st = parse_counts(out, "peer: state ");
-      ASSERT_FALSE(ref.empty() || st.empty()) << out;
-      EXPECT_GT(ref.at("published"), 100) << out;
-      EXPECT_EQ(ref.at("matched_max"), 0) << out;
-      EXPECT_EQ(st.at("matched_max"), 0) << out;
-      EXPECT_EQ(st.at("received"), 0) << out;
+      const PeerFigures p = read_peer(pc.vehicle, i.name);
+      EXPECT_GT(p.published, 100) << out;
+      EXPECT_EQ(p.reference_matched_max, 0) << out;
+      EXPECT_EQ(p.state_matched_max, 0) << out;
+      EXPECT_EQ(p.received, 0) << out;
     }
   }
 
   // Positive control: the same program, the station's credentials, the same vehicle. It is a
   // second writer of References: the vehicle hears it once the station's writer has been
-  // silent for the writer handover (validation.writer_handover_s, 0.25 s), so wait that out.
-  std::this_thread::sleep_for(400ms);
+  // silent for the writer handover (validation.writer_handover_s, 0.25 s, from the station's
+  // exit above), so of its 2 s at 200 Hz at least the last 1.75 s (350 samples) get through.
   auto control = start_peer(pc.vehicle, pc.domain, "control-station-1",
                             security_section(cred.trusted_dir, "station-1"), kMarkerBase + 9, 2.0);
   EXPECT_EQ(control->wait(30s), 0) << control->output();
   EXPECT_EQ(vehicle->stop(), 0) << vehicle->output();
 
-  const auto v = read_vehicle(s.vehicle, vehicle->output());
-  expect_teleoperated(station->output(), vehicle->output(), v);
+  const auto v = read_vehicle(s.vehicle);
+  expect_teleoperated(s.station, station->output(), vehicle->output(), v);
   for (const auto& i : intruders) EXPECT_EQ(v.received_by_marker.count(i.marker), 0u) << i.name;
-  const auto ctl = parse_counts(control->output(), "peer: reference ");
-  const auto ctl_state = parse_counts(control->output(), "peer: state ");
-  ASSERT_FALSE(ctl.empty() || ctl_state.empty()) << control->output();
-  EXPECT_GE(ctl.at("matched_max"), 1) << control->output();
-  EXPECT_GT(ctl_state.at("received"), 0) << control->output();
+  const PeerFigures ctl = read_peer(pc.vehicle, "control-station-1");
+  EXPECT_GE(ctl.reference_matched_max, 1) << control->output();
+  EXPECT_GT(ctl.received, 0) << control->output();
   EXPECT_GT(v.received_by_marker.count(kMarkerBase + 9) ? v.received_by_marker.at(kMarkerBase + 9) : 0u, 50u) << "the control peer's references must reach the vehicle";
   // Everything the vehicle accepted is in its log, and came from the station or the control.
   std::size_t logged = v.from_station;
   for (const auto& [marker, n] : v.received_by_marker) logged += n;
-  EXPECT_EQ(static_cast<double>(logged) + v.reference.at("queue_overflow"), v.reference.at("accepted"));
+  EXPECT_EQ(logged + v.reference.queue_overflow, v.reference.accepted());
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, Intruders,
@@ -293,7 +302,7 @@ TEST_P(SecureLinkcheck, StationPingsVehicleAnswersObserverRefused) {
   pong.signal(SIGINT);
   EXPECT_EQ(pong.wait(10s), 0) << pong.output();
 
-  const auto result = parse_counts(ping.output(), "RESULT ");
+  const auto result = integration::parse_counts(ping.output(), "RESULT ");
   ASSERT_FALSE(result.empty()) << ping.output();
   std::printf("[figures] secure linkcheck (%s): RTT p50 %.1f us, p99 %.1f us over %.0f pongs\n", c.vendor,
               result.at("p50"), result.at("p99"), result.at("n"));

@@ -3,7 +3,7 @@
 // identity from another CA, or with a valid identity that lacks the grant to publish
 // References; with the station's own credentials it is the positive control.
 //
-//   security_peer --config peer.yaml --vehicle-id 1 --duration 4 --marker 5
+//   security_peer --config peer.yaml --vehicle-id 1 --duration 4 --marker 5 [--summary FILE]
 //
 // peer.yaml holds a `dds:` section (the services' format, common/config/dds_config.hpp).
 // Every Reference it publishes is a valid hold reference with anchor_id = --marker, so the
@@ -13,6 +13,8 @@
 //   peer: reference matched_max=N published=M
 //   peer: state matched_max=N received=M
 //   peer: authentication discovered=N authenticated=M failed=K   exit 0
+// --summary FILE writes the exit-0 figures as YAML for the tests (reference_matched_max,
+// published, state_matched_max, received; state_matched_max -1 if the reader was refused).
 // A peer that fails DDS Security authentication is also reported as it happens, on stderr
 // ("transport: warning: peer '...' ... not authenticated", Fast DDS only).
 #include <atomic>
@@ -46,6 +48,7 @@ int usage() {
 int main(int argc, char** argv) {
   std::string config_path;
   std::uint32_t vehicle_id = 1, marker = 0;
+  std::string summary_path;
   double duration_s = 3.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
@@ -57,6 +60,8 @@ int main(int argc, char** argv) {
       duration_s = std::stod(value);
     else if (key == "--marker")
       marker = static_cast<std::uint32_t>(std::stoul(value));
+    else if (key == "--summary")
+      summary_path = value;
     else
       return usage();
   }
@@ -137,5 +142,13 @@ int main(int argc, char** argv) {
   std::printf("peer: authentication discovered=%d authenticated=%d failed=%d\n", auth.discovered,
               auth.authenticated, auth.failed);
   std::fflush(stdout);
+  if (!summary_path.empty()) {
+    std::FILE* f = std::fopen(summary_path.c_str(), "w");
+    if (!f) return 1;
+    std::fprintf(f, "reference_matched_max: %d\npublished: %llu\nstate_matched_max: %d\nreceived: %llu\n",
+                 ref_matched_max, static_cast<unsigned long long>(published), state_sub ? state_matched_max : -1,
+                 static_cast<unsigned long long>(states.load()));
+    if (std::fclose(f) != 0) return 1;
+  }
   return 0;
 }

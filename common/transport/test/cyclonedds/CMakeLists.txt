@@ -1,7 +1,7 @@
 # Cyclone DDS backend tests: real Cyclone over loopback UDP, domains 150-152 only.
 teleop_add_gtest(transport_cyclonedds_test
   SOURCES cyclonedds_test.cpp
-  LIBS teleop::transport
+  LIBS teleop::transport teleop::test_support
   LABELS cyclonedds
   TIMEOUT 180)
 

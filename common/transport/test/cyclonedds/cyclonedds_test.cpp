@@ -13,8 +13,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "process.hpp"
 #include "test_support.hpp"
 #include "transport/cyclonedds/cyclonedds_xml.hpp"
+#include "wait.hpp"
 
 extern char** environ;
 
@@ -186,7 +188,7 @@ TEST(CycloneRoundTrip, ReferenceFieldByField) {
   auto p = make_participant(loopback_config(kDomain, "fields"));
   auto pub = p->create_publisher<msgs::Reference>("test/fields", reliable_qos(4));
   auto sub = p->create_subscriber<msgs::Reference>("test/fields", reliable_qos(4));
-  ASSERT_TRUE(eventually([&] { return sub->matched_count() == 1; }));
+  ASSERT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
   const auto s = test::sample_reference(5);
   ASSERT_TRUE(pub->publish(s));
   msgs::Reference r;
@@ -214,7 +216,7 @@ TEST(CycloneQos, DeadlineMissedOnBothSidesWhenTheWriterStops) {
   auto rx = make_participant(loopback_config(kDomain, "dl_rx"));
   auto pub = tx->create_publisher<msgs::Reference>("test/deadline", q, writer_events.handler());
   auto sub = rx->create_subscriber<msgs::Reference>("test/deadline", q, reader_events.handler());
-  ASSERT_TRUE(eventually([&] { return sub->matched_count() == 1; }));
+  ASSERT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
   for (int i = 1; i <= 20; ++i) {
     pub->publish(test::sample_reference(i));
     std::this_thread::sleep_for(2ms);
@@ -291,15 +293,22 @@ TEST(CycloneQos, KeepAllAndTransientLocalLateJoiner) {
 
 // --- across processes, over UDP ---------------------------------------------------------------
 
-// Child side: echoes every Ping back as a pong until it has seen `count` pings or 15 s pass.
+// Child side: once both of its ends have matched (its own view), says so in the ready file
+// $TELEOP_CYC_ECHO_READY, then echoes every Ping back as a pong until the stop request or 15 s.
 TEST(CycloneEchoPeer, Run) {
   const char* role = std::getenv("TELEOP_CYC_ECHO_CHILD");
-  if (!role) GTEST_SKIP() << "only runs as the child of CycloneProcesses tests";
+  const char* ready_path = std::getenv("TELEOP_CYC_ECHO_READY");
+  if (!role || !ready_path) GTEST_SKIP() << "only runs as the child of CycloneProcesses tests";
   auto p = make_participant(loopback_config(kEchoDomain, "echo"));
   Qos q;  // best effort, keep last 1
   q.depth = 64;
   auto pings = p->create_subscriber<msgs::Ping>("test/ping", q);
   auto pongs = p->create_publisher<msgs::Ping>("test/pong", q);
+  const std::string unmatched = testing::wait_matched_and_signal(
+      {{"test/ping", "reader", [&] { return pings->matched_count(); }},
+       {"test/pong", "writer", [&] { return pongs->matched_count(); }}},
+      testing::kDiscoveryBound, ready_path);
+  ASSERT_EQ(unmatched, "") << "echo child";
   const auto end = std::chrono::steady_clock::now() + 15s;
   msgs::Ping ping;
   while (std::chrono::steady_clock::now() < end) {
@@ -314,7 +323,7 @@ TEST(CycloneEchoPeer, Run) {
   }
 }
 
-pid_t spawn_echo_child() {
+pid_t spawn_echo_child(const std::string& ready_path) {
   char self[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
   if (n <= 0) throw std::runtime_error("readlink /proc/self/exe failed");
@@ -322,6 +331,7 @@ pid_t spawn_echo_child() {
   std::vector<std::string> env_strings;
   for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
   env_strings.emplace_back("TELEOP_CYC_ECHO_CHILD=1");
+  env_strings.emplace_back("TELEOP_CYC_ECHO_READY=" + ready_path);
   std::vector<char*> envp;
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
@@ -346,7 +356,8 @@ int reap(pid_t pid) {
 
 // Sends `count` pings at ~2 ms spacing to a child process and counts the pongs.
 int ping_child(double drop_probability, int count) {
-  const pid_t child = spawn_echo_child();
+  const std::string ready_path = testing::make_temp_dir("cyc-echo") + "/echo.ready.yaml";
+  const pid_t child = spawn_echo_child(ready_path);
   ParticipantConfig c = loopback_config(kEchoDomain, "pinger");
   c.wire_drop_probability = drop_probability;
   int pongs_received = 0;
@@ -356,10 +367,14 @@ int ping_child(double drop_probability, int count) {
     q.depth = 64;
     auto pub = p->create_publisher<msgs::Ping>("test/ping", q);
     auto sub = p->create_subscriber<msgs::Ping>("test/pong", q);
-    // Discovery over unicast loopback (and through our own loss, if any).
-    EXPECT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; },
-                           10s))
-        << "no discovery with the echo child over loopback unicast";
+    // Discovery over unicast loopback (and through our own loss, if any), both sides: ours,
+    // then the child's own view in its ready file. Only then are pings counted.
+    EXPECT_EQ(testing::wait_matched({{"test/ping", "writer", [&] { return pub->matched_count(); }},
+                                     {"test/pong", "reader", [&] { return sub->matched_count(); }}},
+                                    testing::kDiscoveryBound),
+              "")
+        << "pinger";
+    EXPECT_EQ(testing::wait_ready(ready_path, "the echo child", testing::kDiscoveryBound), "");
     msgs::Ping pong;
     for (int i = 1; i <= count; ++i) {
       pub->publish(test::sample_ping(i));
