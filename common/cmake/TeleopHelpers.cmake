@@ -26,10 +26,12 @@ endfunction()
 # teleop_add_gtest_case(<name> <executable> [FILTER <gtest filter>] [LABELS ...] [TIMEOUT s]
 #                       [QUIET | RUN_SERIAL]): a ctest entry running <executable> (one gtest filter
 # of it, so the cases of one process-spawning program spread over cores). Default timeout 90 s.
-# QUIET: a test that needs quiet cores (a 1 kHz station/vehicle pair, a netns pair): label
+# Tests that need quiet cores (1 kHz station/vehicle pairs, netns pairs) carry the label
 # "quiet" and the resource lock teleop_quiet_cores, so no two of them run side by side under
-# ctest -j, while the other tests still run beside them. RUN_SERIAL: nothing beside it (a
-# test that loads every core itself).
+# ctest -j. QUIET: that only, the other tests still run beside it. RUN_SERIAL: also nothing
+# else beside it (the pairs whose 100 ms watchdog and contact-force timings a parallel test
+# disturbs: measured, a push-and-slide beside other tests repeats its push, 45 s instead of
+# 23 s, and the 5 s outage met its feedback outage before contact).
 set(TELEOP_QUIET_LOCK teleop_quiet_cores)
 function(teleop_mark_quiet name)
   set_property(TEST ${name} APPEND PROPERTY LABELS quiet)
@@ -54,7 +56,7 @@ function(teleop_add_gtest_case name executable)
   if(ARG_RUN_SERIAL)
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
-  if(ARG_QUIET)
+  if(ARG_QUIET OR ARG_RUN_SERIAL)
     teleop_mark_quiet(${name})
   endif()
 endfunction()

@@ -1,7 +1,7 @@
 # Fault suite (issue "Reliability and security"): real teleop-station / teleop-vehicle
 # processes over real DDS (loopback), one fault each, asserting the safe state and the
 # counters. DDS domains 20..39, one per case. One executable; each ctest entry runs one gtest
-# filter so the cases spread over cores; timing-sensitive ones are QUIET (TeleopHelpers.cmake). Label "fault".
+# filter so the cases spread over cores; timing-sensitive ones are RUN_SERIAL. Label "fault".
 # The whole label takes ~1.7 min on 2 cores (measured: 100 s with ctest -j2).
 
 # A station or vehicle impostor on the neutral transport API: clock-jumping stamps, rogue References.
@@ -27,23 +27,23 @@ target_compile_definitions(fault_test PRIVATE
 add_dependencies(fault_test teleop-station teleop-vehicle teleop-log dds_rogue_writer fault_fake_peer
                  fault_record_writer)
 
-# fault_add_test(<name> FILTER <gtest filter> [TIMEOUT s] [QUIET])
+# fault_add_test(<name> FILTER <gtest filter> [TIMEOUT s] [RUN_SERIAL])
 function(fault_add_test name)
   teleop_add_gtest_case(${name} fault_test LABELS fault ${ARGN})
 endfunction()
 
-# Watchdog and fade timings (100 ms bounds): QUIET. ~10 s and ~18 s.
-fault_add_test(fault_outage_150ms FILTER Outages/LinkOutage.*/outage_150ms QUIET)
-fault_add_test(fault_outage_5s FILTER Outages/LinkOutage.*/outage_5s QUIET)
+# Watchdog and fade timings (100 ms bounds): RUN_SERIAL. ~10 s and ~18 s.
+fault_add_test(fault_outage_150ms FILTER Outages/LinkOutage.*/outage_150ms RUN_SERIAL)
+fault_add_test(fault_outage_5s FILTER Outages/LinkOutage.*/outage_5s RUN_SERIAL)
 # ~11 s each: kill -9, the peer's watchdog, restart, re-arm.
-fault_add_test(fault_kill_station FILTER KillRestart.Station QUIET)
-fault_add_test(fault_kill_vehicle FILTER KillRestart.Vehicle QUIET)
+fault_add_test(fault_kill_station FILTER KillRestart.Station RUN_SERIAL)
+fault_add_test(fault_kill_vehicle FILTER KillRestart.Vehicle RUN_SERIAL)
 # ~6 s each: the sender's stamps jump by +-1 h, then it goes silent.
-fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump/ClockJump.WatchdogUsesItsOwnClock/receiver_fastdds QUIET)
-fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump/ClockJump.WatchdogUsesItsOwnClock/receiver_cyclonedds QUIET)
+fault_add_test(fault_clock_jump_vehicle_fastdds FILTER ClockJump/ClockJump.WatchdogUsesItsOwnClock/receiver_fastdds RUN_SERIAL)
+fault_add_test(fault_clock_jump_vehicle_cyclonedds FILTER ClockJump/ClockJump.WatchdogUsesItsOwnClock/receiver_cyclonedds RUN_SERIAL)
 # ~5 s each: the same at the station's feedback watchdog (a vehicle impostor's stamps jump).
-fault_add_test(fault_clock_jump_station_fastdds FILTER ClockJump/ClockJump.StationFeedbackWatchdogUsesItsOwnClock/receiver_fastdds QUIET)
-fault_add_test(fault_clock_jump_station_cyclonedds FILTER ClockJump/ClockJump.StationFeedbackWatchdogUsesItsOwnClock/receiver_cyclonedds QUIET)
+fault_add_test(fault_clock_jump_station_fastdds FILTER ClockJump/ClockJump.StationFeedbackWatchdogUsesItsOwnClock/receiver_fastdds RUN_SERIAL)
+fault_add_test(fault_clock_jump_station_cyclonedds FILTER ClockJump/ClockJump.StationFeedbackWatchdogUsesItsOwnClock/receiver_cyclonedds RUN_SERIAL)
 # ~8 s each: a second writer sends valid and invalid References during a session.
 fault_add_test(fault_rogue_vehicle_cyclonedds FILTER Rogue/RogueReferences.*/vehicle_cyclonedds)
 fault_add_test(fault_rogue_vehicle_fastdds FILTER Rogue/RogueReferences.*/vehicle_fastdds)

@@ -8,10 +8,10 @@ teleop_add_gtest(identify_tool_test SOURCES identify_tool_test.cpp
   LIBS teleop_identify_tool teleop_identify_synthetic_logs teleop::test_support yaml-cpp
   LABELS identify TIMEOUT 120)
 
-# ~40 s: a 34 s two-process run, then the tool. QUIET: a 1 kHz loop descheduled by a
+# ~40 s: a 34 s two-process run, then the tool. RUN_SERIAL: a 1 kHz loop descheduled by a
 # parallel build makes stalls (the tool cuts the series there, but the run gets shorter).
 teleop_add_gtest(identify_e2e_test SOURCES identify_e2e_test.cpp
-  LIBS teleop_integration_harness teleop::node yaml-cpp LABELS identify TIMEOUT 240 QUIET)
+  LIBS teleop_integration_harness teleop::node yaml-cpp LABELS identify TIMEOUT 240 RUN_SERIAL)
 add_dependencies(identify_e2e_test teleop-station teleop-vehicle teleop-identify)
 
 # Not a test: time to read + identify a 60 s, 1 kHz recording of both sides (no bootstrap).

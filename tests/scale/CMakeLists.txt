@@ -18,6 +18,6 @@ target_link_libraries(scale_test PRIVATE teleop_scale_pairs GTest::gtest GTest::
 target_compile_options(scale_test PRIVATE ${TELEOP_WARNINGS})
 add_dependencies(scale_test teleop-station teleop-vehicle)
 # ~27 s: four pairs (8 processes) on one Cyclone domain, push_short.
-teleop_add_gtest_case(scale_four_pairs scale_test FILTER FourPairs.* LABELS "scale;integration" TIMEOUT 120 QUIET)
+teleop_add_gtest_case(scale_four_pairs scale_test FILTER FourPairs.* LABELS "scale;integration" TIMEOUT 120 RUN_SERIAL)
 # ~27 s: one pair, a SCHED_FIFO hog on both cores for 2 s in contact (needs root; skips otherwise).
 teleop_add_gtest_case(scale_overload scale_test FILTER Overload.* LABELS "scale;integration" TIMEOUT 120 RUN_SERIAL)

@@ -18,7 +18,7 @@ teleop_add_benchmark(stability_sweep_bench SOURCES stability_sweep_bench.cpp
                      LIBS teleop_stability_suite)
 
 # Points over real DDS (two processes, the services' impairment layer; dds_point.hpp). In CI
-# three of them: 25 kN/m, 10 % loss, 0 / 1 / 2 s round trip, ~23 s each; QUIET like the
+# three of them: 25 kN/m, 10 % loss, 0 / 1 / 2 s round trip, ~23 s each; RUN_SERIAL like the
 # other timing-sensitive pair runs (a loop descheduled for > 100 ms holds the vehicle and
 # restarts the transient). The whole grid is a separate command, stability_dds_sweep.
 add_library(teleop_stability_dds STATIC dds_point.cpp)
@@ -31,7 +31,7 @@ target_compile_options(stability_dds_test PRIVATE ${TELEOP_WARNINGS})
 add_dependencies(stability_dds_test teleop-station teleop-vehicle)
 foreach(point rtt0 rtt1000 rtt2000)
   teleop_add_gtest_case(stability_dds_${point} stability_dds_test FILTER Points/OverDds.*/${point}
-                        LABELS stability TIMEOUT 150 QUIET)
+                        LABELS stability TIMEOUT 150 RUN_SERIAL)
 endforeach()
 
 add_executable(stability_dds_sweep stability_dds_sweep.cpp)
