@@ -154,7 +154,9 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
   const auto summary = service::read_vehicle_summary(vehicle_run.summary);
   EXPECT_EQ(summary.reference.rejected_invalid(), 0u) << vehicle->output();
   // Late samples are a receiver stall's backlog: only after a gap over the watchdog timeout.
-  if (report.max_reference_gap_ms <= 100.0) EXPECT_EQ(summary.reference.rejected(safety::Verdict::kLate), 0u);
+  if (report.max_reference_gap_ms <= 100.0) {
+    EXPECT_EQ(summary.reference.rejected(safety::Verdict::kLate), 0u);
+  }
   EXPECT_EQ(summary.reference_timeouts, static_cast<std::uint64_t>(1 + report.watchdog_holds)) << vehicle->output();
 }
 
@@ -224,7 +226,9 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
 
   const auto summary = service::read_station_summary(station_run.summary);
   EXPECT_EQ(summary.feedback.rejected_invalid(), 0u) << station->output();
-  if (max_gap_ns < kFeedbackTimeoutNs) EXPECT_EQ(summary.feedback.rejected(safety::Verdict::kLate), 0u);
+  if (max_gap_ns < kFeedbackTimeoutNs) {
+    EXPECT_EQ(summary.feedback.rejected(safety::Verdict::kLate), 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(ClockJump, ClockJump,

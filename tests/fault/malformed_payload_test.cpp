@@ -71,7 +71,9 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   // than what the followers explain.
   EXPECT_EQ(counts.rejected_invalid(), wrong_vehicle) << out;
   // Fast DDS reports the failed deserializations (kSampleRejected); the summary must too.
-  if (std::string(c.vehicle_vendor) == "fastdds") EXPECT_GE(counts.vendor_rejected, 1u) << out;
+  if (std::string(c.vehicle_vendor) == "fastdds") {
+    EXPECT_GE(counts.vendor_rejected, 1u) << out;
+  }
 
   Recording vlog(vehicle_run.log);
   const auto& mode = vlog.channel<ModeSignal>("vehicle/mode");
@@ -90,7 +92,9 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
               c.name, (t_attack_end - t_attack[0]) * 1e-9, report.track, report.hold, report.max_reference_gap_ms);
   EXPECT_GT(report.track_fraction(), 0.95) << "the vehicle stopped tracking during the attack";
   // Late samples are a receiver stall's backlog: only after a reference gap over 100 ms.
-  if (report.max_reference_gap_ms <= 100.0) EXPECT_EQ(counts.rejected(safety::Verdict::kLate), 0u) << out;
+  if (report.max_reference_gap_ms <= 100.0) {
+    EXPECT_EQ(counts.rejected(safety::Verdict::kLate), 0u) << out;
+  }
   EXPECT_EQ(report.unexplained_holds, 0);
 }
 

@@ -81,14 +81,6 @@ std::map<std::string, double> parse_counts(const std::string& output, const std:
   return out;
 }
 
-double rejections(const std::map<std::string, double>& counts) {
-  double n = 0;
-  for (const auto& [k, v] : counts)
-    // Validation verdicts only: queue overflows and the vendor's own drops of undecodable
-    // payloads (vendor_rejected) are counted on their own.
-    if (k != "accepted" && k != "queue_overflow" && k != "vendor_rejected") n += v;
-  return n;
-}
 
 void Recording::read() {
   log::Reader reader(path_);

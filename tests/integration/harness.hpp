@@ -1,7 +1,9 @@
 #pragma once
 // Acceptance-test harness for the two services: starts teleop-station / teleop-vehicle as
-// real processes (real DDS over loopback), parses the summary lines they print at exit, and
-// reads the signals they recorded (MCAP, common/log) back as time series.
+// real processes (real DDS over loopback) with their typed exit summaries (--summary, read with
+// service::read_*_summary) and ready files (--ready, testing::wait_ready), and reads the
+// signals they recorded (MCAP, common/log) back as time series, also while they run
+// (wait_logged).
 //
 // Times: every log time is CLOCK_MONOTONIC [ns] of the recording process; all processes of
 // a test run on one machine, so these times, monotonic_ns() here and the times of both
@@ -59,14 +61,10 @@ ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const st
 // CLOCK_MONOTONIC [ns], the clock the services stamp their logs with.
 std::int64_t monotonic_ns();
 
-// The "key=value" integers of the first output line starting with `prefix`, e.g.
-// prefix "vehicle: reference " on "vehicle: reference accepted=5 wrong_vehicle=0 ..." gives
-// {accepted: 5, wrong_vehicle: 0, ...}. Empty map if there is no such line.
+// The "key=value" numbers of the first output line starting with `prefix`. Left for the one
+// program without a typed summary yet, teleop-linkcheck ("RESULT p50=.. n=.."); the services
+// and the test peers are read from their --summary files.
 std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix);
-// Sum of the validation rejections of an Inbox summary (every verdict except accepted).
-// queue_overflow is not one: it counts valid samples the 1 kHz loop did not drain in time
-// (a stalled process), see the pair test.
-double rejections(const std::map<std::string, double>& counts);
 
 // A recorded sample with the log time it was recorded at.
 template <class T>

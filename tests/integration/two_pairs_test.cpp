@@ -89,6 +89,14 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     EXPECT_EQ(foreign, 0u);
     EXPECT_GT(received.size(), 2500u);
     EXPECT_GT(feedback.size(), 2500u);
+    // Late references are a stall's backlog (safety::LateFilter): only after a gap between
+    // received references longer than the 100 ms limit.
+    std::int64_t max_gap_ns = 0;
+    for (std::size_t i = 1; i < received.size(); ++i)
+      max_gap_ns = std::max(max_gap_ns, received[i].log_ns - received[i - 1].log_ns);
+    if (max_gap_ns <= 100'000'000) {
+      EXPECT_EQ(vs.reference.rejected(Verdict::kLate), 0u) << vehicle_out;
+    }
 
     // Armed and moving: tracks, and flies towards the board during the approach.
     const std::int64_t t_track = first_track_ns(mode);

@@ -384,8 +384,14 @@ int ping_child(double drop_probability, int count) {
         ++pongs_received;
       }
     }
-    std::this_thread::sleep_for(200ms);
-    while (sub->take(pong)) ++pongs_received;
+    // The last pongs: a round trip on loopback takes < 1 ms idle; 1 s is a loaded machine
+    // (with loss, the lost ones never come and the wait runs to its bound).
+    testing::wait_until(
+        [&] {
+          while (sub->take(pong)) ++pongs_received;
+          return pongs_received >= count;
+        },
+        1000ms);
     msgs::Ping stop{};
     for (int i = 0; i < 20; ++i) {  // best effort, and maybe lossy: say it often
       pub->publish(stop);
