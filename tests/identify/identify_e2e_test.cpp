@@ -39,12 +39,15 @@ TEST(IdentifyEndToEnd, RecoversConfiguredAdmittanceAndImpedanceWithin3Percent) {
   vr.world = integration::world_of(scenario);
   vr.log = dir + "/vehicle.mcap";
   vr.output = dir + "/vehicle.out";
+  vr.ready = dir + "/vehicle_ready.yaml";
   ServiceRun sr = vr;
   sr.log = dir + "/station.mcap";
   sr.output = dir + "/station.out";
+  sr.ready = dir + "/station_ready.yaml";
   {
     auto vehicle = integration::start(Service::kVehicle, vr);
-    std::this_thread::sleep_for(300ms);
+    // The station's 34 s scenario starts when the vehicle is up (its endpoints exist).
+    ASSERT_EQ(testing::wait_up(vr.ready, "the vehicle", testing::kDiscoveryBound, vehicle.get()), "");
     auto station = integration::start(Service::kStation, sr);
     // The station stops itself 1 s after the 34 s scenario.
     const int sc = station->wait(90s);

@@ -216,6 +216,7 @@ TEST_P(Intruders, NeverReachTheVehicle) {
   auto station = integration::start(Service::kStation, s.station);
   for (auto& i : intruders) i.proc = start_peer(pc.vehicle, pc.domain, i.name, i.section, i.marker, 4.5);
   EXPECT_EQ(station->wait(30s), 0) << station->output();
+  const auto station_gone = std::chrono::steady_clock::now();  // its last reference was before this
   for (auto& i : intruders) {
     SCOPED_TRACE(i.name);
     const int rc = i.proc->wait(30s);
@@ -237,9 +238,12 @@ TEST_P(Intruders, NeverReachTheVehicle) {
   }
 
   // Positive control: the same program, the station's credentials, the same vehicle. It is a
-  // second writer of References: the vehicle hears it once the station's writer has been
-  // silent for the writer handover (validation.writer_handover_s, 0.25 s, from the station's
-  // exit above), so of its 2 s at 200 Hz at least the last 1.75 s (350 samples) get through.
+  // second writer of References: the vehicle hears it only once the station's writer has been
+  // silent for the writer handover (validation.writer_handover_s, 0.25 s), and counts what it
+  // sends before as foreign_writer. So it starts when the handover has passed since the
+  // station's exit, plus 100 ms for the vehicle's listener stamping the station's last
+  // reference late on a loaded machine. (Usually long passed: the intruders ran 4.5 s.)
+  std::this_thread::sleep_until(station_gone + 250ms + 100ms);
   auto control = start_peer(pc.vehicle, pc.domain, "control-station-1",
                             security_section(cred.trusted_dir, "station-1"), kMarkerBase + 9, 2.0);
   EXPECT_EQ(control->wait(30s), 0) << control->output();
