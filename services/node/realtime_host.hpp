@@ -5,6 +5,7 @@
 // order when the node is finished or SIGINT/SIGTERM arrives.
 
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <string>
@@ -96,7 +97,13 @@ int run_service(const Config& config, std::unique_ptr<Device> device, const Comm
   }
   const double t0 = runtime::monotonic_ns() * 1e-9;
   const LoopSummary loop = run_realtime(node, dds.publisher(), [&] {
-    if (ready) ready->update();
+    if (!ready) return;
+    try {
+      ready->update();
+    } catch (const std::exception& e) {  // e.g. its folder removed mid-run: the run goes on
+      std::fprintf(stderr, "%s; the ready file is no longer kept\n", e.what());
+      ready.reset();
+    }
   });
   auto summary = node.summary(loop, runtime::monotonic_ns() * 1e-9 - t0);
   summary.security = dds.security();

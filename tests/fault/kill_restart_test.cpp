@@ -93,12 +93,9 @@ TEST(KillRestart, Vehicle) {
 
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  // Kill once the station hears the vehicle pushing on the board (its Feedback in contact).
-  ASSERT_GE(integration::wait_logged<msgs::Feedback>(station_run.log, "teleop/v1/feedback/received",
-                                                     [](const msgs::Feedback& f) { return f.in_contact; },
-                                                     integration::kArmBound + 10s),  // + the approach (~5 s)
-            0)
-      << "the vehicle never reached the board\n" << vehicle->output() << station->output();
+  // Pushing on the board: a point in the scenario's script (the stimulus), so a time from the
+  // start; the first in-contact Feedback is the impact, not yet the steady push.
+  std::this_thread::sleep_for(6500ms);
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);

@@ -83,7 +83,8 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   ASSERT_FALSE(state.empty());
   std::printf("[figures] malformed (%s): vehicle log: last VehicleState references_rejected=%llu\n", c.name,
               static_cast<unsigned long long>(state.back().value.references_rejected));
-  EXPECT_EQ(static_cast<double>(state.back().value.references_rejected), static_cast<double>(wrong_vehicle));
+  // The vehicle's own count (every verdict but accepted, late ones too: vehicle_node.cpp).
+  EXPECT_EQ(state.back().value.references_rejected, counts.rejected());
   for (const auto& r : received) ASSERT_EQ(r.value.header.vehicle_id, 1u);
 
   const auto report = integration::track_report(mode, received, t_attack[0], t_attack_end);

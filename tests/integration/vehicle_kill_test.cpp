@@ -39,13 +39,11 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
-  // Kill while the tool presses on the board with several newtons (> 3 N of the scenario's
-  // push; contact at ~5.5 s of it, the push from 6 s).
-  ASSERT_GE(wait_logged<Wrench>(vehicle_run.log, "vehicle/contact_wrench_S",
-                                [](const Wrench& w) { return norm6(w) > 3.0; },
-                                kArmBound + std::chrono::milliseconds(10000)),  // + the approach and push
-            0)
-      << "the vehicle never pushed on the board\n" << vehicle->output() << station->output();
+  // Arming < 1.5 s after start, contact ~5.5 s and the push from 6 s of the scenario: at
+  // 10 s after start the tool presses on the board with several newtons. The stimulus is a
+  // point in the scenario's script, so this stays a time from the start: waiting for the first
+  // contact force > 3 N instead killed at the impact transient (0.75 N at the kill, 1 run in 20).
+  std::this_thread::sleep_for(10s);
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);
