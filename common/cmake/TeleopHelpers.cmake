@@ -24,10 +24,22 @@ function(teleop_add_library module)
 endfunction()
 
 # teleop_add_gtest_case(<name> <executable> [FILTER <gtest filter>] [LABELS ...] [TIMEOUT s]
-#                       [RUN_SERIAL]): a ctest entry running <executable> (one gtest filter of
-# it, so the cases of one process-spawning program spread over cores). Default timeout 90 s.
+#                       [QUIET | RUN_SERIAL]): a ctest entry running <executable> (one gtest filter
+# of it, so the cases of one process-spawning program spread over cores). Default timeout 90 s.
+# Tests that need quiet cores (1 kHz station/vehicle pairs, netns pairs) carry the label
+# "quiet" and the resource lock teleop_quiet_cores, so no two of them run side by side under
+# ctest -j. QUIET: that only, the other tests still run beside it. RUN_SERIAL: also nothing
+# else beside it (the pairs whose 100 ms watchdog and contact-force timings a parallel test
+# disturbs: measured, a push-and-slide beside other tests repeats its push, 45 s instead of
+# 23 s, and the 5 s outage met its feedback outage before contact).
+set(TELEOP_QUIET_LOCK teleop_quiet_cores)
+function(teleop_mark_quiet name)
+  set_property(TEST ${name} APPEND PROPERTY LABELS quiet)
+  set_property(TEST ${name} APPEND PROPERTY RESOURCE_LOCK ${TELEOP_QUIET_LOCK})
+endfunction()
+
 function(teleop_add_gtest_case name executable)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "FILTER;TIMEOUT" "LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;QUIET" "FILTER;TIMEOUT" "LABELS" ${ARGN})
   if(ARG_FILTER)
     add_test(NAME ${name} COMMAND ${executable} --gtest_filter=${ARG_FILTER})
   else()
@@ -44,12 +56,15 @@ function(teleop_add_gtest_case name executable)
   if(ARG_RUN_SERIAL)
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
+  if(ARG_QUIET OR ARG_RUN_SERIAL)
+    teleop_mark_quiet(${name})
+  endif()
 endfunction()
 
-# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL]):
+# teleop_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [QUIET | RUN_SERIAL]):
 # a gtest executable and its ctest entry (default timeout 120 s).
 function(teleop_add_gtest name)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;QUIET" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_options(${name} PRIVATE ${TELEOP_WARNINGS})
@@ -59,6 +74,8 @@ function(teleop_add_gtest name)
   set(serial "")
   if(ARG_RUN_SERIAL)
     set(serial RUN_SERIAL)
+  elseif(ARG_QUIET)
+    set(serial QUIET)
   endif()
   teleop_add_gtest_case(${name} ${name} TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABELS} ${serial})
 endfunction()

@@ -6,7 +6,7 @@
 
 # A station or vehicle impostor on the neutral transport API: clock-jumping stamps, rogue References.
 add_executable(fault_fake_peer fake_peer.cpp)
-target_link_libraries(fault_fake_peer PRIVATE teleop::transport)
+target_link_libraries(fault_fake_peer PRIVATE teleop::transport teleop::test_support)
 target_compile_options(fault_fake_peer PRIVATE ${TELEOP_WARNINGS})
 
 # Records a counter and announces every flush, to be SIGKILLed at random times.

@@ -1,7 +1,9 @@
 #pragma once
 // Acceptance-test harness for the two services: starts teleop-station / teleop-vehicle as
-// real processes (real DDS over loopback), parses the summary lines they print at exit, and
-// reads the signals they recorded (MCAP, common/log) back as time series.
+// real processes (real DDS over loopback) with their typed exit summaries (--summary, read with
+// service::read_*_summary) and ready files (--ready, testing::wait_ready), and reads the
+// signals they recorded (MCAP, common/log) back as time series, also while they run
+// (wait_logged).
 //
 // Times: every log time is CLOCK_MONOTONIC [ns] of the recording process; all processes of
 // a test run on one machine, so these times, monotonic_ns() here and the times of both
@@ -19,6 +21,7 @@
 #include "log/signals.hpp"
 #include "msgs/messages.hpp"
 #include "process.hpp"
+#include "wait.hpp"
 
 namespace teleop::integration {
 
@@ -37,6 +40,7 @@ struct ServiceRun {
   std::string scenario;
   std::string world;
   std::string summary;   // --summary FILE ("" = not passed); read back with read_*_summary
+  std::string ready;     // --ready FILE ("" = not passed); wait on it with testing::wait_ready
   double duration_s = 0;  // 0 = not passed
   std::string log;        // MCAP path; "" = not passed
   std::string output;     // where stdout+stderr go (read back with ChildProcess::output())
@@ -57,14 +61,10 @@ ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const st
 // CLOCK_MONOTONIC [ns], the clock the services stamp their logs with.
 std::int64_t monotonic_ns();
 
-// The "key=value" integers of the first output line starting with `prefix`, e.g.
-// prefix "vehicle: reference " on "vehicle: reference accepted=5 wrong_vehicle=0 ..." gives
-// {accepted: 5, wrong_vehicle: 0, ...}. Empty map if there is no such line.
+// The "key=value" numbers of the first output line starting with `prefix`. Left for the one
+// program without a typed summary yet, teleop-linkcheck ("RESULT p50=.. n=.."); the services
+// and the test peers are read from their --summary files.
 std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix);
-// Sum of the validation rejections of an Inbox summary (every verdict except accepted).
-// queue_overflow is not one: it counts valid samples the 1 kHz loop did not drain in time
-// (a stalled process), see the pair test.
-double rejections(const std::map<std::string, double>& counts);
 
 // A recorded sample with the log time it was recorded at.
 template <class T>
@@ -100,6 +100,36 @@ class Recording {
   std::vector<std::shared_ptr<void>> keep_;
   log::FileSummary summary_;
 };
+
+// Waits for an event in the recording of a running service: polls `mcap` every 100 ms (the
+// recorder writes a chunk at least every 50 ms; a torn tail is fine) until a sample of
+// `topic` logged at or after `t_from` [ns, CLOCK_MONOTONIC] satisfies `want`. Its log time,
+// or -1 if none within `bound`.
+template <class T>
+std::int64_t wait_logged(const std::string& mcap, const std::string& topic, const std::function<bool(const T&)>& want,
+                         std::chrono::milliseconds bound, std::int64_t t_from = 0) {
+  std::int64_t at = -1;
+  testing::wait_until(
+      [&] {
+        try {
+          Recording rec(mcap);
+          const auto& series = rec.template channel<T>(topic);
+          rec.read();
+          for (const auto& x : series)
+            if (x.log_ns >= t_from && want(x.value)) {
+              at = x.log_ns;
+              return true;
+            }
+        } catch (const std::exception&) {  // not written yet: no header, no channel
+        }
+        return false;
+      },
+      bound, std::chrono::milliseconds(100));
+  return at;
+}
+// Bound for a pair to arm after both are up: discovery (testing::kDiscoveryBound) plus the
+// station's arm (< 1.5 s).
+constexpr std::chrono::milliseconds kArmBound{25000};
 
 // Log time of the first station/mode or vehicle/mode sample in track, or -1.
 std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>& mode);

@@ -40,13 +40,21 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
   // Arming < 1.5 s after start, contact ~5.5 s and the push from 6 s of the scenario: at
-  // 10 s after start the tool presses on the board with several newtons.
+  // 10 s after start the tool presses on the board with several newtons. The stimulus is a
+  // point in the scenario's script, so this stays a time from the start: waiting for the first
+  // contact force > 3 N instead killed at the impact transient (0.75 N at the kill, 1 run in 20).
   std::this_thread::sleep_for(10s);
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);
   EXPECT_EQ(vehicle->wait(2000ms), 128 + SIGKILL);
-  std::this_thread::sleep_for(500ms);
+  // The station fades its interaction feedback to zero: the feedback timeout (100 ms) and
+  // the ramp, plus the log's flush; 2 s for a loaded machine.
+  EXPECT_GE(wait_logged<Wrench>(station_run.log, "station/feedback_interaction_M",
+                                [](const Wrench& w) { return norm6(w) == 0.0; }, std::chrono::milliseconds(2000),
+                                t_kill),
+            0)
+      << station->output();
   EXPECT_EQ(station->stop(), 0) << station->output();
 
   // The vehicle's log.
