@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "config/dds_config.hpp"
+#include "runtime/process_signals.hpp"
 #include "stats/percentiles.hpp"
 #include "transport/transport.hpp"
 
@@ -318,6 +319,7 @@ int run_ping(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  teleop::runtime::ignore_sigpipe();
   Options o;
   try {
     parse(argc, argv, o);

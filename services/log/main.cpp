@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "log/reader.hpp"
+#include "runtime/process_signals.hpp"
 
 namespace {
 
@@ -223,6 +224,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  teleop::runtime::ignore_sigpipe();
   try {
     return run(argc, argv);
   } catch (const BadArguments& e) {

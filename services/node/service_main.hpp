@@ -1,6 +1,7 @@
 #pragma once
-// What both executables' main() share: parse the command line, load the layered config,
-// report bad input with exit code 2, run, report a runtime failure with exit code 1.
+// What both executables' main() share: ignore SIGPIPE (runtime/process_signals.hpp), parse
+// the command line, load the layered config, report bad input with exit code 2, run, report a
+// runtime failure with exit code 1.
 
 #include <cstdio>
 #include <functional>
@@ -8,6 +9,7 @@
 
 #include "config/yaml_map.hpp"
 #include "devices/registry.hpp"
+#include "runtime/process_signals.hpp"
 #include "service_options.hpp"
 
 namespace teleop::service {
@@ -15,6 +17,7 @@ namespace teleop::service {
 // `run(root, cli)` loads its setup from `root` and runs it; returns the exit code.
 inline int service_main(int argc, char** argv, const char* program, const char* what,
                         const std::function<int(const config::Map&, const CommandLine&)>& run) {
+  runtime::ignore_sigpipe();
   CommandLine cli;
   try {
     cli = parse_command_line(argc, argv);
