@@ -1,5 +1,6 @@
 #include "station/station_core.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace teleop::station {
@@ -26,6 +27,7 @@ StationCore::StationCore(const StationParams& params)
 
 void StationCore::arm(const msgs::VehicleState& vs) {
   state_.armed = true;
+  state_.command_gain = 0.0;
   state_.arm_pending = false;
   state_.vehicle_confirmed = false;
   state_.anchor_id = (vs.anchor_id > state_.anchor_id ? vs.anchor_id : state_.anchor_id) + 1;
@@ -68,28 +70,75 @@ double StationCore::watchdog_gain(double age) const {
          (params_.feedback_timeout - params_.feedback_ramp_start);
 }
 
+const char* to_string(StationStatus s) {
+  switch (s) {
+    case StationStatus::kOk: return "ok";
+    case StationStatus::kWaitingForVehicleState: return "waiting_for_vehicle_state";
+    case StationStatus::kFeedbackStale: return "feedback_stale";
+    case StationStatus::kFeedbackLost: return "feedback_lost";
+    case StationStatus::kVehicleHeld: return "vehicle_held";
+    case StationStatus::kInvalidInput: return "invalid_input";
+    case StationStatus::kWaitingForEcho: return "waiting_for_echo";
+    case StationStatus::kWaitingForTrack: return "waiting_for_track";
+  }
+  return "unknown";
+}
+
+// Proof that the station -> vehicle direction works now: the newest Feedback is fresh and
+// echoes one of our references sent since the arm request, which the vehicle had received
+// recently when it sent the echo. The echo's stamp is ours (station clock), so a reference of
+// an earlier session or from before the request cannot count.
+bool StationCore::vehicle_hears(const StationInput& in, double feedback_age) const {
+  if (in.feedback == nullptr || in.feedback->echo_sequence == 0) return false;
+  const msgs::Feedback& fb = *in.feedback;
+  return feedback_age >= 0.0 && feedback_age <= params_.feedback_timeout &&
+         fb.echo_stamp_ns >= to_ns(state_.arm_request_t) && fb.echo_stamp_ns <= to_ns(in.t) &&
+         fb.echo_held_ns >= 0 && 1e-9 * static_cast<double>(fb.echo_held_ns) <= params_.feedback_timeout;
+}
+
+// Latches an arm request (its time is what the echo must not predate), then judges the echo.
+void StationCore::handle_command(const StationInput& in, StationOutput& out) {
+  if (in.command == OperatorCommand::kDisarm) {
+    state_.armed = false;
+    state_.arm_pending = false;
+  } else if (in.command == OperatorCommand::kArm && !state_.armed && !state_.arm_pending) {
+    state_.arm_pending = true;
+    state_.arm_request_t = in.t;  // this cycle's hold reference is the first that counts
+  }
+  out.vehicle_hears = vehicle_hears(in, out.feedback_age);
+  if (!state_.arm_pending) return;
+  if (in.vehicle_state == nullptr) {
+    out.status = StationStatus::kWaitingForVehicleState;
+  } else if (!out.vehicle_hears) {
+    out.status = StationStatus::kWaitingForEcho;
+  } else {
+    arm(*in.vehicle_state);
+  }
+}
+
+// The arming ramp: 0 until the vehicle tracks our anchor and hears us, then up to 1 over
+// arm_ramp_s; back to 0 whenever either stops.
+void StationCore::step_command_gain(double dt, bool heard) {
+  if (!state_.armed || !state_.vehicle_confirmed || !heard) {
+    state_.command_gain = 0.0;
+  } else if (params_.arm_ramp_s <= 0.0) {
+    state_.command_gain = 1.0;
+  } else {
+    state_.command_gain = std::min(1.0, state_.command_gain + dt / params_.arm_ramp_s);
+  }
+}
+
 const StationOutput& StationCore::step(const StationInput& in) {
   StationOutput& out = state_.out;
   out.status = StationStatus::kOk;
   const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
   const bool input_ok = std::isfinite(in.t) && finite_pose(in.X_MH) &&
                         (!state_.has_last_t || dt > 0.0);
+  out.feedback_age = in.feedback != nullptr ? in.t - in.feedback_received_t : -1.0;
 
   // Operator commands and the vehicle's view of the session.
-  if (in.command == OperatorCommand::kDisarm) {
-    state_.armed = false;
-    state_.arm_pending = false;
-  } else if (in.command == OperatorCommand::kArm && !state_.armed) {
-    state_.arm_pending = true;
-  }
+  handle_command(in, out);
   if (in.set_axis_lock) decoupler_.set_lock(in.axis_lock);
-  if (state_.arm_pending) {
-    if (in.vehicle_state != nullptr) {
-      arm(*in.vehicle_state);
-    } else {
-      out.status = StationStatus::kWaitingForVehicleState;
-    }
-  }
   if (state_.armed && in.vehicle_state != nullptr) {
     const msgs::VehicleState& vs = *in.vehicle_state;
     if (vs.mode == msgs::Mode::kTrack && vs.anchor_id == state_.anchor_id) {
@@ -99,6 +148,7 @@ const StationOutput& StationCore::step(const StationInput& in) {
       out.status = StationStatus::kVehicleHeld;
     }
   }
+  if (state_.armed && !state_.vehicle_confirmed) out.status = StationStatus::kWaitingForTrack;
 
   // Until the vehicle tracks our anchor, each new VehicleState puts the reference back on the
   // pose the vehicle holds: what is integrated while nobody follows it would become a jump
@@ -113,7 +163,6 @@ const StationOutput& StationCore::step(const StationInput& in) {
 
   // Round trip of the newest Feedback: its echo of our reference stamp, minus the time the
   // vehicle held that reference.
-  out.feedback_age = in.feedback != nullptr ? in.t - in.feedback_received_t : -1.0;
   const bool echoed = in.feedback != nullptr && in.feedback->echo_sequence != 0;
   out.round_trip = echoed ? in.feedback_received_t - 1e-9 * static_cast<double>(in.feedback->echo_stamp_ns +
                                                                                   in.feedback->echo_held_ns)
@@ -122,9 +171,12 @@ const StationOutput& StationCore::step(const StationInput& in) {
                                         out.feedback_age, input_ok ? dt : 0.0);
 
   // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
+  if (input_ok && dt > 0.0) step_command_gain(dt, out.vehicle_hears);
+  if (!input_ok) state_.command_gain = 0.0;
+  out.command_gain = state_.command_gain;
   if (input_ok && dt > 0.0) {
-    const Twist command =
-        scale * decouple(in, control::rate_control_command(params_.rate, in.X_MH), dt);
+    const Twist command = state_.command_gain * scale *
+                          decouple(in, control::rate_control_command(params_.rate, in.X_MH), dt);
     if (state_.armed) state_.ref = control::step_reference(params_.rate, state_.ref, command, dt);
   }
   if (!state_.armed) {
@@ -197,6 +249,10 @@ const StationOutput& StationCore::step(const StationInput& in) {
     out.fb = control::FeedbackWrenches{};
     out.status = StationStatus::kInvalidInput;
   }
+  // Armed, but the vehicle's echo is not fresh: the command is held at zero (say why).
+  if (state_.armed && !out.vehicle_hears &&
+      (out.status == StationStatus::kOk || out.status == StationStatus::kFeedbackStale))
+    out.status = StationStatus::kWaitingForEcho;
   out.tau_fb_M = out.fb.total_M;
   render_aid(out, input_ok);
   return out;

@@ -4,12 +4,24 @@
 // (eq. 10-12), with arming/anchoring and a feedback watchdog. No I/O, threads or heap: the
 // same object runs under the real-time runner (DDS) and the lockstep runner (virtual time).
 //
-// Arming: an arm request is latched until a VehicleState is available; arming anchors
-// X_WSref at the reference pose the vehicle reports it holds (no jump) with a fresh anchor_id (greater than any
-// the vehicle reported, so a restarted station never reuses an anchor the vehicle holds as
-// stale). Once the vehicle has confirmed tracking our anchor, a VehicleState in hold means
+// Arming needs a two-way link. An arm request is latched (the station keeps sending hold)
+// until the vehicle demonstrably hears the station: a Feedback received within
+// feedback_timeout that echoes a Reference this station sent at or after the request, and
+// that the vehicle had received within feedback_timeout before sending the echo. A
+// VehicleState alone proves only the vehicle -> station direction. Until then the status
+// says why (kWaitingForVehicleState, kWaitingForEcho). Arming anchors X_WSref at the
+// reference pose the vehicle reports it holds (no jump) with a fresh anchor_id (greater than
+// any the vehicle reported, so a restarted station never reuses an anchor the vehicle holds
+// as stale). Once the vehicle has confirmed tracking our anchor, a VehicleState in hold means
 // it stopped on its own (e.g. its reference watchdog): the station disarms and must be
-// re-armed, which re-anchors at the then current vehicle pose.
+// re-armed, which re-anchors at the then current vehicle pose and waits for the echo again.
+//
+// Command from rest: the handle's command is scaled by a gain that is 0 until the vehicle
+// reports tracking our anchor (kWaitingForTrack) and then rises linearly to 1 over
+// arm_ramp_s, so a deflection built up while waiting never steps the commanded speed. While
+// armed, a lost echo (no fresh Feedback, or one echoing a reference the vehicle has held
+// longer than feedback_timeout) puts the gain back to 0; it ramps again from 0 once the echo
+// is fresh (the same rule after a link outage).
 //
 // Feedback watchdog (station clock, age = t - time the last valid Feedback was received):
 //   age <= feedback_ramp_start           gain 1
@@ -39,7 +51,8 @@ struct StationParams {
   control::RateControlParams rate;
   control::FeedbackParams feedback;
   double feedback_ramp_start = 0.002;  // [s] age at which the interaction part starts fading
-  double feedback_timeout = 0.1;       // [s] age at which it is zero
+  double feedback_timeout = 0.1;       // [s] age at which it is zero; also the echo's freshness bound
+  double arm_ramp_s = 0.5;  // [s] command gain 0 -> 1 once the vehicle tracks (0: no ramp)
   // Passivity controller on the feedback port (passivity/tdpa.hpp); default off.
   passivity::PassivityParams passivity;
   // Slows the rate command at a long round trip (delay_scaling.hpp); default off.
@@ -59,7 +72,12 @@ enum class StationStatus : std::uint8_t {
   kFeedbackLost,            // interaction wrench zero (or never received)
   kVehicleHeld,             // vehicle dropped to hold while armed: disarmed, re-arm needed
   kInvalidInput,            // non-finite handle pose or dt <= 0: reference frozen, feedback zero
+  kWaitingForEcho,          // arm requested: the vehicle has not echoed a reference sent since
+  kWaitingForTrack,         // armed: the vehicle does not track our anchor yet, command zero
 };
+
+// Stable lower-case name ("ok", "waiting_for_echo", ...) for logs and summaries.
+const char* to_string(StationStatus s);
 
 struct StationInput {
   double t = 0.0;         // station steady clock [s]
@@ -89,6 +107,9 @@ struct StationOutput {
   double feedback_age = -1.0;      // [s], -1 when no feedback yet
   double round_trip = -1.0;        // reference stamp -> feedback receipt minus vehicle hold [s]
   DelayScalingState delay;         // round-trip estimate and the scale applied to the command
+  // The vehicle echoed, within feedback_timeout, a reference sent since the last arm request.
+  bool vehicle_hears = false;
+  double command_gain = 0.0;       // arming ramp applied to the handle's command [-]
   // Passivity (all zero while params.passivity.mode is kOff).
   double passivity_energy_J = 0.0;      // cumulative energy into the link here (= in Reference) [J]
   passivity::PortStep passivity;        // this step's power, observed energy W, damping
@@ -106,6 +127,8 @@ class StationCore {
 
   const StationParams& params() const { return params_; }
   bool armed() const { return state_.armed; }
+  bool arm_pending() const { return state_.arm_pending; }
+  bool vehicle_tracking() const { return state_.armed && state_.vehicle_confirmed; }
   std::uint32_t anchor_id() const { return state_.anchor_id; }
   const control::ReferenceState& reference_state() const { return state_.ref; }
   // Online coupling of the sent reference twist (segments while armed).
@@ -118,6 +141,8 @@ class StationCore {
     bool armed = false;
     bool arm_pending = false;
     bool vehicle_confirmed = false;  // vehicle reported track with our anchor
+    double arm_request_t = 0.0;      // station clock of the pending/last arm request [s]
+    double command_gain = 0.0;       // arming ramp, 0..1
     std::uint64_t last_state_sequence = 0;  // of the last VehicleState seen
     std::uint32_t anchor_id = 0;
     std::uint64_t sequence = 0;
@@ -128,6 +153,9 @@ class StationCore {
   };
 
   void arm(const msgs::VehicleState& vs);
+  void handle_command(const StationInput& in, StationOutput& out);
+  bool vehicle_hears(const StationInput& in, double feedback_age) const;
+  void step_command_gain(double dt, bool heard);
   double watchdog_gain(double age) const;
   // Decoupling: shapes the eq. (8)-(9) command; the aid wrench goes into render_aid().
   math::Twist decouple(const StationInput& in, const math::Twist& command, double dt);

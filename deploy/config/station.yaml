@@ -39,6 +39,7 @@ rate_control:                   # eq. (8)-(9), paper Table I
   w_ref_limit: [1.0, 1.0, 1.0]  # [rad/s] per axis
   a_ref_limit: [2.0, 2.0, 2.0]  # [m/s^2], reference velocity slew
   alpha_ref_limit: [4.0, 4.0, 4.0]
+  arm_ramp_s: 0.5               # [s] after arming, the command rises from zero over this time (docs/reliability.md)
   delay_scaling:                # slow the command at a long round trip (docs/control.md); no effect below reference_rtt_s
     enabled: true
     reference_rtt_s: 0.45       # [s] the command is scaled by reference_rtt_s / measured round trip above this

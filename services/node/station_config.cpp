@@ -37,6 +37,7 @@ StationSetup load_station(const config::Map& root, const CommandLine& cli) {
 
   if (const auto rc = root.optional_child("rate_control")) {
     load_rate_control(*rc, c.core.rate);
+    c.core.arm_ramp_s = config::non_negative(*rc, "arm_ramp_s", rc->get<double>("arm_ramp_s", c.core.arm_ramp_s));
     if (const auto d = rc->optional_child("delay_scaling")) load_delay_scaling(*d, c.core.delay_scaling);
   }
   if (const auto fb = root.optional_child("feedback")) {

@@ -3,7 +3,8 @@
 //   station:    vehicle_id, duration_s, log, passivity.{mode, energy_reserve_J}
 //   realtime:   rate_hz, fifo_priority, lock_memory, cpu
 //   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
-//   rate_control: v_max, w_max, v_ref_limit[3], w_ref_limit[3], a_ref_limit[3], alpha_ref_limit[3]
+//   rate_control: v_max, w_max, v_ref_limit[3], w_ref_limit[3], a_ref_limit[3], alpha_ref_limit[3],
+//               arm_ramp_s
 //   feedback:   K_rec[6], r_ST[3], force_limit[3], torque_limit[3], recentering, interaction,
 //               ramp_start_s, timeout_s
 //   haptic:     backend (devices/registry.hpp), admittance.{M[6], D[6]}, <backend>.{...}

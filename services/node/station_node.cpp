@@ -109,12 +109,25 @@ void StationNode::cycle(std::int64_t now_ns) {
   device_->on_armed(t, core_.armed());
   if (core_.armed() && !was_armed_) ++arms_;
   was_armed_ = core_.armed();
+  note_arming(now_ns, out);
   ports_.reference->offer(out.reference);
   if (fresh_fb_ && out.round_trip >= 0) rtt_us_.add(out.round_trip * 1e6);
   if (core_.armed() && out.delay.has_estimate) min_scale_armed_ = std::min(min_scale_armed_, out.delay.scale);
   if (have_fb_) max_contact_force_ = std::max(max_contact_force_, Eigen::Map<const math::Vec3>(latest_fb_.wrench_ext_S.data()).norm());
   record(now_ns, out);
   ++cycles_;
+}
+
+void StationNode::note_arming(std::int64_t now_ns, const station::StationOutput& out) {
+  const double since_start = (now_ns - start_ns_) * 1e-9;
+  const auto first = [&](double& at, bool now) {
+    if (at < 0 && now) at = since_start;
+  };
+  first(arming_.first_request_s, core_.arm_pending() || core_.armed());
+  first(arming_.first_arm_s, core_.armed());
+  first(arming_.first_track_s, core_.vehicle_tracking());
+  if (out.status == station::StationStatus::kWaitingForEcho) ++arming_.cycles_waiting_for_echo;
+  status_.store(static_cast<std::uint8_t>(out.status), std::memory_order_relaxed);
 }
 
 void StationNode::record(std::int64_t now, const station::StationOutput& out) {
@@ -176,8 +189,17 @@ void StationNode::stop(std::int64_t now_ns) {
 }
 
 std::string StationNode::take_notice() {
-  return health_.take_notice("station: device fault: sending hold, feedback off",
-                             "station: the device reads again; re-arm to continue");
+  std::string device = health_.take_notice("station: device fault: sending hold, feedback off",
+                                           "station: the device reads again; re-arm to continue");
+  if (!device.empty()) return device;
+  // Once per start of a wait for the echo: why the station does not arm.
+  const std::uint8_t status = status_.load(std::memory_order_relaxed);
+  const auto waiting = static_cast<std::uint8_t>(station::StationStatus::kWaitingForEcho);
+  const bool starts = status == waiting && reported_status_ != waiting;
+  reported_status_ = status;
+  return starts ? "station: holding: the vehicle has not echoed a reference sent since the arm request "
+                  "(the link to the vehicle may be down or one-way); arming when it does"
+                : "";
 }
 
 StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) const {
@@ -189,6 +211,9 @@ StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) cons
   s.state = ports_.state->counts();
   s.references_sent = ports_.reference->published();
   s.arms = arms_;
+  s.arming = arming_;
+  // The last cycle's (stop() steps the core once more, to disarm).
+  s.arming.status = station::to_string(static_cast<station::StationStatus>(status_.load()));
   s.device_faults = health_.faults();
   s.max_contact_force_N = max_contact_force_;
   const auto& coupling = core_.coupling().summary();

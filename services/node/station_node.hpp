@@ -59,6 +59,7 @@ class StationNode {
   station::StationInput input(double t, const devices::HandleReading& h);
   void record(std::int64_t now_ns, const station::StationOutput& out);
   void record_counters(std::int64_t now_ns, const station::StationOutput& out);
+  void note_arming(std::int64_t now_ns, const station::StationOutput& out);
 
   StationConfig config_;
   std::unique_ptr<devices::HapticDevice> device_;
@@ -82,6 +83,10 @@ class StationNode {
   double min_scale_armed_ = 1.0;  // smallest delay scale applied while armed
   runtime::MicrosHistogram rtt_us_;
   DeviceHealth health_;
+  ArmingSummary arming_;  // the node's thread; read in summary() after the loop stopped
+  // The last cycle's StationStatus, for the host thread's notice when it starts waiting.
+  std::atomic<std::uint8_t> status_{0};
+  std::uint8_t reported_status_ = 0;  // host thread only
 };
 
 }  // namespace teleop::service

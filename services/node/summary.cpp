@@ -83,6 +83,15 @@ void visit(V& v, DelayScalingSummary& d) {
 }
 
 template <class V>
+void visit(V& v, ArmingSummary& a) {
+  v.field("status", a.status);
+  v.field("first_request_s", a.first_request_s);
+  v.field("first_arm_s", a.first_arm_s);
+  v.field("first_track_s", a.first_track_s);
+  v.field("cycles_waiting_for_echo", a.cycles_waiting_for_echo);
+}
+
+template <class V>
 void visit(V& v, Resources& r) {
   v.field("cpu_s", r.cpu_s);
   v.field("wall_s", r.wall_s);
@@ -98,6 +107,7 @@ void visit(V& v, StationSummary& s) {
   v.section("state", s.state);
   v.field("references_sent", s.references_sent);
   v.field("arms", s.arms);
+  v.section("arming", s.arming);
   v.field("device_faults", s.device_faults);
   v.field("max_contact_force_N", s.max_contact_force_N);
   v.array("coupling_ratio", s.coupling_ratio);
@@ -293,6 +303,11 @@ void print(std::FILE* out, const StationSummary& s) {
                "max |f_contact|=%.2f N\n",
                u(s.references_sent), u(s.arms), u(s.feedback.deadline_missed), u(s.device_faults),
                s.max_contact_force_N);
+  const ArmingSummary& a = s.arming;
+  std::fprintf(out,
+               "station: arming status=%s, first request at %.3f s, armed at %.3f s, vehicle tracking at %.3f s, "
+               "%llu cycles waiting for the vehicle's echo\n",
+               a.status.c_str(), a.first_request_s, a.first_arm_s, a.first_track_s, u(a.cycles_waiting_for_echo));
   std::fprintf(out, "station: off-axis coupling ratio per intended axis (mean over segments):");
   for (int a = 0; a < 6; ++a)
     if (s.coupling_ratio[a] >= 0) std::fprintf(out, " %s=%.3f", kAxes[a], s.coupling_ratio[a]);

@@ -48,6 +48,16 @@ struct DelayScalingSummary {
   std::uint64_t rejected = 0;
 };
 
+// Arming on a two-way link (station/station_core.hpp): the status at exit (why the station
+// holds, if it does: "waiting_for_echo" on a one-way link) and when, from the first cycle,
+// the operator first asked to arm, the station armed (the vehicle echoed a reference sent
+// since the request) and the vehicle first tracked its anchor [s]; -1: never.
+struct ArmingSummary {
+  std::string status = "ok";
+  double first_request_s = -1, first_arm_s = -1, first_track_s = -1;
+  std::uint64_t cycles_waiting_for_echo = 0;
+};
+
 // This process's CPU time and peak RSS over `wall_s` of running.
 Resources process_resources(double wall_s);
 
@@ -57,6 +67,7 @@ struct StationSummary {
   Quantiles rtt_us;  // in-band round trip (Feedback echo)
   runtime::InboxCounts feedback, state;
   std::uint64_t references_sent = 0, arms = 0;
+  ArmingSummary arming;
   std::uint64_t device_faults = 0;  // cycles the device reading was not ok
   double max_contact_force_N = 0;
   // Off-axis coupling ratio per intended axis (mean over segments; -1: no segment), mean.

@@ -89,6 +89,7 @@ TEST(DelayScaling, StationCoreScalesTheCommand) {
     StationParams params;
     params.delay_scaling = on();
     params.rate.a_ref_limit_S.setZero();  // no slew limit: the command is reached in one step
+    params.arm_ramp_s = 0.0;               // nor an arming ramp
     StationCore core(params);
     msgs::VehicleState vs;
     vs.q_W_S = {1, 0, 0, 0};
@@ -99,15 +100,19 @@ TEST(DelayScaling, StationCoreScalesTheCommand) {
     in.feedback = &fb;
     in.command = OperatorCommand::kArm;
     in.X_MH.p = math::Vec3(0.1, 0.0, 0.0);
+    in.t = 10.0;
+    core.step(in);  // the arm request; its echo comes back one round trip later
+    in.command = OperatorCommand::kNone;
     double v = 0.0;
     for (int i = 0; i < 3; ++i) {
-      in.t = 10.0 + 0.001 * i;
+      in.t = 10.0 + rtt_s + 0.001 * i;
       // The echo of a reference sent rtt_s before this feedback arrived, not held.
       fb.echo_sequence = 1;
       fb.echo_stamp_ns = static_cast<std::int64_t>(std::llround((in.t - rtt_s) * 1e9));
       in.feedback_received_t = in.t;
       v = core.step(in).reference.v_ref_S[0];
-      in.command = OperatorCommand::kNone;
+      vs.mode = msgs::Mode::kTrack;  // from the second step on the vehicle tracks our anchor
+      vs.anchor_id = core.anchor_id();
     }
     return v;
   };

@@ -1,5 +1,6 @@
 // StationCore::step with every decoupling aid and the coupling meter on never touches the
-// heap (the 1 kHz thread): locks switched, segments opened and closed, under the guard.
+// heap (the 1 kHz thread): arming on the echo and its ramp, locks switched, segments opened
+// and closed, under the guard.
 
 #include "alloc_guard.hpp"
 #include "station/station_core.hpp"
@@ -38,6 +39,10 @@ TEST(NoAllocation, StationCoreStepWithDecoupling) {
     in.axis_lock = i == 2500 ? station::AxisLock::kTranslationOnly : station::AxisLock::kFree;
     in.intended_axis = i < 3000 ? station::kUnknownIntent : (phase < 0.6 ? 0 : station::kNoIntent);
     core.step(in);
+    if (core.armed()) {  // the vehicle tracks our anchor from the next cycle: the arming ramp runs
+      vs.mode = msgs::Mode::kTrack;
+      vs.anchor_id = core.anchor_id();
+    }
   }
   EXPECT_EQ(guard.count(), 0u);
   EXPECT_GE(core.coupling().summary().segments(), 2u);  // the branches really ran

@@ -1,5 +1,6 @@
-// StationCore: reference header and integration, arming/anchoring, vehicle-hold handling,
-// feedback watchdog ramp, rendered wrench.
+// StationCore: reference header and integration, arming on a two-way link (the echo),
+// anchoring, the command from rest, vehicle-hold handling, feedback watchdog ramp, rendered
+// wrench.
 
 #include "station/station_core.hpp"
 
@@ -24,6 +25,29 @@ msgs::VehicleState vehicle_at(const Vec3& p, const Vec3& rotvec, msgs::Mode mode
 }
 
 Vec3 p_of(const msgs::Reference& r) { return Vec3(r.p_ref_W[0], r.p_ref_W[1], r.p_ref_W[2]); }
+
+// The vehicle's Feedback echoing `sent`, which it had held for `held_s` [s].
+msgs::Feedback echo_of(const msgs::Reference& sent, double held_s = 0.0) {
+  msgs::Feedback fb;
+  fb.echo_sequence = sent.header.sequence_number;
+  fb.echo_stamp_ns = sent.header.stamp_ns;
+  fb.echo_held_ns = static_cast<std::int64_t>(held_s * 1e9);
+  return fb;
+}
+
+// An arm request at in.t, then, 1 ms later, the vehicle's echo of that request's hold
+// reference: the station arms on the second step. `in` keeps pointing at the echo (a link
+// that stays two-way); returns the arming step's output.
+StationOutput arm_two_way(StationCore& core, StationInput& in, msgs::Feedback& fb) {
+  in.command = OperatorCommand::kArm;
+  const msgs::Reference request = core.step(in).reference;
+  fb = echo_of(request);
+  in.command = OperatorCommand::kNone;
+  in.t += 0.001;
+  in.feedback = &fb;
+  in.feedback_received_t = in.t;
+  return core.step(in);
+}
 
 TEST(StationCore, DisarmedPublishesHoldWithFilledHeader) {
   StationParams params;
@@ -57,8 +81,15 @@ TEST(StationCore, ArmsOnlyWithAVehicleStateAndAnchorsAtItsPose) {
   const msgs::VehicleState vs = vehicle_at(Vec3(1, -2, 3), Vec3(0, 0, 0.5), msgs::Mode::kHold, 0);
   in.vehicle_state = &vs;
   in.t = 0.002;
+  EXPECT_EQ(core.step(in).status, StationStatus::kWaitingForEcho);  // one-way so far
+  EXPECT_FALSE(core.armed());
+  msgs::Feedback fb = echo_of(core.last_output().reference);
+  in.feedback = &fb;
+  in.t = 0.003;
+  in.feedback_received_t = in.t;
   const StationOutput& out = core.step(in);
   EXPECT_TRUE(core.armed());
+  EXPECT_EQ(out.status, StationStatus::kWaitingForTrack);
   EXPECT_EQ(out.reference.mode, msgs::Mode::kTrack);
   EXPECT_EQ(out.reference.anchor_id, 1u);
   EXPECT_TRUE(p_of(out.reference).isApprox(Vec3(1, -2, 3), 1e-12));
@@ -68,20 +99,23 @@ TEST(StationCore, ArmsOnlyWithAVehicleStateAndAnchorsAtItsPose) {
 TEST(StationCore, ArmedHandleOffsetMovesTheReferenceInBodyFrame) {
   StationParams params;
   params.rate.a_ref_limit_S = Vec3::Zero();  // no slew: exact v_max p_H from the first step
-  StationCore core(params);
   // Vehicle yawed by 90 deg: body x is world y.
-  const msgs::VehicleState vs =
-      vehicle_at(Vec3::Zero(), Vec3(0, 0, M_PI / 2), msgs::Mode::kHold, 0);
+  params.arm_ramp_s = 0.0;                   // and no arming ramp
+  StationCore core(params);
+  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3(0, 0, M_PI / 2), msgs::Mode::kHold, 0);
   StationInput in;
   in.vehicle_state = &vs;
-  in.command = OperatorCommand::kArm;
-  in.t = 0.0;
-  core.step(in);
-  in.command = OperatorCommand::kNone;
+  msgs::Feedback fb;
+  arm_two_way(core, in, fb);
+  vs.mode = msgs::Mode::kTrack;  // the vehicle tracks our anchor
+  vs.anchor_id = core.anchor_id();
   in.X_MH.p = Vec3(0.1, 0, 0);
   StationOutput out;
+  const double t0 = in.t;
   for (int i = 1; i <= 1000; ++i) {
-    in.t = 0.001 * i;
+    in.t = t0 + 0.001 * i;
+    fb = echo_of(core.last_output().reference);
+    in.feedback_received_t = in.t;
     out = core.step(in);
   }
   EXPECT_NEAR(out.reference.v_ref_S[0], 0.1, 1e-12);
@@ -93,23 +127,26 @@ TEST(StationCore, DisarmHoldsAndRearmReanchorsWithANewId) {
   msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
   StationInput in;
   in.vehicle_state = &vs;
-  in.command = OperatorCommand::kArm;
-  core.step(in);
+  msgs::Feedback fb;
+  arm_two_way(core, in, fb);
   EXPECT_EQ(core.anchor_id(), 1u);
   in.command = OperatorCommand::kDisarm;
-  in.t = 0.001;
+  in.t += 0.001;
   EXPECT_EQ(core.step(in).reference.mode, msgs::Mode::kHold);
   vs = vehicle_at(Vec3(0.5, 0.5, 1), Vec3::Zero(), msgs::Mode::kHold, 1);
+  in.t += 0.001;
   in.command = OperatorCommand::kArm;
-  in.t = 0.002;
-  const StationOutput& out = core.step(in);
+  EXPECT_EQ(core.step(in).status, StationStatus::kWaitingForEcho) << "the echo predates this request";
+  in.t += 0.001;
+  const StationOutput& out = arm_two_way(core, in, fb);
   EXPECT_EQ(out.reference.anchor_id, 2u);
   EXPECT_TRUE(p_of(out.reference).isApprox(Vec3(0.5, 0.5, 1)));
   // The new anchor is above anything the vehicle reported (e.g. a restarted station).
   StationCore fresh;
   vs.anchor_id = 41;
-  in.t = 0.0;
-  fresh.step(in);
+  in = StationInput{};
+  in.vehicle_state = &vs;
+  arm_two_way(fresh, in, fb);
   EXPECT_EQ(fresh.anchor_id(), 42u);
 }
 
@@ -118,13 +155,12 @@ TEST(StationCore, VehicleDroppingToHoldDisarmsUntilRearm) {
   msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
   StationInput in;
   in.vehicle_state = &vs;
-  in.command = OperatorCommand::kArm;
-  core.step(in);
-  in.command = OperatorCommand::kNone;
+  msgs::Feedback fb;
+  arm_two_way(core, in, fb);
   // The vehicle has not seen the track reference yet: its hold state must not disarm us.
-  for (int i = 1; i < 50; ++i) {
+  for (int i = 2; i < 50; ++i) {
     in.t = 0.001 * i;
-    core.step(in);
+    EXPECT_EQ(core.step(in).status, StationStatus::kWaitingForTrack);
   }
   EXPECT_TRUE(core.armed());
   vs.mode = msgs::Mode::kTrack;
@@ -142,9 +178,8 @@ TEST(StationCore, VehicleDroppingToHoldDisarmsUntilRearm) {
   in.t = 0.052;
   core.step(in);
   EXPECT_FALSE(core.armed());  // stays disarmed without an operator command
-  in.command = OperatorCommand::kArm;
   in.t = 0.053;
-  const StationOutput& rearmed = core.step(in);
+  const StationOutput& rearmed = arm_two_way(core, in, fb);
   EXPECT_EQ(rearmed.reference.anchor_id, 2u);
   EXPECT_TRUE(p_of(rearmed.reference).isApprox(Vec3(0.2, 0, 0)));  // no jump
 }
@@ -214,11 +249,10 @@ TEST(StationCore, NonFiniteHandlePoseFreezesAndRendersNothing) {
   const msgs::VehicleState vs = vehicle_at(Vec3(1, 1, 1), Vec3::Zero(), msgs::Mode::kHold, 0);
   StationInput in;
   in.vehicle_state = &vs;
-  in.command = OperatorCommand::kArm;
-  core.step(in);
-  in.command = OperatorCommand::kNone;
+  msgs::Feedback fb;
+  arm_two_way(core, in, fb);
   in.X_MH.p = Vec3(std::nan(""), 0, 0);
-  in.t = 0.001;
+  in.t += 0.001;
   const StationOutput& out = core.step(in);
   EXPECT_EQ(out.status, StationStatus::kInvalidInput);
   EXPECT_TRUE(out.tau_fb_M.isZero(0.0));
@@ -242,11 +276,162 @@ TEST(StationCore, ArmingAnchorsAtTheHeldReferenceNotTheMeasuredPose) {
   StationInput in;
   in.t = 1.0;
   in.vehicle_state = &vs;
-  in.command = OperatorCommand::kArm;
-  const StationOutput& out = core.step(in);
+  msgs::Feedback fb;
+  const StationOutput out = arm_two_way(core, in, fb);
   ASSERT_TRUE(core.armed());
   EXPECT_NEAR((p_of(out.reference) - Vec3(1.01, 2.0, 3.0)).norm(), 0.0, 1e-9);
   EXPECT_NEAR(out.reference.q_W_Sref[3], std::sin(0.01), 1e-9);
+}
+
+}  // namespace
+}  // namespace teleop::station
+
+namespace teleop::station {
+namespace {
+
+// Arming on a two-way link: one row per Feedback the station holds when the VehicleState is
+// there, 10 ms after the arm request at t = 1 s; the expected outcome beside it. Timeout
+// 100 ms (StationParams::feedback_timeout).
+TEST(StationCore, ArmsOnlyOnAFreshEchoOfAReferenceSentSinceTheRequest) {
+  struct Case {
+    const char* name;
+    bool has_feedback;
+    std::uint64_t echo_sequence;  // 0: the vehicle has received no reference
+    double echo_stamp_s;          // stamp of the reference echoed (station clock)
+    double held_s;                // how long the vehicle had held it
+    double received_s;            // when the Feedback was received
+    bool arms;
+  };
+  const double t = 1.010;
+  const Case cases[] = {
+      {"no feedback: only the vehicle -> station direction", false, 0, 0, 0, 0, false},
+      {"feedback, vehicle received no reference", true, 0, 0, 0, t, false},
+      {"echo of a reference sent before the request", true, 5, 0.999, 0.0, t, false},
+      {"echo of a reference of an earlier session", true, 99, 0.2, 0.0, t, false},
+      {"echo from the future (not our clock)", true, 5, 1.5, 0.0, t, false},
+      {"fresh echo, feedback older than the timeout", true, 5, 1.0, 0.0, t - 0.1001, false},
+      {"echo of a reference the vehicle held past the timeout", true, 5, 1.0, 0.1001, t, false},
+      {"echo of the request's own hold reference", true, 5, 1.0, 0.0, t, true},
+      {"echo 9 ms old, held 1 ms", true, 5, 1.005, 0.001, t - 0.009, true},
+  };
+  for (const Case& c : cases) {
+    StationCore core;
+    const msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
+    StationInput in;
+    in.t = 1.0;
+    in.vehicle_state = &vs;
+    in.command = OperatorCommand::kArm;
+    EXPECT_EQ(core.step(in).status, StationStatus::kWaitingForEcho) << c.name;
+    msgs::Feedback fb;
+    fb.echo_sequence = c.echo_sequence;
+    fb.echo_stamp_ns = static_cast<std::int64_t>(std::llround(c.echo_stamp_s * 1e9));
+    fb.echo_held_ns = static_cast<std::int64_t>(std::llround(c.held_s * 1e9));
+    in.command = OperatorCommand::kNone;
+    in.t = t;
+    in.feedback = c.has_feedback ? &fb : nullptr;
+    in.feedback_received_t = c.received_s;
+    const StationOutput& out = core.step(in);
+    EXPECT_EQ(core.armed(), c.arms) << c.name;
+    EXPECT_EQ(out.reference.mode, c.arms ? msgs::Mode::kTrack : msgs::Mode::kHold) << c.name;
+    EXPECT_EQ(out.status, c.arms ? StationStatus::kWaitingForTrack : StationStatus::kWaitingForEcho) << c.name;
+  }
+}
+
+// A handle deflected while the station waits for the echo and for the vehicle to track: the
+// command is zero until the vehicle tracks our anchor, then rises linearly over arm_ramp_s.
+// No slew limit, so v_ref is exactly gain * v_max * p_H.
+TEST(StationCore, CommandStartsFromRestAndRampsOnceTheVehicleTracks) {
+  StationParams params;
+  params.rate.a_ref_limit_S = Vec3::Zero();
+  params.arm_ramp_s = 0.2;
+  StationCore core(params);
+  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
+  StationInput in;
+  in.t = 1.0;
+  in.vehicle_state = &vs;
+  in.X_MH.p = Vec3(0.1, 0, 0);  // deflected all along: v_max p_H = 0.1 m/s
+  msgs::Feedback fb;
+  const auto step_heard = [&](double t) {
+    in.t = t;
+    fb = echo_of(core.last_output().reference);
+    in.feedback_received_t = t;
+    return core.step(in);
+  };
+  arm_two_way(core, in, fb);
+  for (int i = 1; i <= 50; ++i) {  // 50 ms armed, the vehicle not tracking yet
+    const StationOutput out = step_heard(1.001 + 0.001 * i);
+    ASSERT_EQ(out.status, StationStatus::kWaitingForTrack);
+    ASSERT_EQ(out.reference.v_ref_S[0], 0.0) << "command before the vehicle tracks";
+  }
+  vs.mode = msgs::Mode::kTrack;
+  vs.anchor_id = core.anchor_id();
+  struct Row { int ms_after_track; double gain; };
+  int ms = 0;
+  for (const Row& r : {Row{1, 0.005}, Row{100, 0.5}, Row{200, 1.0}, Row{300, 1.0}}) {
+    StationOutput out;
+    for (; ms < r.ms_after_track; ++ms) out = step_heard(1.052 + 0.001 * ms);
+    EXPECT_NEAR(out.command_gain, r.gain, 1e-9) << r.ms_after_track << " ms";
+    EXPECT_NEAR(out.reference.v_ref_S[0], 0.1 * r.gain, 1e-9) << r.ms_after_track << " ms";
+  }
+}
+
+// After an outage of the echo (a reference outage seen from the station while its Feedback
+// still flows, or no Feedback at all) the command goes to zero and ramps again from zero.
+TEST(StationCore, LostEchoStopsTheCommandWhichRampsAgainFromRest) {
+  StationParams params;
+  params.rate.a_ref_limit_S = Vec3::Zero();
+  params.arm_ramp_s = 0.1;
+  StationCore core(params);
+  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
+  StationInput in;
+  in.t = 1.0;
+  in.vehicle_state = &vs;
+  msgs::Feedback fb;
+  arm_two_way(core, in, fb);
+  vs.mode = msgs::Mode::kTrack;
+  vs.anchor_id = core.anchor_id();
+  in.X_MH.p = Vec3(0.1, 0, 0);
+  double t = in.t;
+  const auto step = [&](bool heard) {
+    t += 0.001;
+    in.t = t;
+    if (heard) {
+      fb = echo_of(core.last_output().reference);
+      in.feedback_received_t = t;
+    }
+    return core.step(in);
+  };
+  for (int i = 0; i < 200; ++i) step(true);
+  ASSERT_NEAR(core.last_output().command_gain, 1.0, 1e-12);
+  // The echo stays the last one: after feedback_timeout it is stale.
+  StationOutput out;
+  for (int i = 0; i < 101; ++i) out = step(false);  // age 101 ms > 100 ms
+  EXPECT_TRUE(core.armed());
+  EXPECT_EQ(out.command_gain, 0.0);
+  EXPECT_EQ(out.reference.v_ref_S[0], 0.0);
+  EXPECT_EQ(out.status, StationStatus::kFeedbackLost);
+  // The vehicle still sends fresh Feedback but echoes a reference held past the timeout.
+  fb.echo_held_ns = 150'000'000;
+  in.feedback_received_t = t;
+  out = step(false);
+  EXPECT_EQ(out.status, StationStatus::kWaitingForEcho);
+  EXPECT_EQ(out.reference.v_ref_S[0], 0.0);
+  out = step(true);  // heard again: from rest
+  EXPECT_NEAR(out.command_gain, 0.01, 1e-9);
+  EXPECT_NEAR(out.reference.v_ref_S[0], 0.001, 1e-9);
+}
+
+TEST(StationCore, StatusNamesAreDistinct) {
+  const StationStatus all[] = {StationStatus::kOk,           StationStatus::kWaitingForVehicleState,
+                               StationStatus::kFeedbackStale, StationStatus::kFeedbackLost,
+                               StationStatus::kVehicleHeld,   StationStatus::kInvalidInput,
+                               StationStatus::kWaitingForEcho, StationStatus::kWaitingForTrack};
+  for (const StationStatus a : all)
+    for (const StationStatus b : all)
+      if (a != b) {
+        EXPECT_STRNE(to_string(a), to_string(b));
+      }
+  EXPECT_STREQ(to_string(StationStatus::kWaitingForEcho), "waiting_for_echo");
 }
 
 }  // namespace

@@ -190,6 +190,13 @@ TEST(StationNodeDevices, AForcelessDeviceRunsUnilaterallyAndAFaultSendsHold) {
   msgs::VehicleState vs;
   vs.header = {1, 1, 0};
   st.receive(vs, 9, now);
+  node.cycle(now += 1'000'000);  // the arm request: it arms on the vehicle's echo of this reference
+  const msgs::Reference sent = node.last_output().reference;
+  msgs::Feedback echo;
+  echo.header = {1, 1, now};
+  echo.echo_sequence = sent.header.sequence_number;
+  echo.echo_stamp_ns = sent.header.stamp_ns;
+  fb.receive(echo, 9, now);
   node.cycle(now += 1'000'000);
   EXPECT_EQ(node.last_output().mode, msgs::Mode::kTrack) << "armed on the device's button";
   device->ok = false;
