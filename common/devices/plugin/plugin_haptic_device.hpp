@@ -2,7 +2,14 @@
 // `haptic.backend: plugin`: a haptic device driver loaded from a shared library through the C
 // ABI of <teleop/driver_abi.h> (the contract -- threads, budget, errors, frames -- is there and
 // in docs/devices.md).
+//
+// Staleness: a driver whose hardware thread stopped may keep returning its last reading with
+// ok = 1. The host treats a reading that commands motion (X_MH not the identity) and has not
+// changed at all (pose, twist, wrench bit for bit) for `stale_timeout_s` as not ok (counted
+// in the figure `stale_readings`); it is ok again as soon as it changes. 0 disables the rule
+// (a driver whose readings legitimately repeat while deflected must then set ok = 0 itself).
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,7 +26,8 @@ class PluginHapticDevice final : public HapticDevice {
  public:
   // Loads the plugin and calls its create(); throws DeviceError naming the device, the config
   // file, the plugin file and the cause.
-  PluginHapticDevice(const PluginConfig& config, const std::string& config_file, double rate_hz);
+  PluginHapticDevice(const PluginConfig& config, const std::string& config_file, double rate_hz,
+                     double stale_timeout_s = 0.1);
   ~PluginHapticDevice() override;
 
   HandleReading read(double t) override;
@@ -31,7 +39,13 @@ class PluginHapticDevice final : public HapticDevice {
   PluginDriver<teleop_haptic_reading, double> driver_;
   bool renders_force_ = true;
   DeviceButton button_ = DeviceButton::kNone;
-  std::uint64_t faults_ = 0;
+  // A deflected reading unchanged since `changed_t_` for longer than this is stale [s].
+  bool stale(double t, const teleop_haptic_reading& in);
+  double stale_timeout_s_;
+  std::array<double, 19> last_{};  // p_MH, q_MH, V_H, tau_H of the previous reading
+  double changed_t_ = 0.0;
+  bool have_last_ = false;
+  std::uint64_t faults_ = 0, stale_readings_ = 0;
 };
 
 std::unique_ptr<HapticDevice> make_plugin_haptic(const config::Map& device, const std::optional<config::Map>& own,

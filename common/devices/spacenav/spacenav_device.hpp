@@ -5,15 +5,23 @@
 // disarm. It renders no force (DeviceReport::renders_force = false): the station runs
 // unilaterally, without interaction feedback.
 //
-// Threads: a reader thread owns the libspnav connection (poll() on its socket, 5 ms timeout)
-// and hands the latest state to the 1 kHz thread through a TripleBuffer; read()/button()/write()
-// never block, never allocate and never call libspnav.
+// Threads: a reader thread owns the connection (poll() on its socket, 5 ms timeout), frames
+// the daemon's byte stream into 32-byte records itself (libspnav's own reader decodes a short
+// read as a whole record) and hands the latest state to the 1 kHz thread through a
+// TripleBuffer; read()/button()/write() never block, never allocate and never call libspnav.
+// libspnav opens the connection and negotiates the protocol.
 //
-// ok = false: the daemon closed the connection (spacenavd stopped, device unplugged and the
-// daemon gone), latched until restart; or the handle is deflected and no event has arrived for
-// `stale_timeout_s` (a deflected SpaceMouse streams events; spacenavd must be configured to
-// repeat them, `repeat-interval` in /etc/spnavrc, see docs/devices.md). A resting handle sends
+// ok = false: the handle is deflected and no *motion* event has been decoded for
+// `stale_timeout_s` (buttons, device/config events, unknown or malformed records do not count:
+// a deflected SpaceMouse streams motion events; spacenavd must be configured to repeat them,
+// `repeat-interval` in /etc/spnavrc, see docs/devices.md); or the daemon closed the connection.
+// Then the reader thread reconnects every `reconnect_interval_s` (counted); after a reconnect
+// the handle reads at rest until the arm button is pressed again. A resting handle sends
 // nothing and is ok.
+//
+// Start-up: a daemon that accepts and then hangs up during the handshake or within 100 ms
+// of it (or that is not spacenavd) is a DeviceError naming the socket and what happened
+// (exit code 2). A reconnection is checked the same way, on the reader thread.
 //
 // libspnav keeps one connection per process, so at most one SpacenavDevice exists at a time.
 // The socket is libspnav's choice: $SPNAV_SOCKET, else `socket =` in /etc/spnavrc, else
@@ -44,7 +52,8 @@ struct SpacenavConfig {
   std::array<int, 6> axis_map{1, 2, 3, 4, 5, 6};
   int arm_button = 0;             // spacenavd button number that arms
   int disarm_button = 1;          // ... and that disarms
-  double stale_timeout_s = 0.1;   // deflected and silent this long -> ok = false [s]
+  double stale_timeout_s = 0.1;   // deflected and no motion event this long -> ok = false [s]
+  double reconnect_interval_s = 0.5;  // between attempts to reach a daemon that went away [s]
 };
 
 // Strict load of `haptic.spacenav` (absent: defaults). Errors name the file and the key.
@@ -68,12 +77,28 @@ class SpacenavDevice final : public HapticDevice {
     std::array<int, 6> axes{};             // spacenavd counts, device order
     std::uint64_t arm_presses = 0;         // press counts since start (buttons are never lost)
     std::uint64_t disarm_presses = 0;
-    std::int64_t last_event_ns = 0;        // steady clock of the last event
+    std::int64_t last_motion_ns = 0;       // steady clock of the last decoded motion event
+    std::uint64_t connection = 1;          // 1 at start, +1 per reconnection
     bool connected = true;
   };
 
+  // What one record of the daemon's stream was (the counters in report()).
+  enum class Record : std::uint8_t { kMotion, kButton, kOther, kMalformed };
+  // Decodes one record (eight native int32, protocol v0/v1) into `s` at `now_ns`; only a
+  // motion record changes the axes and last_motion_ns. Pure (public for tests).
+  static Record apply(const std::array<std::int32_t, 8>& record, const SpacenavConfig& config,
+                      std::int64_t now_ns, State& s);
+
  private:
+  struct Counters {
+    std::atomic<std::uint64_t> motion{0}, buttons{0}, other{0}, malformed{0}, disconnects{0}, attempts{0}, reconnects{0};
+  };
   void reader_loop();
+  // Reads what is there into the framing buffer and decodes complete records; false when
+  // the daemon closed the connection.
+  bool read_records(int fd, State& s);
+  void disconnected(State& s);
+  bool try_reconnect(State& s);
   bool deflected(const State& s) const;
 
   SpacenavConfig config_;
@@ -81,12 +106,16 @@ class SpacenavDevice final : public HapticDevice {
   runtime::TripleBuffer<State> state_;
   std::atomic<bool> stop_{false};
   std::thread reader_;
+  // Reader thread only: bytes of a record not yet complete.
+  std::array<unsigned char, 32> partial_{};
+  std::size_t partial_size_ = 0;
   // 1 kHz thread only.
   State latest_;
   std::uint64_t seen_arm_ = 0;
   std::uint64_t seen_disarm_ = 0;
+  std::uint64_t armed_connection_ = 1;  // the connection on which "arm" was last pressed
   std::uint64_t faults_ = 0;
-  std::atomic<std::uint64_t> events_{0};
+  Counters counters_;
 };
 
 std::unique_ptr<HapticDevice> make_spacenav(const config::Map& device, const std::optional<config::Map>& own,

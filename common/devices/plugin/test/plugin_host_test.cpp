@@ -117,6 +117,31 @@ TEST(PluginHost, RunTimeFaultsHoldNeverCrash) {
   EXPECT_FALSE(device->read(0.001).ok) << "a failed write makes the next reading not ok";
 }
 
+// A driver that keeps returning the same deflected reading with ok = 1 (its hardware thread
+// stopped): one row per time after the reading last changed, 1 kHz reads; the cut-off is
+// stale_timeout_s (default 0.1 s). The mode-ok probe's reading changes every read: never stale.
+TEST(PluginHost, FrozenDeflectedReadingIsNotOkPastTheStaleCutOff) {
+  auto device = haptic(PROBE_PLUGIN, ", config: {mode: frozen}");
+  struct Row { double t; bool ok; };
+  int ms = 0;
+  for (const Row& row : {Row{0.0, true}, Row{0.05, true}, Row{0.1, true}, Row{0.101, false}, Row{0.5, false}}) {
+    HandleReading r;
+    for (; ms <= static_cast<int>(std::lround(row.t * 1000)); ++ms) r = device->read(ms * 1e-3);
+    EXPECT_EQ(r.ok, row.ok) << row.t << " s after the last change";
+    if (!row.ok) {
+      EXPECT_EQ(r.X_MH.p, math::Vec3::Zero()) << "a stale reading carries a deflection";
+    }
+  }
+  double stale = -1;
+  for (const auto& [k, v] : device->report().figures)
+    if (k == "stale_readings") stale = v;
+  EXPECT_EQ(stale, 400);  // reads at 0.101 .. 0.5 s, 1 kHz
+  auto moving = haptic(PROBE_PLUGIN, ", config: {mode: ok}");
+  for (int i = 0; i < 300; ++i) ASSERT_TRUE(moving->read(1.0 + i * 1e-3).ok);
+  auto disabled = haptic(PROBE_PLUGIN, ", stale_timeout_s: 0, config: {mode: frozen}");
+  for (int i = 0; i < 300; ++i) ASSERT_TRUE(disabled->read(1.0 + i * 1e-3).ok);
+}
+
 TEST(PluginHost, CallsOverBudgetFaultTheDeviceAndStopCallingIt) {
   // Each read() spins 1000 us against a 100 us budget: 10x over, whatever the machine's load.
   auto device = haptic(PROBE_PLUGIN, ", call_budget_us: 100, overrun_limit: 3, config: {mode: slow, spin_us: 1000}");

@@ -1,6 +1,7 @@
 // A driver plugin for the host's tests. Its behaviour is picked by its config text (passed
 // through as YAML, read here with plain string search so the plugin needs no YAML library):
-//   mode: ok | read_error | read_throws | not_ok | slow | write_error | nan_pose
+//   mode: ok | read_error | read_throws | not_ok | slow | write_error | nan_pose | frozen
+// (frozen: the same deflected reading, p = [0.01, 0, 0], on every read, with ok = 1)
 //   create: ok | fails | throws
 //   spin_us: <n>   (mode slow: busy time per read() [us])
 // A reading in mode ok carries p = [t, 2t, 3t], the identity rotation, and an arm press on the
@@ -87,6 +88,10 @@ int teleop_haptic_read(void* driver, double t, teleop_haptic_reading* out) {
   out->p_MH[0] = t;
   out->p_MH[1] = 2 * t;
   out->p_MH[2] = 3 * t;
+  if (p.mode == "frozen") {
+    out->p_MH[0] = 0.01;
+    out->p_MH[1] = out->p_MH[2] = 0.0;
+  }
   if (p.mode == "nan_pose") out->q_MH[0] = std::nan("");
   if (p.mode == "not_ok") out->ok = 0;
   if (p.reads == 1) out->button = TELEOP_BUTTON_ARM;

@@ -22,7 +22,8 @@ constexpr int kEventMotion = 0, kEventPress = 1, kEventRelease = 2;
 
 }  // namespace
 
-SpacenavdStandIn::SpacenavdStandIn(std::string socket_path) : path_(std::move(socket_path)) {
+SpacenavdStandIn::SpacenavdStandIn(std::string socket_path, HangUp hang_up)
+    : path_(std::move(socket_path)), hang_up_(hang_up) {
   ::unlink(path_.c_str());
   listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM, 0);
   sockaddr_un addr{};
@@ -40,19 +41,43 @@ SpacenavdStandIn::~SpacenavdStandIn() { stop(); }
 void SpacenavdStandIn::accept_one() {
   const int fd = ::accept(listen_fd_, nullptr, nullptr);
   if (fd < 0) return;  // stop() before a client came
+  const auto hang_up_at = [&](HangUp point) {
+    if (hang_up_ != point) return false;
+    ::close(fd);
+    std::lock_guard<std::mutex> lock(mutex_);
+    hung_up_ = true;
+    negotiated_.notify_all();
+    return true;
+  };
+  if (hang_up_at(HangUp::kOnAccept)) return;
   std::uint32_t request = 0;
   if (::read(fd, &request, sizeof request) != static_cast<ssize_t>(sizeof request) ||
       (request & 0xffffff00u) != (kRequestTag | kChangeProtocol)) {
     ::close(fd);
     return;
   }
+  if (hang_up_at(HangUp::kAfterRequest)) return;
   const int asked = static_cast<int>(request & 0xffu);
   const std::uint32_t granted = kRequestTag | kChangeProtocol | static_cast<std::uint32_t>(std::min(asked, kMaxProtocol));
-  (void)!::write(fd, &granted, sizeof granted);
+  const bool half = hang_up_ == HangUp::kMidReply;
+  (void)!::write(fd, &granted, half ? 2 : sizeof granted);
+  if (hang_up_at(HangUp::kMidReply) || hang_up_at(HangUp::kAfterReply)) return;
   std::lock_guard<std::mutex> lock(mutex_);
   client_fd_ = fd;
   requested_protocol_ = asked;
   negotiated_.notify_all();
+}
+
+bool SpacenavdStandIn::await_hang_up(std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return negotiated_.wait_for(lock, timeout, [this] { return hung_up_; });
+}
+
+void SpacenavdStandIn::raw(const void* bytes, std::size_t size) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (client_fd_ < 0 || ::write(client_fd_, bytes, size) != static_cast<ssize_t>(size)) {
+    throw std::runtime_error("stand-in spacenavd: no client to send to");
+  }
 }
 
 bool SpacenavdStandIn::await_client(std::chrono::milliseconds timeout) {

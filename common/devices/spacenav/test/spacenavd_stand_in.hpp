@@ -4,7 +4,9 @@
 // change request (one int32 0x7faa5500 | version) is answered with the version granted (1), then
 // every event is eight native int32: type (0 motion, 1 press, 2 release), then for motion the
 // six axes x y z rx ry rz and the period [ms], for buttons the button number. The real libspnav
-// is the client. One client at a time.
+// is the client. One client per stand-in (a restarted daemon is a new stand-in on the same
+// path). It can misbehave on purpose: hang up at a chosen point of the handshake, send raw
+// bytes (short or misaligned records) and records of any type.
 
 #include <array>
 #include <chrono>
@@ -15,9 +17,12 @@
 
 namespace teleop::devices::test {
 
+// Where the stand-in closes the client's connection during the handshake.
+enum class HangUp { kNever, kOnAccept, kAfterRequest, kMidReply, kAfterReply };
+
 class SpacenavdStandIn {
  public:
-  explicit SpacenavdStandIn(std::string socket_path);
+  explicit SpacenavdStandIn(std::string socket_path, HangUp hang_up = HangUp::kNever);
   ~SpacenavdStandIn();
   SpacenavdStandIn(const SpacenavdStandIn&) = delete;
   SpacenavdStandIn& operator=(const SpacenavdStandIn&) = delete;
@@ -28,6 +33,11 @@ class SpacenavdStandIn {
 
   void motion(const std::array<int, 6>& axes, int period_ms = 16);
   void button(int bnum, bool press);
+  // One record of eight int32 as given (any type), and raw bytes (part of a record).
+  void record(const std::array<int, 8>& packet) { send_packet(packet); }
+  void raw(const void* bytes, std::size_t size);
+  // True once the hang-up point was reached (the client's connection is closed).
+  bool await_hang_up(std::chrono::milliseconds timeout);
   // The daemon goes away: closes the client's connection and the listening socket.
   void stop();
 
@@ -41,6 +51,8 @@ class SpacenavdStandIn {
   int listen_fd_ = -1;
   int client_fd_ = -1;
   int requested_protocol_ = -1;
+  HangUp hang_up_ = HangUp::kNever;
+  bool hung_up_ = false;
   mutable std::mutex mutex_;
   std::condition_variable negotiated_;
   std::thread acceptor_;
