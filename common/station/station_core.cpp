@@ -85,25 +85,24 @@ const char* to_string(StationStatus s) {
 }
 
 // Proof that the station -> vehicle direction works now: the newest Feedback is fresh and
-// echoes one of our references sent since the arm request, which the vehicle had received
-// recently when it sent the echo. The echo's stamp is ours (station clock), so a reference of
-// an earlier session or from before the request cannot count.
+// echoes one of our references, which the vehicle had received recently when it sent the
+// echo. The echo's stamp is ours (station clock), so a reference of an earlier session (a
+// restarted station) cannot count.
 bool StationCore::vehicle_hears(const StationInput& in, double feedback_age) const {
-  if (in.feedback == nullptr || in.feedback->echo_sequence == 0) return false;
+  if (in.feedback == nullptr || in.feedback->echo_sequence == 0 || state_.first_stamp_ns < 0) return false;
   const msgs::Feedback& fb = *in.feedback;
   return feedback_age >= 0.0 && feedback_age <= params_.feedback_timeout &&
-         fb.echo_stamp_ns >= to_ns(state_.arm_request_t) && fb.echo_stamp_ns <= to_ns(in.t) &&
+         fb.echo_stamp_ns >= state_.first_stamp_ns && fb.echo_stamp_ns <= to_ns(in.t) &&
          fb.echo_held_ns >= 0 && 1e-9 * static_cast<double>(fb.echo_held_ns) <= params_.feedback_timeout;
 }
 
-// Latches an arm request (its time is what the echo must not predate), then judges the echo.
+// Latches an arm request, then arms once the vehicle hears us.
 void StationCore::handle_command(const StationInput& in, StationOutput& out) {
   if (in.command == OperatorCommand::kDisarm) {
     state_.armed = false;
     state_.arm_pending = false;
-  } else if (in.command == OperatorCommand::kArm && !state_.armed && !state_.arm_pending) {
+  } else if (in.command == OperatorCommand::kArm && !state_.armed) {
     state_.arm_pending = true;
-    state_.arm_request_t = in.t;  // this cycle's hold reference is the first that counts
   }
   out.vehicle_hears = vehicle_hears(in, out.feedback_age);
   if (!state_.arm_pending) return;
@@ -192,6 +191,7 @@ const StationOutput& StationCore::step(const StationInput& in) {
   r.header.vehicle_id = params_.vehicle_id;
   r.header.sequence_number = ++state_.sequence;
   r.header.stamp_ns = to_ns(in.t);
+  if (state_.first_stamp_ns < 0) state_.first_stamp_ns = r.header.stamp_ns;
   for (int i = 0; i < 3; ++i) {
     r.p_ref_W[i] = state_.ref.X_WSref.p[i];
     r.v_ref_S[i] = state_.ref.v_ref_S[i];

@@ -6,9 +6,10 @@
 //
 // Arming needs a two-way link. An arm request is latched (the station keeps sending hold)
 // until the vehicle demonstrably hears the station: a Feedback received within
-// feedback_timeout that echoes a Reference this station sent at or after the request, and
-// that the vehicle had received within feedback_timeout before sending the echo. A
-// VehicleState alone proves only the vehicle -> station direction. Until then the status
+// feedback_timeout that echoes a Reference this core sent (its stamp between our first
+// reference's and now), which the vehicle had received at most feedback_timeout before
+// sending the echo. A VehicleState alone proves only the vehicle -> station direction; a
+// reference outage shows as an echo the vehicle has held for longer. Until then the status
 // says why (kWaitingForVehicleState, kWaitingForEcho). Arming anchors X_WSref at the
 // reference pose the vehicle reports it holds (no jump) with a fresh anchor_id (greater than
 // any the vehicle reported, so a restarted station never reuses an anchor the vehicle holds
@@ -72,7 +73,7 @@ enum class StationStatus : std::uint8_t {
   kFeedbackLost,            // interaction wrench zero (or never received)
   kVehicleHeld,             // vehicle dropped to hold while armed: disarmed, re-arm needed
   kInvalidInput,            // non-finite handle pose or dt <= 0: reference frozen, feedback zero
-  kWaitingForEcho,          // arm requested: the vehicle has not echoed a reference sent since
+  kWaitingForEcho,          // arm requested (or armed): no fresh echo of our references
   kWaitingForTrack,         // armed: the vehicle does not track our anchor yet, command zero
 };
 
@@ -107,7 +108,8 @@ struct StationOutput {
   double feedback_age = -1.0;      // [s], -1 when no feedback yet
   double round_trip = -1.0;        // reference stamp -> feedback receipt minus vehicle hold [s]
   DelayScalingState delay;         // round-trip estimate and the scale applied to the command
-  // The vehicle echoed, within feedback_timeout, a reference sent since the last arm request.
+  // The vehicle echoes our references: a Feedback within feedback_timeout echoing one of ours
+  // that the vehicle had held for at most feedback_timeout.
   bool vehicle_hears = false;
   double command_gain = 0.0;       // arming ramp applied to the handle's command [-]
   // Passivity (all zero while params.passivity.mode is kOff).
@@ -141,7 +143,7 @@ class StationCore {
     bool armed = false;
     bool arm_pending = false;
     bool vehicle_confirmed = false;  // vehicle reported track with our anchor
-    double arm_request_t = 0.0;      // station clock of the pending/last arm request [s]
+    std::int64_t first_stamp_ns = -1;  // stamp of the first reference this core sent [ns]
     double command_gain = 0.0;       // arming ramp, 0..1
     std::uint64_t last_state_sequence = 0;  // of the last VehicleState seen
     std::uint32_t anchor_id = 0;

@@ -197,8 +197,8 @@ std::string StationNode::take_notice() {
   const auto waiting = static_cast<std::uint8_t>(station::StationStatus::kWaitingForEcho);
   const bool starts = status == waiting && reported_status_ != waiting;
   reported_status_ = status;
-  return starts ? "station: holding: the vehicle has not echoed a reference sent since the arm request "
-                  "(the link to the vehicle may be down or one-way); arming when it does"
+  return starts ? "station: holding: the vehicle does not echo the station's references (the link to "
+                  "the vehicle may be down or one-way); arming when it does"
                 : "";
 }
 

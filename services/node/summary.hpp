@@ -50,8 +50,8 @@ struct DelayScalingSummary {
 
 // Arming on a two-way link (station/station_core.hpp): the status at exit (why the station
 // holds, if it does: "waiting_for_echo" on a one-way link) and when, from the first cycle,
-// the operator first asked to arm, the station armed (the vehicle echoed a reference sent
-// since the request) and the vehicle first tracked its anchor [s]; -1: never.
+// the operator first asked to arm, the station armed (the vehicle echoed its references
+// freshly) and the vehicle first tracked its anchor [s]; -1: never.
 struct ArmingSummary {
   std::string status = "ok";
   double first_request_s = -1, first_arm_s = -1, first_track_s = -1;

@@ -134,9 +134,9 @@ TEST(StationCore, DisarmHoldsAndRearmReanchorsWithANewId) {
   in.t += 0.001;
   EXPECT_EQ(core.step(in).reference.mode, msgs::Mode::kHold);
   vs = vehicle_at(Vec3(0.5, 0.5, 1), Vec3::Zero(), msgs::Mode::kHold, 1);
-  in.t += 0.001;
+  in.t += 0.2;
   in.command = OperatorCommand::kArm;
-  EXPECT_EQ(core.step(in).status, StationStatus::kWaitingForEcho) << "the echo predates this request";
+  EXPECT_EQ(core.step(in).status, StationStatus::kWaitingForEcho) << "the last echo is 200 ms old";
   in.t += 0.001;
   const StationOutput& out = arm_two_way(core, in, fb);
   EXPECT_EQ(out.reference.anchor_id, 2u);
@@ -290,9 +290,9 @@ namespace teleop::station {
 namespace {
 
 // Arming on a two-way link: one row per Feedback the station holds when the VehicleState is
-// there, 10 ms after the arm request at t = 1 s; the expected outcome beside it. Timeout
-// 100 ms (StationParams::feedback_timeout).
-TEST(StationCore, ArmsOnlyOnAFreshEchoOfAReferenceSentSinceTheRequest) {
+// there, 10 ms after the arm request at t = 1 s (the station runs from t = 0.9 s); the
+// expected outcome beside it. Timeout 100 ms (StationParams::feedback_timeout).
+TEST(StationCore, ArmsOnlyOnAFreshEchoOfOurOwnReference) {
   struct Case {
     const char* name;
     bool has_feedback;
@@ -306,8 +306,8 @@ TEST(StationCore, ArmsOnlyOnAFreshEchoOfAReferenceSentSinceTheRequest) {
   const Case cases[] = {
       {"no feedback: only the vehicle -> station direction", false, 0, 0, 0, 0, false},
       {"feedback, vehicle received no reference", true, 0, 0, 0, t, false},
-      {"echo of a reference sent before the request", true, 5, 0.999, 0.0, t, false},
-      {"echo of a reference of an earlier session", true, 99, 0.2, 0.0, t, false},
+      {"fresh echo of a hold reference sent before the request", true, 5, 0.999, 0.0, t, true},
+      {"echo of a reference of an earlier session (before our first)", true, 99, 0.2, 0.0, t, false},
       {"echo from the future (not our clock)", true, 5, 1.5, 0.0, t, false},
       {"fresh echo, feedback older than the timeout", true, 5, 1.0, 0.0, t - 0.1001, false},
       {"echo of a reference the vehicle held past the timeout", true, 5, 1.0, 0.1001, t, false},
@@ -318,6 +318,8 @@ TEST(StationCore, ArmsOnlyOnAFreshEchoOfAReferenceSentSinceTheRequest) {
     StationCore core;
     const msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
     StationInput in;
+    in.t = 0.9;
+    core.step(in);  // our first reference
     in.t = 1.0;
     in.vehicle_state = &vs;
     in.command = OperatorCommand::kArm;
