@@ -91,7 +91,8 @@ const char* to_string(StationStatus s) {
 bool StationCore::vehicle_hears(const StationInput& in, double feedback_age) const {
   if (in.feedback == nullptr || in.feedback->echo_sequence == 0 || state_.first_stamp_ns < 0) return false;
   const msgs::Feedback& fb = *in.feedback;
-  return feedback_age >= 0.0 && feedback_age <= params_.feedback_timeout &&
+  // A Feedback received after this cycle's clock was read has a small negative age: fresh.
+  return feedback_age <= params_.feedback_timeout &&
          fb.echo_stamp_ns >= state_.first_stamp_ns && fb.echo_stamp_ns <= to_ns(in.t) &&
          fb.echo_held_ns >= 0 && 1e-9 * static_cast<double>(fb.echo_held_ns) <= params_.feedback_timeout;
 }

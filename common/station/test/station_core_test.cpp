@@ -313,6 +313,7 @@ TEST(StationCore, ArmsOnlyOnAFreshEchoOfOurOwnReference) {
       {"echo of a reference the vehicle held past the timeout", true, 5, 1.0, 0.1001, t, false},
       {"echo of the request's own hold reference", true, 5, 1.0, 0.0, t, true},
       {"echo 9 ms old, held 1 ms", true, 5, 1.005, 0.001, t - 0.009, true},
+      {"echo received after this cycle's clock was read (age < 0)", true, 5, 1.005, 0.0, t + 0.0002, true},
   };
   for (const Case& c : cases) {
     StationCore core;
