@@ -37,6 +37,7 @@
 #include "config/dds_config.hpp"
 #include "link/impaired_publisher.hpp"
 #include "link_config.hpp"
+#include "runtime/process_signals.hpp"
 #include "stats/percentiles.hpp"
 #include "transport/transport.hpp"
 
@@ -450,6 +451,7 @@ int run_ping(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  teleop::runtime::ignore_sigpipe();
   Options o;
   try {
     parse(argc, argv, o);
