@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -66,21 +65,6 @@ std::int64_t monotonic_ns() {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
-
-std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix) {
-  std::map<std::string, double> out;
-  std::istringstream in(output);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(prefix, 0) != 0) continue;
-    static const std::regex kv(R"(([A-Za-z_][A-Za-z0-9_.]*)=(-?[0-9.]+))");
-    for (std::sregex_iterator it(line.begin(), line.end(), kv), end; it != end; ++it)
-      out[(*it)[1].str()] = std::stod((*it)[2].str());
-    break;
-  }
-  return out;
-}
-
 
 void Recording::read() {
   log::Reader reader(path_);

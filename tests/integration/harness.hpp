@@ -61,11 +61,6 @@ ServiceRun service_run(const std::string& vendor, std::uint32_t domain, const st
 // CLOCK_MONOTONIC [ns], the clock the services stamp their logs with.
 std::int64_t monotonic_ns();
 
-// The "key=value" numbers of the first output line starting with `prefix`. Left for the one
-// program without a typed summary yet, teleop-linkcheck ("RESULT p50=.. n=.."); the services
-// and the test peers are read from their --summary files.
-std::map<std::string, double> parse_counts(const std::string& output, const std::string& prefix);
-
 // A recorded sample with the log time it was recorded at.
 template <class T>
 struct Stamped {

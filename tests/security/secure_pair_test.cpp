@@ -17,6 +17,8 @@
 #include <set>
 #include <thread>
 
+#include <yaml-cpp/yaml.h>
+
 #include "config/yaml_map.hpp"
 #include "harness.hpp"
 #include "summary.hpp"
@@ -297,7 +299,8 @@ TEST_P(SecureLinkcheck, StationPingsVehicleAnswersObserverRefused) {
   };
   ChildProcess pong(linkcheck, args(base + "_vehicle.yaml", {"--role", "pong"}), base + "_pong.out");
   ChildProcess ping(linkcheck,
-                    args(base + "_station.yaml", {"--role", "ping", "--rate", "500", "--warmup", "0.5", "--duration", "2"}),
+                    args(base + "_station.yaml", {"--role", "ping", "--rate", "500", "--warmup", "0.5", "--duration", "2",
+                                                     "--summary", base + "_ping.yaml"}),
                     base + "_ping.out");
   ChildProcess observer(linkcheck, args(base + "_observer.yaml", {"--role", "ping", "--duration", "1"}),
                         base + "_observer.out");
@@ -306,16 +309,14 @@ TEST_P(SecureLinkcheck, StationPingsVehicleAnswersObserverRefused) {
   pong.signal(SIGINT);
   EXPECT_EQ(pong.wait(10s), 0) << pong.output();
 
-  const auto result = integration::parse_counts(ping.output(), "RESULT ");
-  ASSERT_FALSE(result.empty()) << ping.output();
+  const YAML::Node rtt = YAML::LoadFile(base + "_ping.yaml")["rtt_us"];
+  const double n = rtt["n"].as<double>();
   std::printf("[figures] secure linkcheck (%s): RTT p50 %.1f us, p99 %.1f us over %.0f pongs\n", c.vendor,
-              result.at("p50"), result.at("p99"), result.at("n"));
-  EXPECT_GT(result.at("n"), 500) << ping.output();  // 2 s at 500 Hz, most of them back
-  EXPECT_NE(pong.output().find("answered"), std::string::npos) << pong.output();
+              rtt["p50"].as<double>(), rtt["p99"].as<double>(), n);
+  EXPECT_GT(n, 500) << ping.output();  // 2 s at 500 Hz, most of them back
   // The observer may read vehicle states only: no ping writer for it.
   EXPECT_EQ(observer_rc, 1) << observer.output();
   EXPECT_NE(observer.output().find("teleop/v1/ping"), std::string::npos) << observer.output();
-  EXPECT_EQ(observer.output().find("RESULT"), std::string::npos) << observer.output();
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, SecureLinkcheck,
