@@ -98,13 +98,17 @@ transport::Qos load_qos(const Map& m, const transport::Qos& d) {
   return q;
 }
 
-transport::ParticipantConfig load_participant(const Map& m) {
+transport::ParticipantConfig load_participant(const Map& m, std::optional<std::uint32_t> domain) {
   transport::ParticipantConfig c;
   const auto vendor =
       one_of(m, "vendor", m.required<std::string>("vendor"), {"fastdds", "cyclonedds", "inproc"});
   c.vendor = transport::vendor_from_string(vendor);
   c.domain_id = m.required<std::uint32_t>("domain_id");
   m.check("domain_id", c.domain_id <= 232, c.domain_id, "must be <= 232");
+  if (domain) {
+    if (*domain > 232) throw ConfigError("--domain " + std::to_string(*domain) + " must be <= 232");
+    c.domain_id = *domain;
+  }
   c.name = m.get<std::string>("participant_name", c.name);
   c.loopback_only = m.get<bool>("loopback_only", c.loopback_only);
   c.peers = m.get<std::vector<std::string>>("peers", {});
@@ -115,6 +119,7 @@ transport::ParticipantConfig load_participant(const Map& m) {
   m.check("max_pairs", slots <= limit, c.max_pairs,
           "needs " + std::to_string(slots) + " participant slots (2 per pair + " +
               std::to_string(transport::kToolParticipants) + "); domain " + std::to_string(c.domain_id) +
+              (domain ? " (--domain)" : "") +
               " has " + std::to_string(limit) + " on one host (RTPS port mapping), so at most " +
               std::to_string((limit - transport::kToolParticipants) / 2) + " pairs");
   c.fastdds_profiles_file = m.get<std::string>("fastdds_profiles_file", "");

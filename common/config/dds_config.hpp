@@ -34,13 +34,18 @@
 // lifespan_ms, liveliness (automatic|manual_by_participant|manual_by_topic),
 // liveliness_lease_ms, heartbeat_ms. A duration of 0 means infinite.
 
+#include <cstdint>
+#include <optional>
+
 #include "config/yaml_map.hpp"
 #include "transport/participant_config.hpp"
 #include "transport/qos.hpp"
 
 namespace teleop::config {
 
-transport::ParticipantConfig load_participant(const Map& dds);
+// `domain` (a command line's --domain, 0..232) replaces `domain_id` before the rules that
+// depend on the domain (the participant slots of `max_pairs`) are checked.
+transport::ParticipantConfig load_participant(const Map& dds, std::optional<std::uint32_t> domain = std::nullopt);
 transport::Qos load_qos(const Map& qos, const transport::Qos& defaults);
 
 }  // namespace teleop::config

@@ -3,7 +3,9 @@
 #include <arpa/inet.h>
 #include <signal.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 namespace teleop::service {
@@ -22,66 +24,98 @@ void install_stop_handler() {
 
 bool stop_requested() { return g_stop.load(); }
 
-CommandLine parse_command_line(int argc, char** argv) {
+namespace {
+
+const char* program_of(Side side) { return side == Side::kStation ? "teleop-station" : "teleop-vehicle"; }
+// The option only the other side takes.
+const char* other_option(Side side) { return side == Side::kStation ? "--world" : "--scenario"; }
+
+// The options as CLI11 fills them; `CommandLine`'s optionals are set from the ones given.
+struct Given {
+  std::vector<std::string> configs;
+  std::string vendor, scenario, world, log, summary;
+  std::uint32_t domain = 0, vehicle_id = 0;
+  double duration_s = 0.0;
+};
+
+std::unique_ptr<CLI::App> make_app(Side side, const std::string& what, Given& g) {
+  auto app = std::make_unique<CLI::App>(what, program_of(side));
+  const std::string machine = side == Side::kStation ? "station" : "vehicle";
+  app->add_option("--config", g.configs,
+                  "YAML config of this machine, e.g. deploy/config/" + machine +
+                      ".yaml; repeat it to layer overlays (later files override what they name)")
+      ->type_name("FILE")
+      ->required()
+      ->allow_extra_args(false);
+  app->add_option("--vendor", g.vendor, "DDS vendor (overrides dds.vendor)")
+      ->type_name("V")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "inproc"}));
+  app->add_option("--domain", g.domain, "DDS domain id (overrides dds.domain_id)")
+      ->type_name("N")
+      ->check(CLI::Range(0u, 232u));
+  app->add_option("--vehicle-id", g.vehicle_id, "which station/vehicle pair (topics teleop/v<N>/...)")
+      ->type_name("N");
+  if (side == Side::kStation)
+    app->add_option("--scenario", g.scenario, "the simulated operator's script (deploy/scenarios/*.yaml)")
+        ->type_name("FILE");
+  else
+    app->add_option("--world", g.world, "the simulated vehicle's world (deploy/worlds/*.yaml)")->type_name("FILE");
+  app->add_option("--duration", g.duration_s, "stop after S seconds (0: when the scenario ends)")
+      ->type_name("S")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--log", g.log, "record the session to this MCAP file")->type_name("FILE");
+  app->add_option("--summary", g.summary, "write the exit summary there as YAML")->type_name("FILE");
+  app->footer("exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure");
+  return app;
+}
+
+template <typename T>
+std::optional<T> if_given(const CLI::App& app, const std::string& option, const T& value) {
+  return app.count(option) > 0 ? std::optional<T>(value) : std::nullopt;
+}
+
+}  // namespace
+
+Side side_of(const std::string& program) {
+  if (program == program_of(Side::kStation)) return Side::kStation;
+  if (program == program_of(Side::kVehicle)) return Side::kVehicle;
+  throw std::invalid_argument("no command line for '" + program + "'");
+}
+
+CommandLine parse_command_line(Side side, int argc, const char* const* argv) {
+  Given g;
+  const auto app = make_app(side, "", g);
   CommandLine c;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + k + " needs a value");
-      return argv[++i];
-    };
-    auto number = [&](const std::string& v) -> double {
-      std::size_t used = 0;
-      double d = 0;
-      try {
-        d = std::stod(v, &used);
-      } catch (...) {
-        used = 0;
-      }
-      if (used != v.size() || v.empty()) throw std::invalid_argument(k + " '" + v + "' is not a number");
-      return d;
-    };
-    auto id = [&](const std::string& v) -> std::uint32_t {
-      const double d = number(v);
-      if (d < 0 || d > 4294967295.0 || d != static_cast<double>(static_cast<std::uint64_t>(d)))
-        throw std::invalid_argument(k + " '" + v + "' must be a non-negative integer");
-      return static_cast<std::uint32_t>(d);
-    };
-    if (k == "--help" || k == "-h") c.help = true;
-    else if (k == "--config") c.config_paths.push_back(value());
-    else if (k == "--vendor") c.vendor = value();
-    else if (k == "--domain") c.domain = id(value());
-    else if (k == "--vehicle-id") c.vehicle_id = id(value());
-    else if (k == "--scenario") c.scenario = value();
-    else if (k == "--world") c.world = value();
-    else if (k == "--summary") c.summary = value();
-    else if (k == "--duration") {
-      const std::string v = value();
-      c.duration_s = number(v);
-      if (*c.duration_s < 0) throw std::invalid_argument("--duration '" + v + "' must be >= 0");
-    } else if (k == "--log") c.log = value();
-    else throw std::invalid_argument("unknown option '" + k + "' (see --help)");
+  try {
+    app->parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    c.help = true;
+    return c;
+  } catch (const CLI::ExtrasError& e) {
+    for (const std::string& a : app->remaining())
+      if (a == other_option(side) || a.rfind(std::string(other_option(side)) + "=", 0) == 0)
+        throw std::invalid_argument(std::string(other_option(side)) + " is an option of " +
+                                    program_of(side == Side::kStation ? Side::kVehicle : Side::kStation) +
+                                    ", not of " + program_of(side) + " (see --help)");
+    throw std::invalid_argument(std::string(e.what()) + " (see --help)");
+  } catch (const CLI::ParseError& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (see --help)");
   }
-  if (!c.help && c.config_paths.empty()) throw std::invalid_argument("--config FILE is required");
+  c.config_paths = g.configs;
+  c.vendor = if_given(*app, "--vendor", g.vendor);
+  c.domain = if_given(*app, "--domain", g.domain);
+  c.vehicle_id = if_given(*app, "--vehicle-id", g.vehicle_id);
+  if (side == Side::kStation) c.scenario = if_given(*app, "--scenario", g.scenario);
+  if (side == Side::kVehicle) c.world = if_given(*app, "--world", g.world);
+  c.duration_s = if_given(*app, "--duration", g.duration_s);
+  c.log = if_given(*app, "--log", g.log);
+  c.summary = if_given(*app, "--summary", g.summary);
   return c;
 }
 
-std::string usage(const std::string& program, const std::string& what) {
-  return "usage: " + program + " --config FILE [options]\n" + what +
-         "\n"
-         "options (override the config file):\n"
-         "  --config FILE      YAML config of this machine, e.g. deploy/config/" + program.substr(program.find('-') + 1) + ".yaml;\n"
-         "                     repeat it to layer overlays (later files override what they name)\n"
-         "  --vendor V         DDS vendor: fastdds | cyclonedds\n"
-         "  --domain N         DDS domain id (0..232)\n"
-         "  --vehicle-id N     which station/vehicle pair (topics teleop/v<N>/...)\n"
-         "  --scenario FILE    the simulated operator's script (deploy/scenarios/*.yaml)\n"
-         "  --world FILE       the simulated vehicle's world (deploy/worlds/*.yaml)\n"
-         "  --duration S       stop after S seconds (0: when the scenario ends)\n"
-         "  --log FILE         record the session to this MCAP file\n"
-         "  --summary FILE     write the exit summary there as YAML\n"
-         "  --help             this text\n"
-         "exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure\n";
+std::string usage(Side side, const std::string& what) {
+  Given g;
+  return make_app(side, what, g)->help();
 }
 
 transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream,
@@ -136,27 +170,11 @@ CommonConfig load_common(const config::Map& root, const std::string& section,
   c.run.log = run.get<std::string>("log", "");
 
   const config::Map dds = root.child("dds");
-  if (cli.vendor) {
-    // Validate the override with the same rule and message as the file.
-    const auto m = config::Map::from_string("vendor: " + *cli.vendor, "--vendor");
-    config::one_of(m, "vendor", m.required<std::string>("vendor"), {"fastdds", "cyclonedds", "inproc"});
-  }
-  c.dds = config::load_participant(dds);
+  c.dds = config::load_participant(dds, cli.domain);  // the slot rule sees the final domain
   c.qos.reference = load_stream_qos(dds, "reference", c.qos.reference);
   c.qos.feedback = load_stream_qos(dds, "feedback", c.qos.feedback);
   c.qos.state = load_stream_qos(dds, "state", c.qos.state);
   if (cli.vendor) c.dds.vendor = transport::vendor_from_string(*cli.vendor);
-  if (cli.domain) {
-    if (*cli.domain > 232) throw config::ConfigError("--domain " + std::to_string(*cli.domain) + " must be <= 232");
-    c.dds.domain_id = *cli.domain;
-    const std::uint32_t limit = transport::participant_slot_limit(c.dds.domain_id);
-    if (transport::participant_slots(c.dds.max_pairs) > limit)
-      throw config::ConfigError("--domain " + std::to_string(*cli.domain) + ": 'dds.max_pairs' = " +
-                                std::to_string(c.dds.max_pairs) + " needs " +
-                                std::to_string(transport::participant_slots(c.dds.max_pairs)) +
-                                " participant slots; domain " + std::to_string(*cli.domain) + " has " +
-                                std::to_string(limit) + " on one host");
-  }
   if (const auto rt = root.optional_child("realtime")) {
     c.realtime.rate_hz = config::positive(*rt, "rate_hz", rt->get<double>("rate_hz", c.realtime.rate_hz));
     c.realtime.fifo_priority =

@@ -2,10 +2,12 @@
 // What both services share: the command line, the sections every config has (dds,
 // realtime, the run), signal handling and the exit codes.
 //
-//   <service> --config deploy/config/<machine>.yaml [--config overlay.yaml ...] [--vendor V]
-//             [--domain N] [--vehicle-id N] [--scenario FILE] [--world FILE] [--duration S]
-//             [--log FILE.mcap] [--summary FILE.yaml]
+//   teleop-station --config deploy/config/station.yaml [--config overlay.yaml ...] [--vendor V]
+//                  [--domain N] [--vehicle-id N] [--scenario FILE] [--duration S]
+//                  [--log FILE.mcap] [--summary FILE.yaml]
+//   teleop-vehicle ... the same, with --world FILE instead of --scenario FILE
 //
+// Each side accepts only its own options (`--world` on the station is an error).
 // Exit codes: 0 ok, 2 bad config or arguments, 1 runtime failure.
 
 #include <atomic>
@@ -39,9 +41,17 @@ struct CommandLine {
   bool help = false;
 };
 
-// Throws std::invalid_argument naming the bad argument.
-CommandLine parse_command_line(int argc, char** argv);
-std::string usage(const std::string& program, const std::string& what);
+// Which executable's command line: the station takes --scenario, the vehicle --world.
+enum class Side { kStation, kVehicle };
+// "teleop-station" / "teleop-vehicle"; throws std::invalid_argument for any other name.
+Side side_of(const std::string& program);
+
+// Parses `side`'s command line (CLI11). `--help` sets `help` (nothing else is checked then);
+// throws std::invalid_argument naming the bad option (unknown, the other side's, no value,
+// not a number, out of range, no --config).
+CommandLine parse_command_line(Side side, int argc, const char* const* argv);
+// The generated --help text of `side`'s executable; `what` is its one-paragraph description.
+std::string usage(Side side, const std::string& what);
 
 // The run: which vehicle, how long, where the log goes.
 struct RunConfig {

@@ -17,9 +17,10 @@ inline int service_main(int argc, char** argv, const char* program, const char* 
                         const std::function<int(const config::Map&, const CommandLine&)>& run) {
   CommandLine cli;
   try {
-    cli = parse_command_line(argc, argv);
+    const Side side = side_of(program);
+    cli = parse_command_line(side, argc, argv);
     if (cli.help) {
-      std::fputs(usage(program, what).c_str(), stdout);
+      std::fputs(usage(side, what).c_str(), stdout);
       return kExitOk;
     }
     install_stop_handler();
