@@ -1,5 +1,5 @@
 add_executable(teleop-linkcheck main.cpp)
-target_link_libraries(teleop-linkcheck PRIVATE teleop::transport teleop::stats teleop::config teleop::service teleop::link)
+target_link_libraries(teleop-linkcheck PRIVATE teleop::transport teleop::stats teleop::config teleop::service teleop::link CLI11::CLI11)
 target_compile_options(teleop-linkcheck PRIVATE ${TELEOP_WARNINGS})
 install(TARGETS teleop-linkcheck RUNTIME DESTINATION bin COMPONENT tools)
 

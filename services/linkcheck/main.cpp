@@ -21,6 +21,7 @@
 #include <signal.h>
 #include <time.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -29,6 +30,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -84,39 +86,6 @@ struct Options {
   std::string late = "skip";  // skip | catchup
 };
 
-const char* kUsage = R"(usage: teleop-linkcheck --config station.yaml|vehicle.yaml [options]
-       teleop-linkcheck --role ping|pong [options]
-  --config FILE                        a service config (repeatable, later files override):
-                                       its dds: section (security included) is the
-                                       participant; a station's config pings, a vehicle's
-                                       answers, on its vehicle_id's topics;
-                                       link.impair.ping|pong impairs this side's stream
-  --role ping|pong                     override the role the config implies
-  --vendor fastdds|cyclonedds|inproc   DDS vendor of this side (default fastdds)
-  --domain N                           DDS domain id (default 0)
-  --loopback                           loopback-only profile (127.0.0.1, unicast discovery)
-  --peers a,b,...                      unicast discovery peers (two machines)
-  --interfaces a,b,...                 only these interfaces (addresses or names)
-  --mode paced|flood                   ping: fixed rate, or next ping when the pong is back
-  --rate HZ                            paced rate (default 1000)
-  --duration S                         measured seconds after warm-up (default 10)
-  --warmup S                           discarded seconds first (default 2)
-  --id N                               topic namespace (default: the config's vehicle_id,
-                                       else 0: teleop/v0/ping)
-  --csv FILE                           write every RTT sample [us]
-  --label TEXT                         prefix of the result line
-  --summary FILE                       write the result as YAML (sent, answered, lost,
-                                       in_flight_at_end, rtt_us percentiles, link counters)
-  --max-rtt S                          ping: longest wait for an answer at the end when no
-                                       round trip was measured yet (default 30)
-  --wait condvar|spin                  ping: wait on Subscriber::wait (default), or spin
-                                       on take() to measure the listener->waiter hop
-  --late skip|catchup                  paced ping woken late: skip missed slots (default),
-                                       or send them after the pong in flight (as the raw
-                                       Fast DDS ping-pong does)
-exit codes: 0 ok, 1 no pong received / runtime failure, 2 bad arguments
-)";
-
 void split_list(const std::string& csv, std::vector<std::string>& out) {
   std::stringstream ss(csv);
   std::string item;
@@ -126,11 +95,13 @@ void split_list(const std::string& csv, std::vector<std::string>& out) {
   }
 }
 
-// The --config files, layered: participant, impairment of `stream`, and the role and id the
-// service config implies ("" / unchanged when it is neither a station's nor a vehicle's).
-void apply_configs(const std::vector<std::string>& paths, Options& o, std::string& config_role) {
+// The --config files, layered: participant (on `domain` when --domain is given, so the rules
+// that depend on the domain see the final one), impairment of `stream`, and the role and id
+// the service config implies ("" / unchanged when it is neither a station's nor a vehicle's).
+void apply_configs(const std::vector<std::string>& paths, std::optional<std::uint32_t> domain, Options& o,
+                   std::string& config_role) {
   const config::Map root = config::Map::load_files(paths);
-  if (const auto dds = root.optional_child("dds")) o.dds = config::load_participant(*dds);
+  if (const auto dds = root.optional_child("dds")) o.dds = config::load_participant(*dds, domain);
   o.dds.name = "linkcheck";
   const auto station = root.optional_child("station");
   const auto vehicle = root.optional_child("vehicle");
@@ -144,57 +115,100 @@ void apply_configs(const std::vector<std::string>& paths, Options& o, std::strin
   o.impair = service::load_link(root, {"ping", "pong"}).for_stream(config_role.empty() ? "ping" : config_role);
 }
 
-bool parse(int argc, char** argv, Options& o) {
-  o.dds.name = "linkcheck";
-  // The config files first, whatever their position, so that the other options override them.
+// The options as CLI11 fills them; applied over the configs' values when given.
+struct Given {
   std::vector<std::string> configs;
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::string(argv[i]) == "--config") configs.push_back(argv[i + 1]);
-  std::string config_role;
-  if (!configs.empty()) apply_configs(configs, o, config_role);
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
-      return argv[++i];
-    };
-    if (k == "--help" || k == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (k == "--config") value();  // read above
-    else if (k == "--role") o.role = value();
-    else if (k == "--vendor") o.dds.vendor = transport::vendor_from_string(value());
-    else if (k == "--domain") o.dds.domain_id = static_cast<std::uint32_t>(std::stoul(value()));
-    else if (k == "--loopback") o.dds.loopback_only = true;
-    else if (k == "--peers") split_list(value(), o.dds.peers);
-    else if (k == "--interfaces") split_list(value(), o.dds.interfaces);
-    else if (k == "--wait") o.wait = value();
-    else if (k == "--late") o.late = value();
-    else if (k == "--mode") o.mode = value();
-    else if (k == "--rate") o.rate_hz = std::stod(value());
-    else if (k == "--duration") o.duration_s = std::stod(value());
-    else if (k == "--warmup") o.warmup_s = std::stod(value());
-    else if (k == "--id") o.vehicle_id = static_cast<std::uint32_t>(std::stoul(value()));
-    else if (k == "--csv") o.csv = value();
-    else if (k == "--label") o.label = value();
-    else if (k == "--summary") o.summary = value();
-    else if (k == "--max-rtt") o.max_rtt_s = std::stod(value());
-    else throw std::invalid_argument("unknown argument '" + k + "'");
+  std::string role, vendor, peers, interfaces;
+  std::uint32_t domain = 0, id = 0;
+  Options o;  // the options that have no config key: their defaults are Options' own
+};
+
+const char* kWhat =
+    "Round-trip time through the transport between two machines (or two processes). Run the pong\n"
+    "side first. A service config gives the participant (its dds: section, security included), the\n"
+    "role (a station's config pings, a vehicle's answers) and the topic id; options override it.";
+
+std::unique_ptr<CLI::App> make_app(Given& g) {
+  auto app = std::make_unique<CLI::App>(kWhat, "teleop-linkcheck");
+  Options& o = g.o;
+  app->add_option("--config", g.configs,
+                  "a service config (repeatable, later files override): its dds: section is the participant; a "
+                  "station's config pings, a vehicle's answers, on its vehicle_id's topics; link.impair.ping|pong "
+                  "impairs this side's stream")
+      ->type_name("FILE")
+      ->allow_extra_args(false);
+  app->add_option("--role", g.role, "override the role the config implies")->check(CLI::IsMember({"ping", "pong"}));
+  app->add_option("--vendor", g.vendor, "DDS vendor of this side (default fastdds)")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "inproc"}));
+  app->add_option("--domain", g.domain, "DDS domain id (default 0)")->type_name("N")->check(CLI::Range(0u, 232u));
+  app->add_flag("--loopback", "loopback-only profile (127.0.0.1, unicast discovery)");
+  app->add_option("--peers", g.peers, "unicast discovery peers (two machines)")->type_name("a,b,...");
+  app->add_option("--interfaces", g.interfaces, "only these interfaces (addresses or names)")->type_name("a,b,...");
+  app->add_option("--mode", o.mode, "ping: fixed rate (paced), or next ping when the pong is back (flood)")
+      ->check(CLI::IsMember({"paced", "flood"}))
+      ->capture_default_str();
+  app->add_option("--rate", o.rate_hz, "paced rate")->type_name("HZ")->check(CLI::PositiveNumber)->capture_default_str();
+  app->add_option("--duration", o.duration_s, "measured seconds after warm-up")
+      ->type_name("S")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--warmup", o.warmup_s, "discarded seconds first")
+      ->type_name("S")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--id", g.id, "topic namespace (default: the config's vehicle_id, else 0: teleop/v0/ping)")
+      ->type_name("N");
+  app->add_option("--csv", o.csv, "write every RTT sample [us]")->type_name("FILE");
+  app->add_option("--label", o.label, "prefix of the result line")->type_name("TEXT");
+  app->add_option("--summary", o.summary,
+                  "write the result as YAML (sent, answered, lost, in_flight_at_end, rtt_us percentiles, link counters)")
+      ->type_name("FILE");
+  app->add_option("--max-rtt", o.max_rtt_s,
+                  "ping: longest wait for an answer at the end when no round trip was measured yet")
+      ->type_name("S")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--wait", o.wait,
+                  "ping: wait on Subscriber::wait (condvar), or spin on take() to measure the listener->waiter hop")
+      ->check(CLI::IsMember({"condvar", "spin"}))
+      ->capture_default_str();
+  app->add_option("--late", o.late,
+                  "paced ping woken late: skip missed slots, or send them after the pong in flight (catchup, as "
+                  "the raw Fast DDS ping-pong does)")
+      ->check(CLI::IsMember({"skip", "catchup"}))
+      ->capture_default_str();
+  app->footer("exit codes: 0 ok, 1 no pong received / runtime failure, 2 bad arguments");
+  return app;
+}
+
+// Returns false after printing --help. Throws std::invalid_argument naming the bad option.
+bool parse(int argc, char** argv, Options& o) {
+  Given g;
+  const auto app = make_app(g);
+  try {
+    app->parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app->help().c_str(), stdout);
+    return false;
+  } catch (const CLI::ParseError& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (see --help)");
   }
-  if (o.role.empty()) o.role = config_role;
-  if (o.role != "ping" && o.role != "pong")
-    throw std::invalid_argument(o.role.empty() ? "no role: give --role ping|pong, or a station's or a vehicle's --config"
-                                               : "--role must be ping or pong");
+  const auto given = [&](const char* option) { return app->count(option) > 0; };
+  o = g.o;
+  o.dds.name = "linkcheck";
+  std::string config_role;
+  const std::optional<std::uint32_t> domain = given("--domain") ? std::optional<std::uint32_t>(g.domain) : std::nullopt;
+  if (!g.configs.empty()) apply_configs(g.configs, domain, o, config_role);
+  if (given("--vendor")) o.dds.vendor = transport::vendor_from_string(g.vendor);
+  if (domain) o.dds.domain_id = *domain;
+  if (given("--loopback")) o.dds.loopback_only = true;
+  if (given("--peers")) split_list(g.peers, o.dds.peers);
+  if (given("--interfaces")) split_list(g.interfaces, o.dds.interfaces);
+  if (given("--id")) o.vehicle_id = g.id;
+  o.role = given("--role") ? g.role : config_role;
+  if (o.role.empty()) throw std::invalid_argument("no role: give --role ping|pong, or a station's or a vehicle's --config");
   if (!config_role.empty() && o.role != config_role)  // e.g. --role pong on a station config
-    o.impair = service::load_link(config::Map::load_files(configs), {"ping", "pong"}).for_stream(o.role);
-  if (o.mode != "paced" && o.mode != "flood")
-    throw std::invalid_argument("--mode must be paced or flood");
-  if (o.wait != "condvar" && o.wait != "spin")
-    throw std::invalid_argument("--wait must be condvar or spin");
-  if (o.late != "skip" && o.late != "catchup")
-    throw std::invalid_argument("--late must be skip or catchup");
-  if (!(o.rate_hz > 0)) throw std::invalid_argument("--rate must be > 0");
-  if (!(o.max_rtt_s > 0)) throw std::invalid_argument("--max-rtt must be > 0");
+    o.impair = service::load_link(config::Map::load_files(g.configs), {"ping", "pong"}).for_stream(o.role);
   return true;
 }
 
@@ -452,9 +466,9 @@ int run_ping(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   try {
-    parse(argc, argv, o);
+    if (!parse(argc, argv, o)) return 0;  // --help
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "teleop-linkcheck: %s\n%s", e.what(), kUsage);
+    std::fprintf(stderr, "teleop-linkcheck: %s\n", e.what());
     return 2;
   }
   signal(SIGINT, on_signal);

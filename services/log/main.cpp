@@ -3,6 +3,7 @@
 //   teleop-log export FILE --channel NAME --csv [--out F] [--every N]
 //   teleop-log recover FILE [--out F]
 // Exit codes: 0 ok, 1 bad file (message on stderr), 2 bad arguments.
+#include <CLI/CLI.hpp>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
@@ -15,15 +16,6 @@
 namespace {
 
 using namespace teleop::log;
-
-constexpr const char* kUsage =
-    "usage: teleop-log info FILE\n"
-    "       teleop-log export FILE --channel NAME --csv [--out F] [--every N]   (every Nth message)\n"
-    "       teleop-log recover FILE [--out F]\n";
-
-struct BadArguments : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // CSV column names: nested structs as "header.stamp_ns", arrays as "p_ref_W[0]".
 struct CsvHeader {
@@ -169,55 +161,46 @@ int recover_file(const std::string& file, std::string out_path) {
   return 0;
 }
 
-int run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) throw BadArguments("missing command");
-  if (args[0] == "-h" || args[0] == "--help") {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  const std::string command = args[0];
+// What the command line asks for (CLI11 fills it).
+struct Request {
   std::string file, channel, out;
   bool csv = false;
   std::uint64_t every = 1;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](const char* option) {
-      if (i + 1 >= args.size()) throw BadArguments(std::string(option) + " needs a value");
-      return args[++i];
-    };
-    if (a == "--channel" && command == "export") {
-      channel = value("--channel");
-    } else if (a == "--csv" && command == "export") {
-      csv = true;
-    } else if (a == "--every" && command == "export") {
-      const std::string v = value("--every");
-      char* end = nullptr;
-      const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n == 0 || v[0] == '-')
-        throw BadArguments("export: --every '" + v + "' must be a whole number >= 1");
-      every = n;
-    } else if (a == "--out" && (command == "export" || command == "recover")) {
-      out = value("--out");
-    } else if (!a.empty() && a[0] == '-') {
-      throw BadArguments(command + ": unknown option '" + a + "'");
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      throw BadArguments(command + ": unexpected argument '" + a + "'");
-    }
+};
+
+void add_commands(CLI::App& app, Request& r) {
+  app.require_subcommand(1);
+  CLI::App* info = app.add_subcommand("info", "channels, message counts, duration, compression, torn tail");
+  info->add_option("FILE", r.file, "the recording (.mcap)")->required();
+  CLI::App* exp = app.add_subcommand("export", "one channel's messages as CSV (stdout, or --out)");
+  exp->add_option("FILE", r.file, "the recording (.mcap)")->required();
+  exp->add_option("--channel", r.channel, "the channel to export")->type_name("NAME")->required();
+  exp->add_flag("--csv", r.csv, "CSV output (the only format)")->required();
+  exp->add_option("--out", r.out, "write there instead of stdout")->type_name("F");
+  exp->add_option("--every", r.every, "every Nth message")->type_name("N")->check(CLI::PositiveNumber);
+  CLI::App* rec = app.add_subcommand("recover", "copy the valid messages of a torn file (default: FILE without .mcap + .recovered.mcap)");
+  rec->add_option("FILE", r.file, "the recording (.mcap)")->required();
+  rec->add_option("--out", r.out, "write there")->type_name("F");
+}
+
+int run(int argc, char** argv) {
+  CLI::App app("Inspect, export and repair session recordings (MCAP).", "teleop-log");
+  app.footer("exit codes: 0 ok, 1 bad file (message on stderr), 2 bad arguments");
+  Request r;
+  add_commands(app, r);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);  // the subcommand's when given
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    const std::string where = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name() + ": ";
+    throw BadArguments(where + e.what() + " (see teleop-log [COMMAND] --help)");
   }
-  if (command != "info" && command != "export" && command != "recover") {
-    throw BadArguments("unknown command '" + command + "'");
-  }
-  if (file.empty()) throw BadArguments(command + ": missing FILE");
-  if (command == "info") return info(file);
-  if (command == "export") {
-    if (channel.empty()) throw BadArguments("export: --channel NAME is required");
-    if (!csv) throw BadArguments("export: --csv is required (the only format)");
-    return export_csv(file, channel, out, every);
-  }
-  return recover_file(file, out);
+  const std::string command = app.get_subcommands()[0]->get_name();
+  if (command == "info") return info(r.file);
+  if (command == "export") return export_csv(r.file, r.channel, r.out, r.every);
+  return recover_file(r.file, r.out);
 }
 
 }  // namespace
@@ -226,7 +209,7 @@ int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const BadArguments& e) {
-    std::fprintf(stderr, "teleop-log: %s\n%s", e.what(), kUsage);
+    std::fprintf(stderr, "teleop-log: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "teleop-log: %s\n", e.what());
