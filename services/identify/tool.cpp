@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,75 +49,106 @@ struct Cli {
   bool kinematic_offsets = true;
 };
 
-double number(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x))
-    throw BadArguments("'" + opt + "' = '" + v + "' is not a number");
-  return x;
+// A number in [lo, hi] ((lo, hi] when `lo_open`); NaN and text are refused, naming the value.
+CLI::Validator within(double lo, double hi, bool lo_open = false) {
+  std::ostringstream os;
+  os << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+  const std::string range = os.str();
+  return CLI::Validator(
+      [=](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0') return "'" + v + "' is not a number";
+        return (lo_open ? x > lo : x >= lo) && x <= hi ? "" : "'" + v + "' must be in " + range;
+      },
+      "in " + range);
 }
 
-int integer(const std::string& opt, const std::string& v) {
-  const double x = number(opt, v);
-  if (x != std::floor(x) || std::abs(x) > 1e6) throw BadArguments("'" + opt + "' = '" + v + "' is not an integer");
-  return static_cast<int>(x);
+void add_options(CLI::App& app, Cli& c, std::string& side, bool& no_offsets) {
+  app.add_option("LOG.mcap", c.logs, "station and/or vehicle session logs")->required();
+  app.add_option("--side", side, "auto (from the channels of each log) | haptic | vehicle | both")
+      ->check(CLI::IsMember({"auto", "haptic", "vehicle", "both"}))
+      ->capture_default_str();
+  app.add_option("--out", c.out,
+                 "identified values under the config keys haptic.admittance.{M,D} and vehicle.impedance.{M,D,K} "
+                 "(only sides whose six axes are identified); each side also alone in FILE.station.yaml / "
+                 "FILE.vehicle.yaml (overlays)")
+      ->type_name("FILE.yaml");
+  app.add_option("--figure", c.figure, "measured vs simulated response per axis (python3 + matplotlib)")
+      ->type_name("FILE.png");
+  app.add_option("--csv", c.csv, "the same data as CSV (written next to the figure if not given)")
+      ->type_name("FILE.csv");
+  app.add_option("--compare", c.compare, "a station/vehicle config whose values to show beside the identified ones")
+      ->type_name("FILE")
+      ->allow_extra_args(false);
+  app.add_option("--segment", c.segment_s, "simulated segment length [s]")
+      ->type_name("S")
+      ->check(within(0.5, 60))
+      ->capture_default_str();
+  app.add_option("--bootstrap", c.bootstrap, "segment bootstrap replicates for the 95 % interval (0 = covariance)")
+      ->type_name("N")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return v == "1" || (!v.empty() && v[0] == '-') ? "'" + v + "' must be 0 (off) or >= 2" : "";
+          },
+          "0 or >= 2"))
+      ->capture_default_str();
+  app.add_option("--threads", c.threads, "worker threads, axes in parallel")
+      ->type_name("N")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--dt", c.dt, "resampling period [s] (default: the median loop period)")
+      ->type_name("S")
+      ->check(within(0, 0.1, true));
+  app.add_option("--device-substep", c.device_substep_s,
+                 "longest single step the haptic device takes within a tick [s] (the simulated device's; 0 = one "
+                 "step per tick)")
+      ->type_name("S")
+      ->check(within(0, 0.1))
+      ->capture_default_str();
+  app.add_flag("--no-kinematic-offsets", no_offsets,
+               "vehicle: fit eq. (3) on the error rates alone (shows the bias of ignoring the reference's "
+               "acceleration)");
+  app.add_option("--python", c.python, "interpreter for the figure (default: /usr/bin/python3, then python3)")
+      ->type_name("EXE");
+  app.add_flag("--quiet", c.quiet, "no progress on stderr");
 }
 
+CLI::App make_app() {
+  return CLI::App(
+      "teleop-identify: identify the rendered haptic admittance (eq. 2: M_adm, D_adm) and the\n"
+      "vehicle impedance (eq. 3: M_v, D_v, K_v) from recorded station and/or vehicle logs.",
+      "teleop-identify");
+}
+
+constexpr const char* kFooter =
+    "Several logs are joined without a segment across a join; the vehicle side uses track-mode\n"
+    "spans only. A torn log (recording cut off) is used up to its last complete record.\n"
+    "Exit codes: 0 ok, 2 bad arguments, 1 bad or insufficient data (missing, wrong side, too\n"
+    "short, an axis not excited / not identifiable).";
+
+// Throws BadArguments naming the bad option; `help` is set (and nothing checked) on --help.
 Cli parse(const std::vector<std::string>& args, bool& help) {
   Cli c;
+  std::string side = "auto";
+  bool no_offsets = false;
+  CLI::App app = make_app();
+  add_options(app, c, side, no_offsets);
   help = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw BadArguments("'" + a + "' needs a value");
-      return args[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      help = true;
-    } else if (a == "--side") {
-      const std::string& v = value();
-      if (v == "auto") c.side = SideChoice::kAuto;
-      else if (v == "haptic") c.side = SideChoice::kHaptic;
-      else if (v == "vehicle") c.side = SideChoice::kVehicle;
-      else if (v == "both") c.side = SideChoice::kBoth;
-      else throw BadArguments("'--side' = '" + v + "' must be one of: auto, haptic, vehicle, both");
-    } else if (a == "--out") {
-      c.out = value();
-    } else if (a == "--figure") {
-      c.figure = value();
-    } else if (a == "--csv") {
-      c.csv = value();
-    } else if (a == "--python") {
-      c.python = value();
-    } else if (a == "--compare") {
-      c.compare.push_back(value());
-    } else if (a == "--segment") {
-      c.segment_s = number(a, value());
-      if (!(c.segment_s >= 0.5 && c.segment_s <= 60)) throw BadArguments("'--segment' must be in [0.5, 60] s");
-    } else if (a == "--bootstrap") {
-      c.bootstrap = integer(a, value());
-      if (c.bootstrap < 0 || c.bootstrap == 1) throw BadArguments("'--bootstrap' must be 0 (off) or >= 2");
-    } else if (a == "--threads") {
-      c.threads = integer(a, value());
-      if (c.threads < 1 || c.threads > 64) throw BadArguments("'--threads' must be in 1..64");
-    } else if (a == "--dt") {
-      c.dt = number(a, value());
-      if (!(c.dt > 0 && c.dt <= 0.1)) throw BadArguments("'--dt' must be in (0, 0.1] s");
-    } else if (a == "--device-substep") {
-      c.device_substep_s = number(a, value());
-      if (!(c.device_substep_s >= 0 && c.device_substep_s <= 0.1))
-        throw BadArguments("'--device-substep' must be in [0, 0.1] s");
-    } else if (a == "--quiet") {
-      c.quiet = true;
-    } else if (a == "--no-kinematic-offsets") {
-      c.kinematic_offsets = false;
-    } else if (!a.empty() && a[0] == '-') {
-      throw BadArguments("unknown option '" + a + "'");
-    } else {
-      c.logs.push_back(a);
-    }
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    help = true;
+    return c;
+  } catch (const CLI::ParseError& e) {
+    throw BadArguments(e.what());
   }
-  if (!help && c.logs.empty()) throw BadArguments("no log given (teleop-identify [options] LOG.mcap...)");
+  c.side = side == "haptic" ? SideChoice::kHaptic
+           : side == "vehicle" ? SideChoice::kVehicle
+           : side == "both"    ? SideChoice::kBoth
+                               : SideChoice::kAuto;
+  c.kinematic_offsets = !no_offsets;
   return c;
 }
 
@@ -415,30 +448,13 @@ SideRun<Series> run_side(const std::vector<const LogContents*>& logs, const char
 }  // namespace
 
 std::string usage() {
-  return "teleop-identify: identify the rendered haptic admittance (eq. 2: M_adm, D_adm) and the\n"
-         "vehicle impedance (eq. 3: M_v, D_v, K_v) from recorded station and/or vehicle logs.\n\n"
-         "  teleop-identify [options] LOG.mcap [LOG.mcap ...]\n\n"
-         "  --side S          auto (default: from the channels of each log) | haptic | vehicle | both\n"
-         "  --out FILE.yaml   identified values under the config keys haptic.admittance.{M,D} and\n"
-         "                    vehicle.impedance.{M,D,K} (only sides whose six axes are identified);\n"
-         "                    each side also alone in FILE.station.yaml / FILE.vehicle.yaml (overlays)\n"
-         "  --figure FILE.png measured vs simulated response per axis (python3 + matplotlib)\n"
-         "  --csv FILE.csv    the same data as CSV (written next to the figure if not given)\n"
-         "  --compare FILE    a station/vehicle config whose values to show beside the identified ones\n"
-         "  --segment S       simulated segment length [s] (3)\n"
-         "  --bootstrap N     segment bootstrap replicates for the 95 % interval (400; 0 = covariance)\n"
-         "  --threads N       worker threads, axes in parallel (2)\n"
-         "  --dt S            resampling period [s] (default: the median loop period)\n"
-         "  --device-substep S  longest single step the haptic device takes within a tick [s]\n"
-         "                    (default 0.001, the simulated device; 0 = one step per tick)\n"
-         "  --no-kinematic-offsets  vehicle: fit eq. (3) on the error rates alone (shows the bias of\n"
-         "                    ignoring the reference's acceleration)\n"
-         "  --python EXE      interpreter for the figure (default: /usr/bin/python3, then python3)\n"
-         "  --quiet           no progress on stderr\n\n"
-         "Several logs are joined without a segment across a join; the vehicle side uses track-mode\n"
-         "spans only. A torn log (recording cut off) is used up to its last complete record.\n"
-         "Exit codes: 0 ok, 2 bad arguments, 1 bad or insufficient data (missing, wrong side, too\n"
-         "short, an axis not excited / not identifiable).\n";
+  Cli c;
+  std::string side = "auto";
+  bool no_offsets = false;
+  CLI::App app = make_app();
+  add_options(app, c, side, no_offsets);
+  app.footer(kFooter);
+  return app.help();
 }
 
 int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {

@@ -17,6 +17,10 @@ namespace {
 
 using namespace teleop::log;
 
+struct BadArguments : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // CSV column names: nested structs as "header.stamp_ns", arrays as "p_ref_W[0]".
 struct CsvHeader {
   std::string prefix;
@@ -177,7 +181,14 @@ void add_commands(CLI::App& app, Request& r) {
   exp->add_option("--channel", r.channel, "the channel to export")->type_name("NAME")->required();
   exp->add_flag("--csv", r.csv, "CSV output (the only format)")->required();
   exp->add_option("--out", r.out, "write there instead of stdout")->type_name("F");
-  exp->add_option("--every", r.every, "every Nth message")->type_name("N")->check(CLI::PositiveNumber);
+  exp->add_option("--every", r.every, "every Nth message")
+      ->type_name("N")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            const bool whole = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            return whole && v.find_first_not_of('0') != std::string::npos ? "" : "'" + v + "' must be a whole number >= 1";
+          },
+          ">= 1"));
   CLI::App* rec = app.add_subcommand("recover", "copy the valid messages of a torn file (default: FILE without .mcap + .recovered.mcap)");
   rec->add_option("FILE", r.file, "the recording (.mcap)")->required();
   rec->add_option("--out", r.out, "write there")->type_name("F");
@@ -194,6 +205,8 @@ int run(int argc, char** argv) {
     std::fputs(app.help().c_str(), stdout);  // the subcommand's when given
     return 0;
   } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-')
+      throw BadArguments(std::string("unknown command '") + argv[1] + "' (info | export | recover)");
     const std::string where = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name() + ": ";
     throw BadArguments(where + e.what() + " (see teleop-log [COMMAND] --help)");
   }

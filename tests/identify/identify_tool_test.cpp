@@ -192,7 +192,7 @@ TEST_F(IdentifyTool, BadArgumentsExitTwo) {
   EXPECT_EQ(run({station(), "--segment"}).code, 2);
   const ToolRun r = run({station(), "--threads", "zero"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("'--threads' = 'zero' is not a number"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--threads: Value zero"), std::string::npos) << r.err;  // names the option and value
   EXPECT_EQ(run({"--help"}).code, 0);
 }
 
