@@ -23,3 +23,12 @@ if(TELEOP_BUILD_TESTS)
                    LIBS teleop::node teleop::log teleop::stats teleop::test_support LABELS integration dds TIMEOUT 120)
   add_dependencies(rtt_summary_test teleop-station teleop-vehicle)
 endif()
+if(TELEOP_BUILD_TESTS)
+  # Every shipped executable's command line (--help, bad options, exit 2); no run reaches DDS.
+  teleop_add_gtest(command_line_test SOURCES test/command_line_test.cpp TIMEOUT 60)
+  target_compile_definitions(command_line_test PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TELEOP_STATION="$<TARGET_FILE:teleop-station>" TELEOP_VEHICLE="$<TARGET_FILE:teleop-vehicle>"
+    TELEOP_LINKCHECK="$<TARGET_FILE:teleop-linkcheck>" TELEOP_LOG="$<TARGET_FILE:teleop-log>"
+    TELEOP_IDENTIFY="$<TARGET_FILE:teleop-identify>")
+  add_dependencies(command_line_test teleop-station teleop-vehicle teleop-linkcheck teleop-log teleop-identify)
+endif()
