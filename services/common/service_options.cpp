@@ -40,12 +40,14 @@ struct Given {
 
 std::unique_ptr<CLI::App> make_app(Side side, const std::string& what, Given& g) {
   auto app = std::make_unique<CLI::App>(what, program_of(side));
+  app->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // given twice: the last wins
   const std::string machine = side == Side::kStation ? "station" : "vehicle";
   app->add_option("--config", g.configs,
                   "YAML config of this machine, e.g. deploy/config/" + machine +
                       ".yaml; repeat it to layer overlays (later files override what they name)")
       ->type_name("FILE")
       ->required()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->allow_extra_args(false);
   app->add_option("--vendor", g.vendor, "DDS vendor (overrides dds.vendor)")
       ->type_name("V")

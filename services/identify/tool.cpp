@@ -65,7 +65,10 @@ CLI::Validator within(double lo, double hi, bool lo_open = false) {
 }
 
 void add_options(CLI::App& app, Cli& c, std::string& side, bool& no_offsets) {
-  app.add_option("LOG.mcap", c.logs, "station and/or vehicle session logs")->required();
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // given twice: the last wins
+  app.add_option("LOG.mcap", c.logs, "station and/or vehicle session logs")
+      ->required()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--side", side, "auto (from the channels of each log) | haptic | vehicle | both")
       ->check(CLI::IsMember({"auto", "haptic", "vehicle", "both"}))
       ->capture_default_str();
@@ -80,6 +83,7 @@ void add_options(CLI::App& app, Cli& c, std::string& side, bool& no_offsets) {
       ->type_name("FILE.csv");
   app.add_option("--compare", c.compare, "a station/vehicle config whose values to show beside the identified ones")
       ->type_name("FILE")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->allow_extra_args(false);
   app.add_option("--segment", c.segment_s, "simulated segment length [s]")
       ->type_name("S")

@@ -130,12 +130,14 @@ const char* kWhat =
 
 std::unique_ptr<CLI::App> make_app(Given& g) {
   auto app = std::make_unique<CLI::App>(kWhat, "teleop-linkcheck");
+  app->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // given twice: the last wins
   Options& o = g.o;
   app->add_option("--config", g.configs,
                   "a service config (repeatable, later files override): its dds: section is the participant; a "
                   "station's config pings, a vehicle's answers, on its vehicle_id's topics; link.impair.ping|pong "
                   "impairs this side's stream")
       ->type_name("FILE")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->allow_extra_args(false);
   app->add_option("--role", g.role, "override the role the config implies")->check(CLI::IsMember({"ping", "pong"}));
   app->add_option("--vendor", g.vendor, "DDS vendor of this side (default fastdds)")

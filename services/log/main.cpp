@@ -174,6 +174,7 @@ struct Request {
 
 void add_commands(CLI::App& app, Request& r) {
   app.require_subcommand(1);
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // given twice: the last wins
   CLI::App* info = app.add_subcommand("info", "channels, message counts, duration, compression, torn tail");
   info->add_option("FILE", r.file, "the recording (.mcap)")->required();
   CLI::App* exp = app.add_subcommand("export", "one channel's messages as CSV (stdout, or --out)");

@@ -46,6 +46,12 @@ TEST(CommandLine, EveryOptionReachesItsField) {
   EXPECT_FALSE(v.duration_s);
 }
 
+TEST(CommandLine, AnOptionGivenTwiceTakesTheLastValue) {  // as before CLI11; --config layers instead
+  const CommandLine c = parse(Side::kVehicle, {"--config", "a.yaml", "--domain", "5", "--config", "b.yaml", "--domain", "9"});
+  EXPECT_EQ(c.domain, 9u);
+  EXPECT_EQ(c.config_paths, (std::vector<std::string>{"a.yaml", "b.yaml"}));
+}
+
 TEST(CommandLine, HelpListsOnlyTheSidesOwnOptions) {
   EXPECT_TRUE(parse(Side::kStation, {"--help"}).help);  // --config is not required then
   const std::string station = usage(Side::kStation, "the station");
