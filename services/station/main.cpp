@@ -14,7 +14,8 @@ namespace {
 
 const char* kWhat =
     "The station service: operator + haptic device (haptic.backend). Sends Reference at the loop\n"
-    "rate, renders the vehicle's Feedback, arms once the vehicle's state is known, records to MCAP.";
+    "rate, renders the vehicle's Feedback, arms once the vehicle echoes its references (a two-way\n"
+    "link), records to MCAP.";
 
 std::string banner(const service::StationNode& node) {
   const auto& c = node.config().common;
