@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "station/station_core.hpp"
+#include "two_way_link.hpp"
 
 namespace teleop::station {
 namespace {
@@ -170,27 +171,25 @@ TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
   params.rate.alpha_ref_limit_S = Vec3::Zero();
   params.decoupling.lock.enabled = true;
   params.decoupling.adaptive.enabled = true;
+  params.arm_ramp_s = 0.0;  // the command from the first tracking step
   StationCore core(params);
-  const msgs::VehicleState vs = hold_state();
+  msgs::VehicleState vs = hold_state();
   StationInput in;
   in.vehicle_state = &vs;
-  in.command = OperatorCommand::kArm;
   in.X_MH.p = Vec3(0.05, 0.005, 0);
-  core.step(in);
-  in.command = OperatorCommand::kNone;
+  msgs::Feedback fb;
+  testing::arm_two_way(core, in, fb);
+  vs.mode = msgs::Mode::kTrack;  // the vehicle tracks our anchor
+  vs.anchor_id = core.anchor_id();
   StationOutput out;
-  for (int k = 1; k <= 1500; ++k) {  // past adaptive.engage_after_s
-    in.t = kDt * k;
-    out = core.step(in);
-  }
+  for (int k = 2; k <= 1500; ++k) out = testing::step_two_way(core, in, fb, kDt * k);  // past adaptive.engage_after_s
   EXPECT_NEAR(out.reference.v_ref_S[1], 0.005, 1e-12);  // adaptive does not touch the command
   EXPECT_NEAR(out.tau_fb_M[1], -50 * 0.005 - params.decoupling.adaptive.K_extra[1] * 0.005, 1e-9);
   EXPECT_NEAR(out.tau_fb_M[0], -50 * 0.05, 1e-9);
   in.set_axis_lock = true;
   in.axis_lock = AxisLock::kX;
   for (int k = 1501; k <= 2000; ++k) {
-    in.t = kDt * k;
-    out = core.step(in);
+    out = testing::step_two_way(core, in, fb, kDt * k);
     in.set_axis_lock = false;
   }
   EXPECT_EQ(core.axis_lock(), AxisLock::kX);
@@ -201,23 +200,24 @@ TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
 
 TEST(StationCoreDecoupling, MeterCountsArmedSegmentsOnly) {
   StationParams params;
+  params.arm_ramp_s = 0.0;
   StationCore core(params);
-  const msgs::VehicleState vs = hold_state();
+  msgs::VehicleState vs = hold_state();
   StationInput in;
   in.vehicle_state = &vs;
   in.X_MH.p = Vec3(0, 0.05, 0.01);
+  msgs::Feedback fb;
   for (int k = 0; k < 1000; ++k) {  // disarmed: nothing metered
     in.t = kDt * k;
     core.step(in);
   }
   EXPECT_EQ(core.coupling().summary().segments(), 0u);
   EXPECT_FALSE(core.coupling().in_segment());
-  in.command = OperatorCommand::kArm;
-  for (int k = 1000; k < 3000; ++k) {
-    in.t = kDt * k;
-    core.step(in);
-    in.command = OperatorCommand::kNone;
-  }
+  in.t = kDt * 1000;
+  testing::arm_two_way(core, in, fb);
+  vs.mode = msgs::Mode::kTrack;
+  vs.anchor_id = core.anchor_id();
+  for (int k = 1002; k < 3000; ++k) testing::step_two_way(core, in, fb, kDt * k);
   EXPECT_TRUE(core.coupling().in_segment());
   EXPECT_NEAR(core.coupling().live_ratio(), 0.2, 0.02);  // slew ramps both axes alike
   in.command = OperatorCommand::kDisarm;

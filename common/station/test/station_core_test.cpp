@@ -6,11 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include "two_way_link.hpp"
+
 namespace teleop::station {
 namespace {
 
 using math::exp_so3;
 using math::Vec3;
+using testing::arm_two_way;
+using testing::echo_of;
 
 msgs::VehicleState vehicle_at(const Vec3& p, const Vec3& rotvec, msgs::Mode mode,
                               std::uint32_t anchor) {
@@ -25,29 +29,6 @@ msgs::VehicleState vehicle_at(const Vec3& p, const Vec3& rotvec, msgs::Mode mode
 }
 
 Vec3 p_of(const msgs::Reference& r) { return Vec3(r.p_ref_W[0], r.p_ref_W[1], r.p_ref_W[2]); }
-
-// The vehicle's Feedback echoing `sent`, which it had held for `held_s` [s].
-msgs::Feedback echo_of(const msgs::Reference& sent, double held_s = 0.0) {
-  msgs::Feedback fb;
-  fb.echo_sequence = sent.header.sequence_number;
-  fb.echo_stamp_ns = sent.header.stamp_ns;
-  fb.echo_held_ns = static_cast<std::int64_t>(held_s * 1e9);
-  return fb;
-}
-
-// An arm request at in.t, then, 1 ms later, the vehicle's echo of that request's hold
-// reference: the station arms on the second step. `in` keeps pointing at the echo (a link
-// that stays two-way); returns the arming step's output.
-StationOutput arm_two_way(StationCore& core, StationInput& in, msgs::Feedback& fb) {
-  in.command = OperatorCommand::kArm;
-  const msgs::Reference request = core.step(in).reference;
-  fb = echo_of(request);
-  in.command = OperatorCommand::kNone;
-  in.t += 0.001;
-  in.feedback = &fb;
-  in.feedback_received_t = in.t;
-  return core.step(in);
-}
 
 TEST(StationCore, DisarmedPublishesHoldWithFilledHeader) {
   StationParams params;
