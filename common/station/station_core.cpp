@@ -117,10 +117,18 @@ void StationCore::handle_command(const StationInput& in, StationOutput& out) {
 }
 
 // The arming ramp: 0 until the vehicle tracks our anchor and hears us, then up to 1 over
-// arm_ramp_s; back to 0 whenever either stops.
-void StationCore::step_command_gain(double dt, bool heard) {
-  if (!state_.armed || !state_.vehicle_confirmed || !heard) {
+// arm_ramp_s. A single Feedback that fails the echo check (a lost or jittered sample) holds
+// the gain where it is; no Feedback with a good echo received for longer than
+// feedback_timeout (a link outage, a one-way link) puts it back to 0, and so does losing the
+// track.
+void StationCore::step_command_gain(const StationInput& in, double dt, bool heard) {
+  if (heard) state_.last_heard_t = in.feedback_received_t;
+  const double t = in.t;
+  const bool lost = t - state_.last_heard_t > params_.feedback_timeout;
+  if (!state_.armed || !state_.vehicle_confirmed || lost) {
     state_.command_gain = 0.0;
+  } else if (!heard) {
+    return;
   } else if (params_.arm_ramp_s <= 0.0) {
     state_.command_gain = 1.0;
   } else {
@@ -171,7 +179,7 @@ const StationOutput& StationCore::step(const StationInput& in) {
                                         out.feedback_age, input_ok ? dt : 0.0);
 
   // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
-  if (input_ok && dt > 0.0) step_command_gain(dt, out.vehicle_hears);
+  if (input_ok && dt > 0.0) step_command_gain(in, dt, out.vehicle_hears);
   if (!input_ok) state_.command_gain = 0.0;
   out.command_gain = state_.command_gain;
   if (input_ok && dt > 0.0) {

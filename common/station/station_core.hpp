@@ -20,9 +20,10 @@
 // Command from rest: the handle's command is scaled by a gain that is 0 until the vehicle
 // reports tracking our anchor (kWaitingForTrack) and then rises linearly to 1 over
 // arm_ramp_s, so a deflection built up while waiting never steps the commanded speed. While
-// armed, a lost echo (no fresh Feedback, or one echoing a reference the vehicle has held
-// longer than feedback_timeout) puts the gain back to 0; it ramps again from 0 once the echo
-// is fresh (the same rule after a link outage).
+// armed, an echo lost for longer than feedback_timeout (no fresh Feedback, or only ones
+// echoing a reference the vehicle has held longer than that) puts the gain back to 0; it
+// ramps again from 0 once the echo is fresh (the same rule after a link outage). A shorter
+// gap (single lost or jittered samples) holds the gain where it is.
 //
 // Feedback watchdog (station clock, age = t - time the last valid Feedback was received):
 //   age <= feedback_ramp_start           gain 1
@@ -32,6 +33,7 @@
 // jitter allowance, and the interaction wrench is zero 100 ms after the last feedback.
 
 #include <cstdint>
+#include <limits>
 
 #include "control/feedback.hpp"
 #include "control/reference.hpp"
@@ -145,6 +147,7 @@ class StationCore {
     bool vehicle_confirmed = false;  // vehicle reported track with our anchor
     std::int64_t first_stamp_ns = -1;  // stamp of the first reference this core sent [ns]
     double command_gain = 0.0;       // arming ramp, 0..1
+    double last_heard_t = -std::numeric_limits<double>::infinity();  // receipt of the last good echo [s]
     std::uint64_t last_state_sequence = 0;  // of the last VehicleState seen
     std::uint32_t anchor_id = 0;
     std::uint64_t sequence = 0;
@@ -157,7 +160,7 @@ class StationCore {
   void arm(const msgs::VehicleState& vs);
   void handle_command(const StationInput& in, StationOutput& out);
   bool vehicle_hears(const StationInput& in, double feedback_age) const;
-  void step_command_gain(double dt, bool heard);
+  void step_command_gain(const StationInput& in, double dt, bool heard);
   double watchdog_gain(double age) const;
   // Decoupling: shapes the eq. (8)-(9) command; the aid wrench goes into render_aid().
   math::Twist decouple(const StationInput& in, const math::Twist& command, double dt);

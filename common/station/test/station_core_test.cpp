@@ -405,6 +405,37 @@ TEST(StationCore, LostEchoStopsTheCommandWhichRampsAgainFromRest) {
   EXPECT_NEAR(out.reference.v_ref_S[0], 0.001, 1e-9);
 }
 
+// A single Feedback whose echo fails the check (here: a reference the vehicle held past the
+// timeout, as a burst of lost references makes it) between good ones holds the gain: only an
+// echo missing for longer than feedback_timeout restarts the command from rest.
+TEST(StationCore, ASingleBadEchoHoldsTheGainInsteadOfRestartingTheRamp) {
+  StationParams params;
+  params.rate.a_ref_limit_S = Vec3::Zero();
+  params.arm_ramp_s = 0.1;
+  StationCore core(params);
+  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
+  StationInput in;
+  in.t = 1.0;
+  in.vehicle_state = &vs;
+  msgs::Feedback fb;
+  arm_two_way(core, in, fb);
+  vs.mode = msgs::Mode::kTrack;
+  vs.anchor_id = core.anchor_id();
+  in.X_MH.p = Vec3(0.1, 0, 0);
+  const auto step = [&](double held_s) {
+    in.t += 0.001;
+    fb = echo_of(core.last_output().reference, held_s);
+    in.feedback_received_t = in.t;
+    return core.step(in);
+  };
+  for (int i = 0; i < 50; ++i) step(0.0);
+  const double gain = core.last_output().command_gain;
+  ASSERT_GT(gain, 0.4);  // half-way up the 0.1 s ramp
+  ASSERT_LT(gain, 0.6);
+  EXPECT_EQ(step(0.15).command_gain, gain);          // the bad echo: held, not reset
+  EXPECT_NEAR(step(0.0).command_gain, gain + 0.01, 1e-9);  // and the ramp goes on
+}
+
 TEST(StationCore, StatusNamesAreDistinct) {
   const StationStatus all[] = {StationStatus::kOk,           StationStatus::kWaitingForVehicleState,
                                StationStatus::kFeedbackStale, StationStatus::kFeedbackLost,
