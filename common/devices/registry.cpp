@@ -6,6 +6,7 @@
 #include "devices/plugin/plugin_haptic_device.hpp"
 #include "devices/plugin/plugin_platform.hpp"
 #include "devices/spacenav/spacenav_device.hpp"
+#include "devices/mujoco/mujoco_vehicle.hpp"
 
 namespace teleop::devices {
 namespace {
@@ -45,6 +46,7 @@ const std::vector<HapticBackend>& haptic_backends() {
 const std::vector<PlatformBackend>& platform_backends() {
   static const std::vector<PlatformBackend> backends = {
       {"simulated", "an OMAV plant in a world with a wall and an F/T sensor", make_simulated_platform},
+      {"mujoco", "the tiltrotor OMAV in MuJoCo: allocation, rotors, servos, estimator, any structure", make_mujoco_platform},
       // Real devices (issue 14).
       {"plugin", "a flight-controller bridge plugin (.so) through <teleop/driver_abi.h>", make_plugin_platform},
   };

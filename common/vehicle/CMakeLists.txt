@@ -1,4 +1,4 @@
-teleop_add_library(vehicle SOURCES vehicle_core.cpp PUBLIC_DEPS teleop::control teleop::msgs teleop::passivity)
+teleop_add_library(vehicle SOURCES vehicle_core.cpp tiltrotor_allocation.cpp pose_estimator.cpp PUBLIC_DEPS teleop::control teleop::msgs teleop::passivity)
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(test)
 endif()

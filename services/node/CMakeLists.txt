@@ -17,3 +17,9 @@ if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(node_equivalence_test SOURCES test/node_test.cpp LIBS teleop::node TIMEOUT 120)
   target_compile_definitions(node_equivalence_test PRIVATE TELEOP_NODE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TELEOP_BUILD_TESTS)
+  # ~20 s: the MuJoCo vehicle against the analytic rigid body (docs/mujoco.md).
+  teleop_add_gtest(mujoco_ladder_test SOURCES test/mujoco_ladder_test.cpp LIBS teleop::node teleop::mujoco_platform
+                   LABELS integration TIMEOUT 180)
+  target_compile_definitions(mujoco_ladder_test PRIVATE TELEOP_NODE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -3,6 +3,8 @@
 
 #include "alloc_guard.hpp"
 #include "station/station_core.hpp"
+#include "vehicle/pose_estimator.hpp"
+#include "vehicle/tiltrotor_allocation.hpp"
 #include "vehicle/vehicle_core.hpp"
 
 #include <gtest/gtest.h>
@@ -64,6 +66,24 @@ TEST(NoAllocation, VehicleCoreStep) {
   }
   EXPECT_EQ(guard.count(), 0u);
   EXPECT_EQ(core.reference_timeouts(), 1u);
+}
+
+// The MuJoCo backend's flight-controller parts, saturated and not, with pose corrections.
+TEST(NoAllocation, TiltrotorAllocationAndPoseEstimator) {
+  const vehicle::TiltrotorAllocation allocation(vehicle::omav_geometry());
+  vehicle::PoseEstimator estimator;
+  estimator.reset({});
+  std::array<double, vehicle::kTiltArms> tilt{};
+  testing::AllocationGuard guard;
+  for (int i = 0; i < 2000; ++i) {
+    math::Wrench u;
+    u << (i % 2 ? 400.0 : 5.0), 1, -2, 0.1, 0.2, 0.3;
+    const vehicle::TiltrotorCommand c = allocation.allocate(u, math::exp_so3<double>(math::Vec3(0.01 * i, 0, 0)), tilt);
+    tilt = c.tilt_rad;
+    estimator.propagate(0.001, math::Vec3(0.01, 0, 0), math::Vec3(0, 0, 9.81));
+    if (i % 10 == 0) estimator.correct(math::SE3{}, 5);
+  }
+  EXPECT_EQ(guard.count(), 0u);
 }
 
 }  // namespace

@@ -1,0 +1,515 @@
+#include "devices/mujoco/mujoco_vehicle.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <vector>
+
+#include "config/vectors.hpp"
+#include "sim/contact.hpp"
+
+namespace teleop::devices {
+namespace {
+
+namespace fs = std::filesystem;
+using vehicle::kTiltArms;
+
+constexpr int kPendingPoses = 16;
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+ModelPtr load(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw DeviceError("platform.mujoco: " + what + " '" + path + "': no such file");
+  char err[1024] = "";
+  ModelPtr m(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
+  if (!m) throw DeviceError("platform.mujoco: " + what + " '" + path + "': MuJoCo: " + err);
+  return m;
+}
+
+// The vehicle and the structure in one model: a generated top-level file of two <include>s
+// in a private temporary directory (MuJoCo 2.2.2 loads models from files only).
+ModelPtr compose(const std::string& vehicle, const std::string& structure) {
+  load(vehicle, "vehicle_model");  // each alone first: an error names its own file
+  load(structure, "structure");
+  std::string dir = (fs::temp_directory_path() / "teleop-mujoco-XXXXXX").string();
+  if (!mkdtemp(dir.data())) throw DeviceError("platform.mujoco: cannot create a temporary directory in " + dir);
+  const std::string top = dir + "/model.xml";
+  {
+    std::ofstream out(top);
+    // MuJoCo 2.2.2 resolves an include against the including file's directory, absolute or not.
+    const auto rel = [&](const std::string& f) { return fs::relative(fs::absolute(f), dir).string(); };
+    out << "<mujoco model=\"teleop\">\n  <include file=\"" << rel(vehicle) << "\"/>\n  <include file=\"" << rel(structure)
+        << "\"/>\n</mujoco>\n";
+  }
+  char err[1024] = "";
+  ModelPtr m(mj_loadXML(top.c_str(), nullptr, err, sizeof err));
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  if (!m)
+    throw DeviceError("platform.mujoco: '" + vehicle + "' with '" + structure + "' (composed): MuJoCo: " + err);
+  return m;
+}
+
+int need(const mjModel* m, mjtObj type, const std::string& name, const char* kind, const std::string& file) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw DeviceError("platform.mujoco: vehicle_model '" + file + "' has no " + kind + " '" + name + "'");
+  return id;
+}
+
+math::Vec3 vec3(const mjtNum* v) { return math::Vec3(v[0], v[1], v[2]); }
+
+}  // namespace
+
+struct MujocoVehicle::Sim {
+  ModelPtr m;
+  DataPtr d;
+  int root_qpos = 0, root_qvel = 0;
+  int body = 0, rod = 0, tip_geom = 0, tip_site = 0;
+  std::array<int, kTiltArms> tilt_actuator{}, tilt_qpos{};
+  std::array<std::array<int, 2>, kTiltArms> thrust_actuator{};  // [upper, lower]
+  int gyro = 0, accel = 0, ft_force = 0, ft_torque = 0;  // sensordata addresses
+  int tilt_slide_dof = 0, tip_joint = 0;
+  math::Vec3 r_SF_S = math::Vec3::Zero();  // F/T site from the CoM, in S [m]
+  math::Vec3 r_FC_S = math::Vec3::Zero();  // tool CoM from the F/T site, in S [m]
+  double tool_mass_kg = 0.0;
+  int warnings = 0;
+  struct Pending {
+    math::SE3 X_WS;
+    std::uint64_t due = 0;
+  };
+  std::array<Pending, kPendingPoses> pending{};
+  int pending_head = 0, pending_count = 0;
+
+  int sensor(const std::string& name, const std::string& file) const {
+    return m->sensor_adr[need(m.get(), mjOBJ_SENSOR, name, "sensor", file)];
+  }
+  int warning_count() const {
+    int n = 0;
+    for (int i = 0; i < mjNWARNING; ++i) n += d->warning[i].number;
+    return n;
+  }
+};
+
+
+namespace {
+
+// Looks up every name the backend needs; DeviceError naming the first one missing.
+void bind(MujocoVehicle::Sim& s, const std::string& file) {
+  const mjModel* m = s.m.get();
+  const int root = need(m, mjOBJ_JOINT, "root", "joint", file);
+  if (m->jnt_type[root] != mjJNT_FREE) throw DeviceError("platform.mujoco: vehicle_model '" + file + "': joint 'root' is not a free joint");
+  s.root_qpos = m->jnt_qposadr[root];
+  s.root_qvel = m->jnt_dofadr[root];
+  s.body = m->jnt_bodyid[root];
+  s.rod = m->site_bodyid[need(m, mjOBJ_SITE, "ft", "site", file)];
+  s.tip_site = need(m, mjOBJ_SITE, "tip", "site", file);
+  s.tip_geom = need(m, mjOBJ_GEOM, "tip", "geom", file);
+  need(m, mjOBJ_SITE, "imu", "site", file);
+  s.tip_joint = need(m, mjOBJ_JOINT, "tip_slide", "joint", file);
+  s.tilt_slide_dof = m->jnt_dofadr[s.tip_joint];
+  for (int k = 0; k < kTiltArms; ++k) {
+    const std::string n = std::to_string(k);
+    s.tilt_qpos[k] = m->jnt_qposadr[need(m, mjOBJ_JOINT, "tilt" + n, "joint", file)];
+    s.tilt_actuator[k] = need(m, mjOBJ_ACTUATOR, "tilt" + n, "actuator", file);
+    s.thrust_actuator[k] = {need(m, mjOBJ_ACTUATOR, "thrust" + n + "u", "actuator", file),
+                            need(m, mjOBJ_ACTUATOR, "thrust" + n + "l", "actuator", file)};
+    for (int a : s.thrust_actuator[k])
+      if (m->actuator_dyntype[a] != mjDYN_FILTER)
+        throw DeviceError("platform.mujoco: vehicle_model '" + file + "': actuator '" + mj_id2name(m, mjOBJ_ACTUATOR, a) +
+                          "' needs dyntype=\"filter\" (the motor lag)");
+  }
+  s.gyro = s.sensor("gyro", file);
+  s.accel = s.sensor("accel", file);
+  s.ft_force = s.sensor("ft_force", file);
+  s.ft_torque = s.sensor("ft_torque", file);
+}
+
+// The config's values over the model's: tip compliance, rotor lag and limits, servo torque.
+void apply_config(mjModel* m, const MujocoVehicle::Sim& s, const MujocoVehicleConfig& c) {
+  m->jnt_stiffness[s.tip_joint] = c.tip_stiffness_N_per_m;
+  m->dof_damping[s.tilt_slide_dof] = c.tip_damping_Ns_per_m;
+  for (int k = 0; k < kTiltArms; ++k) {
+    for (int a : s.thrust_actuator[k]) {
+      m->actuator_dynprm[a * mjNDYN] = c.motor_time_constant_s;
+      m->actuator_ctrllimited[a] = 1;
+      m->actuator_ctrlrange[2 * a] = 0.0;
+      m->actuator_ctrlrange[2 * a + 1] = c.thrust_max_N;
+    }
+    const int t = s.tilt_actuator[k];
+    m->actuator_forcelimited[t] = 1;
+    m->actuator_forcerange[2 * t] = -c.servo_torque_max_Nm;
+    m->actuator_forcerange[2 * t + 1] = c.servo_torque_max_Nm;
+  }
+}
+
+vehicle::TiltrotorGeometry geometry_of(const mjModel* m, const MujocoVehicleConfig& c, double mass) {
+  vehicle::TiltrotorGeometry g = vehicle::omav_geometry();
+  (void)m;
+  g.thrust_max_N = 2.0 * c.thrust_max_N;
+  g.mass_kg = mass;
+  g.gravity_mps2 = -m->opt.gravity[2];
+  return g;
+}
+
+}  // namespace
+
+MujocoVehicle::MujocoVehicle(const MujocoVehicleConfig& config)
+    : config_(config),
+      sim_(std::make_unique<Sim>()),
+      allocation_(vehicle::omav_geometry()),
+      rng_(config.seed) {
+  sim_->m = compose(config.vehicle_model, config.structure);
+  bind(*sim_, config.vehicle_model);
+  mjModel* m = sim_->m.get();
+  if (std::abs(m->opt.timestep - 0.001) > 1e-12)
+    throw DeviceError("platform.mujoco: vehicle_model '" + config.vehicle_model + "': option timestep must be 0.001 (one step per 1 kHz tick)");
+  apply_config(m, *sim_, config);
+  mass_kg_ = m->body_subtreemass[sim_->body];
+  allocation_ = vehicle::TiltrotorAllocation(geometry_of(m, config, mass_kg_));
+  sim_->d = DataPtr(mj_makeData(m));
+  const double ts = m->opt.timestep;
+  pose_every_ = static_cast<std::uint64_t>(std::max(1.0, std::round(1.0 / (config.pose_rate_hz * ts))));
+  latency_steps_ = static_cast<std::uint64_t>(std::round(config.pose_latency_s / ts));
+  reset_to_start();
+}
+
+MujocoVehicle::~MujocoVehicle() = default;
+
+// The start pose at rest, rotors already at hover thrust (filter states preset), arms level.
+void MujocoVehicle::reset_to_start() {
+  const mjModel* m = sim_->m.get();
+  mjData* d = sim_->d.get();
+  mj_resetData(m, d);
+  const math::Quat q(config_.start.R);
+  mjtNum* qpos = d->qpos + sim_->root_qpos;
+  for (int i = 0; i < 3; ++i) qpos[i] = config_.start.p[i];
+  qpos[3] = q.w(), qpos[4] = q.x(), qpos[5] = q.y(), qpos[6] = q.z();
+  tilt_ref_.fill(0.0);
+  command_ = allocation_.allocate(math::Wrench::Zero(), config_.start.R, tilt_ref_);
+  for (int k = 0; k < kTiltArms; ++k) d->qpos[sim_->tilt_qpos[k]] = command_.tilt_rad[k];
+  tilt_ref_ = command_.tilt_rad;
+  apply_servo_and_rotors();
+  for (int k = 0; k < kTiltArms; ++k)
+    for (int a : sim_->thrust_actuator[k]) d->act[a - (m->nu - m->na)] = d->ctrl[a];
+  mj_forward(m, d);
+  // The F/T tare: the tool's mass and CoM from the sensor, and the sensor from the CoM, in S.
+  const math::Mat3 R = config_.start.R;
+  const math::Vec3 p = config_.start.p;
+  const int ft_site = mj_name2id(m, mjOBJ_SITE, "ft");
+  sim_->r_SF_S = R.transpose() * (vec3(d->site_xpos + 3 * ft_site) - p);
+  sim_->tool_mass_kg = m->body_subtreemass[sim_->rod];
+  sim_->r_FC_S = R.transpose() * (vec3(d->subtree_com + 3 * sim_->rod) - vec3(d->site_xpos + 3 * ft_site));
+  sim_->warnings = sim_->warning_count();
+  sim_->pending_count = 0;
+  vehicle::EstimatedState e;
+  e.X_WS = config_.start;
+  estimator_.reset(e);
+}
+
+void MujocoVehicle::apply_servo_and_rotors() {
+  mjData* d = sim_->d.get();
+  for (int k = 0; k < kTiltArms; ++k) {
+    d->ctrl[sim_->tilt_actuator[k]] = tilt_ref_[k];
+    for (int a : sim_->thrust_actuator[k]) d->ctrl[a] = 0.5 * command_.thrust_N[k];
+  }
+  if (!config_.motor_lag) {  // no lag: the rotor states are the commands
+    const mjModel* m = sim_->m.get();
+    for (int k = 0; k < kTiltArms; ++k)
+      for (int a : sim_->thrust_actuator[k]) d->act[a - (m->nu - m->na)] = d->ctrl[a];
+  }
+}
+
+bool MujocoVehicle::state_finite() const {
+  const mjModel* m = sim_->m.get();
+  const mjData* d = sim_->d.get();
+  for (int i = 0; i < m->nq; ++i)
+    if (!std::isfinite(d->qpos[i])) return false;
+  for (int i = 0; i < m->nv; ++i)
+    if (!std::isfinite(d->qvel[i])) return false;
+  return sim_->warning_count() == sim_->warnings;  // MuJoCo resets a diverged state and warns
+}
+
+void MujocoVehicle::step_once() {
+  const mjModel* m = sim_->m.get();
+  mjData* d = sim_->d.get();
+  apply_servo_and_rotors();
+  mj_step(m, d);
+  ++counters_.steps;
+  if (!state_finite()) {
+    ++counters_.sim_faults;
+    fault_ = true;
+    reset_to_start();
+    return;
+  }
+  if (!config_.estimator) return;
+  const double ts = m->opt.timestep;
+  math::Vec3 gyro = vec3(d->sensordata + sim_->gyro), accel = vec3(d->sensordata + sim_->accel);
+  for (int i = 0; i < 3; ++i) {
+    gyro[i] += config_.gyro_noise_radps * normal_(rng_);
+    accel[i] += config_.accel_noise_mps2 * normal_(rng_);
+  }
+  estimator_.propagate(ts, gyro, accel);
+  measure_pose();
+}
+
+// Motion capture: a noisy pose every pose_every_ steps, fused latency_steps_ later.
+void MujocoVehicle::measure_pose() {
+  Sim& s = *sim_;
+  if (counters_.steps % pose_every_ == 0 && s.pending_count < kPendingPoses) {
+    Sim::Pending& p = s.pending[(s.pending_head + s.pending_count) % kPendingPoses];
+    p.X_WS = true_pose();
+    math::Vec3 dp, dth;
+    for (int i = 0; i < 3; ++i) dp[i] = config_.pose_noise_m * normal_(rng_), dth[i] = config_.pose_noise_rad * normal_(rng_);
+    p.X_WS.p += dp;
+    p.X_WS.R = p.X_WS.R * math::exp_so3<double>(dth);
+    p.due = counters_.steps + latency_steps_;
+    ++s.pending_count;
+  }
+  while (s.pending_count > 0 && s.pending[s.pending_head].due <= counters_.steps) {
+    estimator_.correct(s.pending[s.pending_head].X_WS, static_cast<int>(latency_steps_));
+    s.pending_head = (s.pending_head + 1) % kPendingPoses;
+    --s.pending_count;
+    ++counters_.pose_updates;
+  }
+}
+
+math::SE3 MujocoVehicle::true_pose() const {
+  const mjtNum* q = sim_->d->qpos + sim_->root_qpos;
+  math::SE3 X;
+  X.p = vec3(q);
+  X.R = math::Quat(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
+  return X;
+}
+math::Vec3 MujocoVehicle::true_v_W() const { return vec3(sim_->d->qvel + sim_->root_qvel); }
+math::Vec3 MujocoVehicle::true_w_S() const { return vec3(sim_->d->qvel + sim_->root_qvel + 3); }
+
+math::Vec3 MujocoVehicle::inertia_diag_kgm2() const {
+  const mjModel* m = sim_->m.get();
+  std::vector<mjtNum> M(static_cast<std::size_t>(m->nv) * m->nv);
+  mj_fullM(m, M.data(), sim_->d->qM);
+  const int r = sim_->root_qvel + 3;
+  return math::Vec3(M[(r) * m->nv + r], M[(r + 1) * m->nv + r + 1], M[(r + 2) * m->nv + r + 2]);
+}
+
+// The Rokubi-like reading: the wall's wrench on the tool at the sensor, in its frame (axes
+// of S), the tool's weight removed (a tare at the start attitude's CoM), noise added.
+math::Wrench MujocoVehicle::ft_reading_S() {
+  const mjData* d = sim_->d.get();
+  const math::Mat3 R = true_pose().R;
+  const math::Vec3 weight_S = sim_->tool_mass_kg * (R.transpose() * vec3(sim_->m->opt.gravity));
+  math::Vec3 f = -vec3(d->sensordata + sim_->ft_force) - weight_S;
+  math::Vec3 tau = -vec3(d->sensordata + sim_->ft_torque) - sim_->r_FC_S.cross(weight_S);
+  for (int i = 0; i < 3; ++i) {
+    f[i] += config_.ft_noise_force_N * normal_(rng_);
+    tau[i] += config_.ft_noise_torque_Nm * normal_(rng_);
+  }
+  math::Wrench w;
+  w << f, tau + sim_->r_SF_S.cross(f);  // eq. (12): moved to the CoM
+  return w;
+}
+
+PlatformReading MujocoVehicle::read(double) {
+  PlatformReading r;
+  if (config_.estimator) {
+    const vehicle::EstimatedState& e = estimator_.state();
+    r.X_WS = e.X_WS;
+    r.v_W = e.v_W;
+    r.w_S = e.w_S;
+  } else {
+    r.X_WS = true_pose();
+    r.v_W = true_v_W();
+    r.w_S = true_w_S();
+  }
+  r.wrench_ext_S = ft_reading_S();
+  r.in_contact = r.wrench_ext_S.head<3>().norm() > config_.contact_threshold_N;
+  r.ok = !fault_;
+  fault_ = false;
+  return r;
+}
+
+void MujocoVehicle::write(double t, const PlatformCommand& command) {
+  const double ts = sim_->m->opt.timestep;
+  int steps = 0;
+  if (has_last_write_) {
+    // Whole MuJoCo steps for the time since the last write; a late cycle catches up to 0.1 s.
+    const double n = std::max(0.0, std::floor((t - last_write_t_) / ts + 0.5));
+    steps = static_cast<int>(std::min(n, 100.0));
+    last_write_t_ = steps < n ? t : last_write_t_ + steps * ts;
+  } else {
+    last_write_t_ = t;
+    has_last_write_ = true;
+  }
+  // The flight controller allocates with its own attitude estimate.
+  const math::Mat3 R = config_.estimator ? estimator_.state().X_WS.R : true_pose().R;
+  command_ = allocation_.allocate(command.u_S, R, tilt_ref_);
+  if (command_.saturated) ++counters_.allocation_saturated;
+  bool limited = false;
+  for (int i = 0; i < steps; ++i) {
+    for (int k = 0; k < kTiltArms; ++k) {
+      const double want = command_.tilt_rad[k];
+      if (!config_.servo_slew_limit) {
+        tilt_ref_[k] = want;
+        continue;
+      }
+      const double step = config_.servo_slew_radps * ts;
+      const double next = std::clamp(want, tilt_ref_[k] - step, tilt_ref_[k] + step);
+      limited = limited || next != want;
+      tilt_ref_[k] = next;
+    }
+    step_once();
+  }
+  if (limited) ++counters_.servo_slew_limited;
+}
+
+std::optional<PlatformTruth> MujocoVehicle::truth() const {
+  const mjModel* m = sim_->m.get();
+  const mjData* d = sim_->d.get();
+  const math::SE3 X = true_pose();
+  PlatformTruth t;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != sim_->tip_geom && c.geom2 != sim_->tip_geom) continue;
+    mjtNum f6[6];
+    mj_contactForce(m, d, i, f6);
+    // Contact frame rows: normal (geom1 -> geom2), tangents; the force acts on geom2.
+    math::Vec3 f_W = math::Vec3::Zero();
+    for (int r = 0; r < 3; ++r) f_W += f6[r] * vec3(c.frame + 3 * r);
+    if (c.geom1 == sim_->tip_geom) f_W = -f_W;
+    const math::Vec3 f_S = X.R.transpose() * f_W;
+    t.tip_force_W += f_W;
+    t.contact_wrench_S += sim::wrench_at_com(f_S, X.R.transpose() * (vec3(c.pos) - X.p));
+    t.in_contact = true;
+  }
+  return t;
+}
+
+std::optional<PlatformScene> MujocoVehicle::scene() const {
+  PlatformScene s;
+  const math::SE3 X = true_pose();
+  s.r_ST_S = X.R.transpose() * (vec3(sim_->d->site_xpos + 3 * sim_->tip_site) - X.p);
+  return s;
+}
+
+DeviceReport MujocoVehicle::report() const {
+  return {"mujoco",
+          true,
+          {{"steps", static_cast<double>(counters_.steps)},
+           {"allocation_saturated", static_cast<double>(counters_.allocation_saturated)},
+           {"servo_slew_limited", static_cast<double>(counters_.servo_slew_limited)},
+           {"sim_faults", static_cast<double>(counters_.sim_faults)},
+           {"pose_updates", static_cast<double>(counters_.pose_updates)}},
+          counters_.sim_faults};
+}
+
+namespace {
+
+template <int N>
+Eigen::Matrix<double, N, 1> vec_of(const config::Map& m, const std::string& key) {
+  const auto v = m.required_vector(key, N);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
+}
+
+double pos(const config::Map& m, const std::string& key, double def) {
+  return config::positive(m, key, m.get<double>(key, def));
+}
+double nonneg(const config::Map& m, const std::string& key, double def) {
+  return config::non_negative(m, key, m.get<double>(key, def));
+}
+
+void read_realism(const config::Map& own, MujocoVehicleConfig& c) {
+  if (const auto t = own.optional_child("tip")) {
+    c.tip_stiffness_N_per_m = pos(*t, "stiffness_N_per_m", c.tip_stiffness_N_per_m);
+    c.tip_damping_Ns_per_m = nonneg(*t, "damping_Ns_per_m", c.tip_damping_Ns_per_m);
+  }
+  if (const auto mo = own.optional_child("motor")) {
+    c.motor_lag = mo->get<bool>("lag", c.motor_lag);
+    c.motor_time_constant_s = config::in_range(*mo, "time_constant_s", mo->get<double>("time_constant_s", c.motor_time_constant_s), 0.001, 1.0);
+    c.thrust_max_N = pos(*mo, "thrust_max_N", c.thrust_max_N);
+  }
+  if (const auto s = own.optional_child("servo")) {
+    c.servo_slew_limit = s->get<bool>("slew_limit", c.servo_slew_limit);
+    c.servo_slew_radps = pos(*s, "slew_rate_radps", c.servo_slew_radps);
+    c.servo_torque_max_Nm = pos(*s, "torque_max_Nm", c.servo_torque_max_Nm);
+  }
+  if (const auto e = own.optional_child("estimator")) {
+    c.estimator = e->get<bool>("enabled", c.estimator);
+    c.pose_rate_hz = config::in_range(*e, "pose_rate_hz", e->get<double>("pose_rate_hz", c.pose_rate_hz), 1.0, 1000.0);
+    c.pose_latency_s = config::in_range(*e, "pose_latency_s", e->get<double>("pose_latency_s", c.pose_latency_s), 0.0,
+                                        (vehicle::PoseEstimator::kHistory - 1) * 0.001);
+    c.pose_noise_m = nonneg(*e, "pose_noise_m", c.pose_noise_m);
+    c.pose_noise_rad = nonneg(*e, "pose_noise_rad", c.pose_noise_rad);
+    c.gyro_noise_radps = nonneg(*e, "gyro_noise_radps", c.gyro_noise_radps);
+    c.accel_noise_mps2 = nonneg(*e, "accel_noise_mps2", c.accel_noise_mps2);
+  }
+  if (const auto f = own.optional_child("ft_sensor")) {
+    c.ft_noise_force_N = nonneg(*f, "noise_force_N", c.ft_noise_force_N);
+    c.ft_noise_torque_Nm = nonneg(*f, "noise_torque_Nm", c.ft_noise_torque_Nm);
+  }
+}
+
+}  // namespace
+
+MujocoVehicleConfig read_mujoco_config(const config::Map& device, const std::optional<config::Map>& own) {
+  if (!own) throw config::ConfigError(device.display_name() + ": the mujoco platform needs 'platform.mujoco' "
+                                      "(vehicle_model, structure, start)");
+  MujocoVehicleConfig c;
+  c.vehicle_model = own->required<std::string>("vehicle_model");
+  c.structure = own->required<std::string>("structure");
+  const config::Map start = own->child("start");
+  c.start.p = vec_of<3>(start, "p_W");
+  if (start.has("q_WS")) {
+    const math::Vec4 q = vec_of<4>(start, "q_WS");
+    start.check("q_WS", std::abs(q.norm() - 1.0) <= 1e-6, q.norm(), "must be a unit quaternion [w, x, y, z] (norm shown)");
+    c.start.R = math::quat_from_wxyz(q.normalized()).toRotationMatrix();
+  }
+  read_realism(*own, c);
+  c.seed = own->get<std::uint64_t>("seed", c.seed);
+  c.contact_threshold_N = pos(*own, "contact_threshold_N", c.contact_threshold_N);
+  return c;
+}
+
+// The controller's plant model (vehicle.model) must be the simulated vehicle's: its mass
+// within 1 %, its inertia within 5 % per axis.
+void check_plant_model(const MujocoVehicle& v, const MujocoVehicleConfig& c, const control::ImpedanceParams& imp) {
+  const auto off = [](double a, double b) { return std::abs(a - b) / b; };
+  char buf[400];
+  if (off(imp.mass, v.mass_kg()) > 0.01) {
+    std::snprintf(buf, sizeof buf, "vehicle.model.mass_kg %.4g is not the mass of '%s' (%.4g kg, rule: within 1 %%)",
+                  imp.mass, c.vehicle_model.c_str(), v.mass_kg());
+    throw config::ConfigError(buf);
+  }
+  const math::Vec3 J = v.inertia_diag_kgm2();
+  for (int i = 0; i < 3; ++i)
+    if (off(imp.J(i, i), J[i]) > 0.05) {
+      std::snprintf(buf, sizeof buf,
+                    "vehicle.model.inertia [%.4g, %.4g, %.4g] is not the inertia of '%s' at its CoM "
+                    "([%.4g, %.4g, %.4g] kg m^2, rule: within 5 %% per axis)",
+                    imp.J(0, 0), imp.J(1, 1), imp.J(2, 2), c.vehicle_model.c_str(), J[0], J[1], J[2]);
+      throw config::ConfigError(buf);
+    }
+}
+
+std::unique_ptr<VehiclePlatform> make_mujoco_platform(const config::Map& device, const std::optional<config::Map>& own,
+                                                      const BackendContext& ctx) {
+  const MujocoVehicleConfig c = read_mujoco_config(device, own);
+  auto v = std::make_unique<MujocoVehicle>(c);
+  check_plant_model(*v, c, ctx.vehicle_impedance);
+  return v;
+}
+
+}  // namespace teleop::devices

@@ -1,0 +1,125 @@
+// The `mujoco` platform backend on its own: bad models are refused naming the file and
+// MuJoCo's message or the missing name, the F/T reading is the wall's wrench with the tool's
+// weight removed, and a non-finite state is a counted platform fault.
+
+#include "devices/mujoco/mujoco_vehicle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace teleop::devices {
+namespace {
+
+std::string source_dir() {
+  const char* s = std::getenv("TELEOP_SOURCE_DIR");
+  return s ? s : TELEOP_MUJOCO_TEST_SOURCE_DIR;
+}
+std::string omav() { return source_dir() + "/deploy/mujoco/omav.xml"; }
+
+std::string temp_file(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("teleop_mujoco_test_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+MujocoVehicleConfig config(const std::string& structure) {
+  MujocoVehicleConfig c;
+  c.vehicle_model = omav();
+  c.structure = structure;
+  c.start.p = math::Vec3(0, 0, 1.5);
+  return c;
+}
+
+std::string error_of(const MujocoVehicleConfig& c) {
+  try {
+    MujocoVehicle v(c);
+  } catch (const DeviceError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kEmpty = "<mujoco><worldbody/></mujoco>\n";
+
+TEST(MujocoVehicleBadInput, MissingFileIsNamed) {
+  const std::string e = error_of(config("/nonexistent/structure.xml"));
+  EXPECT_NE(e.find("structure '/nonexistent/structure.xml': no such file"), std::string::npos) << e;
+}
+
+TEST(MujocoVehicleBadInput, MalformedFileIsNamedWithMujocosError) {
+  const std::string bad = temp_file("malformed.xml", "<mujoco><worldbody><geom type=\"box\" size=\"1\"</worldbody>\n");
+  const std::string e = error_of(config(bad));
+  EXPECT_NE(e.find("structure '" + bad + "': MuJoCo: "), std::string::npos) << e;
+  EXPECT_NE(e.find("XML"), std::string::npos) << e;  // MuJoCo's own message (an XML parse error)
+}
+
+TEST(MujocoVehicleBadInput, AModelWithoutANeededNameIsRefusedNamingIt) {
+  const std::string structure = temp_file("empty.xml", kEmpty);
+  struct Case {
+    std::string remove, name;
+  };
+  for (const Case& c : {Case{"<general name=\"thrust3l\" site=\"rotor3l\" class=\"rotor\" gear=\"0 0 1 0 0 0.005\"/>",
+                             "actuator 'thrust3l'"},
+                        Case{"<force name=\"ft_force\" site=\"ft\"/>", "sensor 'ft_force'"},
+                        Case{"<site name=\"tip\" pos=\"0.02 0 0\"/>", "site 'tip'"}}) {
+    std::string text = read(omav());
+    const auto at = text.find(c.remove);
+    ASSERT_NE(at, std::string::npos) << c.remove;
+    text.erase(at, c.remove.size());
+    MujocoVehicleConfig cfg = config(structure);
+    cfg.vehicle_model = temp_file("incomplete.xml", text);
+    const std::string e = error_of(cfg);
+    EXPECT_NE(e.find("vehicle_model '" + cfg.vehicle_model + "' has no " + c.name), std::string::npos) << e;
+  }
+}
+
+// At rest in hover the F/T sensor carries the rod's weight; the reading removes it.
+TEST(MujocoVehicle, FtReadingRemovesTheToolWeight) {
+  MujocoVehicleConfig c = config(temp_file("empty.xml", kEmpty));
+  c.ft_noise_force_N = c.ft_noise_torque_Nm = 0.0;
+  c.estimator = false;
+  MujocoVehicle v(c);
+  PlatformCommand hold;
+  for (int i = 0; i <= 200; ++i) {
+    v.read(0.001 * i);
+    v.write(0.001 * i, hold);
+  }
+  const PlatformReading r = v.read(0.2);
+  // Left: the tool's inertial reaction to 0.2 s of open-loop drift (|a| well below 0.1 m/s^2).
+  EXPECT_LT(r.wrench_ext_S.head<3>().norm(), 0.02) << r.wrench_ext_S.transpose();
+  EXPECT_LT(r.wrench_ext_S.tail<3>().norm(), 0.01) << r.wrench_ext_S.transpose();
+  EXPECT_FALSE(r.in_contact);
+  EXPECT_TRUE(r.ok);
+}
+
+// A non-finite command diverges the simulation: the next reading is not ok, counted, and the
+// simulation restarts from the start pose.
+TEST(MujocoVehicle, NonFiniteStateIsACountedPlatformFault) {
+  MujocoVehicle v(config(temp_file("empty.xml", kEmpty)));
+  PlatformCommand bad;
+  bad.u_S.setConstant(std::nan(""));
+  v.read(0.0);
+  v.write(0.0, bad);
+  v.read(0.001);
+  v.write(0.001, bad);
+  const PlatformReading r = v.read(0.002);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(v.counters().sim_faults, 1u);
+  EXPECT_EQ(v.report().faults, 1u);
+  EXPECT_TRUE(v.true_pose().p.allFinite());
+  EXPECT_TRUE(v.read(0.003).ok);  // the fault is one reading, not a latch
+}
+
+}  // namespace
+}  // namespace teleop::devices

@@ -1,0 +1,7 @@
+# The MuJoCo vehicle in two processes over real DDS: teleop-station + teleop-vehicle with
+# deploy/config/vehicle_mujoco.yaml, push-and-slide. ~25 s; RUN_SERIAL like the other pairs.
+add_executable(mujoco_pair_test mujoco_pair_test.cpp)
+target_link_libraries(mujoco_pair_test PRIVATE teleop_integration_harness GTest::gtest GTest::gtest_main Threads::Threads)
+target_compile_options(mujoco_pair_test PRIVATE ${TELEOP_WARNINGS})
+add_dependencies(mujoco_pair_test teleop-station teleop-vehicle)
+teleop_add_gtest_case(mujoco_pair_push_and_slide mujoco_pair_test LABELS integration TIMEOUT 120 RUN_SERIAL)

@@ -1,0 +1,82 @@
+// Push-and-slide on the MuJoCo vehicle, station and vehicle as two processes over real DDS:
+// the vehicle arms, reaches the whiteboard, and the friction at the tip pitches the measured
+// contact torque about y_S positive while sliding up and negative while sliding down (the
+// paper's Fig. 6 sign change), read from the vehicle's recorded log and typed summary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "harness.hpp"
+#include "summary.hpp"
+
+namespace teleop::integration {
+namespace {
+
+using namespace std::chrono_literals;
+using log::signals::ModeSignal;
+using log::signals::Pose;
+using log::signals::Wrench;
+
+double figure(const devices::DeviceReport& r, const std::string& name) {
+  for (const auto& [k, v] : r.figures)
+    if (k == name) return v;
+  ADD_FAILURE() << "no figure " << name << " in the platform report";
+  return NAN;
+}
+
+TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) {
+  const TestDir dir("mujoco-pair");
+  const std::string scenario = testing::source_path("tests/mujoco/scenarios/push_slide.yaml");
+  ServiceRun vehicle_run = service_run("cyclonedds", 97, scenario, 60, dir, "vehicle");
+  const ServiceRun station_run = service_run("cyclonedds", 97, scenario, 0, dir, "station");
+  // The shipped overlay, its model paths made absolute (the test runs in the build tree).
+  const std::string overlay = dir + "/vehicle_mujoco.yaml";
+  std::string text = read_text(testing::source_path("deploy/config/vehicle_mujoco.yaml"));
+  text = replace_once(text, "vehicle_model: deploy/", "vehicle_model: " + testing::source_path("deploy/"));
+  text = replace_once(text, "structure: deploy/", "structure: " + testing::source_path("deploy/"));
+  write_text(overlay, text);
+  vehicle_run.overlays = {overlay};
+
+  auto vehicle = start(Service::kVehicle, vehicle_run);
+  auto station = start(Service::kStation, station_run);
+  // The scenario is 22 s; the station exits 1 s after it. 45 s bounds a loaded machine.
+  const int station_rc = station->wait(45s);
+  const int vehicle_rc = vehicle->stop();
+  ASSERT_EQ(station_rc, 0) << station->output();
+  ASSERT_EQ(vehicle_rc, 0) << vehicle->output();
+  const service::VehicleSummary summary = service::read_vehicle_summary(vehicle_run.summary);
+  EXPECT_EQ(summary.platform.backend, "mujoco");
+  EXPECT_EQ(figure(summary.platform, "sim_faults"), 0.0);
+  EXPECT_GT(figure(summary.platform, "pose_updates"), 1000.0);  // the estimator was in the loop
+
+  Recording log(vehicle_run.log);
+  const auto& mode = log.channel<ModeSignal>("vehicle/mode");
+  const auto& contact = log.channel<Wrench>("vehicle/contact_wrench_S");
+  const auto& pose = log.channel<Pose>("vehicle/pose_W");
+  log.read();
+  const std::int64_t t_arm = first_track_ns(mode);
+  ASSERT_GE(t_arm, 0) << vehicle->output();
+  const auto at = [&](double s) { return t_arm + static_cast<std::int64_t>(s * 1e9); };
+  const auto tau_y = [](const Wrench& w) { return w.wrench[4]; };
+  const auto f_x = [](const Wrench& w) { return w.wrench[0]; };
+  const double push = mean_over<Wrench>(contact, at(9.0), at(11.8), f_x);
+  const double up = mean_over<Wrench>(contact, at(12.5), at(15.5), tau_y);
+  const double down = mean_over<Wrench>(contact, at(16.5), at(19.5), tau_y);
+  const auto z = [](const Pose& p) { return p.p[2]; };
+  const double z_up = mean_over<Pose>(pose, at(15.0), at(15.5), z) - mean_over<Pose>(pose, at(12.5), at(13.0), z);
+  const double z_down = mean_over<Pose>(pose, at(19.0), at(19.5), z) - mean_over<Pose>(pose, at(16.5), at(17.0), z);
+  std::printf("[figures] mujoco pair: push f_x %.2f N; slide up dz %.3f m tau_y %.3f N m; down dz %.3f m tau_y %.3f N m; "
+              "max pitch in contact %.2f deg; saturated %.0f, slew limited %.0f\n",
+              push, z_up, up, z_down, down, summary.max_pitch_in_contact_deg,
+              figure(summary.platform, "allocation_saturated"), figure(summary.platform, "servo_slew_limited"));
+  EXPECT_LT(push, -3.0);  // pressing on the board (the wall pushes back along -x_S)
+  EXPECT_GT(z_up, 0.02);
+  EXPECT_LT(z_down, -0.02);
+  // mu 0.3 at ~6 N on a 0.6 m lever: ~1 N m; the sign is the claim, 0.3 N m its margin.
+  EXPECT_GT(up, 0.3);
+  EXPECT_LT(down, -0.3);
+}
+
+}  // namespace
+}  // namespace teleop::integration
