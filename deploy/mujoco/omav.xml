@@ -17,9 +17,13 @@
        thrust ceiling 20.8 N per rotor (RotorS c_f omega_max^2), motor time constant 0.0125 s
        (RotorS default, not identified on the OMAV), tilt servo 1.4 N m (XL430 class stall),
        slew 6 rad/s (applied by the backend on the reference), yaw drag 0.015 / 0.005 m.
-     The tip's compliance is the slide joint `tip_slide` (stiffness in N/m, damping in N s/m,
-     armature 0.2 kg so the tip mode stays well below 1 kHz); its contact is kept stiff
-     (solref 2 ms, solimp 0.99-0.999: MN/m) so the joint sets the contact stiffness. -->
+     The tip's compliance is the slide joint `tip_slide` along the rod and `tip_slide_y`,
+     `tip_slide_z` across it (stiffness in N/m, damping in N s/m, all three set from
+     platform.mujoco.tip; armature 0.2 kg so the tip mode stays well below 1 kHz; without the
+     lateral ones, friction couples the stiff contact to the rigid vehicle and the tip hops
+     while sliding, contact 45 % of the steps); its contact is kept stiff
+     (solref 2 ms, solimp 0.99-0.999, and solmix 1e6 so these, not the structure's, set the
+     contact) and the joint sets the contact stiffness; friction is the structure's (max rule). -->
 <mujoco model="omav">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" cone="elliptic" gravity="0 0 -9.81"/>
@@ -32,7 +36,7 @@
       <position kp="20" ctrllimited="false" forcelimited="true" forcerange="-1.4 1.4"/>
     </default>
     <default class="tilt_unit">
-      <joint type="hinge" axis="1 0 0" damping="0.02" armature="0.001"/>
+      <joint type="hinge" axis="1 0 0" damping="0.25" armature="0.001"/>
       <geom type="cylinder" size="0.1143 0.004" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 0.4"/>
     </default>
   </default>
@@ -86,9 +90,11 @@
         <geom name="rod" type="capsule" fromto="0 0 0 0.43 0 0" size="0.008" contype="0" conaffinity="0" rgba="0.8 0.8 0.8 1"/>
         <body name="tip" pos="0.43 0 0">
           <joint name="tip_slide" type="slide" axis="1 0 0" stiffness="2000" damping="30" armature="0.2"/>
+          <joint name="tip_slide_y" type="slide" axis="0 1 0" stiffness="2000" damping="30" armature="0.2"/>
+          <joint name="tip_slide_z" type="slide" axis="0 0 1" stiffness="2000" damping="30" armature="0.2"/>
           <inertial pos="0 0 0" mass="0.03" diaginertia="5e-6 5e-6 5e-6"/>
           <geom name="tip" type="sphere" size="0.02" friction="0 0 0" condim="3" solref="0.002 1"
-                solimp="0.99 0.999 0.001" rgba="0.9 0.3 0.2 1"/>
+                solimp="0.99 0.999 0.001" solmix="1000000" rgba="0.9 0.3 0.2 1"/>
           <site name="tip" pos="0.02 0 0"/>
         </body>
       </body>

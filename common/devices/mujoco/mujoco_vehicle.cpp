@@ -83,7 +83,7 @@ struct MujocoVehicle::Sim {
   std::array<int, kTiltArms> tilt_actuator{}, tilt_qpos{};
   std::array<std::array<int, 2>, kTiltArms> thrust_actuator{};  // [upper, lower]
   int gyro = 0, accel = 0, ft_force = 0, ft_torque = 0;  // sensordata addresses
-  int tilt_slide_dof = 0, tip_joint = 0;
+  std::array<int, 3> tip_joints{};  // slide joints along x, y, z of the rod
   math::Vec3 r_SF_S = math::Vec3::Zero();  // F/T site from the CoM, in S [m]
   math::Vec3 r_FC_S = math::Vec3::Zero();  // tool CoM from the F/T site, in S [m]
   double tool_mass_kg = 0.0;
@@ -120,8 +120,8 @@ void bind(MujocoVehicle::Sim& s, const std::string& file) {
   s.tip_site = need(m, mjOBJ_SITE, "tip", "site", file);
   s.tip_geom = need(m, mjOBJ_GEOM, "tip", "geom", file);
   need(m, mjOBJ_SITE, "imu", "site", file);
-  s.tip_joint = need(m, mjOBJ_JOINT, "tip_slide", "joint", file);
-  s.tilt_slide_dof = m->jnt_dofadr[s.tip_joint];
+  s.tip_joints = {need(m, mjOBJ_JOINT, "tip_slide", "joint", file), need(m, mjOBJ_JOINT, "tip_slide_y", "joint", file),
+                  need(m, mjOBJ_JOINT, "tip_slide_z", "joint", file)};
   for (int k = 0; k < kTiltArms; ++k) {
     const std::string n = std::to_string(k);
     s.tilt_qpos[k] = m->jnt_qposadr[need(m, mjOBJ_JOINT, "tilt" + n, "joint", file)];
@@ -141,8 +141,10 @@ void bind(MujocoVehicle::Sim& s, const std::string& file) {
 
 // The config's values over the model's: tip compliance, rotor lag and limits, servo torque.
 void apply_config(mjModel* m, const MujocoVehicle::Sim& s, const MujocoVehicleConfig& c) {
-  m->jnt_stiffness[s.tip_joint] = c.tip_stiffness_N_per_m;
-  m->dof_damping[s.tilt_slide_dof] = c.tip_damping_Ns_per_m;
+  for (int j : s.tip_joints) {
+    m->jnt_stiffness[j] = c.tip_stiffness_N_per_m;
+    m->dof_damping[m->jnt_dofadr[j]] = c.tip_damping_Ns_per_m;
+  }
   for (int k = 0; k < kTiltArms; ++k) {
     for (int a : s.thrust_actuator[k]) {
       m->actuator_dynprm[a * mjNDYN] = c.motor_time_constant_s;
@@ -173,6 +175,9 @@ MujocoVehicle::MujocoVehicle(const MujocoVehicleConfig& config)
       sim_(std::make_unique<Sim>()),
       allocation_(vehicle::omav_geometry()),
       rng_(config.seed) {
+  // Warnings are counted per mjData (a diverged state is a platform fault), not written to
+  // MUJOCO_LOG.TXT in the working directory as MuJoCo's default handler does.
+  mju_user_warning = [](const char*) {};
   sim_->m = compose(config.vehicle_model, config.structure);
   bind(*sim_, config.vehicle_model);
   mjModel* m = sim_->m.get();
@@ -297,6 +302,19 @@ math::SE3 MujocoVehicle::true_pose() const {
 }
 math::Vec3 MujocoVehicle::true_v_W() const { return vec3(sim_->d->qvel + sim_->root_qvel); }
 math::Vec3 MujocoVehicle::true_w_S() const { return vec3(sim_->d->qvel + sim_->root_qvel + 3); }
+
+std::array<double, kTiltArms> MujocoVehicle::tilt_angles_rad() const {
+  std::array<double, kTiltArms> a{};
+  for (int k = 0; k < kTiltArms; ++k) a[k] = sim_->d->qpos[sim_->tilt_qpos[k]];
+  return a;
+}
+
+std::array<double, kTiltArms> MujocoVehicle::arm_thrusts_N() const {
+  std::array<double, kTiltArms> f{};
+  for (int k = 0; k < kTiltArms; ++k)
+    for (int a : sim_->thrust_actuator[k]) f[k] += sim_->d->actuator_force[a];
+  return f;
+}
 
 math::Vec3 MujocoVehicle::inertia_diag_kgm2() const {
   const mjModel* m = sim_->m.get();

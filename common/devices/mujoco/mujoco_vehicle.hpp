@@ -92,6 +92,9 @@ class MujocoVehicle final : public VehiclePlatform {
   math::Vec3 true_v_W() const;
   math::Vec3 true_w_S() const;
   const vehicle::TiltrotorCommand& last_command() const { return command_; }
+  // The simulated arm tilts [rad] and each arm's rotor thrust (lagged states, both rotors) [N].
+  std::array<double, vehicle::kTiltArms> tilt_angles_rad() const;
+  std::array<double, vehicle::kTiltArms> arm_thrusts_N() const;
   double mass_kg() const { return mass_kg_; }
   math::Vec3 inertia_diag_kgm2() const;  // composite inertia at the CoM, in S [kg m^2]
 

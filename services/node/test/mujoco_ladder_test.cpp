@@ -82,8 +82,8 @@ haptic:
       intents:
         - {start_s: 0.5, end_s: 3, kind: hold_displacement, axis: 0, value: 0.05, ramp_s: 0.5}
         - {start_s: 3, end_s: 5.5, kind: hold_displacement, axis: 1, value: -0.05, ramp_s: 0.5}
-        - {start_s: 5.5, end_s: 8, kind: hold_displacement, axis: 2, value: 0.05, ramp_s: 0.5}
-        - {start_s: 7, end_s: 10, kind: hold_displacement, axis: 5, value: 0.3, ramp_s: 0.5}
+        - {start_s: 5.5, end_s: 7.5, kind: hold_displacement, axis: 2, value: 0.05, ramp_s: 0.5}
+        - {start_s: 7.5, end_s: 10, kind: hold_displacement, axis: 5, value: 0.3, ramp_s: 0.5}
 )"};
 
 // The lockstep test's push-and-slide: wall 0.1 m ahead of the tip, 10 N, then slide up, down.
@@ -157,25 +157,96 @@ TEST(MujocoLadder, FreeFlightPoseWithin1mmOfTheRigidBody) {
 // against the analytic wall with the same k, c and mu and no viscous friction: steady push
 // force and the sliding friction ratio within 2 % (the issue's tolerances).
 TEST(MujocoLadder, ContactForceAndFrictionWithin2PercentOfTheAnalyticWall) {
-  const auto wall = write_structure("wall", "<geom type=\"box\" pos=\"0.71 0 1.5\" size=\"0.01 1 1\" friction=\"0.4 0 0\"/>");
+  const auto wall = write_structure("wall", "<geom type=\"plane\" pos=\"0.7 0 1.5\" zaxis=\"-1 0 0\" size=\"1 1 0.01\" friction=\"0.4 0 0\"/>");
   const std::vector<Layer> station{kPushSlide, kPerfectOperator, kTranslationOnly};
   const auto mj = run(station, {mujoco_overlay(wall), kRealismOff});
   const auto rb = run(station, {rigid_body("wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 0], stiffness_N_per_m: 2000,"
                                            " damping_Ns_per_m: 30, mu_coulomb: 0.4, viscous_Ns_per_m: 0}, ")});
   const auto fx = [](const LockstepSample& s) { return s.tau_ext_S[0]; };
-  const auto ratio = [](const LockstepSample& s) { return std::abs(s.tau_ext_S[2] / s.tau_ext_S[0]); };
+  const auto fz = [](const LockstepSample& s) { return std::abs(s.tau_ext_S[2]); };
+  const auto in_contact = [](const LockstepSample& s) { return s.in_contact ? 1.0 : 0.0; };
   const double f_mj = mean_over(mj->trace(), 17.0, 19.5, fx), f_rb = mean_over(rb->trace(), 17.0, 19.5, fx);
   std::printf("[figures] steady push: mujoco %.4f N, rigid body %.4f N\n", f_mj, f_rb);
   EXPECT_LT(f_rb, -5.0);
   EXPECT_NEAR(f_mj, f_rb, 0.02 * std::abs(f_rb));
+  // Under rate control the steady force is the operator's push on either plant; the wall's
+  // stiffness shows in how deep the tip goes: the CoM's x within 2 % of f / k (5 mm at 10 N).
+  const auto px = [](const LockstepSample& s) { return s.p_W_S[0]; };
+  const double x_mj = mean_over(mj->trace(), 17.0, 19.5, px), x_rb = mean_over(rb->trace(), 17.0, 19.5, px);
+  std::printf("[figures] steady push depth: mujoco x %.5f m, rigid body x %.5f m (f / k = %.2f mm)\n", x_mj, x_rb,
+              std::abs(f_rb) / 2000 * 1e3);
+  EXPECT_NEAR(x_mj, x_rb, 0.02 * std::abs(f_rb) / 2000.0);
+  EXPECT_EQ(mean_over(mj->trace(), 17.0, 19.5, in_contact), 1.0);
   for (const auto& [t0, t1] : {std::pair{21.5, 25.0}, std::pair{26.5, 30.0}}) {
-    const double r_mj = mean_over(mj->trace(), t0, t1, ratio), r_rb = mean_over(rb->trace(), t0, t1, ratio);
+    const double r_mj = mean_over(mj->trace(), t0, t1, fz) / std::abs(mean_over(mj->trace(), t0, t1, fx));
+    const double r_rb = mean_over(rb->trace(), t0, t1, fz) / std::abs(mean_over(rb->trace(), t0, t1, fx));
+    // Sliding, MuJoCo's stiff soft-convex contact separates for single steps (docs/mujoco.md):
+    // reported, the means above are the claim.
+    const double c_mj = mean_over(mj->trace(), t0, t1, in_contact), c_rb = mean_over(rb->trace(), t0, t1, in_contact);
+    std::printf("[figures] sliding %.1f-%.1f s: contact fraction mujoco %.3f, rigid body %.3f\n", t0, t1, c_mj, c_rb);
     const double vz = mean_over(mj->trace(), t0, t1, [](const LockstepSample& s) { return s.v_W[2]; });
     std::printf("[figures] sliding %.1f-%.1f s (v_z %.3f m/s): |f_z / f_x| mujoco %.4f, rigid body %.4f\n", t0, t1, vz,
                 r_mj, r_rb);
     EXPECT_GT(std::abs(vz), 0.005);  // it does slide
     EXPECT_NEAR(r_mj, r_rb, 0.02 * r_rb);
   }
+}
+
+// Realism on (lag, slew, estimator, noise, the shipped overlay): the same seed gives a
+// bit-identical trace, a different seed a different one (the noise is in the loop).
+TEST(MujocoLadder, SameSeedGivesABitIdenticalTrace) {
+  const auto wall = write_structure("wall_det", "<geom type=\"plane\" pos=\"0.7 0 1.5\" zaxis=\"-1 0 0\" size=\"1 1 0.01\" friction=\"0.4 0 0\"/>");
+  const Layer push{"push.yaml", R"(
+haptic:
+  simulated:
+    scenario:
+      name: ladder_determinism
+      duration_s: 8
+      intents:
+        - {start_s: 1, end_s: 5, kind: push, axis: 0, value: 10, ramp_s: 0.5}
+        - {start_s: 5, end_s: 8, kind: push, direction: [1, 0, 1, 0, 0, 0], value: 10, ramp_s: 0.3}
+)"};
+  const std::vector<Layer> station{push, kPerfectOperator, kTranslationOnly};
+  const Layer other_seed{"seed.yaml", "platform: {mujoco: {seed: 3}}\n"};
+  std::ostringstream a, b, c;
+  run(station, {mujoco_overlay(wall)})->write_csv(a);
+  run(station, {mujoco_overlay(wall)})->write_csv(b);
+  run(station, {mujoco_overlay(wall), other_seed})->write_csv(c);
+  EXPECT_GT(a.str().size(), 100000u);  // ~9 s of 1 kHz rows
+  EXPECT_TRUE(a.str() == b.str());
+  EXPECT_FALSE(a.str() == c.str());
+}
+
+// A non-planar structure with the realism on: pushing onto a pipe (radius 0.1 m, axis along
+// y) 2 cm above its axis, the contact normal is tilted 11.5 deg; friction (mu 0.3 > tan 11.5
+// deg = 0.2) holds the tip on the curved surface: steady contact, the push's force, no fault.
+TEST(MujocoLadder, PipeIsContactedAndHeldStably) {
+  const auto pipe = write_structure("pipe", "<geom type=\"cylinder\" pos=\"0.8 0 1.48\" zaxis=\"0 1 0\" size=\"0.1 1\" friction=\"0.3 0 0\"/>");
+  const Layer push{"push.yaml", R"(
+haptic:
+  simulated:
+    scenario:
+      name: ladder_pipe
+      duration_s: 14
+      intents:
+        - {start_s: 1, end_s: 14, kind: push, axis: 0, value: 8, ramp_s: 0.5}
+)"};
+  const auto r = run({push, kPerfectOperator, kTranslationOnly}, {mujoco_overlay(pipe)});
+  const auto& tr = r->trace();
+  const auto in_contact = [](const LockstepSample& s) { return s.in_contact ? 1.0 : 0.0; };
+  const auto fn = [](const LockstepSample& s) { return Eigen::Vector3d(s.tau_ext_S.data()).norm(); };
+  const auto z = [](const LockstepSample& s) { return s.p_W_S[2]; };
+  const double contact = mean_over(tr, 9.0, 13.0, in_contact), f = mean_over(tr, 9.0, 13.0, fn);
+  const double drift = mean_over(tr, 12.0, 13.0, z) - mean_over(tr, 9.0, 10.0, z);
+  const VehicleSummary v = r->vehicle_summary();
+  std::printf("[figures] pipe: contact fraction %.3f, |f| %.2f N, z drift %.2f mm over 3 s, max pitch %.2f deg, "
+              "sim faults %llu\n", contact, f, drift * 1e3, v.max_pitch_in_contact_deg,
+              static_cast<unsigned long long>(mujoco(*r).counters().sim_faults));
+  EXPECT_GT(contact, 0.95);
+  EXPECT_NEAR(f, 8.0, 0.8);  // the operator's push, as on a flat wall (10 %: the slope's share)
+  EXPECT_LT(std::abs(drift), 0.005);  // held, not sliding off the crest
+  EXPECT_EQ(mujoco(*r).counters().sim_faults, 0u);
+  EXPECT_EQ(v.platform_faults, 0u);
 }
 
 }  // namespace
