@@ -4,4 +4,6 @@ add_executable(mujoco_pair_test mujoco_pair_test.cpp)
 target_link_libraries(mujoco_pair_test PRIVATE teleop_integration_harness GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_options(mujoco_pair_test PRIVATE ${TELEOP_WARNINGS})
 add_dependencies(mujoco_pair_test teleop-station teleop-vehicle)
-teleop_add_gtest_case(mujoco_pair_push_and_slide mujoco_pair_test LABELS integration TIMEOUT 120 RUN_SERIAL)
+teleop_add_gtest_case(mujoco_pair_push_and_slide mujoco_pair_test FILTER MujocoPair.* LABELS integration TIMEOUT 120 RUN_SERIAL)
+# ~1 s: bad models exit 2 naming the file and MuJoCo's message, or the missing name.
+teleop_add_gtest_case(mujoco_bad_model mujoco_pair_test FILTER MujocoBadModel.* LABELS integration TIMEOUT 60)

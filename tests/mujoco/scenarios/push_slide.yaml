@@ -1,6 +1,6 @@
 # Push-and-slide on the MuJoCo vehicle (deploy/config/vehicle_mujoco.yaml, whiteboard 0.4 m
 # ahead of the tip): approach (10 cm handle offset, contact after ~5 s), push 6 N, slide up,
-# slide down, retract. Sliding windows (scenario clock): up 12.5-15.5 s, down 16.5-19.5 s.
+# slide down, retract. Windows (scenario clock): push 9-11.8 s, up 12.5-15.5 s, down 17.5-19.5 s.
 name: push_slide_mujoco
 duration_s: 22
 intents:
