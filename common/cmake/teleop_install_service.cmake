@@ -20,5 +20,11 @@ message(STATUS "Installing: ${root}${prefix}/lib/systemd/system/teleop-${TELEOP_
 # the working directory (the unit's WorkingDirectory=@SHARE@).
 file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/scenarios" "${TELEOP_SOURCE_DIR}/deploy/worlds"
   DESTINATION "${SHARE}/deploy")
+# The vehicle's MuJoCo models and its overlay (deploy/config/vehicle_mujoco.yaml names them
+# relative to the working directory too).
+if(TELEOP_SERVICE STREQUAL "vehicle")
+  file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/mujoco" DESTINATION "${SHARE}/deploy")
+  file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/config/vehicle_mujoco.yaml" DESTINATION "${SHARE}/deploy/config")
+endif()
 file(INSTALL "${TELEOP_SOURCE_DIR}/deploy/plot/figures.py" DESTINATION "${SHARE}"
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

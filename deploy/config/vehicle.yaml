@@ -29,7 +29,7 @@ vehicle:
     external_wrench_feedforward: true
 
 platform:
-  backend: simulated            # simulated | plugin (a flight-controller bridge, docs/devices.md)
+  backend: simulated            # simulated | mujoco (overlay vehicle_mujoco.yaml) | plugin (a flight-controller bridge, docs/devices.md)
   simulated:                    # an OMAV plant in a world, with an F/T sensor at the rod mount
     world: deploy/worlds/whiteboard.yaml   # wall, tool, start pose (--world overrides)
     plant:

@@ -7,3 +7,7 @@ add_dependencies(mujoco_pair_test teleop-station teleop-vehicle)
 teleop_add_gtest_case(mujoco_pair_push_and_slide mujoco_pair_test FILTER MujocoPair.* LABELS integration TIMEOUT 120 RUN_SERIAL)
 # ~1 s: bad models exit 2 naming the file and MuJoCo's message, or the missing name.
 teleop_add_gtest_case(mujoco_bad_model mujoco_pair_test FILTER MujocoBadModel.* LABELS integration TIMEOUT 60)
+# <1 s: the station binary links no MuJoCo, the vehicle binary no libspnav.
+add_test(NAME mujoco_link_sides COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_sides_test.sh
+         $<TARGET_FILE:teleop-station> $<TARGET_FILE:teleop-vehicle>)
+set_tests_properties(mujoco_link_sides PROPERTIES LABELS unit TIMEOUT 30)

@@ -8,7 +8,7 @@ teleop_add_library(mujoco_platform
   PUBLIC_DEPS teleop::devices teleop::vehicle teleop::config
   PRIVATE_DEPS ${MUJOCO_LIBRARY})
 target_include_directories(teleop_mujoco_platform PRIVATE ${MUJOCO_INCLUDE_DIR})
-# The registry (teleop::devices, registry.cpp) lists this backend: a cycle between static
+# The registry (teleop::devices, platform_registry.cpp) lists this backend: a cycle between static
 # libraries, which CMake links as such.
 target_link_libraries(teleop_devices PRIVATE teleop_mujoco_platform)
 if(TELEOP_BUILD_TESTS)

@@ -11,7 +11,7 @@ teleop_add_library(plugin
   SOURCES call_timer.cpp driver_library.cpp plugin_haptic_device.cpp plugin_platform.cpp
   PUBLIC_DEPS teleop::devices teleop::config teleop::driver_abi
   PRIVATE_DEPS ${CMAKE_DL_LIBS})
-# The registry (teleop::devices, registry.cpp) lists this backend: a cycle between static
+# The registries (teleop::devices, registry.cpp and platform_registry.cpp) list these backends: a cycle between static
 # libraries, which CMake links as such.
 target_link_libraries(teleop_devices PRIVATE teleop_plugin)
 if(TELEOP_BUILD_TESTS)
