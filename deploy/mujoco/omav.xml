@@ -19,9 +19,10 @@
        slew 6 rad/s (applied by the backend on the reference), yaw drag 0.015 / 0.005 m.
      The tip's compliance is the slide joint `tip_slide` along the rod and `tip_slide_y`,
      `tip_slide_z` across it (stiffness in N/m, damping in N s/m, all three set from
-     platform.mujoco.tip; armature 0.2 kg so the tip mode stays well below 1 kHz; without the
-     lateral ones, friction couples the stiff contact to the rigid vehicle and the tip hops
-     while sliding, contact 45 % of the steps); its contact is kept stiff
+     platform.mujoco.tip; armature 0.05 kg, so with the 0.03 kg ball omega dt <= 0.8 at 50 kN/m
+     (explicit joint springs); 0.2 kg made the first touch a 45 N spike against the
+     analytic wall's 17.8 N (mujoco_realism_walk, docs/mujoco.md); the lateral ones make
+     the ball soft across the rod as well). Its contact is kept stiff
      (solref 2 ms, solimp 0.99-0.999, and solmix 1e6 so these, not the structure's, set the
      contact) and the joint sets the contact stiffness; friction is the structure's (max rule). -->
 <mujoco model="omav">
@@ -89,9 +90,9 @@
         <inertial pos="0.215 0 0" mass="0.12" diaginertia="1e-5 1.85e-3 1.85e-3"/>
         <geom name="rod" type="capsule" fromto="0 0 0 0.43 0 0" size="0.008" contype="0" conaffinity="0" rgba="0.8 0.8 0.8 1"/>
         <body name="tip" pos="0.43 0 0">
-          <joint name="tip_slide" type="slide" axis="1 0 0" stiffness="2000" damping="30" armature="0.2"/>
-          <joint name="tip_slide_y" type="slide" axis="0 1 0" stiffness="2000" damping="30" armature="0.2"/>
-          <joint name="tip_slide_z" type="slide" axis="0 0 1" stiffness="2000" damping="30" armature="0.2"/>
+          <joint name="tip_slide" type="slide" axis="1 0 0" stiffness="2000" damping="30" armature="0.05"/>
+          <joint name="tip_slide_y" type="slide" axis="0 1 0" stiffness="2000" damping="30" armature="0.05"/>
+          <joint name="tip_slide_z" type="slide" axis="0 0 1" stiffness="2000" damping="30" armature="0.05"/>
           <inertial pos="0 0 0" mass="0.03" diaginertia="5e-6 5e-6 5e-6"/>
           <geom name="tip" type="sphere" size="0.02" friction="0 0 0" condim="3" solref="0.002 1"
                 solimp="0.99 0.999 0.001" solmix="1000000" rgba="0.9 0.3 0.2 1"/>

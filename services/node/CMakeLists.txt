@@ -27,3 +27,7 @@ teleop_add_benchmark(mujoco_bench SOURCES bench/mujoco_bench.cpp LIBS teleop::no
 if(TARGET mujoco_bench)
   target_compile_definitions(mujoco_bench PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+teleop_add_benchmark(mujoco_realism_walk SOURCES bench/mujoco_realism_walk.cpp LIBS teleop::node teleop::mujoco_platform)
+if(TARGET mujoco_realism_walk)
+  target_compile_definitions(mujoco_realism_walk PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
