@@ -5,6 +5,7 @@
 // devices/registry.hpp). Called from the 1 kHz thread only: read() first, write() last;
 // neither may block, allocate or throw.
 
+#include <array>
 #include <optional>
 
 #include "control/models.hpp"
@@ -52,6 +53,15 @@ struct PlatformScene {
   Vec3 wall_point_W = Vec3::Zero();     // a point of the wall surface, in W [m]
 };
 
+// What a viewer can draw of the actuators each cycle, if the platform knows them (a
+// simulator): one thrust vector per tilt arm (both rotors), at the arm's tilt axis.
+struct PlatformActuators {
+  static constexpr int kMaxArms = 6;
+  int arms = 0;
+  std::array<Vec3, kMaxArms> p_S{};       // arm (tilt axis) position from the CoM, in S [m]
+  std::array<Vec3, kMaxArms> thrust_S{};  // the arm's thrust, in S [N]
+};
+
 class VehiclePlatform {
  public:
   virtual ~VehiclePlatform() = default;
@@ -59,6 +69,7 @@ class VehiclePlatform {
   virtual void write(double t, const PlatformCommand& command) = 0;
   virtual std::optional<PlatformTruth> truth() const { return std::nullopt; }
   virtual std::optional<PlatformScene> scene() const { return std::nullopt; }
+  virtual std::optional<PlatformActuators> actuators() const { return std::nullopt; }
   virtual DeviceReport report() const = 0;
 };
 

@@ -94,4 +94,17 @@ fg::SceneUpdate wrench_arrow(std::int64_t t_ns, const math::Vec3& r_ST_S, const 
   return u;
 }
 
+fg::SceneUpdate thrust_arrow(std::int64_t t_ns, std::string_view id, const math::Vec3& p_S, const math::Vec3& f_S,
+                             double m_per_N) {
+  fg::SceneUpdate u = entity(t_ns, "S", id);
+  fg::ArrowPrimitive* arrow = u.entities.items[0].arrows.push();
+  arrow->pose = pose(p_S, align(math::Vec3::UnitX(), f_S));
+  arrow->shaft_length = f_S.norm() * m_per_N;
+  arrow->shaft_diameter = 0.01;
+  arrow->head_length = arrow->shaft_length > 0 ? 0.02 : 0.0;
+  arrow->head_diameter = 0.025;
+  arrow->color = {0.1, 0.5, 0.9, 1.0};
+  return u;
+}
+
 }  // namespace teleop::service::scene

@@ -35,4 +35,10 @@ fg::SceneUpdate tool_rod(std::int64_t t_ns, const math::Vec3& r_ST_S);
 fg::SceneUpdate wrench_arrow(std::int64_t t_ns, const math::Vec3& r_ST_S, const math::Vec3& f_S,
                              double m_per_N = 0.05);
 
+// A rotor arm's thrust as an arrow in S from the arm's tilt axis p_S [m] along f_S [N], shaft
+// |f_S| * m_per_N [m]; `id` names the entity (e.g. "rotor3", at most 15 characters). The
+// arrow's tilt is the arm's.
+fg::SceneUpdate thrust_arrow(std::int64_t t_ns, std::string_view id, const math::Vec3& p_S, const math::Vec3& f_S,
+                             double m_per_N = 0.01);
+
 }  // namespace teleop::service::scene

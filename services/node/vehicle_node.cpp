@@ -1,6 +1,10 @@
 #include "vehicle_node.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "foxglove_scene.hpp"
 #include "transport/transport.hpp"
@@ -19,6 +23,9 @@ struct VehicleNode::Channels {
   // Foxglove-native, for the 3D panel (docs/live.md).
   log::ChannelId<log::foxglove::FrameTransforms> tf;
   log::ChannelId<log::foxglove::SceneUpdate> arrow, wall, tool;
+  // One thrust arrow per tilt arm, if the platform knows its actuators (the MuJoCo vehicle).
+  std::array<log::ChannelId<log::foxglove::SceneUpdate>, devices::PlatformActuators::kMaxArms> rotors{};
+  int rotor_count = 0;
 
   Channels(SessionLog& log, std::uint32_t id) {
     reference = log.channel<msgs::Reference>(transport::topic_name(id, "reference") + "/received");
@@ -40,6 +47,11 @@ struct VehicleNode::Channels {
     wall = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/wall");
     tool = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
   }
+  void add_rotors(SessionLog& log, int n) {
+    rotor_count = std::min(n, devices::PlatformActuators::kMaxArms);
+    for (int k = 0; k < rotor_count; ++k)
+      rotors[k] = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor" + std::to_string(k));
+  }
 };
 
 VehicleNode::VehicleNode(const VehicleConfig& config, std::unique_ptr<devices::VehiclePlatform> platform,
@@ -52,7 +64,9 @@ VehicleNode::VehicleNode(const VehicleConfig& config, std::unique_ptr<devices::V
       ch_(std::make_unique<Channels>(log_, config.common.run.vehicle_id)),
       scene_(platform_->scene()),
       state_every_(static_cast<std::uint64_t>(
-          std::max(1.0, std::round(config.common.realtime.rate_hz / config.state_rate_hz)))) {}
+          std::max(1.0, std::round(config.common.realtime.rate_hz / config.state_rate_hz)))) {
+  if (const auto a = platform_->actuators()) ch_->add_rotors(log_, a->arms);
+}
 
 VehicleNode::~VehicleNode() = default;
 
@@ -156,6 +170,14 @@ void VehicleNode::record_scene(std::int64_t now, const vehicle::VehicleOutput& o
   // The force the tool exerts on the structure (the reaction of the measured contact wrench).
   if (cycles_ % 20 == 0)
     log_.record(ch_->arrow, scene::wrench_arrow(now, r_ST_S, -reading_.wrench_ext_S.head<3>()), now, now);
+  // The rotor arms' thrusts (their tilts are the arrows' directions), 10 Hz, 0.01 m/N.
+  static constexpr std::array<std::string_view, devices::PlatformActuators::kMaxArms> kRotorIds = {
+      "rotor0", "rotor1", "rotor2", "rotor3", "rotor4", "rotor5"};
+  if (ch_->rotor_count > 0 && cycles_ % 100 == 0) {
+    if (const auto a = platform_->actuators())
+      for (int k = 0; k < std::min(ch_->rotor_count, a->arms); ++k)
+        log_.record(ch_->rotors[k], scene::thrust_arrow(now, kRotorIds[k], a->p_S[k], a->thrust_S[k]), now, now);
+  }
   if (scene_ && cycles_ % 1000 == 0) {
     if (scene_->has_wall)
       log_.record(ch_->wall, scene::wall(now, scene_->wall_normal_W, scene_->wall_point_W), now, now);

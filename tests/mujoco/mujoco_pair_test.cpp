@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "harness.hpp"
+#include "log/foxglove.hpp"
 #include "summary.hpp"
 
 namespace teleop::integration {
@@ -90,7 +91,12 @@ TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) {
   const auto& mode = log.channel<ModeSignal>("vehicle/mode");
   const auto& contact = log.channel<Wrench>("vehicle/contact_wrench_S");
   const auto& pose = log.channel<Pose>("vehicle/pose_W");
+  const auto& rotor = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor3");
   log.read();
+  // The 3D view draws the arms' thrusts (10 Hz): about a sixth of the weight each, in hover.
+  ASSERT_GT(rotor.size(), 150u);  // > 15 s of the ~25 s run
+  const double shaft_m = rotor.front().value.entities.items[0].arrows.items[0].shaft_length;
+  EXPECT_NEAR(shaft_m, 0.01 * 4.5 * 9.81 / 6, 0.01 * 1.0) << "0.01 m/N; within 1 N of hover";
   const std::int64_t t_arm = first_track_ns(mode);
   ASSERT_GE(t_arm, 0) << vehicle->output();
   const auto at = [&](double s) { return t_arm + static_cast<std::int64_t>(s * 1e9); };

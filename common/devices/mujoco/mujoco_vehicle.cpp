@@ -80,7 +80,7 @@ struct MujocoVehicle::Sim {
   DataPtr d;
   int root_qpos = 0, root_qvel = 0;
   int body = 0, rod = 0, tip_geom = 0, tip_site = 0;
-  std::array<int, kTiltArms> tilt_actuator{}, tilt_qpos{};
+  std::array<int, kTiltArms> tilt_actuator{}, tilt_qpos{}, arm_body{};
   std::array<std::array<int, 2>, kTiltArms> thrust_actuator{};  // [upper, lower]
   int gyro = 0, accel = 0, ft_force = 0, ft_torque = 0;  // sensordata addresses
   std::array<int, 3> tip_joints{};  // slide joints along x, y, z of the rod
@@ -124,7 +124,9 @@ void bind(MujocoVehicle::Sim& s, const std::string& file) {
                   need(m, mjOBJ_JOINT, "tip_slide_z", "joint", file)};
   for (int k = 0; k < kTiltArms; ++k) {
     const std::string n = std::to_string(k);
-    s.tilt_qpos[k] = m->jnt_qposadr[need(m, mjOBJ_JOINT, "tilt" + n, "joint", file)];
+    const int tilt = need(m, mjOBJ_JOINT, "tilt" + n, "joint", file);
+    s.tilt_qpos[k] = m->jnt_qposadr[tilt];
+    s.arm_body[k] = m->jnt_bodyid[tilt];
     s.tilt_actuator[k] = need(m, mjOBJ_ACTUATOR, "tilt" + n, "actuator", file);
     s.thrust_actuator[k] = {need(m, mjOBJ_ACTUATOR, "thrust" + n + "u", "actuator", file),
                             need(m, mjOBJ_ACTUATOR, "thrust" + n + "l", "actuator", file)};
@@ -421,6 +423,24 @@ std::optional<PlatformScene> MujocoVehicle::scene() const {
   const math::SE3 X = true_pose();
   s.r_ST_S = X.R.transpose() * (vec3(sim_->d->site_xpos + 3 * sim_->tip_site) - X.p);
   return s;
+}
+
+std::optional<PlatformActuators> MujocoVehicle::actuators() const {
+  const mjModel* m = sim_->m.get();
+  const mjData* d = sim_->d.get();
+  const math::SE3 X = true_pose();
+  PlatformActuators a;
+  a.arms = kTiltArms;
+  for (int k = 0; k < kTiltArms; ++k) {
+    const int body = sim_->arm_body[k];
+    const mjtNum* R = d->xmat + 9 * body;  // row-major; column 2 is the arm's rotor axis in W
+    const math::Vec3 axis_W(R[2], R[5], R[8]);
+    double thrust = 0.0;
+    for (int act : sim_->thrust_actuator[k]) thrust += d->actuator_force[act];
+    a.p_S[k] = X.R.transpose() * (vec3(d->xpos + 3 * body) - X.p);
+    a.thrust_S[k] = X.R.transpose() * (thrust * axis_W);
+  }
+  return a;
 }
 
 DeviceReport MujocoVehicle::report() const {

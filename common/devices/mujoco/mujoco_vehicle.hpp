@@ -84,6 +84,7 @@ class MujocoVehicle final : public VehiclePlatform {
   void write(double t, const PlatformCommand& command) override;
   std::optional<PlatformTruth> truth() const override;
   std::optional<PlatformScene> scene() const override;
+  std::optional<PlatformActuators> actuators() const override;
   DeviceReport report() const override;
 
   const MujocoCounters& counters() const { return counters_; }

@@ -76,5 +76,16 @@ TEST(FoxgloveScene, ArrowStartsAtTheTipAlongTheForceScaledByLength) {
   EXPECT_EQ(none.head_length, 0.0);
 }
 
+TEST(FoxgloveScene, ThrustArrowStartsAtTheArmAlongTheThrust) {
+  const math::Vec3 arm(0.26, 0.15, 0), f(0, -1.0, 7.4);  // a tilted arm
+  const auto u = thrust_arrow(0, "rotor0", arm, f, 0.01);
+  const auto& e = u.entities.items[0];
+  EXPECT_EQ(e.id.view(), "rotor0");
+  EXPECT_EQ(e.frame_id.view(), "S");
+  EXPECT_EQ(vec(e.arrows.items[0].pose.position), arm);
+  EXPECT_NEAR((rotate(e.arrows.items[0].pose.orientation, math::Vec3::UnitX()) - f.normalized()).norm(), 0.0, kTol);
+  EXPECT_NEAR(e.arrows.items[0].shaft_length, 0.01 * f.norm(), kTol);
+}
+
 }  // namespace
 }  // namespace teleop::service::scene

@@ -103,6 +103,21 @@ TEST(MujocoVehicle, FtReadingRemovesTheToolWeight) {
   EXPECT_TRUE(r.ok);
 }
 
+// What the viewer draws: in hover the six arms at 0.30 m carry the weight, thrust along z_S.
+TEST(MujocoVehicle, ActuatorsCarryTheWeightInHover) {
+  MujocoVehicle v(config(temp_file("empty.xml", kEmpty)));
+  const auto a = v.actuators();
+  ASSERT_TRUE(a.has_value());
+  ASSERT_EQ(a->arms, 6);
+  math::Vec3 total = math::Vec3::Zero();
+  for (int k = 0; k < a->arms; ++k) {
+    EXPECT_NEAR(a->p_S[k].head<2>().norm(), 0.30, 1e-6);  // omav.xml gives 6 decimals
+    total += a->thrust_S[k];
+  }
+  // The lag states are preset to the hover thrust at the start (4.5 kg x 9.81 m/s^2).
+  EXPECT_LT((total - math::Vec3(0, 0, v.mass_kg() * 9.81)).norm(), 1e-6) << total.transpose();
+}
+
 // A non-finite command diverges the simulation: the next reading is not ok, counted, and the
 // simulation restarts from the start pose.
 TEST(MujocoVehicle, NonFiniteStateIsACountedPlatformFault) {
