@@ -327,10 +327,10 @@ math::Vec3 MujocoVehicle::inertia_diag_kgm2() const {
 }
 
 // The Rokubi-like reading: the wall's wrench on the tool at the sensor, in its frame (axes
-// of S), the tool's weight removed (a tare at the start attitude's CoM), noise added.
-math::Wrench MujocoVehicle::ft_reading_S() {
+// of S), the tool's weight removed with the attitude R the vehicle believes (the tool's mass
+// and CoM from the start, as a tare would give them), noise added.
+math::Wrench MujocoVehicle::ft_reading_S(const math::Mat3& R) {
   const mjData* d = sim_->d.get();
-  const math::Mat3 R = true_pose().R;
   const math::Vec3 weight_S = sim_->tool_mass_kg * (R.transpose() * vec3(sim_->m->opt.gravity));
   math::Vec3 f = -vec3(d->sensordata + sim_->ft_force) - weight_S;
   math::Vec3 tau = -vec3(d->sensordata + sim_->ft_torque) - sim_->r_FC_S.cross(weight_S);
@@ -355,7 +355,7 @@ PlatformReading MujocoVehicle::read(double) {
     r.v_W = true_v_W();
     r.w_S = true_w_S();
   }
-  r.wrench_ext_S = ft_reading_S();
+  r.wrench_ext_S = ft_reading_S(r.X_WS.R);
   r.in_contact = r.wrench_ext_S.head<3>().norm() > config_.contact_threshold_N;
   r.ok = !fault_;
   fault_ = false;

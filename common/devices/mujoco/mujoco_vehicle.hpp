@@ -109,7 +109,7 @@ class MujocoVehicle final : public VehiclePlatform {
   void apply_servo_and_rotors();
   void measure_pose();
   bool state_finite() const;
-  math::Wrench ft_reading_S();
+  math::Wrench ft_reading_S(const math::Mat3& R_WS);
 
   MujocoVehicleConfig config_;
   std::unique_ptr<Sim> sim_;
