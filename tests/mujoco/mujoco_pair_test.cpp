@@ -68,12 +68,15 @@ TEST(MujocoBadModel, ExitsWithCode2NamingIt) {
   }
 }
 
-TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) {
+// On the MuJoCo vehicle (the overlay), or on the deployed analytic one (its whiteboard world
+// is the same board: 0.4 m ahead of the tip, mu 0.3).
+void push_and_slide(bool on_mujoco) {
   const TestDir dir("mujoco-pair");
   const std::string scenario = testing::source_path("tests/mujoco/scenarios/push_slide.yaml");
   ServiceRun vehicle_run = service_run("cyclonedds", 97, scenario, 60, dir, "vehicle");
   const ServiceRun station_run = service_run("cyclonedds", 97, scenario, 0, dir, "station");
-  vehicle_run.overlays = {mujoco_overlay(dir)};
+  if (on_mujoco) vehicle_run.overlays = {mujoco_overlay(dir)};
+  else vehicle_run.world = testing::source_path("deploy/worlds/whiteboard.yaml");
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
@@ -83,20 +86,24 @@ TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) {
   ASSERT_EQ(station_rc, 0) << station->output();
   ASSERT_EQ(vehicle_rc, 0) << vehicle->output();
   const service::VehicleSummary summary = service::read_vehicle_summary(vehicle_run.summary);
-  EXPECT_EQ(summary.platform.backend, "mujoco");
-  EXPECT_EQ(figure(summary.platform, "sim_faults"), 0.0);
-  EXPECT_GT(figure(summary.platform, "pose_updates"), 1000.0);  // the estimator was in the loop
+  EXPECT_EQ(summary.platform.backend, on_mujoco ? "mujoco" : "simulated");
+  if (on_mujoco) {
+    EXPECT_EQ(figure(summary.platform, "sim_faults"), 0.0);
+    EXPECT_GT(figure(summary.platform, "pose_updates"), 1000.0);  // the estimator was in the loop
+  }
 
   Recording log(vehicle_run.log);
   const auto& mode = log.channel<ModeSignal>("vehicle/mode");
   const auto& contact = log.channel<Wrench>("vehicle/contact_wrench_S");
   const auto& pose = log.channel<Pose>("vehicle/pose_W");
-  const auto& rotor = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor3");
+  const auto* rotor = on_mujoco ? &log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor3") : nullptr;
   log.read();
   // The 3D view draws the arms' thrusts (10 Hz): about a sixth of the weight each, in hover.
-  ASSERT_GT(rotor.size(), 150u);  // > 15 s of the ~25 s run
-  const double shaft_m = rotor.front().value.entities.items[0].arrows.items[0].shaft_length;
-  EXPECT_NEAR(shaft_m, 0.01 * 4.5 * 9.81 / 6, 0.01 * 1.0) << "0.01 m/N; within 1 N of hover";
+  if (rotor) {
+    ASSERT_GT(rotor->size(), 150u);  // > 15 s of the ~25 s run
+    const double shaft_m = rotor->front().value.entities.items[0].arrows.items[0].shaft_length;
+    EXPECT_NEAR(shaft_m, 0.01 * 4.5 * 9.81 / 6, 0.01 * 1.0) << "0.01 m/N; within 1 N of hover";
+  }
   const std::int64_t t_arm = first_track_ns(mode);
   ASSERT_GE(t_arm, 0) << vehicle->output();
   const auto at = [&](double s) { return t_arm + static_cast<std::int64_t>(s * 1e9); };
@@ -108,10 +115,12 @@ TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) {
   const auto z = [](const Pose& p) { return p.p[2]; };
   const double z_up = mean_over<Pose>(pose, at(15.0), at(15.5), z) - mean_over<Pose>(pose, at(12.5), at(13.0), z);
   const double z_down = mean_over<Pose>(pose, at(19.0), at(19.5), z) - mean_over<Pose>(pose, at(16.5), at(17.0), z);
-  std::printf("[figures] mujoco pair: push f_x %.2f N; slide up dz %.3f m tau_y %.3f N m; down dz %.3f m tau_y %.3f N m; "
-              "max pitch in contact %.2f deg; saturated %.0f, slew limited %.0f\n",
-              push, z_up, up, z_down, down, summary.max_pitch_in_contact_deg,
-              figure(summary.platform, "allocation_saturated"), figure(summary.platform, "servo_slew_limited"));
+  std::printf("[figures] %s pair: push f_x %.2f N; slide up dz %.3f m tau_y %.3f N m; down dz %.3f m tau_y %.3f N m; "
+              "max pitch in contact %.2f deg\n", on_mujoco ? "mujoco" : "analytic", push, z_up, up, z_down, down,
+              summary.max_pitch_in_contact_deg);
+  if (on_mujoco)
+    std::printf("[figures] mujoco pair: saturated %.0f, slew limited %.0f\n", figure(summary.platform, "allocation_saturated"),
+                figure(summary.platform, "servo_slew_limited"));
   EXPECT_LT(push, -3.0);  // pressing on the board (the wall pushes back along -x_S)
   EXPECT_GT(z_up, 0.02);
   EXPECT_LT(z_down, -0.02);
@@ -120,6 +129,12 @@ TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) {
   EXPECT_GT(up, 0.1);
   EXPECT_LT(down, -0.1);
 }
+
+TEST(MujocoPair, PushAndSlideFlipsTheFrictionTorque) { push_and_slide(true); }
+
+// The same pair on the analytic plant, for the figures beside (not in CI: `mujoco_pair_test
+// --gtest_filter=AnalyticPair.*`, docs/mujoco.md).
+TEST(AnalyticPair, PushAndSlideFlipsTheFrictionTorque) { push_and_slide(false); }
 
 }  // namespace
 }  // namespace teleop::integration
