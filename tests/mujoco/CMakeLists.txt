@@ -11,3 +11,8 @@ teleop_add_gtest_case(mujoco_bad_model mujoco_pair_test FILTER MujocoBadModel.* 
 add_test(NAME mujoco_link_sides COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_sides_test.sh
          $<TARGET_FILE:teleop-station> $<TARGET_FILE:teleop-vehicle>)
 set_tests_properties(mujoco_link_sides PROPERTIES LABELS unit TIMEOUT 30)
+# A separate command (~1-2 min), not a test: the stability sweep on the MuJoCo vehicle.
+add_executable(mujoco_stability_sweep mujoco_stability_sweep.cpp)
+target_link_libraries(mujoco_stability_sweep PRIVATE teleop_stability_suite)
+target_compile_options(mujoco_stability_sweep PRIVATE ${TELEOP_WARNINGS})
+target_compile_definitions(mujoco_stability_sweep PRIVATE TELEOP_MUJOCO_SWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
