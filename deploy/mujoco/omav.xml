@@ -24,7 +24,11 @@
      analytic wall's 17.8 N (mujoco_realism_walk, docs/mujoco.md); the lateral ones make
      the ball soft across the rod as well). Its contact is kept stiff
      (solref 2 ms, solimp 0.99-0.999, and solmix 1e6 so these, not the structure's, set the
-     contact) and the joint sets the contact stiffness; friction is the structure's (max rule). -->
+     contact) and the joint sets the contact stiffness. The contact itself is frictionless
+     (condim 1, priority 1 so the tip's condim wins over the structure's): the backend applies
+     the structure geom's Coulomb friction (its friction[0]) to the ball itself, with true stick,
+     because MuJoCo's friction rows, solved in one soft cone with this stiff normal, drop the
+     sliding tip's normal force to zero one step in four (docs/mujoco.md). -->
 <mujoco model="omav">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" cone="elliptic" gravity="0 0 -9.81"/>
@@ -94,7 +98,7 @@
           <joint name="tip_slide_y" type="slide" axis="0 1 0" stiffness="2000" damping="30" armature="0.05"/>
           <joint name="tip_slide_z" type="slide" axis="0 0 1" stiffness="2000" damping="30" armature="0.05"/>
           <inertial pos="0 0 0" mass="0.03" diaginertia="5e-6 5e-6 5e-6"/>
-          <geom name="tip" type="sphere" size="0.02" friction="0 0 0" condim="3" solref="0.002 1"
+          <geom name="tip" type="sphere" size="0.02" friction="0 0 0" condim="1" priority="1" solref="0.002 1"
                 solimp="0.99 0.999 0.001" solmix="1000000" rgba="0.9 0.3 0.2 1"/>
           <site name="tip" pos="0.02 0 0"/>
         </body>

@@ -2,7 +2,7 @@
      platform backend: any geoms with their friction; the backend composes this file with the
      vehicle (omav.xml). Surface at x_W = 1.0 m facing -x_W, 0.4 m ahead of the tool tip at
      the start (vehicle at [0, 0, 1.5]). friction = Coulomb mu (felt tip on a whiteboard);
-     MuJoCo uses the larger of the two geoms' values and the tip has 0. The contact stiffness
+     the backend applies this friction[0] to the tip (its own contact is frictionless). The contact stiffness
      and damping are the tip's (omav.xml `tip_slide`, platform.mujoco.tip). -->
 <mujoco model="whiteboard">
   <worldbody>

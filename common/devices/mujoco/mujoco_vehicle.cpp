@@ -79,7 +79,12 @@ struct MujocoVehicle::Sim {
   ModelPtr m;
   DataPtr d;
   int root_qpos = 0, root_qvel = 0;
-  int body = 0, rod = 0, tip_geom = 0, tip_site = 0;
+  int body = 0, rod = 0, tip_geom = 0, tip_site = 0, tip_body = 0;
+  double tip_mass_kg = 0.0;  // the ball with its joints' armature: what the friction drags
+  math::Vec3 friction_W = math::Vec3::Zero();  // the structure's friction on the tip, applied in the next step [N]
+  math::Vec3 friction_at_W = math::Vec3::Zero();  // where it acts (the contact point), in W [m]
+  math::Vec3 anchor_W = math::Vec3::Zero();  // the stick point of the tip on the surface, in W [m]
+  bool anchored = false;
   std::array<int, kTiltArms> tilt_actuator{}, tilt_qpos{}, arm_body{};
   std::array<std::array<int, 2>, kTiltArms> thrust_actuator{};  // [upper, lower]
   int gyro = 0, accel = 0, ft_force = 0, ft_torque = 0;  // sensordata addresses
@@ -119,9 +124,14 @@ void bind(MujocoVehicle::Sim& s, const std::string& file) {
   s.rod = m->site_bodyid[need(m, mjOBJ_SITE, "ft", "site", file)];
   s.tip_site = need(m, mjOBJ_SITE, "tip", "site", file);
   s.tip_geom = need(m, mjOBJ_GEOM, "tip", "geom", file);
+  s.tip_body = m->geom_bodyid[s.tip_geom];
   need(m, mjOBJ_SITE, "imu", "site", file);
   s.tip_joints = {need(m, mjOBJ_JOINT, "tip_slide", "joint", file), need(m, mjOBJ_JOINT, "tip_slide_y", "joint", file),
                   need(m, mjOBJ_JOINT, "tip_slide_z", "joint", file)};
+  s.tip_mass_kg = m->body_mass[s.tip_body];
+  double armature = m->dof_armature[m->jnt_dofadr[s.tip_joints[0]]];
+  for (int j : s.tip_joints) armature = std::min(armature, m->dof_armature[m->jnt_dofadr[j]]);
+  s.tip_mass_kg += armature;
   for (int k = 0; k < kTiltArms; ++k) {
     const std::string n = std::to_string(k);
     const int tilt = need(m, mjOBJ_JOINT, "tilt" + n, "joint", file);
@@ -202,6 +212,8 @@ void MujocoVehicle::reset_to_start() {
   const mjModel* m = sim_->m.get();
   mjData* d = sim_->d.get();
   mj_resetData(m, d);
+  sim_->friction_W.setZero();
+  sim_->anchored = false;
   const math::Quat q(config_.start.R);
   mjtNum* qpos = d->qpos + sim_->root_qpos;
   for (int i = 0; i < 3; ++i) qpos[i] = config_.start.p[i];
@@ -255,7 +267,9 @@ void MujocoVehicle::step_once() {
   const mjModel* m = sim_->m.get();
   mjData* d = sim_->d.get();
   apply_servo_and_rotors();
+  apply_tip_friction();
   mj_step(m, d);
+  update_tip_friction();
   ++counters_.steps;
   if (!state_finite()) {
     ++counters_.sim_faults;
@@ -272,6 +286,64 @@ void MujocoVehicle::step_once() {
   }
   estimator_.propagate(ts, gyro, accel);
   measure_pose();
+}
+
+// The structure's Coulomb friction on the tip, applied by the backend (the tip's MuJoCo
+// contact is frictionless): MuJoCo's own friction rows, solved with the stiff normal in one
+// soft cone, make the sliding tip's normal force drop to zero one step in four
+// (docs/mujoco.md). The force of the last step's contacts, at their point, through
+// xfrc_applied; zero out of contact.
+void MujocoVehicle::apply_tip_friction() {
+  Sim& s = *sim_;
+  mjData* d = s.d.get();
+  mjtNum* xfrc = d->xfrc_applied + 6 * s.tip_body;
+  const math::Vec3 torque = (s.friction_at_W - vec3(d->xipos + 3 * s.tip_body)).cross(s.friction_W);
+  for (int i = 0; i < 3; ++i) xfrc[i] = s.friction_W[i], xfrc[3 + i] = torque[i];
+}
+
+// Coulomb friction with true stick: the tip is held to an anchor on the surface by a
+// tangential spring and damper, their force capped at mu f_n (mu the structure geom's MJCF
+// friction[0], f_n the step's normal force); over the cap the anchor slides along. Spring
+// and damper are as stiff as an explicit force on the tip's mass allows at one step
+// (omega dt = 0.5, damping 0.5 m / dt).
+void MujocoVehicle::update_tip_friction() {
+  Sim& s = *sim_;
+  const mjModel* m = s.m.get();
+  const mjData* d = s.d.get();
+  s.friction_W.setZero();
+  double f_n = 0.0, mu = 0.0;
+  math::Vec3 n_W = math::Vec3::Zero();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != s.tip_geom && c.geom2 != s.tip_geom) continue;
+    mjtNum f6[6];
+    mj_contactForce(m, d, i, f6);
+    if (f6[0] <= f_n) continue;  // the strongest contact of the tip
+    f_n = f6[0];
+    mu = m->geom_friction[3 * (c.geom1 == s.tip_geom ? c.geom2 : c.geom1)];
+    n_W = vec3(c.frame);
+    s.friction_at_W = vec3(c.pos);
+  }
+  const math::Vec3 p_W = vec3(d->xpos + 3 * s.tip_body);
+  if (f_n <= 0.0 || mu <= 0.0) {
+    s.anchored = false;
+    return;
+  }
+  if (!s.anchored) s.anchor_W = p_W, s.anchored = true;
+  mjtNum v6[6];
+  mj_objectVelocity(m, d, mjOBJ_BODY, s.tip_body, v6, 0);
+  const math::Vec3 v_W(v6[3], v6[4], v6[5]);
+  const double dt = m->opt.timestep;
+  const double k = 0.25 * s.tip_mass_kg / (dt * dt), c = 0.5 * s.tip_mass_kg / dt;
+  const auto tangential = [&](const math::Vec3& x) { return math::Vec3(x - x.dot(n_W) * n_W); };
+  const math::Vec3 damper = -c * tangential(v_W);
+  math::Vec3 f = -k * tangential(p_W - s.anchor_W) + damper;
+  const double f_max = mu * f_n;
+  if (f.norm() > f_max) {
+    f *= f_max / f.norm();
+    s.anchor_W = p_W + (f - damper) / k;  // slides: the spring holds what the cap leaves
+  }
+  s.friction_W = f;
 }
 
 // Motion capture: a noisy pose every pose_every_ steps, fused latency_steps_ later.
@@ -410,6 +482,7 @@ std::optional<PlatformTruth> MujocoVehicle::truth() const {
     math::Vec3 f_W = math::Vec3::Zero();
     for (int r = 0; r < 3; ++r) f_W += f6[r] * vec3(c.frame + 3 * r);
     if (c.geom1 == sim_->tip_geom) f_W = -f_W;
+    if (!t.in_contact) f_W += vec3(d->xfrc_applied + 6 * sim_->tip_body);  // the backend's friction, this step
     const math::Vec3 f_S = X.R.transpose() * f_W;
     t.tip_force_W += f_W;
     t.contact_wrench_S += sim::wrench_at_com(f_S, X.R.transpose() * (vec3(c.pos) - X.p));

@@ -106,6 +106,8 @@ class MujocoVehicle final : public VehiclePlatform {
  private:
   void reset_to_start();
   void step_once();
+  void apply_tip_friction();
+  void update_tip_friction();
   void apply_servo_and_rotors();
   void measure_pose();
   bool state_finite() const;
