@@ -180,10 +180,11 @@ TEST(MujocoLadder, ContactForceAndFrictionWithin2PercentOfTheAnalyticWall) {
   for (const auto& [t0, t1] : {std::pair{21.5, 25.0}, std::pair{26.5, 30.0}}) {
     const double r_mj = mean_over(mj->trace(), t0, t1, fz) / std::abs(mean_over(mj->trace(), t0, t1, fx));
     const double r_rb = mean_over(rb->trace(), t0, t1, fz) / std::abs(mean_over(rb->trace(), t0, t1, fx));
-    // Sliding, MuJoCo's stiff soft-convex contact separates for single steps (docs/mujoco.md):
-    // reported, the means above are the claim.
+    // Sliding, the contact is continuous as on the analytic wall (with MuJoCo's own friction
+    // it was absent one step in four, docs/mujoco.md).
     const double c_mj = mean_over(mj->trace(), t0, t1, in_contact), c_rb = mean_over(rb->trace(), t0, t1, in_contact);
     std::printf("[figures] sliding %.1f-%.1f s: contact fraction mujoco %.3f, rigid body %.3f\n", t0, t1, c_mj, c_rb);
+    EXPECT_EQ(c_mj, 1.0);
     const double vz = mean_over(mj->trace(), t0, t1, [](const LockstepSample& s) { return s.v_W[2]; });
     std::printf("[figures] sliding %.1f-%.1f s (v_z %.3f m/s): |f_z / f_x| mujoco %.4f, rigid body %.4f\n", t0, t1, vz,
                 r_mj, r_rb);
