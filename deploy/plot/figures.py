@@ -90,7 +90,7 @@ def omni(args):
         ax.legend(loc="upper right", ncol=3, fontsize=8)
     axes[1].set_xlabel("trial time [s]")
     fig.suptitle(f"Omnidirectional test: mean ± std over {len(U)} trials (reference velocities), "
-                 "dashed: mean total feedback wrench")
+                 f"dashed: mean total feedback wrench\nplant: {args.plant}")
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print(f"figures.py: wrote {args.out} ({len(U)} trials)")
@@ -125,7 +125,8 @@ def slide(args):
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right", ncol=4, fontsize=8)
-    fig.suptitle("Push-and-slide: contact wrench at the CoM in S (Feedback), vehicle position, wall")
+    fig.suptitle("Push-and-slide: contact wrench at the CoM in S (Feedback), vehicle position, wall"
+                 f"\nplant: {args.plant}")
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print(f"figures.py: wrote {args.out}")
@@ -139,6 +140,7 @@ def main():
     ap.add_argument("--vehicle-dir")
     ap.add_argument("--scenario", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--plant", default="analytic (platform.simulated)", help="the vehicle plant, named in the title")
     args = ap.parse_args()
     omni(args) if args.kind == "omni" else slide(args)
 
