@@ -499,7 +499,6 @@ std::optional<PlatformScene> MujocoVehicle::scene() const {
 }
 
 std::optional<PlatformActuators> MujocoVehicle::actuators() const {
-  const mjModel* m = sim_->m.get();
   const mjData* d = sim_->d.get();
   const math::SE3 X = true_pose();
   PlatformActuators a;
