@@ -359,22 +359,36 @@ TEST(StationCore, CommandStartsFromRestAndRampsOnceTheVehicleTracks) {
   }
 }
 
+// Armed at t = 1 s on a two-way link with a 0.1 s ramp, the vehicle tracking our anchor, the
+// handle deflected by 0.1 m along x (no slew limit: the command is 0.1 m/s times the gain).
+struct ArmedAndTracking {
+  StationParams params = [] {
+    StationParams p;
+    p.rate.a_ref_limit_S = Vec3::Zero();
+    p.arm_ramp_s = 0.1;
+    return p;
+  }();
+  StationCore core{params};
+  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
+  StationInput in;
+  msgs::Feedback fb;
+  ArmedAndTracking() {
+    in.t = 1.0;
+    in.vehicle_state = &vs;
+    arm_two_way(core, in, fb);
+    vs.mode = msgs::Mode::kTrack;
+    vs.anchor_id = core.anchor_id();
+    in.X_MH.p = Vec3(0.1, 0, 0);
+  }
+};
+
 // After an outage of the echo (a reference outage seen from the station while its Feedback
 // still flows, or no Feedback at all) the command goes to zero and ramps again from zero.
 TEST(StationCore, LostEchoStopsTheCommandWhichRampsAgainFromRest) {
-  StationParams params;
-  params.rate.a_ref_limit_S = Vec3::Zero();
-  params.arm_ramp_s = 0.1;
-  StationCore core(params);
-  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
-  StationInput in;
-  in.t = 1.0;
-  in.vehicle_state = &vs;
-  msgs::Feedback fb;
-  arm_two_way(core, in, fb);
-  vs.mode = msgs::Mode::kTrack;
-  vs.anchor_id = core.anchor_id();
-  in.X_MH.p = Vec3(0.1, 0, 0);
+  ArmedAndTracking a;
+  StationCore& core = a.core;
+  StationInput& in = a.in;
+  msgs::Feedback& fb = a.fb;
   double t = in.t;
   const auto step = [&](bool heard) {
     t += 0.001;
@@ -409,19 +423,10 @@ TEST(StationCore, LostEchoStopsTheCommandWhichRampsAgainFromRest) {
 // timeout, as a burst of lost references makes it) between good ones holds the gain: only an
 // echo missing for longer than feedback_timeout restarts the command from rest.
 TEST(StationCore, ASingleBadEchoHoldsTheGainInsteadOfRestartingTheRamp) {
-  StationParams params;
-  params.rate.a_ref_limit_S = Vec3::Zero();
-  params.arm_ramp_s = 0.1;
-  StationCore core(params);
-  msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
-  StationInput in;
-  in.t = 1.0;
-  in.vehicle_state = &vs;
-  msgs::Feedback fb;
-  arm_two_way(core, in, fb);
-  vs.mode = msgs::Mode::kTrack;
-  vs.anchor_id = core.anchor_id();
-  in.X_MH.p = Vec3(0.1, 0, 0);
+  ArmedAndTracking a;
+  StationCore& core = a.core;
+  StationInput& in = a.in;
+  msgs::Feedback& fb = a.fb;
   const auto step = [&](double held_s) {
     in.t += 0.001;
     fb = echo_of(core.last_output().reference, held_s);
