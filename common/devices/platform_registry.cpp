@@ -3,7 +3,7 @@
 #include "devices/registry.hpp"
 #include "devices/registry_select.hpp"
 #include "devices/simulated_vehicle.hpp"
-// Real devices (issue 14).
+// Real devices.
 #include "devices/plugin/plugin_platform.hpp"
 
 namespace teleop::devices {
@@ -12,7 +12,7 @@ const std::vector<PlatformBackend>& platform_backends() {
   static const std::vector<PlatformBackend> backends = {
       {"simulated", "an OMAV plant in a world with a wall and an F/T sensor", make_simulated_platform},
       {"mujoco", "the tiltrotor OMAV in MuJoCo: allocation, rotors, servos, estimator, any structure", make_mujoco_platform},
-      // Real devices (issue 14).
+      // Real devices.
       {"plugin", "a flight-controller bridge plugin (.so) through <teleop/driver_abi.h>", make_plugin_platform},
   };
   return backends;

@@ -4,7 +4,7 @@
 #include "devices/registry.hpp"
 #include "devices/registry_select.hpp"
 #include "devices/simulated_haptic_device.hpp"
-// Real devices (issue 14).
+// Real devices.
 #include "devices/plugin/plugin_haptic_device.hpp"
 #include "devices/spacenav/spacenav_device.hpp"
 
@@ -13,7 +13,7 @@ namespace teleop::devices {
 const std::vector<HapticBackend>& haptic_backends() {
   static const std::vector<HapticBackend> backends = {
       {"simulated", "a scenario-driven operator holding an admittance-controlled arm", make_simulated_haptic},
-      // Real devices (issue 14).
+      // Real devices.
       {"spacenav", "a 3Dconnexion SpaceMouse through spacenavd (libspnav); renders no force", make_spacenav},
       {"plugin", "a driver plugin (.so) through <teleop/driver_abi.h>", make_plugin_haptic},
   };
