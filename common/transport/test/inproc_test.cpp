@@ -19,22 +19,27 @@ msgs::Reference sample_reference(std::uint64_t seq) {
   return r;
 }
 
-TEST(InProc, DeliversSampleFieldByField) {
+// The contract (contract_test.cpp) waits for matching as over a network; in-process matching
+// and QoS checks are done by the time the creating call returns.
+TEST(InProc, MatchesAndRefusesWithinTheCreatingCall) {
   auto a = make_participant(inproc_config(1));
   auto b = make_participant(inproc_config(1));
   auto sub = b->create_subscriber<msgs::Reference>("t", high_rate_qos());
   auto pub = a->create_publisher<msgs::Reference>("t", high_rate_qos());
   EXPECT_EQ(pub->matched_count(), 1);
   EXPECT_EQ(sub->matched_count(), 1);
-  const auto sent = sample_reference(3);
-  ASSERT_TRUE(pub->publish(sent));
-  ASSERT_TRUE(sub->wait(std::chrono::milliseconds(10)));
+  ASSERT_TRUE(pub->publish(sample_reference(3)));
   msgs::Reference got;
-  SampleInfo info;
-  ASSERT_TRUE(sub->take(got, &info));
-  EXPECT_EQ(got, sent);
-  EXPECT_NE(info.writer_id, 0u);
-  EXPECT_FALSE(sub->take(got));
+  EXPECT_TRUE(sub->take(got)) << "delivered within publish()";
+
+  std::atomic<int> incompatible{0};
+  auto on_event = [&](const Event& e) {
+    if (e.kind == EventKind::kIncompatibleQos) ++incompatible;
+  };
+  auto strict = b->create_subscriber<msgs::Reference>("u", state_qos(), on_event);
+  auto loose = a->create_publisher<msgs::Reference>("u", high_rate_qos(), on_event);
+  EXPECT_EQ(incompatible.load(), 2) << "one event on each side";
+  EXPECT_EQ(strict->matched_count(), 0);
 }
 
 TEST(InProc, DomainsAndTopicsDoNotCross) {
@@ -47,47 +52,6 @@ TEST(InProc, DomainsAndTopicsDoNotCross) {
   msgs::Reference got;
   EXPECT_FALSE(sub_other_domain->take(got));
   EXPECT_FALSE(sub_other_topic->take(got));
-}
-
-TEST(InProc, KeepLastDepthHonoured) {
-  auto p = make_participant(inproc_config(4));
-  Qos q = state_qos();
-  q.depth = 3;
-  auto sub = p->create_subscriber<msgs::Reference>("t", q);
-  auto pub = p->create_publisher<msgs::Reference>("t", q);
-  for (std::uint64_t i = 1; i <= 10; ++i) pub->publish(sample_reference(i));
-  msgs::Reference got;
-  std::vector<std::uint64_t> seqs;
-  while (sub->take(got)) seqs.push_back(got.header.sequence_number);
-  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{8, 9, 10}));
-}
-
-TEST(InProc, ReliableReaderRefusesBestEffortWriter) {
-  auto p = make_participant(inproc_config(5));
-  std::atomic<int> incompatible{0};
-  auto on_event = [&](const Event& e) {
-    if (e.kind == EventKind::kIncompatibleQos) ++incompatible;
-  };
-  auto sub = p->create_subscriber<msgs::Reference>("t", state_qos(), on_event);
-  auto pub = p->create_publisher<msgs::Reference>("t", high_rate_qos(), on_event);
-  EXPECT_EQ(incompatible.load(), 2);
-  EXPECT_EQ(sub->matched_count(), 0);
-  pub->publish(sample_reference(1));
-  msgs::Reference got;
-  EXPECT_FALSE(sub->take(got));
-}
-
-TEST(InProc, TransientLocalReachesLateJoiner) {
-  auto p = make_participant(inproc_config(6));
-  Qos q = state_qos();
-  q.durability = Durability::kTransientLocal;
-  q.depth = 2;
-  auto pub = p->create_publisher<msgs::Reference>("t", q);
-  for (std::uint64_t i = 1; i <= 5; ++i) pub->publish(sample_reference(i));
-  auto sub = p->create_subscriber<msgs::Reference>("t", q);
-  msgs::Reference got;
-  ASSERT_TRUE(sub->take(got));
-  EXPECT_EQ(got.header.sequence_number, 4u);
 }
 
 TEST(Qos, ValidationNamesThePolicy) {

@@ -1,7 +1,8 @@
-# Cyclone DDS backend tests: real Cyclone over loopback UDP, domains 150-152 only.
+# Cyclone DDS backend tests: real Cyclone over loopback UDP, domains 150-152 only. The contract
+# every backend keeps is ../contract_test.cpp; these are Cyclone only.
 teleop_add_gtest(transport_cyclonedds_test
   SOURCES cyclonedds_test.cpp
-  LIBS teleop::transport teleop::test_support
+  LIBS teleop_transport_test_support
   LABELS cyclonedds
   TIMEOUT 180)
 
@@ -17,7 +18,7 @@ endif()
 if(_teleop_rogue)
   teleop_add_gtest(transport_cyclonedds_rogue_test
     SOURCES cyclonedds_rogue_test.cpp
-    LIBS teleop::transport
+    LIBS teleop_transport_test_support
     LABELS cyclonedds
     TIMEOUT 180)
   add_dependencies(transport_cyclonedds_rogue_test ${_teleop_rogue})

@@ -4,51 +4,46 @@
 // the valid ones also prove Fast DDS -> Cyclone interop over loopback unicast discovery.
 
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
-#include "test_support.hpp"
-
-extern char** environ;
+#include "process.hpp"
+#include "transport_test_support.hpp"
 
 namespace teleop::transport {
 namespace {
 
 using namespace std::chrono_literals;
 using test::EventLog;
-using test::eventually;
+using testing::wait_until;
 
 constexpr std::uint32_t kDomain = 152;
 
-// Runs the rogue to completion (or kills it after 15 s); returns its wait status.
-int run_rogue(const std::string& topic, const std::string& mode, int count, int valid_after,
-              bool best_effort) {
+// Runs the rogue: it writes once `sub` has matched its writer (each side its own view: the
+// rogue waits for its writer's match, then for our go file); returns its exit code, -1 if it
+// was still running 15 s after the go (then it is killed).
+int run_rogue(const std::string& topic, const std::string& mode, int count, int valid_after, bool best_effort,
+              const Subscriber<msgs::Reference>& sub) {
   const char* path = std::getenv("TELEOP_ROGUE_WRITER");
   if (!path) throw std::runtime_error("TELEOP_ROGUE_WRITER is not set (run through ctest)");
-  std::vector<std::string> args = {path,        "--domain", std::to_string(kDomain),
-                                   "--topic",   topic,      "--mode",
-                                   mode,        "--count",  std::to_string(count),
-                                   "--valid-after", std::to_string(valid_after)};
+  const std::string dir = testing::make_temp_dir("cyc-rogue");
+  std::vector<std::string> args = {"--domain", std::to_string(kDomain), "--topic",       topic,
+                                   "--mode",   mode,                    "--count",       std::to_string(count),
+                                   "--valid-after", std::to_string(valid_after), "--go-file", dir + "/go"};
   if (best_effort) args.push_back("--best-effort");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, path, nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error(std::string("posix_spawn ") + path + " failed");
-  int status = 0;
-  for (int i = 0; i < 300; ++i) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return status;
-    std::this_thread::sleep_for(50ms);
+  testing::ChildProcess rogue(path, args, dir + "/rogue.log");
+  if (!wait_until([&] { return sub.matched_count() >= 1 || !rogue.running(); }, testing::kDiscoveryBound) ||
+      sub.matched_count() < 1) {
+    ADD_FAILURE() << "the Cyclone reader never matched the rogue writer; rogue: " << rogue.output();
+    return -1;
   }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return status;
+  test::touch(dir + "/go");
+  // 15 s: 50 bad + 3 valid samples 10 ms apart, then the rogue's own 10 s acknowledgement bound.
+  const int rc = rogue.wait(15s);
+  std::printf("rogue: %s", rogue.output().c_str());
+  return rc;
 }
 
 struct RogueCase {
@@ -73,7 +68,7 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
       std::string("test/rogue_") + mode + (c.reliable ? "_reliable" : "_best_effort");
   for (auto& ch : topic)
     if (ch == '-') ch = '_';
-  auto p = make_participant(test::loopback_config(kDomain, "victim"));
+  auto p = make_participant(test::loopback_config(Vendor::kCycloneDds, kDomain, "victim"));
   Qos q;
   q.reliability = c.reliable ? Reliability::kReliable : Reliability::kBestEffort;
   q.depth = 256;
@@ -82,9 +77,8 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
 
   constexpr int kBad = 50;
   constexpr int kValid = 3;
-  const int status = run_rogue(topic, mode, kBad, kValid, !c.reliable);
-  ASSERT_TRUE(WIFEXITED(status)) << "rogue did not exit normally, status " << status;
-  const int exit_code = WEXITSTATUS(status);
+  const int exit_code = run_rogue(topic, mode, kBad, kValid, !c.reliable, *sub);
+  ASSERT_NE(exit_code, -1) << "rogue did not exit normally";
   // 3 = never matched us; 5 = reliable samples not acknowledged (see above).
   const bool stalled = c.reliable && mode != "truncated";
   if (stalled)
@@ -99,12 +93,15 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
 
   std::vector<msgs::Reference> taken;
   msgs::Reference r;
-  eventually([&] {
-    while (sub->take(r)) taken.push_back(r);
-    return taken.size() >= static_cast<std::size_t>(kValid);
-  }, stalled ? 500ms : 5s);
-  std::this_thread::sleep_for(100ms);
-  while (sub->take(r)) taken.push_back(r);
+  // The valid samples follow the bad ones from one writer, in order: once they are in, nothing
+  // is left to come. A stalled reliable stream delivers nothing more after the rogue gave up
+  // its 10 s wait for acknowledgements: take what there is, once.
+  wait_until(
+      [&] {
+        while (sub->take(r)) taken.push_back(r);
+        return taken.size() >= static_cast<std::size_t>(kValid);
+      },
+      stalled ? 0ms : test::kDeliveryBound);
   std::printf("%s %s: rogue exit %d, %zu valid samples taken\n", mode.c_str(),
               c.reliable ? "reliable" : "best effort", exit_code, taken.size());
   EXPECT_LE(taken.size(), static_cast<std::size_t>(kValid)) << "a bad sample was taken";
@@ -121,10 +118,16 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
 
   // And the reader still works for another writer.
   auto pub = p->create_publisher<msgs::Reference>(topic, q);
-  ASSERT_TRUE(eventually([&] { return pub->matched_count() >= 1; }));
+  ASSERT_TRUE(wait_until([&] { return pub->matched_count() >= 1; }, testing::kDiscoveryBound));
   const auto good = test::sample_reference(77);
-  ASSERT_TRUE(pub->publish(good));
-  ASSERT_TRUE(eventually([&] { return sub->take(r); }));
+  // Re-sent every poll: a best effort sample that meets the reader before it has matched
+  // this writer is dropped.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        pub->publish(good);
+        return sub->take(r);
+      },
+      test::kDeliveryBound));
   EXPECT_EQ(r, good);
 }
 

@@ -1,6 +1,7 @@
-// Cyclone DDS backend against real Cyclone on loopback UDP. Domains 150 (single process) and
-// 151 (this binary re-executed as an echo peer, so samples really cross the UDP stack and
-// the unicast discovery configuration is exercised).
+// Cyclone DDS only (the neutral contract is ../contract_test.cpp): the domain XML we generate,
+// participant setup, and real Cyclone on loopback UDP across processes with the vendor's
+// loss hook. Domains 150 (single process) and 151 (this binary re-executed as an echo peer, so
+// samples really cross the UDP stack and the unicast discovery configuration is exercised).
 
 #include <gtest/gtest.h>
 #include <spawn.h>
@@ -8,15 +9,16 @@
 #include <unistd.h>
 
 #include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "process.hpp"
-#include "test_support.hpp"
 #include "transport/cyclonedds/cyclonedds_xml.hpp"
-#include "wait.hpp"
+#include "transport_test_support.hpp"
 
 extern char** environ;
 
@@ -24,12 +26,14 @@ namespace teleop::transport {
 namespace {
 
 using namespace std::chrono_literals;
-using test::EventLog;
-using test::eventually;
-using test::loopback_config;
+using testing::wait_until;
 
 constexpr std::uint32_t kDomain = 150;
 constexpr std::uint32_t kEchoDomain = 151;
+
+ParticipantConfig loopback_config(std::uint32_t domain_id, const char* name) {
+  return test::loopback_config(Vendor::kCycloneDds, domain_id, name);
+}
 
 Qos reliable_qos(std::int32_t depth) {
   Qos q;
@@ -128,10 +132,10 @@ TEST(CycloneParticipant, TopicSharedByWriterAndReaderButNotAcrossTypes) {
   EXPECT_EQ(p->vendor(), Vendor::kCycloneDds);
   auto pub = p->create_publisher<msgs::Ping>("test/shared", reliable_qos(4));
   auto sub = p->create_subscriber<msgs::Ping>("test/shared", reliable_qos(4));
-  EXPECT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
   ASSERT_TRUE(pub->publish(test::sample_ping(1)));
   msgs::Ping got;
-  EXPECT_TRUE(eventually([&] { return sub->take(got); }));
+  EXPECT_TRUE(wait_until([&] { return sub->take(got); }, test::kDeliveryBound));
   EXPECT_EQ(got, test::sample_ping(1));
   try {
     p->create_subscriber<msgs::Feedback>("test/shared", reliable_qos(4));
@@ -139,156 +143,6 @@ TEST(CycloneParticipant, TopicSharedByWriterAndReaderButNotAcrossTypes) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("teleop_msgs::Ping"), std::string::npos) << e.what();
   }
-}
-
-// --- round trip ------------------------------------------------------------------------------
-
-template <class T>
-void round_trip(const std::string& topic, const T& sent) {
-  auto tx = make_participant(loopback_config(kDomain, "tx"));
-  auto rx = make_participant(loopback_config(kDomain, "rx"));
-  auto pub = tx->create_publisher<T>(topic, reliable_qos(4));
-  auto sub = rx->create_subscriber<T>(topic, reliable_qos(4));
-  ASSERT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }))
-      << topic;
-  const auto before_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                             std::chrono::steady_clock::now().time_since_epoch())
-                             .count();
-  ASSERT_TRUE(pub->publish(sent));
-  ASSERT_TRUE(sub->wait(5s)) << "no data_available on " << topic;
-  T got{};
-  SampleInfo info;
-  ASSERT_TRUE(eventually([&] { return sub->take(got, &info); }));
-  EXPECT_EQ(got, sent) << topic;
-  EXPECT_NE(info.writer_id, 0u);
-  EXPECT_GT(info.source_stamp_ns, 0);
-  EXPECT_GE(info.receive_stamp_ns, before_ns);
-  EXPECT_FALSE(sub->take(got)) << "exactly one sample was written";
-}
-
-TEST(CycloneRoundTrip, Reference) {
-  const auto s = test::sample_reference(11);
-  round_trip<msgs::Reference>("teleop/v7/reference", s);
-}
-TEST(CycloneRoundTrip, Feedback) {
-  const auto s = test::sample_feedback(12);
-  round_trip<msgs::Feedback>("teleop/v7/feedback", s);
-}
-TEST(CycloneRoundTrip, VehicleState) {
-  const auto s = test::sample_state(13);
-  round_trip<msgs::VehicleState>("teleop/v7/vehicle_state", s);
-}
-TEST(CycloneRoundTrip, Ping) {
-  const auto s = test::sample_ping(14);
-  round_trip<msgs::Ping>("teleop/v7/ping", s);
-}
-
-// Field by field, so a failure names the field rather than just "not equal".
-TEST(CycloneRoundTrip, ReferenceFieldByField) {
-  auto p = make_participant(loopback_config(kDomain, "fields"));
-  auto pub = p->create_publisher<msgs::Reference>("test/fields", reliable_qos(4));
-  auto sub = p->create_subscriber<msgs::Reference>("test/fields", reliable_qos(4));
-  ASSERT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
-  const auto s = test::sample_reference(5);
-  ASSERT_TRUE(pub->publish(s));
-  msgs::Reference r;
-  ASSERT_TRUE(eventually([&] { return sub->take(r); }));
-  EXPECT_EQ(r.header.vehicle_id, 7u);
-  EXPECT_EQ(r.header.sequence_number, 5u);
-  EXPECT_EQ(r.header.stamp_ns, s.header.stamp_ns);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(r.p_ref_W[i], s.p_ref_W[i]) << "p_ref_W[" << i << "]";
-    EXPECT_EQ(r.v_ref_S[i], s.v_ref_S[i]) << "v_ref_S[" << i << "]";
-    EXPECT_EQ(r.w_ref_S[i], s.w_ref_S[i]) << "w_ref_S[" << i << "]";
-  }
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(r.q_W_Sref[i], s.q_W_Sref[i]) << "q_W_Sref[" << i << "]";
-  EXPECT_EQ(r.mode, msgs::Mode::kTrack);
-  EXPECT_EQ(r.anchor_id, 42u);
-}
-
-// --- QoS really applied ----------------------------------------------------------------------
-
-TEST(CycloneQos, DeadlineMissedOnBothSidesWhenTheWriterStops) {
-  Qos q;  // best effort, keep last 1
-  q.deadline = 20ms;
-  EventLog writer_events, reader_events;
-  auto tx = make_participant(loopback_config(kDomain, "dl_tx"));
-  auto rx = make_participant(loopback_config(kDomain, "dl_rx"));
-  auto pub = tx->create_publisher<msgs::Reference>("test/deadline", q, writer_events.handler());
-  auto sub = rx->create_subscriber<msgs::Reference>("test/deadline", q, reader_events.handler());
-  ASSERT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
-  for (int i = 1; i <= 20; ++i) {
-    pub->publish(test::sample_reference(i));
-    std::this_thread::sleep_for(2ms);
-  }
-  msgs::Reference r;
-  int taken = 0;
-  while (sub->take(r)) ++taken;
-  EXPECT_GT(taken, 0);
-  // Writer now silent: both sides must report, repeatedly, within generous time.
-  EXPECT_TRUE(eventually([&] { return reader_events.count(EventKind::kDeadlineMissed) >= 2; }, 5s));
-  EXPECT_TRUE(eventually([&] { return writer_events.count(EventKind::kDeadlineMissed) >= 2; }, 5s));
-  const auto missed = reader_events.of(EventKind::kDeadlineMissed);
-  ASSERT_FALSE(missed.empty());
-  EXPECT_EQ(missed.back().topic, "test/deadline");
-  EXPECT_GE(missed.back().total_count, 2);
-}
-
-TEST(CycloneQos, ReliableReaderBestEffortWriterIsIncompatibleAndNothingFlows) {
-  Qos writer_qos;  // best effort
-  Qos reader_qos = reliable_qos(4);
-  EventLog writer_events, reader_events;
-  auto tx = make_participant(loopback_config(kDomain, "inc_tx"));
-  auto rx = make_participant(loopback_config(kDomain, "inc_rx"));
-  auto sub = rx->create_subscriber<msgs::Feedback>("test/incompatible", reader_qos,
-                                                   reader_events.handler());
-  auto pub = tx->create_publisher<msgs::Feedback>("test/incompatible", writer_qos,
-                                                  writer_events.handler());
-  ASSERT_TRUE(eventually([&] { return reader_events.count(EventKind::kIncompatibleQos) >= 1; }));
-  ASSERT_TRUE(eventually([&] { return writer_events.count(EventKind::kIncompatibleQos) >= 1; }));
-  const auto ev = reader_events.of(EventKind::kIncompatibleQos).front();
-  EXPECT_NE(ev.detail.find("reliability"), std::string::npos) << ev.detail;
-  EXPECT_NE(writer_events.of(EventKind::kIncompatibleQos).front().detail.find("reliability"),
-            std::string::npos);
-  EXPECT_EQ(pub->matched_count(), 0);
-  EXPECT_EQ(sub->matched_count(), 0);
-  for (int i = 1; i <= 5; ++i) pub->publish(test::sample_feedback(i));
-  std::this_thread::sleep_for(200ms);
-  msgs::Feedback f;
-  EXPECT_FALSE(sub->take(f));
-}
-
-TEST(CycloneQos, KeepLastDepthIsHonoured) {
-  auto tx = make_participant(loopback_config(kDomain, "kl_tx"));
-  auto rx = make_participant(loopback_config(kDomain, "kl_rx"));
-  auto pub = tx->create_publisher<msgs::VehicleState>("test/keep_last", reliable_qos(10));
-  auto sub = rx->create_subscriber<msgs::VehicleState>("test/keep_last", reliable_qos(3));
-  ASSERT_TRUE(eventually([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
-  for (int i = 1; i <= 10; ++i) ASSERT_TRUE(pub->publish(test::sample_state(i)));
-  ASSERT_TRUE(sub->wait(5s));
-  std::this_thread::sleep_for(300ms);  // let every sample land before taking
-  std::vector<std::uint64_t> seqs;
-  msgs::VehicleState s;
-  while (sub->take(s)) seqs.push_back(s.header.sequence_number);
-  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{8, 9, 10}));
-}
-
-TEST(CycloneQos, KeepAllAndTransientLocalLateJoiner) {
-  Qos q = reliable_qos(1);
-  q.history = HistoryKind::kKeepAll;
-  q.durability = Durability::kTransientLocal;
-  auto tx = make_participant(loopback_config(kDomain, "tl_tx"));
-  auto pub = tx->create_publisher<msgs::Ping>("test/transient", q);
-  for (int i = 1; i <= 5; ++i) ASSERT_TRUE(pub->publish(test::sample_ping(i)));
-  auto rx = make_participant(loopback_config(kDomain, "tl_rx"));
-  auto sub = rx->create_subscriber<msgs::Ping>("test/transient", q);
-  std::vector<std::uint64_t> seqs;
-  msgs::Ping p;
-  EXPECT_TRUE(eventually([&] {
-    while (sub->take(p)) seqs.push_back(p.header.sequence_number);
-    return seqs.size() >= 5;
-  }));
-  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{1, 2, 3, 4, 5}));
 }
 
 // --- across processes, over UDP ---------------------------------------------------------------
@@ -343,64 +197,74 @@ pid_t spawn_echo_child(const std::string& ready_path) {
   return pid;
 }
 
-int reap(pid_t pid) {
-  int status = 0;
-  for (int i = 0; i < 200; ++i) {  // 10 s
-    if (waitpid(pid, &status, WNOHANG) == pid) return status;
-    std::this_thread::sleep_for(50ms);
+// Sends `count` pings at ~2 ms spacing and counts their pongs.
+int count_pongs(Publisher<msgs::Ping>& pub, Subscriber<msgs::Ping>& sub, int count) {
+  const auto last = static_cast<std::uint64_t>(count);
+  int pongs = 0;
+  bool marker_back = false;
+  msgs::Ping pong;
+  const auto drain = [&] {
+    while (sub.take(pong)) {
+      EXPECT_EQ(pong.echo_sequence, pong.header.sequence_number);
+      pongs += pong.header.sequence_number <= last;
+      marker_back = marker_back || pong.header.sequence_number > last;
+    }
+  };
+  for (std::uint64_t i = 1; i <= last; ++i) {
+    pub.publish(test::sample_ping(i));
+    std::this_thread::sleep_for(2ms);  // stimulus: the ping rate
+    drain();
   }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
+  // The tail: pongs come back in order, so once a marker ping's pong is back, every pong that
+  // will ever come has. The marker is re-sent every poll (best effort, maybe lossy); a round
+  // trip on loopback takes < 1 ms idle, kDeliveryBound covers a loaded machine.
+  EXPECT_TRUE(wait_until(
+      [&] {
+        pub.publish(test::sample_ping(last + 1));
+        drain();
+        return marker_back;
+      },
+      test::kDeliveryBound))
+      << "the marker ping never came back";
+  return pongs;
+}
+
+// Asks the echo child to stop (sequence 0), again every poll (best effort, maybe lossy) until
+// it has exited, 10 s at most; then kills it. Returns its wait status.
+int stop_child(pid_t child, Publisher<msgs::Ping>& pub) {
+  int status = 0;
+  const bool exited = wait_until(
+      [&] {
+        pub.publish(msgs::Ping{});
+        return waitpid(child, &status, WNOHANG) == child;
+      },
+      10s);
+  if (!exited) {
+    kill(child, SIGKILL);
+    waitpid(child, &status, 0);
+  }
   return status;
 }
 
-// Sends `count` pings at ~2 ms spacing to a child process and counts the pongs.
+// Pings a child process that echoes them (CycloneEchoPeer.Run); returns the pongs counted.
 int ping_child(double drop_probability, int count) {
   const std::string ready_path = testing::make_temp_dir("cyc-echo") + "/echo.ready.yaml";
   const pid_t child = spawn_echo_child(ready_path);
   ParticipantConfig c = loopback_config(kEchoDomain, "pinger");
   c.wire_drop_probability = drop_probability;
-  int pongs_received = 0;
-  {
-    auto p = make_participant(c);
-    Qos q;
-    q.depth = 64;
-    auto pub = p->create_publisher<msgs::Ping>("test/ping", q);
-    auto sub = p->create_subscriber<msgs::Ping>("test/pong", q);
-    // Discovery over unicast loopback (and through our own loss, if any), both sides: ours,
-    // then the child's own view in its ready file. Only then are pings counted.
-    EXPECT_EQ(testing::wait_matched({{"test/ping", "writer", [&] { return pub->matched_count(); }},
-                                     {"test/pong", "reader", [&] { return sub->matched_count(); }}},
-                                    testing::kDiscoveryBound),
-              "")
-        << "pinger";
-    EXPECT_EQ(testing::wait_ready(ready_path, "the echo child", testing::kDiscoveryBound), "");
-    msgs::Ping pong;
-    for (int i = 1; i <= count; ++i) {
-      pub->publish(test::sample_ping(i));
-      std::this_thread::sleep_for(2ms);
-      while (sub->take(pong)) {
-        EXPECT_EQ(pong.echo_sequence, pong.header.sequence_number);
-        ++pongs_received;
-      }
-    }
-    // The last pongs: a round trip on loopback takes < 1 ms idle; 1 s is a loaded machine
-    // (with loss, the lost ones never come and the wait runs to its bound).
-    testing::wait_until(
-        [&] {
-          while (sub->take(pong)) ++pongs_received;
-          return pongs_received >= count;
-        },
-        1000ms);
-    msgs::Ping stop{};
-    for (int i = 0; i < 20; ++i) {  // best effort, and maybe lossy: say it often
-      pub->publish(stop);
-      std::this_thread::sleep_for(5ms);
-    }
-  }
-  const int status = reap(child);
+  auto p = make_participant(c);
+  Qos q;
+  q.depth = 64;
+  auto pub = p->create_publisher<msgs::Ping>("test/ping", q);
+  auto sub = p->create_subscriber<msgs::Ping>("test/pong", q);
+  // Discovery over unicast loopback (and through our own loss, if any), both sides: ours,
+  // then the child's own view in its ready file. Only then are pings counted.
+  EXPECT_EQ(test::wait_matched(*pub, *sub), "") << "pinger";
+  EXPECT_EQ(testing::wait_ready(ready_path, "the echo child", testing::kDiscoveryBound), "");
+  const int pongs = count_pongs(*pub, *sub, count);
+  const int status = stop_child(child, *pub);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "echo child status " << status;
-  return pongs_received;
+  return pongs;
 }
 
 TEST(CycloneProcesses, EchoOverLoopbackUdp) {

@@ -8,21 +8,22 @@ add_executable(dds_rogue_writer rogue_writer.cpp fastdds_loopback.cpp)
 target_link_libraries(dds_rogue_writer PRIVATE teleop_idl_fastdds fastrtps fastcdr Threads::Threads)
 target_compile_options(dds_rogue_writer PRIVATE ${TELEOP_WARNINGS})
 
-teleop_add_gtest(transport_fastdds_roundtrip_test
-  SOURCES roundtrip_test.cpp
-  LIBS teleop::transport
+# The contract every backend keeps is ../contract_test.cpp; these are Fast DDS only.
+teleop_add_gtest(transport_fastdds_setup_test
+  SOURCES setup_test.cpp
+  LIBS teleop_transport_test_support
   LABELS dds fastdds TIMEOUT 60)
-target_compile_definitions(transport_fastdds_roundtrip_test PRIVATE TEST_DOMAIN_ID=101)
+target_compile_definitions(transport_fastdds_setup_test PRIVATE TEST_DOMAIN_ID=101)
 
 teleop_add_gtest(transport_fastdds_qos_test
   SOURCES qos_test.cpp
-  LIBS teleop::transport
+  LIBS teleop_transport_test_support
   LABELS dds fastdds TIMEOUT 60)
 target_compile_definitions(transport_fastdds_qos_test PRIVATE TEST_DOMAIN_ID=102)
 
 teleop_add_gtest(transport_fastdds_rogue_test
   SOURCES rogue_test.cpp
-  LIBS teleop::transport
+  LIBS teleop_transport_test_support
   LABELS dds fastdds TIMEOUT 90)
 add_dependencies(transport_fastdds_rogue_test dds_rogue_writer)
 target_compile_definitions(transport_fastdds_rogue_test PRIVATE TEST_DOMAIN_ID=103
@@ -35,6 +36,6 @@ teleop_add_benchmark(fastdds_raw_pingpong
 
 teleop_add_gtest(transport_fastdds_alloc_test
   SOURCES alloc_test.cpp
-  LIBS teleop::transport
+  LIBS teleop_transport_test_support
   LABELS dds fastdds TIMEOUT 60)
 target_compile_definitions(transport_fastdds_alloc_test PRIVATE TEST_DOMAIN_ID=104)

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "test_helpers.hpp"
+#include "transport_test_support.hpp"
 
 namespace {
 thread_local long t_allocations = 0;
@@ -33,8 +33,9 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace teleop::transport {
 namespace {
 
-using fastdds_test::loopback_config;
-using fastdds_test::wait_until;
+ParticipantConfig loopback_config(const std::string& name) {
+  return test::loopback_config(Vendor::kFastDds, TEST_DOMAIN_ID, name);
+}
 
 TEST(FastDdsAllocations, PublishAndTakeDoNotAllocateAfterWarmUp) {
   const long at_start = t_allocations;
@@ -44,7 +45,7 @@ TEST(FastDdsAllocations, PublishAndTakeDoNotAllocateAfterWarmUp) {
   q.deadline.reset();
   auto sub = rx->create_subscriber<msgs::Reference>("test/alloc/reference", q);
   auto pub = tx->create_publisher<msgs::Reference>("test/alloc/reference", q);
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
   ASSERT_GT(t_allocations, at_start) << "the counting operator new is not in use";
 
   msgs::Reference out, in;

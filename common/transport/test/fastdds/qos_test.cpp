@@ -1,51 +1,28 @@
-// The neutral QoS really reaches Fast DDS: deadlines fire, incompatible pairs are reported and
-// carry no data, KEEP_LAST depth and durability are honoured.
+// Fast DDS only: QoS the contract suite (../contract_test.cpp) does not cover for every backend
+// (manual liveliness, lifespan), the vendor's wire loss hook, and XML profiles.
 
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdio>
 #include <fstream>
-#include <mutex>
+#include <thread>
 #include <vector>
 
-#include "test_helpers.hpp"
+#include "transport_test_support.hpp"
 
 namespace teleop::transport {
 namespace {
 
-using fastdds_test::loopback_config;
-using fastdds_test::wait_until;
+using test::EventLog;
+using test::kDeliveryBound;
+using testing::kDiscoveryBound;
+using testing::wait_until;
 
-// Thread-safe record of the events one entity reported.
-class EventLog {
- public:
-  EventHandler handler() {
-    return [this](const Event& e) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      events_.push_back(e);
-    };
-  }
-  int count(EventKind kind) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    int n = 0;
-    for (const auto& e : events_) n += e.kind == kind;
-    return n;
-  }
-  std::vector<Event> of(EventKind kind) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<Event> out;
-    for (const auto& e : events_)
-      if (e.kind == kind) out.push_back(e);
-    return out;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::vector<Event> events_;
-};
+ParticipantConfig loopback_config(const std::string& name) {
+  return test::loopback_config(Vendor::kFastDds, TEST_DOMAIN_ID, name);
+}
 
 msgs::Ping ping(std::uint64_t seq) {
   msgs::Ping p;
@@ -64,145 +41,6 @@ class FastDdsQos : public ::testing::Test {
   std::unique_ptr<Participant> rx_;
 };
 
-TEST_F(FastDdsQos, DeadlineMissedOnBothSidesWhenTheWriterStops) {
-  const std::string topic = "test/qos/deadline";
-  Qos q = high_rate_qos();
-  q.deadline = std::chrono::milliseconds(30);
-  EventLog reader_events, writer_events;
-  auto sub = rx_->create_subscriber<msgs::Ping>(topic, q, reader_events.handler());
-  auto pub = tx_->create_publisher<msgs::Ping>(topic, q, writer_events.handler());
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
-
-  // Publish every 2 ms until samples flow, then stop.
-  msgs::Ping got;
-  int received = 0;
-  for (int i = 1; i <= 2000 && received < 20; ++i) {
-    pub->publish(ping(static_cast<std::uint64_t>(i)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    while (sub->take(got)) ++received;
-  }
-  ASSERT_GE(received, 20);
-  const int reader_before = reader_events.count(EventKind::kDeadlineMissed);
-  const int writer_before = writer_events.count(EventKind::kDeadlineMissed);
-
-  // Silence: several deadline periods must each be reported.
-  EXPECT_TRUE(wait_until(
-      [&] { return reader_events.count(EventKind::kDeadlineMissed) >= reader_before + 3; },
-      std::chrono::seconds(5)))
-      << "reader deadline events: " << reader_events.count(EventKind::kDeadlineMissed);
-  EXPECT_TRUE(wait_until(
-      [&] { return writer_events.count(EventKind::kDeadlineMissed) >= writer_before + 3; },
-      std::chrono::seconds(5)))
-      << "writer deadline events: " << writer_events.count(EventKind::kDeadlineMissed);
-  const auto last = reader_events.of(EventKind::kDeadlineMissed).back();
-  EXPECT_EQ(last.topic, topic);
-  EXPECT_GE(last.total_count, 3);
-}
-
-TEST_F(FastDdsQos, ReliableReaderAndBestEffortWriterAreIncompatibleBothWays) {
-  const std::string topic = "test/qos/incompatible";
-  Qos reader_q = state_qos();
-  Qos writer_q = high_rate_qos();
-  writer_q.deadline.reset();
-  EventLog reader_events, writer_events;
-  auto sub = rx_->create_subscriber<msgs::Ping>(topic, reader_q, reader_events.handler());
-  auto pub = tx_->create_publisher<msgs::Ping>(topic, writer_q, writer_events.handler());
-  ASSERT_TRUE(wait_until([&] {
-    return reader_events.count(EventKind::kIncompatibleQos) > 0 &&
-           writer_events.count(EventKind::kIncompatibleQos) > 0;
-  })) << "reader: " << reader_events.count(EventKind::kIncompatibleQos)
-      << ", writer: " << writer_events.count(EventKind::kIncompatibleQos);
-  EXPECT_EQ(reader_events.of(EventKind::kIncompatibleQos).front().detail, "reliability");
-  EXPECT_EQ(writer_events.of(EventKind::kIncompatibleQos).front().detail, "reliability");
-  EXPECT_EQ(pub->matched_count(), 0);
-  EXPECT_EQ(sub->matched_count(), 0);
-  for (int i = 1; i <= 20; ++i) {
-    pub->publish(ping(static_cast<std::uint64_t>(i)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  msgs::Ping got;
-  EXPECT_FALSE(sub->take(got)) << "data flowed between incompatible endpoints";
-}
-
-TEST_F(FastDdsQos, KeepLastDepthKeepsTheNewest) {
-  const std::string topic = "test/qos/depth";
-  Qos writer_q = state_qos();
-  writer_q.depth = 10;
-  Qos reader_q = state_qos();
-  reader_q.depth = 3;
-  auto sub = rx_->create_subscriber<msgs::Ping>(topic, reader_q);
-  auto pub = tx_->create_publisher<msgs::Ping>(topic, writer_q);
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
-  for (std::uint64_t i = 1; i <= 10; ++i) ASSERT_TRUE(pub->publish(ping(i)));
-  // Reliable over loopback: all ten arrive well within this; the reader keeps three.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  std::vector<std::uint64_t> seqs;
-  msgs::Ping got;
-  while (sub->take(got)) seqs.push_back(got.header.sequence_number);
-  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{8, 9, 10}));
-}
-
-// Fast DDS writers default to TRANSIENT_LOCAL; ours must be volatile unless asked.
-TEST_F(FastDdsQos, DurabilityIsAppliedOnWriterAndReader) {
-  Qos volatile_q = state_qos();
-  Qos tl_q = state_qos();
-  tl_q.durability = Durability::kTransientLocal;
-  tl_q.depth = 5;
-
-  {  // volatile writer + transient-local reader: incompatible on durability
-    const std::string topic = "test/qos/durability_volatile";
-    EventLog reader_events;
-    auto pub = tx_->create_publisher<msgs::Ping>(topic, volatile_q);
-    for (std::uint64_t i = 1; i <= 3; ++i) pub->publish(ping(i));
-    auto sub = rx_->create_subscriber<msgs::Ping>(topic, tl_q, reader_events.handler());
-    ASSERT_TRUE(wait_until([&] { return reader_events.count(EventKind::kIncompatibleQos) > 0; }));
-    EXPECT_EQ(reader_events.of(EventKind::kIncompatibleQos).front().detail, "durability");
-    msgs::Ping got;
-    EXPECT_FALSE(sub->take(got));
-  }
-  {  // transient-local pair: a late reader gets the history
-    const std::string topic = "test/qos/durability_tl";
-    auto pub = tx_->create_publisher<msgs::Ping>(topic, tl_q);
-    for (std::uint64_t i = 1; i <= 5; ++i) ASSERT_TRUE(pub->publish(ping(i)));
-    auto sub = rx_->create_subscriber<msgs::Ping>(topic, tl_q);
-    std::vector<std::uint64_t> seqs;
-    msgs::Ping got;
-    wait_until([&] {
-      while (sub->take(got)) seqs.push_back(got.header.sequence_number);
-      return seqs.size() >= 5;
-    });
-    EXPECT_EQ(seqs, (std::vector<std::uint64_t>{1, 2, 3, 4, 5}));
-  }
-  {  // volatile pair: a late reader gets nothing old
-    const std::string topic = "test/qos/durability_vv";
-    auto pub = tx_->create_publisher<msgs::Ping>(topic, volatile_q);
-    for (std::uint64_t i = 1; i <= 3; ++i) pub->publish(ping(i));
-    auto sub = rx_->create_subscriber<msgs::Ping>(topic, volatile_q);
-    ASSERT_TRUE(wait_until([&] { return sub->matched_count() == 1 && pub->matched_count() == 1; }));
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    msgs::Ping got;
-    EXPECT_FALSE(sub->take(got)) << "a volatile writer replayed old samples";
-    ASSERT_TRUE(pub->publish(ping(4)));
-    ASSERT_TRUE(wait_until([&] { return sub->take(got); }));
-    EXPECT_EQ(got.header.sequence_number, 4u);
-  }
-}
-
-TEST_F(FastDdsQos, MatchedEventsCarryTheCurrentCount) {
-  const std::string topic = "test/qos/matched";
-  EventLog reader_events, writer_events;
-  auto sub = rx_->create_subscriber<msgs::Ping>(topic, state_qos(), reader_events.handler());
-  {
-    auto pub = tx_->create_publisher<msgs::Ping>(topic, state_qos(), writer_events.handler());
-    ASSERT_TRUE(wait_until([&] { return writer_events.count(EventKind::kPublicationMatched) > 0; }));
-    EXPECT_EQ(writer_events.of(EventKind::kPublicationMatched).back().current_count, 1);
-    ASSERT_TRUE(wait_until([&] { return sub->matched_count() == 1; }));
-  }
-  ASSERT_TRUE(wait_until([&] { return sub->matched_count() == 0; }));
-  EXPECT_EQ(reader_events.of(EventKind::kSubscriptionMatched).back().current_count, 0);
-}
-
 TEST_F(FastDdsQos, ManualLivelinessLostAndChangedWhenTheWriterGoesQuiet) {
   const std::string topic = "test/qos/liveliness";
   Qos q = state_qos();
@@ -211,16 +49,20 @@ TEST_F(FastDdsQos, ManualLivelinessLostAndChangedWhenTheWriterGoesQuiet) {
   EventLog reader_events, writer_events;
   auto sub = rx_->create_subscriber<msgs::Ping>(topic, q, reader_events.handler());
   auto pub = tx_->create_publisher<msgs::Ping>(topic, q, writer_events.handler());
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
   ASSERT_TRUE(pub->publish(ping(1)));  // asserts liveliness (manual by topic)
   msgs::Ping got;
-  ASSERT_TRUE(wait_until([&] { return sub->take(got); }));
-  ASSERT_TRUE(wait_until([&] {
-    for (const auto& e : reader_events.of(EventKind::kLivelinessChanged))
-      if (e.current_count == 1) return true;
-    return false;
-  })) << "the reader never saw the writer alive";
-  // Silence for longer than the lease: lost on the writer, alive count back to 0 on the reader.
+  ASSERT_TRUE(wait_until([&] { return sub->take(got); }, kDeliveryBound));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const auto& e : reader_events.of(EventKind::kLivelinessChanged))
+          if (e.current_count == 1) return true;
+        return false;
+      },
+      kDeliveryBound))
+      << "the reader never saw the writer alive";
+  // Silence for longer than the lease: lost on the writer, alive count back to 0 on the reader
+  // (5 s: 25 leases, for a loaded machine).
   EXPECT_TRUE(wait_until([&] { return writer_events.count(EventKind::kLivelinessLost) > 0; },
                          std::chrono::seconds(5)));
   EXPECT_TRUE(wait_until(
@@ -236,22 +78,31 @@ TEST_F(FastDdsQos, LifespanExpiresUntakenSamples) {
   Qos q = state_qos();
   q.depth = 10;
   q.lifespan = std::chrono::milliseconds(250);
+  Qos forever = q;  // Fast DDS expires samples by the reader's own lifespan
+  forever.lifespan.reset();
   auto sub = rx_->create_subscriber<msgs::Ping>(topic, q);
+  // The witness keeps the samples: once it has them, so has the reader under test (one
+  // participant, one receive), and they are no older than that moment.
+  auto witness = rx_->create_subscriber<msgs::Ping>(topic, forever);
   auto pub = tx_->create_publisher<msgs::Ping>(topic, q);
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
+  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 2 && witness->matched_count() == 1; }, kDiscoveryBound));
   for (std::uint64_t i = 1; i <= 3; ++i) ASSERT_TRUE(pub->publish(ping(i)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  int witnessed = 0;
   msgs::Ping got;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        while (witness->take(got)) ++witnessed;
+        return witnessed == 3;
+      },
+      kDeliveryBound));
+  // Stimulus: the samples age past their lifespan, with as much again of margin.
+  std::this_thread::sleep_for(2 * *q.lifespan);
   EXPECT_FALSE(sub->take(got)) << "sample " << got.header.sequence_number << " outlived its lifespan";
-  // A fresh sample taken promptly still arrives (poll faster than the lifespan).
+  // A fresh sample taken promptly still arrives: polled every 1 ms for 200 ms, inside the
+  // 250 ms lifespan.
   ASSERT_TRUE(pub->publish(ping(4)));
-  bool fresh = false;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
-  while (!fresh && std::chrono::steady_clock::now() < give_up) {
-    fresh = sub->take(got);
-    if (!fresh) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_TRUE(fresh);
+  ASSERT_TRUE(wait_until([&] { return sub->take(got); }, std::chrono::milliseconds(200), std::chrono::milliseconds(1)));
   EXPECT_EQ(got.header.sequence_number, 4u);
 }
 
@@ -270,23 +121,31 @@ TEST(FastDdsWire, DropProbabilityLosesSamplesOnTheWire) {
   auto clean_sub = rx->create_subscriber<msgs::Ping>("test/wire/clean", q);
   auto lossy_pub = lossy->create_publisher<msgs::Ping>("test/wire/lossy", q);
   auto clean_pub = clean->create_publisher<msgs::Ping>("test/wire/clean", q);
-  ASSERT_TRUE(wait_until([&] {
-    return lossy_pub->matched_count() == 1 && lossy_sub->matched_count() == 1 &&
-           clean_pub->matched_count() == 1 && clean_sub->matched_count() == 1;
-  }));
+  ASSERT_EQ(test::wait_matched(*lossy_pub, *lossy_sub), "") << "lossy";
+  ASSERT_EQ(test::wait_matched(*clean_pub, *clean_sub), "") << "clean";
   constexpr int kSent = 400;
   int lossy_got = 0, clean_got = 0;
+  std::uint64_t clean_last = 0;
   msgs::Ping got;
+  const auto drain = [&] {
+    while (lossy_sub->take(got)) ++lossy_got;
+    while (clean_sub->take(got)) ++clean_got, clean_last = got.header.sequence_number;
+  };
   for (int i = 1; i <= kSent; ++i) {
     lossy_pub->publish(ping(static_cast<std::uint64_t>(i)));
     clean_pub->publish(ping(static_cast<std::uint64_t>(i)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    while (lossy_sub->take(got)) ++lossy_got;
-    while (clean_sub->take(got)) ++clean_got;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));  // stimulus: a 1 kHz stream
+    drain();
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  while (lossy_sub->take(got)) ++lossy_got;
-  while (clean_sub->take(got)) ++clean_got;
+  // The tail: the clean stream's last sample left with the lossy one's; once it is in, the
+  // lossy tail has landed or was lost (2 s bound: best effort may lose the clean last too).
+  wait_until(
+      [&] {
+        drain();
+        return clean_last == static_cast<std::uint64_t>(kSent);
+      },
+      std::chrono::milliseconds(2000));
+  drain();
   // Binomial(400, 0.5): 200 +- 10; the bounds are far outside that, and far from 400.
   EXPECT_GT(lossy_got, kSent / 5) << "lossy " << lossy_got << " of " << kSent;
   EXPECT_LT(lossy_got, kSent * 4 / 5) << "lossy " << lossy_got << " of " << kSent;
@@ -304,13 +163,13 @@ TEST(FastDdsWire, ReliableRepairsLossWithTheConfiguredHeartbeat) {
   q.depth = 100;
   auto sub = rx->create_subscriber<msgs::Ping>("test/wire/reliable", q);
   auto pub = tx->create_publisher<msgs::Ping>("test/wire/reliable", q);
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
   constexpr std::uint64_t kSent = 50;
   std::vector<std::uint64_t> seqs;
   msgs::Ping got;
   for (std::uint64_t i = 1; i <= kSent; ++i) {
     ASSERT_TRUE(pub->publish(ping(i)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // stimulus: a 500 Hz stream
     while (sub->take(got)) seqs.push_back(got.header.sequence_number);
   }
   // 1.5 s = 75 heartbeat periods: generous for this machine, far below the 3 s default.
@@ -379,12 +238,12 @@ TEST(FastDdsXml, ParticipantFromProfileTalksToLoopbackParticipant) {
   auto loose_pub = plain->create_publisher<msgs::Ping>("test/xml/strict", best_effort);
   auto sub = from_xml->create_subscriber<msgs::Ping>("test/xml/data", state_qos());
   auto pub = plain->create_publisher<msgs::Ping>("test/xml/data", state_qos());
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() == 1 && sub->matched_count() == 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
   ASSERT_TRUE(pub->publish(ping(77)));
   msgs::Ping got;
-  ASSERT_TRUE(wait_until([&] { return sub->take(got); }));
+  ASSERT_TRUE(wait_until([&] { return sub->take(got); }, kDeliveryBound));
   EXPECT_EQ(got.header.sequence_number, 77u);
-  EXPECT_TRUE(wait_until([&] { return reader_events.count(EventKind::kIncompatibleQos) > 0; }));
+  EXPECT_TRUE(wait_until([&] { return reader_events.count(EventKind::kIncompatibleQos) > 0; }, kDiscoveryBound));
   std::remove(path.c_str());
 
   auto unknown = loopback_config("xml_unknown_profile");

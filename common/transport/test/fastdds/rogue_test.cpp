@@ -4,38 +4,25 @@
 
 #include <gtest/gtest.h>
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
+#include <array>
 #include <atomic>
 #include <string>
 #include <vector>
 
-#include "test_helpers.hpp"
-
-extern char** environ;
+#include "process.hpp"
+#include "transport_test_support.hpp"
 
 namespace teleop::transport {
 namespace {
 
-using fastdds_test::loopback_config;
-using fastdds_test::wait_until;
+using testing::wait_until;
 
 constexpr int kBadCount = 5;
 constexpr int kValidAfter = 2;
 
-pid_t spawn_rogue(const std::string& topic, const std::string& mode) {
-  std::vector<std::string> args = {ROGUE_WRITER_PATH, "--domain", std::to_string(TEST_DOMAIN_ID),
-                                   "--topic", topic, "--mode", mode,
-                                   "--count", std::to_string(kBadCount),
-                                   "--valid-after", std::to_string(kValidAfter)};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, ROGUE_WRITER_PATH, nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+std::vector<std::string> rogue_args(const std::string& topic, const std::string& mode, const std::string& go_file) {
+  return {"--domain",      std::to_string(TEST_DOMAIN_ID), "--topic",   topic, "--mode", mode, "--count",
+          std::to_string(kBadCount), "--valid-after", std::to_string(kValidAfter), "--go-file", go_file};
 }
 
 class FastDdsRogue : public ::testing::TestWithParam<const char*> {};
@@ -43,7 +30,7 @@ class FastDdsRogue : public ::testing::TestWithParam<const char*> {};
 TEST_P(FastDdsRogue, SubscriberSurvivesRejectsAndKeepsReceiving) {
   const std::string mode = GetParam();
   const std::string topic = "test/rogue/" + mode;
-  auto participant = make_participant(loopback_config("rogue_victim"));
+  auto participant = make_participant(test::loopback_config(Vendor::kFastDds, TEST_DOMAIN_ID, "rogue_victim"));
   std::atomic<int> rejected_changes{0};
   std::atomic<int> rejected_total{0};
   Qos q = state_qos();
@@ -55,26 +42,22 @@ TEST_P(FastDdsRogue, SubscriberSurvivesRejectsAndKeepsReceiving) {
     }
   });
 
-  const pid_t rogue = spawn_rogue(topic, mode);
-  ASSERT_GT(rogue, 0) << "cannot start " << ROGUE_WRITER_PATH;
+  const std::string dir = testing::make_temp_dir("fastdds-rogue");
+  testing::ChildProcess rogue(ROGUE_WRITER_PATH, rogue_args(topic, mode, dir + "/go"), dir + "/rogue.log");
+  // Both sides before the first sample: the rogue waits for its writer's match, then for go.
+  ASSERT_TRUE(wait_until([&] { return sub->matched_count() >= 1 || !rogue.running(); }, testing::kDiscoveryBound));
+  ASSERT_GE(sub->matched_count(), 1) << "the reader never matched the rogue writer; rogue: " << rogue.output();
+  test::touch(dir + "/go");
   std::vector<msgs::Reference> taken;
-  int rogue_status = -1;
-  bool rogue_done = false;
+  // 20 s: discovery is done; 7 samples 10 ms apart and their acknowledgements, on a loaded machine.
   wait_until(
       [&] {
         msgs::Reference r;
         while (sub->take(r)) taken.push_back(r);
-        if (!rogue_done && waitpid(rogue, &rogue_status, WNOHANG) == rogue) rogue_done = true;
-        return rogue_done && taken.size() >= static_cast<std::size_t>(kValidAfter);
+        return !rogue.running() && taken.size() >= static_cast<std::size_t>(kValidAfter);
       },
       std::chrono::seconds(20));
-  if (!rogue_done) {
-    kill(rogue, SIGKILL);
-    waitpid(rogue, &rogue_status, 0);
-    FAIL() << "rogue writer did not finish";
-  }
-  ASSERT_TRUE(WIFEXITED(rogue_status) && WEXITSTATUS(rogue_status) == 0)
-      << "rogue writer failed, status " << rogue_status;
+  ASSERT_EQ(rogue.wait(std::chrono::milliseconds(0)), 0) << "rogue writer failed or did not finish: " << rogue.output();
 
   // Only the rogue's well-formed samples came through, in order, intact.
   ASSERT_EQ(taken.size(), static_cast<std::size_t>(kValidAfter));
@@ -89,12 +72,12 @@ TEST_P(FastDdsRogue, SubscriberSurvivesRejectsAndKeepsReceiving) {
 
   // And a writer of ours still gets through afterwards.
   auto pub = participant->create_publisher<msgs::Reference>(topic, q);
-  ASSERT_TRUE(wait_until([&] { return pub->matched_count() >= 1; }));
+  ASSERT_EQ(test::wait_matched(*pub, *sub), "");
   msgs::Reference valid;
   valid.header.sequence_number = 5000;
   ASSERT_TRUE(pub->publish(valid));
   msgs::Reference got;
-  ASSERT_TRUE(wait_until([&] { return sub->take(got); }));
+  ASSERT_TRUE(wait_until([&] { return sub->take(got); }, test::kDeliveryBound));
   EXPECT_EQ(got.header.sequence_number, 5000u);
 }
 
@@ -108,17 +91,8 @@ INSTANTIATE_TEST_SUITE_P(Modes, FastDdsRogue,
                          });
 
 TEST(FastDdsRogueCli, BadUsageIsRefusedWithStatus2) {
-  std::vector<std::string> args = {ROGUE_WRITER_PATH, "--domain", "1", "--topic", "t",
-                                   "--mode", "nonsense"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, ROGUE_WRITER_PATH, nullptr, nullptr, argv.data(), environ), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  testing::ChildProcess rogue(ROGUE_WRITER_PATH, {"--domain", "1", "--topic", "t", "--mode", "nonsense"});
+  EXPECT_EQ(rogue.wait(std::chrono::seconds(10)), 2);
 }
 
 }  // namespace

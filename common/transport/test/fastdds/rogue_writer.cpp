@@ -5,6 +5,7 @@
 //   dds_rogue_writer --domain N --topic T --mode bad-encapsulation|truncated|garbage
 //                    --count K [--valid-after V] [--type-name teleop_msgs::Reference]
 //                    [--best-effort] [--deadline-ms D] [--match-timeout-ms 10000] [--seed S]
+//                    [--go-file PATH]
 //
 // Modes (the type is always written as raw bytes; the payload starts with the 4-byte CDR
 // encapsulation header):
@@ -13,13 +14,18 @@
 //   garbage            random bytes of random length (1 .. full size), first byte forced
 //                      non-zero so no sample can happen to be a decodable CDR stream (random
 //                      bytes that decode are valid samples, the application's validation's job)
+// --go-file PATH: once its writer has matched, waits (within --match-timeout-ms) until PATH
+// exists before writing: the caller creates it when its reader has matched this writer (its
+// own view), so no sample meets a reader that does not know the writer yet.
 // --valid-after V then publishes V well-formed Reference samples, sequence numbers 1001..,
 // vehicle_id 77, so the test can check that the subscriber still accepts data afterwards.
 //
 // Transport: the loopback test profile (UDPv4 on 127.0.0.1, unicast peers), which also reaches
 // Cyclone participants configured with peers 127.0.0.1. Exit status: 0 ok (and, when
-// reliable, every sample acknowledged), 2 bad usage, 3 no subscriber matched in time,
+// reliable, every sample acknowledged), 2 bad usage, 3 no subscriber matched (or no go file) in time,
 // 4 setup failure, 5 not acknowledged in time.
+
+#include <sys/stat.h>
 
 #include <chrono>
 #include <cstdint>
@@ -95,10 +101,32 @@ void usage() {
   std::fprintf(stderr,
                "usage: dds_rogue_writer --domain N --topic T "
                "--mode bad-encapsulation|truncated|garbage --count K [--valid-after V]\n"
-               "       [--type-name NAME] [--best-effort] [--deadline-ms D] [--match-timeout-ms MS] [--seed S]\n");
+               "       [--type-name NAME] [--best-effort] [--deadline-ms D] [--match-timeout-ms MS] [--seed S]\n"
+               "       [--go-file PATH]\n");
 }
 
 class MatchListener final : public fdds::DataWriterListener {};
+
+// The writer has matched the reader; the reader must have matched this writer too, or it
+// would discard the first samples as coming from an unknown writer. With a go file the caller
+// says so (0, or 3 when it never does within `timeout_ms`). Without one (callers that do not
+// report their side) the 500 ms sleep stands for that event: the old behaviour, kept for them.
+int await_go(const std::string& go_file, long timeout_ms) {
+  if (go_file.empty()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    return 0;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  struct stat st {};
+  while (::stat(go_file.c_str(), &st) != 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      std::fprintf(stderr, "dds_rogue_writer: no go file %s within %ld ms\n", go_file.c_str(), timeout_ms);
+      return 3;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // poll interval of the bounded wait
+  }
+  return 0;
+}
 
 }  // namespace
 
@@ -113,6 +141,7 @@ int main(int argc, char** argv) {
   long match_timeout_ms = 10000;
   long deadline_ms = 0;  // offered deadline, 0 = none (a reader requesting one would not match)
   unsigned seed = 1;
+  std::string go_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -133,6 +162,7 @@ int main(int argc, char** argv) {
       else if (a == "--best-effort") reliable = false;
       else if (a == "--match-timeout-ms") match_timeout_ms = std::stol(value("--match-timeout-ms"));
       else if (a == "--deadline-ms") deadline_ms = std::stol(value("--deadline-ms"));
+      else if (a == "--go-file") go_file = value("--go-file");
       else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(value("--seed")));
       else {
         std::fprintf(stderr, "dds_rogue_writer: unknown argument '%s'\n", a.c_str());
@@ -221,7 +251,7 @@ int main(int argc, char** argv) {
     for (;;) {
       writer->get_publication_matched_status(matched);
       if (matched.current_count > 0 || std::chrono::steady_clock::now() > deadline) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // poll interval of the bounded wait
     }
     if (matched.current_count == 0) {
       std::fprintf(stderr, "dds_rogue_writer: no subscriber matched on '%s' within %ld ms\n",
@@ -229,13 +259,11 @@ int main(int argc, char** argv) {
       status = 3;
     }
   }
+  if (status == 0) status = await_go(go_file, match_timeout_ms);
   if (status == 0) {
-    // The writer has matched the reader; give the reader time to match this writer too, or
-    // it would discard the first samples as coming from an unknown writer.
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     for (auto& s : samples) {
       if (!writer->write(&s)) std::fprintf(stderr, "dds_rogue_writer: write refused\n");
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // stimulus: the bad stream's pace
     }
     if (reliable &&
         writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) !=

@@ -1,19 +1,27 @@
 #pragma once
-// Helpers shared by the Cyclone backend tests: an event log fed by the transport's handler,
-// polling with generous deadlines (this machine is noisy), and sample factories whose
-// every field differs so a swapped or dropped field shows up.
+// Shared by every transport test (the contract suite and the vendor folders): the one event
+// log fed by the transport's handler, the loopback test participant of each backend, sample
+// factories whose every field is non-default and distinct, and the matched-on-both-sides wait.
+// Bounded waits are tests/support/wait.hpp's (testing::wait_until, testing::kDiscoveryBound).
 
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <mutex>
-#include <thread>
+#include <string>
 #include <vector>
 
 #include "transport/transport.hpp"
+#include "wait.hpp"
 
 namespace teleop::transport::test {
 
+// Delivery bound for one sample already in flight between matched endpoints: loopback takes
+// < 1 ms idle; 5 s covers a 2-core machine loaded by parallel builds and tests.
+constexpr std::chrono::milliseconds kDeliveryBound{5000};
+
+// Thread-safe record of the events one entity reported.
 class EventLog {
  public:
   EventHandler handler() {
@@ -47,26 +55,33 @@ class EventLog {
   std::vector<Event> events_;
 };
 
-inline bool eventually(const std::function<bool()>& pred,
-                       std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return pred();
-}
-
-inline ParticipantConfig loopback_config(std::uint32_t domain_id, const char* name) {
+// The loopback test profile of `vendor` on `domain_id` (a dedicated id per test binary, so
+// parallel runs never cross): 127.0.0.1 only, unicast discovery, no shared memory, so samples
+// really cross the UDP stack. In-process: its domain, no sockets.
+inline ParticipantConfig loopback_config(Vendor vendor, std::uint32_t domain_id, const std::string& name) {
+  if (vendor == Vendor::kInProc) return inproc_config(domain_id);
   ParticipantConfig c;
-  c.vendor = Vendor::kCycloneDds;
+  c.vendor = vendor;
   c.domain_id = domain_id;
   c.name = name;
   c.loopback_only = true;
+  c.shared_memory = false;
   return c;
 }
 
-// Distinct, non-default, non-integral values in every field.
+// Waits until the writer and the reader have each matched the other, each in its own view
+// (>= 1 peer). "" on success, else wait_matched's message naming the side that did not.
+template <class T>
+std::string wait_matched(const Publisher<T>& pub, const Subscriber<T>& sub) {
+  return testing::wait_matched({{pub.topic(), "writer", [&] { return pub.matched_count(); }},
+                                {sub.topic(), "reader", [&] { return sub.matched_count(); }}},
+                               testing::kDiscoveryBound);
+}
+
+// Creates the empty file `path`: the go signal of dds_rogue_writer --go-file.
+inline void touch(const std::string& path) { std::ofstream(path).flush(); }
+
+// Distinct, non-default, non-integral values in every field (a swapped or dropped field shows).
 inline msgs::Reference sample_reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = {7, seq, 1'000'000'007LL + static_cast<std::int64_t>(seq)};
@@ -76,6 +91,7 @@ inline msgs::Reference sample_reference(std::uint64_t seq) {
   r.w_ref_S = {-0.4, 0.5, 0.6};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 42;
+  r.passivity_energy_J = -0.0625;
   return r;
 }
 inline msgs::Feedback sample_feedback(std::uint64_t seq) {
@@ -86,6 +102,7 @@ inline msgs::Feedback sample_feedback(std::uint64_t seq) {
   f.echo_sequence = 99'000'000'001ULL;
   f.echo_stamp_ns = 5'000'000'000'123LL;
   f.echo_held_ns = 777;
+  f.passivity_energy_J = 1.0625;
   return f;
 }
 inline msgs::VehicleState sample_state(std::uint64_t seq) {
@@ -98,16 +115,18 @@ inline msgs::VehicleState sample_state(std::uint64_t seq) {
   s.wrench_ext_S = {6.0, 5.0, 4.0, 3.0, 2.0, 1.0};
   s.mode = msgs::Mode::kTrack;
   s.anchor_id = 3;
-  s.references_valid = 1'000'001;
+  s.references_valid = 1'000'000'000'000ULL;
   s.references_rejected = 17;
   s.reference_timeouts = 2;
   s.deadline_missed = 5;
+  s.p_ref_W = {-3.5, 4.25, 0.875};
+  s.q_W_Sref = {0.0, 0.0, 0.0, 1.0};
   return s;
 }
 inline msgs::Ping sample_ping(std::uint64_t seq) {
   msgs::Ping p;
   p.header = {10, seq, 2718281828LL};
-  p.echo_sequence = seq + 1000;
+  p.echo_sequence = 0xFFFFFFFFFFFFFFF0ULL - seq;
   p.echo_stamp_ns = -42;
   return p;
 }
