@@ -4,6 +4,6 @@ teleop_add_library(runtime
   SOURCES realtime_loop.cpp dds_bridge.cpp
   PUBLIC_DEPS teleop::transport teleop::safety teleop::link teleop::msgs teleop::stats Threads::Threads)
 if(TELEOP_BUILD_TESTS)
-  teleop_add_gtest(runtime_realtime_test SOURCES test/realtime_test.cpp LIBS teleop::runtime)
+  teleop_add_gtest(runtime_realtime_test SOURCES test/realtime_test.cpp LIBS teleop::runtime teleop::test_support)
   teleop_add_gtest(runtime_inbox_test SOURCES test/inbox_test.cpp LIBS teleop::runtime)
 endif()

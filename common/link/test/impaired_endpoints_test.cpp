@@ -13,6 +13,7 @@
 
 #include "link/impaired_publisher.hpp"
 #include "link/impaired_subscriber.hpp"
+#include "wait.hpp"
 
 namespace teleop::link {
 namespace {
@@ -89,7 +90,13 @@ TEST(ImpairedPublisher, DeliversWithTheConfiguredDelayAt1kHz) {
     std::this_thread::sleep_until(next);
     ASSERT_TRUE(pub.publish(reference(k)));
   }
-  std::this_thread::sleep_for(200ms);
+  // The last one is released 20 ms after its publish; 2 s covers a stalled release thread.
+  testing::wait_until(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return arrivals.size() >= static_cast<std::size_t>(n);
+      },
+      2s);
   sub_ptr = nullptr;
 
   std::lock_guard<std::mutex> lock(mutex);
@@ -128,7 +135,11 @@ TEST(ImpairedPublisher, LossAndDuplicationReachTheSubscriber) {
   ImpairedPublisher<msgs::Reference> pub(p->create_publisher<msgs::Reference>("t", deep_qos()),
                                          c);
   for (int k = 0; k < 500; ++k) pub.publish(reference(k));
-  for (int i = 0; i < 200 && pub.in_flight() > 0; ++i) std::this_thread::sleep_for(5ms);
+  // Every copy released 1 ms after its publish and published (inproc delivers within that
+  // publish; `released` counts it after); 1 s covers a stalled release thread.
+  ASSERT_TRUE(testing::wait_until(
+      [&] { return pub.in_flight() == 0 && pub.release_stats().released == pub.counters().delivered; }, 1s))
+      << pub.in_flight() << " still in flight";
   std::size_t received = 0;
   msgs::Reference r;
   while (sub->take(r)) ++received;
@@ -175,12 +186,14 @@ TEST(ImpairedPublisher, OneReleaseThreadHandlesEarlierDeadline) {
   ImpairedPublisher<msgs::Reference> pub(p->create_publisher<msgs::Reference>("t", deep_qos()),
                                          c);
   pub.publish(reference(1));
-  std::this_thread::sleep_for(5ms);  // the release thread is now asleep until +2 s
+  // Stimulus: time for the release thread to go to sleep until +2 s (had it not yet, it picks
+  // the earlier deadline anyway and the test passes without exercising the wake-up).
+  std::this_thread::sleep_for(5ms);  // stimulus, as said above
   const auto t0 = std::chrono::steady_clock::now();
   pub.publish(reference(2));
   msgs::Reference r;
-  while (!sub->take(r) && std::chrono::steady_clock::now() - t0 < 3s)
-    std::this_thread::sleep_for(1ms);
+  // Polled every 1 ms (the lateness is measured to the ms) for 3 s, past the 2 s deadline.
+  testing::wait_until([&] { return sub->take(r); }, 3s, 1ms);
   const double waited_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.header.sequence_number, 2u);

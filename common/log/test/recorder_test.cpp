@@ -11,6 +11,7 @@
 #include "log/reader.hpp"
 #include "temp_dir.hpp"
 #include "test_samples.hpp"
+#include "wait.hpp"
 
 namespace teleop::log {
 namespace {
@@ -202,12 +203,16 @@ TEST(Recorder, FullDiskSetsFailedAndRecordKeepsReturning) {
   auto rec = Recorder::open("/dev/full", o);
   auto ch = rec->add_channel<msgs::Feedback>("vehicle/feedback");
   msgs::Feedback f;
-  const auto deadline = std::chrono::steady_clock::now() + 10s;
   std::uint64_t accepted = 0;
-  while (!rec->failed() && std::chrono::steady_clock::now() < deadline) {
-    accepted += rec->record(ch, f, 1, 1) ? 1 : 0;
-    std::this_thread::sleep_for(1ms);
-  }
+  // Records every 1 ms poll until the writer thread's first flush (5 ms) has failed; 10 s
+  // covers a stalled writer thread.
+  testing::wait_until(
+      [&] {
+        if (rec->failed()) return true;  // before recording: no refused call counted here
+        accepted += rec->record(ch, f, 1, 1) ? 1 : 0;
+        return false;
+      },
+      10s, 1ms);
   ASSERT_TRUE(rec->failed());
   const auto stats = rec->stats();
   EXPECT_NE(stats.failure.find("write to '/dev/full' failed: No space left on device"),
@@ -292,10 +297,8 @@ TEST(Recorder, DataReachesTheFileWithinTheFlushIntervalWithoutClose) {
   auto ch = rec->add_channel<msgs::Ping>("link/ping");
   test::SampleMaker make(2);
   for (std::uint64_t i = 1; i <= 10; ++i) ASSERT_TRUE(rec->record(ch, make.ping(i), 5, 5));
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (rec->stats().flushed < 10 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(5ms);
-  }
+  // One 20 ms flush interval idle; 5 s covers a stalled writer thread.
+  testing::wait_until([&] { return rec->stats().flushed >= 10; }, 5s);
   EXPECT_EQ(rec->stats().flushed, 10u);
   Reader reader(path);
   const auto& s = reader.summary();

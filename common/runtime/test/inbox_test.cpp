@@ -43,7 +43,7 @@ TEST(Inbox, ASecondWriterReachesNothingUntilTheSessionWriterFallsSilent) {
   for (std::uint64_t k = 1; k <= 50; ++k) {
     ASSERT_TRUE(legit->publish(reference(k, 7)));
     ASSERT_TRUE(rogue->publish(reference(1000 + k, 99)));
-    std::this_thread::sleep_for(1ms);
+    std::this_thread::sleep_for(1ms);  // stimulus: the 1 kHz stream
   }
   const auto first = drained_anchors(inbox);
   EXPECT_EQ(first.size(), 50u);
@@ -52,7 +52,7 @@ TEST(Inbox, ASecondWriterReachesNothingUntilTheSessionWriterFallsSilent) {
   EXPECT_EQ(inbox.writer_sessions(), 1u);
 
   // The station goes quiet (a crash); the second writer is heard after the handover time.
-  std::this_thread::sleep_for(std::chrono::nanoseconds(kHandoverNs) + 100ms);
+  std::this_thread::sleep_for(std::chrono::nanoseconds(kHandoverNs) + 100ms);  // stimulus: the silence
   ASSERT_TRUE(rogue->publish(reference(2000, 99)));
   EXPECT_EQ(drained_anchors(inbox), std::vector<std::uint32_t>{99u});
   EXPECT_EQ(inbox.writer_sessions(), 2u);

@@ -6,6 +6,7 @@
 #include "runtime/realtime_loop.hpp"
 #include "runtime/spsc_queue.hpp"
 #include "runtime/triple_buffer.hpp"
+#include "wait.hpp"
 
 namespace teleop::runtime {
 namespace {
@@ -85,7 +86,7 @@ TEST(RealtimeLoop, RunsAtTheConfiguredRateOnAbsoluteDeadlines) {
     last_index = t.index;
     ++calls;
   });
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // stimulus: the run whose rate is measured
   loop.stop();
   // Deadlines are exactly index periods apart whatever the wake-up jitter was.
   EXPECT_EQ(last_deadline - first_deadline, static_cast<std::int64_t>(last_index) * 1'000'000);
@@ -101,9 +102,11 @@ TEST(RealtimeLoop, OverrunsAreCountedAndMissedCyclesSkipped) {
   RealtimeLoop loop(cfg);
   std::atomic<int> n{0};
   loop.start([&](const Tick&) {
-    if (n++ == 10) std::this_thread::sleep_for(std::chrono::microseconds(5500));
+    if (n++ == 10) std::this_thread::sleep_for(std::chrono::microseconds(5500));  // stimulus: the overrun
   });
-  std::this_thread::sleep_for(100ms);
+  // The step after the overrun has run, so the loop has counted it (stats_ are updated before
+  // the next step); ~16 ms idle, 5 s covers a loaded machine.
+  EXPECT_TRUE(testing::wait_until([&] { return n.load() >= 12; }, 5s));
   loop.stop();
   EXPECT_GE(loop.stats().overruns, 1u);
   EXPECT_GE(loop.stats().missed_cycles, 5u);
@@ -116,7 +119,7 @@ TEST(RealtimeLoop, RefusedPriorityIsAWarningNotAFailure) {
   RealtimeLoop loop(cfg);
   std::atomic<int> n{0};
   loop.start([&](const Tick&) { ++n; });
-  std::this_thread::sleep_for(50ms);
+  testing::wait_until([&] { return n.load() > 0; }, 5s);  // one 1 ms period idle; 5 s: a loaded machine
   loop.stop();
   EXPECT_GT(n.load(), 0);  // ran whether or not SCHED_FIFO was granted
 }

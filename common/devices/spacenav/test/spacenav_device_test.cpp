@@ -13,6 +13,7 @@
 
 #include "runtime/process_signals.hpp"
 #include "spacenavd_stand_in.hpp"
+#include "wait.hpp"
 
 namespace teleop::devices {
 namespace {
@@ -28,13 +29,9 @@ const bool kSigpipeIgnored = runtime::ignore_sigpipe();
 std::string socket_path() { return "/tmp/teleop_spnav_test_" + std::to_string(::getpid()) + ".sock"; }
 
 // Polls `condition` at 1 kHz (as the station's loop would) until true or `timeout`.
+// 2 s: the device's latencies are <= 0.3 s (libspnav's protocol timeout), on a loaded machine.
 bool await(const std::function<bool()>& condition, std::chrono::milliseconds timeout = std::chrono::seconds(2)) {
-  const auto deadline = Clock::now() + timeout;
-  while (!condition()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return true;
+  return testing::wait_until(condition, timeout, std::chrono::milliseconds(1));
 }
 
 struct Connected {
@@ -241,7 +238,7 @@ TEST(SpacenavDevice, NonMotionTrafficDoesNotKeepAStaleDeflectionAlive) {
       first_not_ok = Clock::now();
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));  // poll interval: reads at 1 kHz, bounded at 1 s
   }
   ASSERT_NE(first_not_ok, Clock::time_point{}) << "still ok 1 s after the last motion event";
   const auto ms = [&](Clock::time_point t) { return std::chrono::duration<double, std::milli>(t - sent).count(); };

@@ -96,8 +96,8 @@ TEST_F(FastDdsQos, LifespanExpiresUntakenSamples) {
         return witnessed == 3;
       },
       kDeliveryBound));
-  // Stimulus: the samples age past their lifespan, with as much again of margin.
-  std::this_thread::sleep_for(2 * *q.lifespan);
+  // The samples age past their lifespan, with as much again of margin.
+  std::this_thread::sleep_for(2 * *q.lifespan);  // stimulus: the ageing under test
   EXPECT_FALSE(sub->take(got)) << "sample " << got.header.sequence_number << " outlived its lifespan";
   // A fresh sample taken promptly still arrives: polled every 1 ms for 200 ms, inside the
   // 250 ms lifespan.

@@ -113,6 +113,22 @@ void usage() {
                "[--mode paced|backtoback] [--seconds S] [--warmup S]\n");
 }
 
+// The pong side must have matched our ping writer too (its own view), or the first pings are
+// dropped: probes (sequence 0, ignored by the measurement) every 20 ms until one is echoed,
+// or `give_up` passes.
+bool await_echo(fdds::DataWriter* writer, fdds::DataReader* reader, SignalListener& signal,
+                std::chrono::steady_clock::time_point give_up) {
+  teleop_msgs::Ping probe, in;
+  fdds::SampleInfo info;
+  while (!g_stop && std::chrono::steady_clock::now() < give_up) {
+    writer->write(&probe);
+    signal.wait(std::chrono::milliseconds(20));  // also the probe period
+    while (reader->take_next_sample(&in, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,7 +208,7 @@ int main(int argc, char** argv) {
   if (!is_ping) {
     std::printf("pong: answering on domain %d (Ctrl-C to stop)\n", domain);
     std::fflush(stdout);
-    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // poll interval: until SIGINT/SIGTERM
   } else {
     // Wait until both directions are matched.
     fdds::PublicationMatchedStatus pm;
@@ -204,13 +220,12 @@ int main(int argc, char** argv) {
       if ((pm.current_count > 0 && sm.current_count > 0) || g_stop ||
           std::chrono::steady_clock::now() > give_up)
         break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // poll interval of the bounded wait
     }
-    if (pm.current_count == 0 || sm.current_count == 0) {
-      std::fprintf(stderr, "fastdds_raw_pingpong: no pong matched within 15 s\n");
+    if (pm.current_count == 0 || sm.current_count == 0 || !await_echo(writer, reader, signal_listener, give_up)) {
+      std::fprintf(stderr, "fastdds_raw_pingpong: no pong matched (or answered) within 15 s\n");
       status = 3;
     } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
       std::vector<double> rtt_us;
       rtt_us.reserve(static_cast<std::size_t>(seconds * 1000 * (mode == "paced" ? 1.2 : 20)));
       teleop_msgs::Ping out, in;

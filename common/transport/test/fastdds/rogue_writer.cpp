@@ -22,8 +22,8 @@
 //
 // Transport: the loopback test profile (UDPv4 on 127.0.0.1, unicast peers), which also reaches
 // Cyclone participants configured with peers 127.0.0.1. Exit status: 0 ok (and, when
-// reliable, every sample acknowledged), 2 bad usage, 3 no subscriber matched (or no go file) in time,
-// 4 setup failure, 5 not acknowledged in time.
+// reliable, every sample acknowledged), 2 bad usage, 3 no subscriber matched (or no go file)
+// in time, 4 setup failure, 5 not acknowledged in time.
 
 #include <sys/stat.h>
 
@@ -113,7 +113,7 @@ class MatchListener final : public fdds::DataWriterListener {};
 // report their side) the 500 ms sleep stands for that event: the old behaviour, kept for them.
 int await_go(const std::string& go_file, long timeout_ms) {
   if (go_file.empty()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // stands for the peer's match (no go file)
     return 0;
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
