@@ -25,7 +25,7 @@ constexpr std::uint32_t kDomain = 152;
 // rogue waits for its writer's match, then for our go file); returns its exit code, -1 if it
 // was still running 15 s after the go (then it is killed).
 int run_rogue(const std::string& topic, const std::string& mode, int count, int valid_after, bool best_effort,
-              const Subscriber<msgs::Reference>& sub) {
+              bool stalls, const Subscriber<msgs::Reference>& sub) {
   const char* path = std::getenv("TELEOP_ROGUE_WRITER");
   if (!path) throw std::runtime_error("TELEOP_ROGUE_WRITER is not set (run through ctest)");
   const std::string dir = testing::make_temp_dir("cyc-rogue");
@@ -33,6 +33,9 @@ int run_rogue(const std::string& topic, const std::string& mode, int count, int 
                                    "--mode",   mode,                    "--count",       std::to_string(count),
                                    "--valid-after", std::to_string(valid_after), "--go-file", dir + "/go"};
   if (best_effort) args.push_back("--best-effort");
+  // A stream expected to stall is never acknowledged: its wait for that is the bound alone,
+  // 1 s (20 of the rogue's 50 ms heartbeats) instead of the rogue's default 10 s.
+  if (stalls) args.insert(args.end(), {"--ack-timeout-ms", "1000"});
   testing::ChildProcess rogue(path, args, dir + "/rogue.log");
   if (!wait_until([&] { return sub.matched_count() >= 1 || !rogue.running(); }, testing::kDiscoveryBound) ||
       sub.matched_count() < 1) {
@@ -40,7 +43,7 @@ int run_rogue(const std::string& topic, const std::string& mode, int count, int 
     return -1;
   }
   test::touch(dir + "/go");
-  // 15 s: 50 bad + 3 valid samples 10 ms apart, then the rogue's own 10 s acknowledgement bound.
+  // 15 s: 50 bad + 3 valid samples 10 ms apart, then the rogue's own acknowledgement bound (<= 10 s).
   const int rc = rogue.wait(15s);
   std::printf("rogue: %s", rogue.output().c_str());
   return rc;
@@ -77,10 +80,10 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
 
   constexpr int kBad = 50;
   constexpr int kValid = 3;
-  const int exit_code = run_rogue(topic, mode, kBad, kValid, !c.reliable, *sub);
+  const bool stalled = c.reliable && mode != "truncated";
+  const int exit_code = run_rogue(topic, mode, kBad, kValid, !c.reliable, stalled, *sub);
   ASSERT_NE(exit_code, -1) << "rogue did not exit normally";
   // 3 = never matched us; 5 = reliable samples not acknowledged (see above).
-  const bool stalled = c.reliable && mode != "truncated";
   if (stalled)
     EXPECT_TRUE(exit_code == 0 || exit_code == 5) << "rogue exit status " << exit_code;
   else
@@ -94,8 +97,8 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
   std::vector<msgs::Reference> taken;
   msgs::Reference r;
   // The valid samples follow the bad ones from one writer, in order: once they are in, nothing
-  // is left to come. A stalled reliable stream delivers nothing more after the rogue gave up
-  // its 10 s wait for acknowledgements: take what there is, once.
+  // is left to come. A stalled reliable stream is not waited for (the rogue already gave up
+  // waiting for its acknowledgements): take what there is, once.
   wait_until(
       [&] {
         while (sub->take(r)) taken.push_back(r);

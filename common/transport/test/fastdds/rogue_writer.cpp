@@ -5,7 +5,7 @@
 //   dds_rogue_writer --domain N --topic T --mode bad-encapsulation|truncated|garbage
 //                    --count K [--valid-after V] [--type-name teleop_msgs::Reference]
 //                    [--best-effort] [--deadline-ms D] [--match-timeout-ms 10000] [--seed S]
-//                    [--go-file PATH]
+//                    [--go-file PATH] [--ack-timeout-ms 10000]
 //
 // Modes (the type is always written as raw bytes; the payload starts with the 4-byte CDR
 // encapsulation header):
@@ -17,6 +17,7 @@
 // --go-file PATH: once its writer has matched, waits (within --match-timeout-ms) until PATH
 // exists before writing: the caller creates it when its reader has matched this writer (its
 // own view), so no sample meets a reader that does not know the writer yet.
+// --ack-timeout-ms: how long a reliable writer waits for every sample to be acknowledged.
 // --valid-after V then publishes V well-formed Reference samples, sequence numbers 1001..,
 // vehicle_id 77, so the test can check that the subscriber still accepts data afterwards.
 //
@@ -102,7 +103,7 @@ void usage() {
                "usage: dds_rogue_writer --domain N --topic T "
                "--mode bad-encapsulation|truncated|garbage --count K [--valid-after V]\n"
                "       [--type-name NAME] [--best-effort] [--deadline-ms D] [--match-timeout-ms MS] [--seed S]\n"
-               "       [--go-file PATH]\n");
+               "       [--go-file PATH] [--ack-timeout-ms MS]\n");
 }
 
 class MatchListener final : public fdds::DataWriterListener {};
@@ -139,6 +140,7 @@ int main(int argc, char** argv) {
   long valid_after = 0;
   bool reliable = true;
   long match_timeout_ms = 10000;
+  long ack_timeout_ms = 10000;
   long deadline_ms = 0;  // offered deadline, 0 = none (a reader requesting one would not match)
   unsigned seed = 1;
   std::string go_file;
@@ -162,6 +164,7 @@ int main(int argc, char** argv) {
       else if (a == "--best-effort") reliable = false;
       else if (a == "--match-timeout-ms") match_timeout_ms = std::stol(value("--match-timeout-ms"));
       else if (a == "--deadline-ms") deadline_ms = std::stol(value("--deadline-ms"));
+      else if (a == "--ack-timeout-ms") ack_timeout_ms = std::stol(value("--ack-timeout-ms"));
       else if (a == "--go-file") go_file = value("--go-file");
       else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(value("--seed")));
       else {
@@ -175,6 +178,7 @@ int main(int argc, char** argv) {
     }
   }
   if (domain < 0 || domain > 232 || topic_name.empty() || count < 0 || valid_after < 0 || deadline_ms < 0 ||
+      ack_timeout_ms < 0 ||
       (mode != "bad-encapsulation" && mode != "truncated" && mode != "garbage")) {
     std::fprintf(stderr, "dds_rogue_writer: need --domain 0..232, --topic, a valid --mode\n");
     usage();
@@ -266,9 +270,10 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));  // stimulus: the bad stream's pace
     }
     if (reliable &&
-        writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) !=
+        writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ack_timeout_ms / 1000),
+                                                                        static_cast<std::uint32_t>((ack_timeout_ms % 1000) * 1000000))) !=
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      std::fprintf(stderr, "dds_rogue_writer: samples not acknowledged within 10 s\n");
+      std::fprintf(stderr, "dds_rogue_writer: samples not acknowledged within %ld ms\n", ack_timeout_ms);
       status = 5;
     }
     std::printf("dds_rogue_writer: wrote %ld %s + %ld valid samples on '%s'\n", count,
