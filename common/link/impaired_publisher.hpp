@@ -17,6 +17,10 @@
 // timer slack, because the default 50 us slack of a normal thread would dominate the
 // lateness. Disabled config: no thread, publish() forwards directly (zero added latency).
 //
+// The outage schedule (Outage) starts at the first sample offered once the wrapped writer has
+// matched a reader, so "down at 2 s" means 2 s after the link first carried a sample to a
+// peer, whatever process start and discovery took.
+//
 // The lockstep runner does not use this class: it drives ImpairmentModel on its virtual clock.
 
 #include <atomic>
@@ -80,7 +84,7 @@ class ImpairedPublisher final : public transport::Publisher<T> {
                     const ImpairmentConfig& config, ReleaseThreadOptions options = {},
                     ReleaseObserver observer = {})
       : inner_(std::move(inner)),
-        model_(config, monotonic_now_ns()),
+        model_(config, std::nullopt),
         options_(options),
         observer_(std::move(observer)),
         enabled_(config.enabled) {
@@ -111,11 +115,18 @@ class ImpairedPublisher final : public transport::Publisher<T> {
       if (!ok) failed_.fetch_add(1, std::memory_order_relaxed);
       return ok;
     }
+    // The schedule's event; the vendor is asked (outside the link lock) only until it happened.
+    const bool start = !scheduled_.load(std::memory_order_relaxed) && inner_->matched_count() > 0;
     bool earlier;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      const TimeNs now = monotonic_now_ns();
+      if (start) {
+        model_.start_schedule(now);
+        scheduled_.store(true, std::memory_order_relaxed);
+      }
       const auto before = model_.next_release_ns();
-      model_.offer(sample, monotonic_now_ns());
+      model_.offer(sample, now);
       const auto after = model_.next_release_ns();
       // Wake the release thread only if its deadline moved earlier: fewer wakes, less jitter.
       earlier = after && (!before || *after < *before);
@@ -142,6 +153,11 @@ class ImpairedPublisher final : public transport::Publisher<T> {
   std::size_t in_flight() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return model_.in_flight();
+  }
+  // When the outage schedule started [ns, CLOCK_MONOTONIC]; nullopt before (or disabled).
+  std::optional<TimeNs> schedule_start_ns() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return model_.schedule_start_ns();
   }
 
  private:
@@ -197,6 +213,7 @@ class ImpairedPublisher final : public transport::Publisher<T> {
   ReleaseObserver observer_;
   const bool enabled_;
   bool stop_ = false;
+  std::atomic<bool> scheduled_{false};    // the outage schedule has started
   std::atomic<std::uint64_t> passed_{0};  // disabled pass-through counters
   std::atomic<std::uint64_t> failed_{0};
   std::thread release_thread_;

@@ -9,6 +9,7 @@
 // counts from when take() drained the sample, so call take() at least as often as samples
 // arrive (the 1 kHz loop does), and give the wrapped reader a history deep enough to hold
 // what arrives between two calls (KEEP_LAST 1 keeps only the newest, as it would anyway).
+// The outage schedule (Outage) starts at the first sample received.
 
 #include <memory>
 #include <utility>
@@ -24,7 +25,7 @@ class ImpairedSubscriber final : public transport::Subscriber<T> {
  public:
   ImpairedSubscriber(std::unique_ptr<transport::Subscriber<T>> inner,
                      const ImpairmentConfig& config)
-      : inner_(std::move(inner)), model_(config, monotonic_now_ns()) {}
+      : inner_(std::move(inner)), model_(config, std::nullopt) {}
 
   // info->receive_stamp_ns is the time the sample was released to the caller.
   bool take(T& sample, transport::SampleInfo* info = nullptr) override {
@@ -61,6 +62,7 @@ class ImpairedSubscriber final : public transport::Subscriber<T> {
   std::int32_t matched_count() const override { return inner_->matched_count(); }
   const std::string& topic() const override { return inner_->topic(); }
   const ImpairmentCounters& counters() const { return model_.counters(); }
+  std::optional<TimeNs> schedule_start_ns() const { return model_.schedule_start_ns(); }
 
  private:
   struct Held {
@@ -69,7 +71,10 @@ class ImpairedSubscriber final : public transport::Subscriber<T> {
   };
   void drain(TimeNs now) {
     Held held;
-    while (inner_->take(held.sample, &held.info)) model_.offer(held, now);
+    while (inner_->take(held.sample, &held.info)) {
+      model_.start_schedule(now);  // the first sample received starts it; later calls do nothing
+      model_.offer(held, now);
+    }
   }
 
   std::unique_ptr<transport::Subscriber<T>> inner_;

@@ -43,12 +43,15 @@ struct LossConfig {
   double loss_in_bad = 1.0;
 };
 
-// The link is down in [start_s, start_s + duration_s) after the layer's start (the t_start_ns
-// given to ImpairmentModel; the decorators' construction time): every sample offered in that
-// window is dropped (counted as dropped_outage, not as loss; the Gilbert-Elliott chain is not
-// stepped for them).
+// The link is down in [start_s, start_s + duration_s) of the schedule's clock: every sample
+// offered in that window is dropped (counted as dropped_outage, not as loss; the
+// Gilbert-Elliott chain is not stepped for them). The schedule starts at the event the link
+// exists for, not at process start: ImpairedPublisher at the first sample offered once its
+// writer has matched a reader, ImpairedSubscriber at the first sample it receives, the
+// lockstep runner at virtual time 0 (its first sample). Before that the schedule's clock
+// reads 0, so an outage from start_s = 0 also drops what is offered before the start.
 struct Outage {
-  double start_s = 0.0;     // [s] from the layer's start
+  double start_s = 0.0;     // [s] from the schedule's start
   double duration_s = 0.0;  // [s], > 0
 };
 

@@ -26,9 +26,9 @@ double ImpairmentCounters::std_delay_s() const {
   return var > 0.0 ? std::sqrt(var) : 0.0;
 }
 
-ImpairmentCore::ImpairmentCore(const ImpairmentConfig& config, TimeNs t_start_ns)
+ImpairmentCore::ImpairmentCore(const ImpairmentConfig& config, std::optional<TimeNs> schedule_start_ns)
     : config_(config),
-      t_start_ns_(t_start_ns),
+      schedule_start_ns_(schedule_start_ns),
       delay_ns_(0),
       reorder_extra_ns_(0),
       loss_rng_(mix(config.seed ^ 0x6C6F7373ull)),       // "loss"
@@ -44,6 +44,10 @@ ImpairmentCore::ImpairmentCore(const ImpairmentConfig& config, TimeNs t_start_ns
   }
   if (config_.enabled && config_.jitter.kind == JitterKind::kTrace)
     trace_s_ = load_delay_trace(config_.jitter.trace_file);
+}
+
+void ImpairmentCore::start_schedule(TimeNs t_ns) {
+  if (!schedule_start_ns_) schedule_start_ns_ = t_ns;
 }
 
 double ImpairmentCore::uniform(std::mt19937_64& rng) {
@@ -75,7 +79,8 @@ int ImpairmentCore::decide(TimeNs t_offer_ns, std::size_t in_flight, TimeNs rele
   const double u_duplicate = uniform(duplicate_rng_);
   const double u_reorder = uniform(reorder_rng_);
 
-  const TimeNs t_rel = t_offer_ns - t_start_ns_;
+  // Schedule time: 0 until the schedule starts (and never negative).
+  const TimeNs t_rel = schedule_start_ns_ ? std::max<TimeNs>(0, t_offer_ns - *schedule_start_ns_) : 0;
   for (const auto& [begin, end] : outages_ns_) {
     if (t_rel >= begin && t_rel < end) {
       ++counters_.dropped_outage;

@@ -55,7 +55,13 @@ struct ImpairmentCounters {
 class ImpairmentCore {
  public:
   // Validates the config (std::invalid_argument naming the key) and loads a jitter trace.
-  explicit ImpairmentCore(const ImpairmentConfig& config, TimeNs t_start_ns = 0);
+  // `schedule_start_ns`: origin of the outage schedule (Outage), or nullopt to set it later
+  // with start_schedule() at the event the caller waits for.
+  explicit ImpairmentCore(const ImpairmentConfig& config, std::optional<TimeNs> schedule_start_ns = 0);
+
+  // Starts the outage schedule at t_ns, if it has not started yet (the first call counts).
+  void start_schedule(TimeNs t_ns);
+  std::optional<TimeNs> schedule_start_ns() const { return schedule_start_ns_; }
 
   // Decides the fate of the next sample, offered at t_offer_ns while `in_flight` are held.
   // Writes the release times of its copies to release_ns and returns how many (0, 1 or 2).
@@ -72,7 +78,7 @@ class ImpairmentCore {
   void record_delay(TimeNs delay_ns);
 
   ImpairmentConfig config_;
-  TimeNs t_start_ns_;
+  std::optional<TimeNs> schedule_start_ns_;
   TimeNs delay_ns_;
   TimeNs reorder_extra_ns_;
   std::vector<std::pair<TimeNs, TimeNs>> outages_ns_;  // [begin, end) from t_start
@@ -95,9 +101,9 @@ struct ReleaseInfo {
 template <class T>
 class ImpairmentModel {
  public:
-  // t_start_ns: the layer's start, origin of the outage windows.
-  explicit ImpairmentModel(const ImpairmentConfig& config, TimeNs t_start_ns = 0)
-      : core_(config, t_start_ns) {
+  // schedule_start_ns: origin of the outage windows, or nullopt: start_schedule() sets it.
+  explicit ImpairmentModel(const ImpairmentConfig& config, std::optional<TimeNs> schedule_start_ns = 0)
+      : core_(config, schedule_start_ns) {
     // Enough for ~4 s at 1 kHz before the first reallocation.
     heap_.reserve(std::min<std::size_t>(config.max_in_flight, 4096));
   }
@@ -124,6 +130,10 @@ class ImpairmentModel {
     heap_.pop_back();
     return true;
   }
+
+  // The outage schedule's start (ImpairmentCore::start_schedule).
+  void start_schedule(TimeNs t_ns) { core_.start_schedule(t_ns); }
+  std::optional<TimeNs> schedule_start_ns() const { return core_.schedule_start_ns(); }
 
   std::optional<TimeNs> next_release_ns() const {
     if (heap_.empty()) return std::nullopt;
