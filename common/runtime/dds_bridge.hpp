@@ -69,6 +69,10 @@ class Inbox final : public InPort<T> {
   }
 
   bool pop(Received<T>& out) override { return path_.pop(out); }
+  void close() override {
+    std::lock_guard<std::mutex> lock(take_mutex_);  // waits for a listener taking samples now
+    ready_.store(false, std::memory_order_release);
+  }
   InboxCounts counts() const override {
     InboxCounts c = path_.counts();
     c.deadline_missed = events_.deadline_missed.load(std::memory_order_relaxed);
@@ -90,7 +94,7 @@ class Inbox final : public InPort<T> {
   void on_data() {
     if (!ready_.load(std::memory_order_acquire)) return;
     std::lock_guard<std::mutex> lock(take_mutex_);  // one taker, even if two vendor threads call
-    if (!subscriber_) return;
+    if (!subscriber_ || !ready_.load(std::memory_order_relaxed)) return;  // closed meanwhile
     T sample;
     transport::SampleInfo info;
     while (subscriber_->take(sample, &info)) path_.receive(sample, info.writer_id, monotonic_ns());

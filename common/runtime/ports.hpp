@@ -58,6 +58,9 @@ class InPort {
   // The node's thread: the next accepted sample in arrival order.
   virtual bool pop(Received<T>& out) = 0;
   virtual InboxCounts counts() const = 0;
+  // The node is stopping: no sample is counted or queued after this returns, so what pop()
+  // still yields and counts() add up (a node drains and logs it before its exit summary).
+  virtual void close() {}
 };
 
 template <class T>

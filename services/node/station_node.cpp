@@ -184,6 +184,10 @@ void StationNode::stop(std::int64_t now_ns) {
   const msgs::Reference& hold = core_.step(last).reference;
   ports_.reference->offer(hold);
   log_.record(ch_->reference, hold, now_ns, hold.header.stamp_ns);
+  // As the vehicle: what was accepted after the last cycle is logged, then nothing more.
+  ports_.feedback->close();
+  ports_.state->close();
+  drain();
   log_.close();
   recording_ = log_.status();
 }

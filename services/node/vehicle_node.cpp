@@ -191,6 +191,10 @@ bool VehicleNode::finished(std::int64_t now_ns) const {
 }
 
 void VehicleNode::stop(std::int64_t) {
+  // What was accepted after the last cycle is logged too, so the exit summary's counts and
+  // the log agree: nothing is received any more after close().
+  ports_.reference->close();
+  drain();
   log_.close();
   recording_ = log_.status();
 }
