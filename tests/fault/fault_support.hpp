@@ -71,7 +71,8 @@ inline ServiceRun fault_run(const std::string& vendor, std::uint32_t domain, dou
 }
 
 // A `link:` section that takes `stream` down for [start_s, start_s + duration_s) after the
-// publisher's creation, and changes nothing else.
+// first sample its writer sent to a matched reader (common/link/README.md), and changes
+// nothing else.
 inline std::string outage_yaml(const std::string& stream, double start_s, double duration_s) {
   return "link:\n  impair:\n    " + stream + ":\n      enabled: true\n      outages: [{start_s: " +
          std::to_string(start_s) + ", duration_s: " + std::to_string(duration_s) + "}]\n";

@@ -21,8 +21,8 @@ using namespace std::chrono_literals;
 struct OutageCase {
   const char* name;
   double duration_s;      // of both outages
-  double reference_at_s;  // outage start, from the station's start
-  double feedback_at_s;   // from the vehicle's start
+  double reference_at_s;  // outage start, from the first reference sent to the matched vehicle
+  double feedback_at_s;   // from the first feedback sent to the matched station
   double run_s;           // station run; the vehicle runs 1 s longer
   std::uint32_t domain;
   const char* station_vendor;
@@ -70,10 +70,12 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
   vlog.read();
   ASSERT_EQ(mode.size(), ref_pose.size());
-  // Searched from shortly before the configured start (the link layer counts from the
-  // publisher's creation, a little after t_start), so an earlier stall cannot be taken for it.
+  // Searched from shortly before the configured start, counted from the first reference
+  // received (the link layer's schedule starts at the first reference sent once the writer
+  // matched, at most the loopback latency before), so an earlier stall cannot be taken for it.
+  ASSERT_FALSE(received.empty());
   const auto gap_at = find_gap(received, static_cast<std::int64_t>(c.duration_s * 0.9e9),
-                               t_start + static_cast<std::int64_t>((c.reference_at_s - 0.2) * 1e9));
+                               received.front().log_ns + static_cast<std::int64_t>((c.reference_at_s - 0.2) * 1e9));
   ASSERT_GT(gap_at, 0u) << "no gap of the outage's length in the received references";
   const std::int64_t t_last_ref = received[gap_at - 1].log_ns;
   const double gap_ms = (received[gap_at].log_ns - t_last_ref) * 1e-6;
@@ -116,8 +118,9 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto& feedback = slog.channel<msgs::Feedback>("teleop/v1/feedback/received");
   const auto& interaction = slog.channel<Wrench>("station/feedback_interaction_M");
   slog.read();
+  ASSERT_FALSE(feedback.empty());
   const auto fb_gap = find_gap(feedback, static_cast<std::int64_t>(c.duration_s * 0.9e9),
-                               t_start + static_cast<std::int64_t>((c.feedback_at_s - 0.2) * 1e9));
+                               feedback.front().log_ns + static_cast<std::int64_t>((c.feedback_at_s - 0.2) * 1e9));
   ASSERT_GT(fb_gap, 0u) << "no gap of the outage's length in the received feedback";
   const std::int64_t t_last_fb = feedback[fb_gap - 1].log_ns;
   ASSERT_TRUE(feedback[fb_gap - 1].value.in_contact) << "not in contact when the feedback stopped: proves nothing";
