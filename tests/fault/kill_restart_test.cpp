@@ -93,9 +93,13 @@ TEST(KillRestart, Vehicle) {
 
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  // Pushing on the board: a point in the scenario's script (the stimulus), so a time from the
-  // start; the first in-contact Feedback is the impact, not yet the steady push.
-  std::this_thread::sleep_for(6500ms);
+  // Pushing on the board: a point in the operator's script (push_early.yaml, whose clock
+  // starts at the first arming): the 6 N push from 3.5 s with its 0.5 s ramp, contact at ~3 s;
+  // the first in-contact Feedback is the impact, not yet the steady push, so the kill waits
+  // for a Feedback in contact received at >= 5 s of the script.
+  const integration::ScenarioPoint pushing = integration::wait_scenario_feedback(
+      station_run.log, station_run.vehicle_id, 5.0, [](const msgs::Feedback& f) { return f.in_contact; });
+  ASSERT_EQ(pushing.failure, "") << station->output() << vehicle->output();
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);

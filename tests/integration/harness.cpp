@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "transport/transport.hpp"
+
 namespace teleop::integration {
 
 std::string service_binary(Service s) {
@@ -84,6 +86,28 @@ std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>
   for (const auto& m : mode)
     if (m.value.mode == static_cast<std::uint8_t>(msgs::Mode::kTrack)) return m.log_ns;
   return -1;
+}
+
+ScenarioPoint wait_scenario_feedback(const std::string& station_mcap, std::uint32_t vehicle_id, double scenario_s,
+                                     const std::function<bool(const msgs::Feedback&)>& want,
+                                     std::chrono::milliseconds slack) {
+  ScenarioPoint p;
+  p.armed_ns = wait_logged<log::signals::ModeSignal>(
+      station_mcap, "station/mode",
+      [](const log::signals::ModeSignal& m) { return m.mode == static_cast<std::uint8_t>(msgs::Mode::kTrack); },
+      kArmBound);
+  if (p.armed_ns < 0) {
+    p.failure = "the station never armed within " + std::to_string(kArmBound.count() / 1000) + " s (" + station_mcap + ")";
+    return p;
+  }
+  const auto scenario_ns = static_cast<std::int64_t>(scenario_s * 1e9);
+  const auto bound = std::chrono::milliseconds(static_cast<std::int64_t>(scenario_s * 1e3)) + slack;
+  p.at_ns = wait_logged<msgs::Feedback>(station_mcap, transport::topic_name(vehicle_id, "feedback") + "/received", want,
+                                        bound, p.armed_ns + scenario_ns);
+  if (p.at_ns < 0)
+    p.failure = "no Feedback as wanted at >= " + std::to_string(scenario_s) + " s of the scenario within " +
+                std::to_string(bound.count() / 1000.0) + " s of the arming (" + station_mcap + ")";
+  return p;
 }
 
 TrackReport track_report(const std::vector<Stamped<log::signals::ModeSignal>>& vehicle_mode,

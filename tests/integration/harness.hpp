@@ -129,6 +129,22 @@ constexpr std::chrono::milliseconds kArmBound{25000};
 // Log time of the first station/mode or vehicle/mode sample in track, or -1.
 std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>& mode);
 
+// A point in the simulated operator's script, as an event: the scenario clock starts at the
+// station's first arming (devices::SimulatedHapticDevice), so this waits for the first
+// station/mode sample in track in the running station's recording `station_mcap` (within
+// kArmBound), then for a Feedback received at or after `scenario_s` of that clock that
+// satisfies `want` (within `scenario_s` + `slack`: the scenario's own time plus the recorder's
+// flush and a loaded machine). Its log time [ns, CLOCK_MONOTONIC]; "" in `failure` on success,
+// else what did not happen.
+struct ScenarioPoint {
+  std::int64_t armed_ns = -1;  // the station's first arming: scenario time 0
+  std::int64_t at_ns = -1;     // the Feedback found
+  std::string failure;
+};
+ScenarioPoint wait_scenario_feedback(const std::string& station_mcap, std::uint32_t vehicle_id, double scenario_s,
+                                     const std::function<bool(const msgs::Feedback&)>& want,
+                                     std::chrono::milliseconds slack = std::chrono::milliseconds(5000));
+
 // How the vehicle held between t0 and t1: every track -> hold switch must be explained by
 // the watchdog (no valid reference received for > reference_timeout before it) or by a hold
 // reference; anything else is a vehicle that drops out of track by itself. Stalls happen:

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "harness.hpp"
 
@@ -39,11 +38,14 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
 
   auto vehicle = start(Service::kVehicle, vehicle_run);
   auto station = start(Service::kStation, station_run);
-  // Arming < 1.5 s after start, contact ~5.5 s and the push from 6 s of the scenario: at
-  // 10 s after start the tool presses on the board with several newtons. The stimulus is a
-  // point in the scenario's script, so this stays a time from the start: waiting for the first
-  // contact force > 3 N instead killed at the impact transient (0.75 N at the kill, 1 run in 20).
-  std::this_thread::sleep_for(10s);
+  // The kill is a point in the operator's script (push_short.yaml, whose clock starts at the
+  // first arming): contact at ~5.5 s, the 6 N push from 6 s with its 0.5 s ramp, then the
+  // impact rings out; at 8.5 s of the script the tool presses on the board steadily. So: the
+  // first Feedback in contact received at >= 8.5 s of the script. (Waiting for the first
+  // contact force instead once killed at the impact transient, 0.75 N at the kill.)
+  const ScenarioPoint pushing = wait_scenario_feedback(station_run.log, station_run.vehicle_id, 8.5,
+                                                       [](const msgs::Feedback& f) { return f.in_contact; });
+  ASSERT_EQ(pushing.failure, "") << station->output() << vehicle->output();
   ASSERT_TRUE(vehicle->running()) << vehicle->output();
   const std::int64_t t_kill = monotonic_ns();
   vehicle->signal(SIGKILL);
