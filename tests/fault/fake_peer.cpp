@@ -471,8 +471,11 @@ int rogue_station(const Options& o, transport::Participant& participant) {
   g_summary.count("end_ns", monotonic_ns());
   for (const auto& [key, n] : figures) g_summary.count(key, static_cast<long long>(n));
   g_summary.write(o.summary);
-  // Let the last samples go out before the participant goes.
-  std::this_thread::sleep_for(200ms);
+  // Nothing to wait for before the participant goes: publication is synchronous on both
+  // vendors (best effort; Fast DDS SYNCHRONOUS_PUBLISH_MODE), so the last sample was in the
+  // vehicle's socket when publish() returned. One the vehicle has not read yet when our
+  // participant's removal reaches it may be dropped there: a few at most, inside the test's
+  // 95 % bound (rogue_reference_test.cpp).
   return 0;
 }
 

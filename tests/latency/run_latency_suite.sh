@@ -102,9 +102,7 @@ printf 'kind\tping\tpong\tmode\tround\tlog\tsamples\n' >"$manifest"
 children=()
 cleanup() {
   local pid
-  for pid in "${children[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  sleep 0.2
-  for pid in "${children[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  for pid in "${children[@]}"; do stop_child "$pid"; done
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -166,7 +164,8 @@ run_raw() {  # vendor mode round
     CYCLONEDDS_URI=$cyclone_loopback_uri ddsperf -i "$domain" -D $((total + 4)) -u pong \
       >"$out_dir/$tag.pong.log" 2>&1 &
     pong_pid=$!; children+=("$pong_pid")
-    sleep 0.3
+    # No pause for the pong to come up: the ping waits for it (-Qminmatch:1, within
+    # -Qinitwait:10 s, else it fails).
     rate=(); [[ $mode == paced ]] && rate=(1000Hz)
     if ! CYCLONEDDS_URI=$cyclone_loopback_uri ddsperf -i "$domain" -D "$total" -u \
          -Qminmatch:1 -Qinitwait:10 ping "${rate[@]}" size 40 "$trigger" >"$out_dir/$tag.log" 2>&1; then
