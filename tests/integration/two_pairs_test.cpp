@@ -17,6 +17,9 @@ using namespace std::chrono_literals;
 using log::signals::ModeSignal;
 using log::signals::Pose;
 
+// 0.5 s of 1 kHz samples: the least a stream (or the vehicle's track) must show.
+constexpr std::size_t kMinSamples = 500;
+
 TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
   const TestDir dir("integ-two-pairs");
   struct Side {
@@ -52,7 +55,15 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
                                testing::kDiscoveryBound, s.vehicle_proc.get()),
               "");
   for (auto& s : sides) s.station_proc = start(Service::kStation, s.station);
-  for (auto& s : sides) EXPECT_EQ(s.station_proc->wait(20s), 0) << s.station_proc->output();
+  // Each station up (its endpoints exist) within the discovery bound, or a message naming it
+  // and what its threads wait in; then its 5 s run plus the exit (log closing) within 20 s.
+  for (auto& s : sides)
+    ASSERT_EQ(testing::wait_up(s.station.ready, "station " + std::to_string(s.station.vehicle_id),
+                               testing::kDiscoveryBound, s.station_proc.get()),
+              "")
+        << s.station_proc->output();
+  for (auto& s : sides)
+    EXPECT_EQ(s.station_proc->wait(20s), 0) << s.station_proc->describe() << "\n" << s.station_proc->output();
   for (auto& s : sides) EXPECT_EQ(s.vehicle_proc->stop(), 0) << s.vehicle_proc->output();
 
   for (std::uint32_t id = 1; id <= 2; ++id) {
@@ -87,8 +98,11 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     for (const auto& f : feedback) foreign += f.value.header.vehicle_id != id;
     for (const auto& v : states) foreign += v.value.header.vehicle_id != id;
     EXPECT_EQ(foreign, 0u);
-    EXPECT_GT(received.size(), 2500u);
-    EXPECT_GT(feedback.size(), 2500u);
+    // Enough reached it for "all own" to mean something. Not a share of the 5000 cycles of
+    // 5 s at 1 kHz: a starved loop skips its missed cycles (measured at load 14 plus a
+    // competing process: 1127 station cycles in its 5 s, 1115 references received).
+    EXPECT_GE(received.size(), kMinSamples) << ss.references_sent << " sent";
+    EXPECT_GE(feedback.size(), kMinSamples) << vs.feedback_sent << " sent";
     // Late references are a stall's backlog (safety::LateFilter): only after a gap between
     // received references longer than the 100 ms limit.
     std::int64_t max_gap_ns = 0;
@@ -112,7 +126,7 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     std::printf("[figures] two pairs, vehicle %u: %zu references received (all own), %zu track cycles, moved "
                 "%.3f m along x\n",
                 id, received.size(), track, x_max - x0);
-    EXPECT_GT(track, 2500u);
+    EXPECT_GE(track, kMinSamples);
     EXPECT_GT(x_max - x0, 0.05) << "pair " << id << " did not move";
   }
 }

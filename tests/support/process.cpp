@@ -5,7 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +24,8 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
   argv.push_back(const_cast<char*>(program.c_str()));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // Built before fork(): the child only calls async-signal-safe functions until exec.
+  const std::string exec_failed = "ChildProcess: cannot execute '" + program + "': ";
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
@@ -32,6 +38,11 @@ ChildProcess::ChildProcess(const std::string& program, const std::vector<std::st
       }
     }
     execv(program.c_str(), argv.data());
+    // Say so in the log: a child that never ran would otherwise show an empty output.
+    const char* why = std::strerror(errno);
+    (void)!::write(2, exec_failed.data(), exec_failed.size());
+    (void)!::write(2, why, std::strlen(why));
+    (void)!::write(2, "\n", 1);
     _exit(127);
   }
 }
@@ -73,6 +84,50 @@ int ChildProcess::stop(std::chrono::milliseconds grace) {
     rc = wait(std::chrono::milliseconds(2000));
   }
   return rc;
+}
+
+namespace {
+std::string first_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+// /proc/.../stat: "pid (comm) S ppid ... utime stime ..." (proc(5)); comm may hold spaces.
+struct ProcStat {
+  char state = '?';
+  double cpu_s = 0;
+};
+ProcStat proc_stat(const std::string& path) {
+  ProcStat s;
+  const std::string line = first_line(path);
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) return s;
+  std::istringstream rest(line.substr(close + 2));
+  std::string field;
+  rest >> s.state;
+  for (int i = 4; i <= 13; ++i) rest >> field;  // ppid .. cmajflt (fields 4-13)
+  double utime = 0, stime = 0;
+  rest >> utime >> stime;
+  s.cpu_s = (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  return s;
+}
+}  // namespace
+
+std::string ChildProcess::describe() {
+  if (!running()) return "";
+  const std::string proc = "/proc/" + std::to_string(pid_);
+  const ProcStat p = proc_stat(proc + "/stat");
+  char head[96];
+  std::snprintf(head, sizeof head, "pid %d %c, cpu %.2f s; threads:", static_cast<int>(pid_), p.state, p.cpu_s);
+  std::string out = head;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator(proc + "/task", ec)) {
+    const std::string t = task.path().string();
+    out += " " + first_line(t + "/comm") + " " + proc_stat(t + "/stat").state + " " + first_line(t + "/wchan") + ",";
+  }
+  if (out.back() == ',') out.pop_back();
+  return out;
 }
 
 std::string ChildProcess::output() const {

@@ -28,6 +28,11 @@ class ChildProcess {
   // SIGTERM, then SIGKILL after `grace`; returns the exit status as wait().
   int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
   std::string output() const;  // contents of the log file
+  // What a running child is doing, for a failure message: its scheduler state and CPU time
+  // and, per thread, name, state and the kernel function it waits in (/proc/<pid>/task), e.g.
+  // "pid 812 S, cpu 0.41 s; threads: teleop-station S futex_wait_queue, dds-vendor S do_sys_poll".
+  // "" once it has exited.
+  std::string describe();
 
  private:
   pid_t pid_ = -1;

@@ -75,9 +75,11 @@ std::string wait_file(const std::string& path, const std::string& who, const std
       bound);
   if (ok && (!child_gone || seen())) return "";
   std::string out = who + (child_gone ? " exited before " : " did not report ") + what + " within " + seconds(bound);
-  if (!exists(path)) return out + " (no ready file " + path + ")";
+  // A child still running: what it is doing (stuck in a wait, or never scheduled).
+  const std::string doing = child && !child_gone ? "; " + child->describe() : "";
+  if (!exists(path)) return out + " (no ready file " + path + ")" + doing;
   const std::string unmatched = service::read_ready(path).unmatched();
-  return out + (unmatched.empty() ? "" : "; not matched on its side: " + unmatched);
+  return out + (unmatched.empty() ? "" : "; not matched on its side: " + unmatched) + doing;
 }
 }  // namespace
 
