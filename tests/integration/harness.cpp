@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "transport/transport.hpp"
 
@@ -100,13 +102,15 @@ ScenarioPoint wait_scenario_feedback(const std::string& station_mcap, std::uint3
     p.failure = "the station never armed within " + std::to_string(kArmBound.count() / 1000) + " s (" + station_mcap + ")";
     return p;
   }
-  const auto scenario_ns = static_cast<std::int64_t>(scenario_s * 1e9);
-  const auto bound = std::chrono::milliseconds(static_cast<std::int64_t>(scenario_s * 1e3)) + slack;
+  // The script runs to its point on its own clock: no reads meanwhile (a read of the growing
+  // recording costs ~10 ms of CPU per MB, which the 1 kHz loops beside it would feel).
+  const std::int64_t point_ns = p.armed_ns + static_cast<std::int64_t>(scenario_s * 1e9);
+  std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, point_ns - monotonic_ns())));
   p.at_ns = wait_logged<msgs::Feedback>(station_mcap, transport::topic_name(vehicle_id, "feedback") + "/received", want,
-                                        bound, p.armed_ns + scenario_ns);
+                                        slack, point_ns);
   if (p.at_ns < 0)
     p.failure = "no Feedback as wanted at >= " + std::to_string(scenario_s) + " s of the scenario within " +
-                std::to_string(bound.count() / 1000.0) + " s of the arming (" + station_mcap + ")";
+                std::to_string(slack.count() / 1000.0) + " s after that point (" + station_mcap + ")";
   return p;
 }
 

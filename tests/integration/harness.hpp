@@ -132,10 +132,10 @@ std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>
 // A point in the simulated operator's script, as an event: the scenario clock starts at the
 // station's first arming (devices::SimulatedHapticDevice), so this waits for the first
 // station/mode sample in track in the running station's recording `station_mcap` (within
-// kArmBound), then for a Feedback received at or after `scenario_s` of that clock that
-// satisfies `want` (within `scenario_s` + `slack`: the scenario's own time plus the recorder's
-// flush and a loaded machine). Its log time [ns, CLOCK_MONOTONIC]; "" in `failure` on success,
-// else what did not happen.
+// kArmBound), lets the script run to `scenario_s` of that clock (its own time, a point of the
+// stimulus), then waits for a Feedback received at or after that point that satisfies `want`
+// (within `slack`: the recorder's flush and a loaded machine). Its log time [ns,
+// CLOCK_MONOTONIC]; "" in `failure` on success, else what did not happen.
 struct ScenarioPoint {
   std::int64_t armed_ns = -1;  // the station's first arming: scenario time 0
   std::int64_t at_ns = -1;     // the Feedback found
