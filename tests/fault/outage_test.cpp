@@ -7,6 +7,7 @@
 //  * vehicle -> station (feedback), while pushing on the board: the station's rendered
 //    interaction feedback ramps (not steps) to zero within feedback.timeout of the last
 //    Feedback and stays zero until feedback comes back.
+#include <algorithm>
 #include <cstdio>
 #include <thread>
 
@@ -23,7 +24,7 @@ struct OutageCase {
   double duration_s;      // of both outages
   double reference_at_s;  // outage start, from the first reference sent to the matched vehicle
   double feedback_at_s;   // from the first feedback sent to the matched station
-  double run_s;           // station run; the vehicle runs 1 s longer
+  double run_s;           // about the run's length; the services' caps are 5-6 s longer
   std::uint32_t domain;
   const char* station_vendor;
   const char* vehicle_vendor;
@@ -35,19 +36,31 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const OutageCase& c = GetParam();
   const TestDir test_dir(std::string("fault-") + c.name);
   const std::string& dir = test_dir.path();
-  ServiceRun vehicle_run = fault_run(c.vehicle_vendor, c.domain, c.run_s + 1.0, dir, "vehicle");
+  // Caps (run_s + 5 / + 6 s): the test stops both once the feedback outage is over (below).
+  ServiceRun vehicle_run = fault_run(c.vehicle_vendor, c.domain, c.run_s + 6.0, dir, "vehicle");
   vehicle_run.config = config_with(Service::kVehicle, dir, "vehicle.yaml",
                                    outage_yaml("feedback", c.feedback_at_s, c.duration_s));
-  ServiceRun station_run = fault_run(c.station_vendor, c.domain, c.run_s, dir, "station");
+  ServiceRun station_run = fault_run(c.station_vendor, c.domain, c.run_s + 5.0, dir, "station");
   station_run.config = config_with(Service::kStation, dir, "station.yaml",
                                    outage_yaml("reference", c.reference_at_s, c.duration_s));
 
   const std::int64_t t_start = monotonic_ns();
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  const auto budget = std::chrono::milliseconds(static_cast<int>((c.run_s + 15) * 1000));
-  ASSERT_EQ(station->wait(budget), 0) << station->output();
-  ASSERT_EQ(vehicle->wait(5s), 0) << vehicle->output();
+  // The outages count from the first sample of each stream (the link schedule's start), so
+  // the run ends at an event, not at a time from the start: the feedback outage's end (from
+  // the first Feedback the station received) plus 0.5 s of feedback again for the fade check.
+  const auto any = [](const msgs::Feedback&) { return true; };
+  const std::int64_t t_first_fb =
+      integration::wait_logged<msgs::Feedback>(station_run.log, "teleop/v1/feedback/received", any, integration::kArmBound);
+  ASSERT_GE(t_first_fb, 0) << "no Feedback reached the station\n" << station->output() << vehicle->output();
+  const std::int64_t t_back = t_first_fb + static_cast<std::int64_t>((c.feedback_at_s + c.duration_s + 0.5) * 1e9);
+  // No reads of the growing recording meanwhile (~10 ms of CPU per MB, beside 1 kHz loops).
+  std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, t_back - monotonic_ns())));
+  EXPECT_GE(integration::wait_logged<msgs::Feedback>(station_run.log, "teleop/v1/feedback/received", any, 10s, t_back), 0)
+      << "no Feedback after the feedback outage\n" << station->output();
+  ASSERT_EQ(station->stop(), 0) << station->output();
+  ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
 
   // The link layer really took the streams down for the configured time.
   const auto ref_link = service::read_station_summary(station_run.summary).link_reference;
