@@ -7,6 +7,7 @@
 //  * vehicle -> station (feedback), while pushing on the board: the station's rendered
 //    interaction feedback ramps (not steps) to zero within feedback.timeout of the last
 //    Feedback and stays zero until feedback comes back.
+#include <algorithm>
 #include <cstdio>
 #include <thread>
 
@@ -21,9 +22,9 @@ using namespace std::chrono_literals;
 struct OutageCase {
   const char* name;
   double duration_s;      // of both outages
-  double reference_at_s;  // outage start, from the station's start
-  double feedback_at_s;   // from the vehicle's start
-  double run_s;           // station run; the vehicle runs 1 s longer
+  double reference_at_s;  // outage start, from the first reference sent to the matched vehicle
+  double feedback_at_s;   // from the first feedback sent to the matched station
+  double run_s;           // about the run's length; the services' caps are 5-6 s longer
   std::uint32_t domain;
   const char* station_vendor;
   const char* vehicle_vendor;
@@ -35,19 +36,31 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const OutageCase& c = GetParam();
   const TestDir test_dir(std::string("fault-") + c.name);
   const std::string& dir = test_dir.path();
-  ServiceRun vehicle_run = fault_run(c.vehicle_vendor, c.domain, c.run_s + 1.0, dir, "vehicle");
+  // Caps (run_s + 5 / + 6 s): the test stops both once the feedback outage is over (below).
+  ServiceRun vehicle_run = fault_run(c.vehicle_vendor, c.domain, c.run_s + 6.0, dir, "vehicle");
   vehicle_run.config = config_with(Service::kVehicle, dir, "vehicle.yaml",
                                    outage_yaml("feedback", c.feedback_at_s, c.duration_s));
-  ServiceRun station_run = fault_run(c.station_vendor, c.domain, c.run_s, dir, "station");
+  ServiceRun station_run = fault_run(c.station_vendor, c.domain, c.run_s + 5.0, dir, "station");
   station_run.config = config_with(Service::kStation, dir, "station.yaml",
                                    outage_yaml("reference", c.reference_at_s, c.duration_s));
 
   const std::int64_t t_start = monotonic_ns();
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);
-  const auto budget = std::chrono::milliseconds(static_cast<int>((c.run_s + 15) * 1000));
-  ASSERT_EQ(station->wait(budget), 0) << station->output();
-  ASSERT_EQ(vehicle->wait(5s), 0) << vehicle->output();
+  // The outages count from the first sample of each stream (the link schedule's start), so
+  // the run ends at an event, not at a time from the start: the feedback outage's end (from
+  // the first Feedback the station received) plus 0.5 s of feedback again for the fade check.
+  const auto any = [](const msgs::Feedback&) { return true; };
+  const std::int64_t t_first_fb =
+      integration::wait_logged<msgs::Feedback>(station_run.log, "teleop/v1/feedback/received", any, integration::kArmBound);
+  ASSERT_GE(t_first_fb, 0) << "no Feedback reached the station\n" << station->output() << vehicle->output();
+  const std::int64_t t_back = t_first_fb + static_cast<std::int64_t>((c.feedback_at_s + c.duration_s + 0.5) * 1e9);
+  // No reads of the growing recording meanwhile (~10 ms of CPU per MB, beside 1 kHz loops).
+  std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, t_back - monotonic_ns())));
+  EXPECT_GE(integration::wait_logged<msgs::Feedback>(station_run.log, "teleop/v1/feedback/received", any, 10s, t_back), 0)
+      << "no Feedback after the feedback outage\n" << station->output();
+  ASSERT_EQ(station->stop(), 0) << station->output();
+  ASSERT_EQ(vehicle->stop(), 0) << vehicle->output();
 
   // The link layer really took the streams down for the configured time.
   const auto ref_link = service::read_station_summary(station_run.summary).link_reference;
@@ -70,10 +83,12 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
   vlog.read();
   ASSERT_EQ(mode.size(), ref_pose.size());
-  // Searched from shortly before the configured start (the link layer counts from the
-  // publisher's creation, a little after t_start), so an earlier stall cannot be taken for it.
+  // Searched from shortly before the configured start, counted from the first reference
+  // received (the link layer's schedule starts at the first reference sent once the writer
+  // matched, at most the loopback latency before), so an earlier stall cannot be taken for it.
+  ASSERT_FALSE(received.empty());
   const auto gap_at = find_gap(received, static_cast<std::int64_t>(c.duration_s * 0.9e9),
-                               t_start + static_cast<std::int64_t>((c.reference_at_s - 0.2) * 1e9));
+                               received.front().log_ns + static_cast<std::int64_t>((c.reference_at_s - 0.2) * 1e9));
   ASSERT_GT(gap_at, 0u) << "no gap of the outage's length in the received references";
   const std::int64_t t_last_ref = received[gap_at - 1].log_ns;
   const double gap_ms = (received[gap_at].log_ns - t_last_ref) * 1e-6;
@@ -116,8 +131,9 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto& feedback = slog.channel<msgs::Feedback>("teleop/v1/feedback/received");
   const auto& interaction = slog.channel<Wrench>("station/feedback_interaction_M");
   slog.read();
+  ASSERT_FALSE(feedback.empty());
   const auto fb_gap = find_gap(feedback, static_cast<std::int64_t>(c.duration_s * 0.9e9),
-                               t_start + static_cast<std::int64_t>((c.feedback_at_s - 0.2) * 1e9));
+                               feedback.front().log_ns + static_cast<std::int64_t>((c.feedback_at_s - 0.2) * 1e9));
   ASSERT_GT(fb_gap, 0u) << "no gap of the outage's length in the received feedback";
   const std::int64_t t_last_fb = feedback[fb_gap - 1].log_ns;
   ASSERT_TRUE(feedback[fb_gap - 1].value.in_contact) << "not in contact when the feedback stopped: proves nothing";

@@ -4,10 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+
+#include "transport/transport.hpp"
 
 namespace teleop::integration {
 
@@ -84,6 +88,30 @@ std::int64_t first_track_ns(const std::vector<Stamped<log::signals::ModeSignal>>
   for (const auto& m : mode)
     if (m.value.mode == static_cast<std::uint8_t>(msgs::Mode::kTrack)) return m.log_ns;
   return -1;
+}
+
+ScenarioPoint wait_scenario_feedback(const std::string& station_mcap, std::uint32_t vehicle_id, double scenario_s,
+                                     const std::function<bool(const msgs::Feedback&)>& want,
+                                     std::chrono::milliseconds slack) {
+  ScenarioPoint p;
+  p.armed_ns = wait_logged<log::signals::ModeSignal>(
+      station_mcap, "station/mode",
+      [](const log::signals::ModeSignal& m) { return m.mode == static_cast<std::uint8_t>(msgs::Mode::kTrack); },
+      kArmBound);
+  if (p.armed_ns < 0) {
+    p.failure = "the station never armed within " + std::to_string(kArmBound.count() / 1000) + " s (" + station_mcap + ")";
+    return p;
+  }
+  // The script runs to its point on its own clock: no reads meanwhile (a read of the growing
+  // recording costs ~10 ms of CPU per MB, which the 1 kHz loops beside it would feel).
+  const std::int64_t point_ns = p.armed_ns + static_cast<std::int64_t>(scenario_s * 1e9);
+  std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, point_ns - monotonic_ns())));
+  p.at_ns = wait_logged<msgs::Feedback>(station_mcap, transport::topic_name(vehicle_id, "feedback") + "/received", want,
+                                        slack, point_ns);
+  if (p.at_ns < 0)
+    p.failure = "no Feedback as wanted at >= " + std::to_string(scenario_s) + " s of the scenario within " +
+                std::to_string(slack.count() / 1000.0) + " s after that point (" + station_mcap + ")";
+  return p;
 }
 
 TrackReport track_report(const std::vector<Stamped<log::signals::ModeSignal>>& vehicle_mode,
