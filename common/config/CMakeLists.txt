@@ -1,5 +1,5 @@
 teleop_add_library(config
-  SOURCES yaml_map.cpp dds_config.cpp
+  SOURCES yaml_map.cpp dds_config.cpp fields.cpp
   PUBLIC_DEPS teleop::msgs Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)
 if(TELEOP_BUILD_TESTS)

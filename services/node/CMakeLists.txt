@@ -46,3 +46,6 @@ teleop_add_benchmark(mujoco_realism_walk SOURCES bench/mujoco_realism_walk.cpp L
 if(TARGET mujoco_realism_walk)
   target_compile_definitions(mujoco_realism_walk PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# One-off (not in the suite): the loaded values of config files, for before/after comparisons.
+add_executable(config_dump EXCLUDE_FROM_ALL /tmp/p/config_dump.cpp)
+target_link_libraries(config_dump PRIVATE teleop::node)
