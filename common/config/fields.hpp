@@ -21,6 +21,8 @@
 #include <cstdint>
 #include <initializer_list>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -36,9 +38,11 @@ using FieldPaths = std::map<const void*, std::string>;
 
 // One bound of a numeric rule; a Rule holds all that must hold, checked in order.
 struct Bound {
-  enum Op { kGt, kGe, kLe, kClosed, kLeftOpen } op = kGe;
+  enum Op { kGt, kGe, kLe, kClosed, kLeftOpen, kDiffers, kPredicate } op = kGe;
   double lo = 0.0, hi = 0.0;
   const double* ref = nullptr;  // kGt/kGe against another member of the list
+  const int* int_ref = nullptr;  // kDiffers: another integer member
+  bool (*predicate)(double) = nullptr;  // kPredicate, stated by `note`
   std::string note;             // appended to the rule text: "(1000 h)"
   std::string text(const FieldPaths& paths) const;
   bool ok(double v) const;
@@ -47,10 +51,17 @@ struct Bound {
 struct Rule {
   std::vector<Bound> bounds;
   bool required = false;  // the key must be present (no default)
+  // A vector of unit norm (within 1e-6, then normalized): "must be a unit <unit_of> (norm shown)".
+  std::string unit_of;
+  // A rule on a string value: ok(text), stated as "must be <text_rule>".
+  bool (*text_ok)(const std::string&) = nullptr;
+  std::string text_rule;
   Rule operator&(const Rule& o) const {
     Rule r = *this;
     r.bounds.insert(r.bounds.end(), o.bounds.begin(), o.bounds.end());
     r.required = required || o.required;
+    if (o.text_ok) r.text_ok = o.text_ok, r.text_rule = o.text_rule;
+    if (!o.unit_of.empty()) r.unit_of = o.unit_of;
     return r;
   }
   // "> 0 and <= 1"; "" when there is no bound.
@@ -61,18 +72,58 @@ struct Rule {
 };
 
 namespace rule {
-inline Rule any() { return {}; }
-inline Rule required() { return Rule{{}, true}; }
-inline Rule positive() { return Rule{{{Bound::kGt, 0.0}}}; }
-inline Rule non_negative() { return Rule{{{Bound::kGe, 0.0}}}; }
-inline Rule at_least(double lo) { return Rule{{{Bound::kGe, lo}}}; }
-inline Rule at_most(double hi, std::string note = "") { return Rule{{{Bound::kLe, 0.0, hi, nullptr, std::move(note)}}}; }
-inline Rule in(double lo, double hi, std::string note = "") {
-  return Rule{{{Bound::kClosed, lo, hi, nullptr, std::move(note)}}};
+// One bound as a rule: op against lo / hi.
+inline Rule bound(Bound::Op op, double lo, double hi = 0.0, std::string note = "") {
+  Bound b;
+  b.op = op;
+  b.lo = lo;
+  b.hi = hi;
+  b.note = std::move(note);
+  Rule r;
+  r.bounds.push_back(std::move(b));
+  return r;
 }
-inline Rule in_left_open(double lo, double hi) { return Rule{{{Bound::kLeftOpen, lo, hi}}}; }
+inline Rule any() { return {}; }
+inline Rule required() {
+  Rule r;
+  r.required = true;
+  return r;
+}
+inline Rule positive() { return bound(Bound::kGt, 0.0); }
+inline Rule non_negative() { return bound(Bound::kGe, 0.0); }
+inline Rule at_least(double lo) { return bound(Bound::kGe, lo); }
+inline Rule at_most(double hi, std::string note = "") { return bound(Bound::kLe, 0.0, hi, std::move(note)); }
+inline Rule in(double lo, double hi, std::string note = "") { return bound(Bound::kClosed, lo, hi, std::move(note)); }
+inline Rule in_left_open(double lo, double hi) { return bound(Bound::kLeftOpen, lo, hi); }
+inline Rule unit_norm(std::string what) {
+  Rule r;
+  r.unit_of = std::move(what);
+  return r;
+}
+inline Rule text(bool (*ok)(const std::string&), std::string rule) {
+  Rule r;
+  r.text_ok = ok;
+  r.text_rule = std::move(rule);
+  return r;
+}
+// An integer that must differ from another member of the list (two buttons).
+inline Rule differs_from(const int& other) {
+  Rule r = bound(Bound::kDiffers, 0.0);
+  r.bounds[0].int_ref = &other;
+  return r;
+}
+// Any other rule on a number, stated as "must <text>".
+inline Rule number(bool (*ok)(double), std::string text) {
+  Rule r = bound(Bound::kPredicate, 0.0, 0.0, std::move(text));
+  r.bounds[0].predicate = ok;
+  return r;
+}
 // Greater than another member of the same list, visited before this one.
-inline Rule above(const double& other) { return Rule{{{Bound::kGt, 0.0, 0.0, &other}}}; }
+inline Rule above(const double& other) {
+  Rule r = bound(Bound::kGt, 0.0);
+  r.bounds[0].ref = &other;
+  return r;
+}
 }  // namespace rule
 
 // A member shown in the file as a diagonal [N numbers] (an inertia matrix).
@@ -85,6 +136,25 @@ struct Diagonal {
 struct NanosAsSeconds {
   std::int64_t& ns;
 };
+
+// A duration member shown in the file in milliseconds (>= 0, <= 1000 h); for the optional
+// one 0 means none (infinite).
+struct DurationMs {
+  std::chrono::nanoseconds& d;
+};
+struct OptionalDurationMs {
+  std::optional<std::chrono::nanoseconds>& d;
+};
+
+namespace detail {
+// 1000 h: far beyond any sensible duration, far below what int64 nanoseconds hold.
+inline constexpr double kMaxDurationMs = 3.6e9;
+inline Rule duration_rule() { return rule::non_negative() & rule::at_most(kMaxDurationMs, "(1000 h)"); }
+inline double to_ms(std::chrono::nanoseconds d) { return std::chrono::duration<double, std::milli>(d).count(); }
+inline std::chrono::nanoseconds from_ms(double ms) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(ms));
+}
+}  // namespace detail
 
 // Names of an enum's values in the file, in the order the rule lists them.
 template <class E>
@@ -108,7 +178,7 @@ const char* name_of(const E& value, Choices<E> choices) {
 // Fills a struct from a Map. `paths` is shared by the loaders of one file.
 class Loader {
  public:
-  Loader(const Map& m, FieldPaths& paths) : m_(m), paths_(paths) {}
+  Loader(Map m, FieldPaths& paths) : m_(std::move(m)), paths_(paths) {}
   const Map& map() const { return m_; }
 
   template <class T>
@@ -119,6 +189,10 @@ class Loader {
       const auto v = rule.required ? m_.required_vector(key, N) : m_.get_vector(key, def);
       for (int i = 0; i < N; ++i) rule.check(m_, key, v[i], paths_, "entry " + std::to_string(i));
       value = Eigen::Map<const T>(v.data());
+      if (!rule.unit_of.empty()) {
+        m_.check(key, std::abs(value.norm() - 1.0) <= 1e-6, value.norm(), "must be a unit " + rule.unit_of + " (norm shown)");
+        value.normalize();
+      }
     } else if constexpr (std::is_same_v<T, std::chrono::milliseconds>) {
       int ms = static_cast<int>(value.count());
       (*this)(key, ms, "", rule, "");
@@ -131,6 +205,8 @@ class Loader {
       const T v = rule.required ? m_.required<T>(key) : m_.get<T>(key, value);
       if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>)
         rule.check(m_, key, static_cast<double>(v), paths_);
+      if constexpr (std::is_same_v<T, std::string>)
+        m_.check(key, !rule.text_ok || rule.text_ok(v), v, "must be " + rule.text_rule);
       value = v;
     }
     paths_[&value] = m_.path(key);
@@ -146,14 +222,36 @@ class Loader {
     (*this)(key, s, unit, rule, doc);
     n.ns = static_cast<std::int64_t>(std::llround(s * 1e9));
   }
+  void operator()(const char* key, DurationMs n, const char* unit, const Rule& rule, const char* doc) {
+    double ms = detail::to_ms(n.d);
+    (*this)(key, ms, unit, detail::duration_rule() & rule, doc);
+    n.d = detail::from_ms(ms);
+  }
+  void operator()(const char* key, OptionalDurationMs n, const char* unit, const Rule& rule, const char* doc) {
+    double ms = n.d ? detail::to_ms(*n.d) : 0.0;
+    (*this)(key, ms, unit, detail::duration_rule() & rule, doc);
+    n.d = ms == 0.0 ? std::nullopt : std::optional<std::chrono::nanoseconds>(detail::from_ms(ms));
+  }
   template <class E>
-  void choice(const char* key, E& value, Choices<E> choices, const char* /*doc*/) {
+  void required_choice(const char* key, E& value, Choices<E> choices, const char* doc) {
+    pick(key, value, choices, m_.required<std::string>(key), doc);
+  }
+  template <class E>
+  void choice(const char* key, E& value, Choices<E> choices, const char* doc) {
+    pick(key, value, choices, m_.get<std::string>(key, detail::name_of(value, choices)), doc);
+  }
+
+ private:
+  template <class E>
+  void pick(const char* key, E& value, Choices<E> choices, const std::string& given, const char* /*doc*/) {
     std::vector<std::string> names;
     for (const auto& c : choices) names.push_back(c.first);
-    const std::string name = one_of(m_, key, m_.get<std::string>(key, detail::name_of(value, choices)), names);
+    const std::string name = one_of(m_, key, given, names);
     for (const auto& c : choices)
       if (name == c.first) value = c.second;
   }
+
+ public:
   // An optional mapping: its fields keep their defaults when it is absent.
   template <class F>
   void section(const char* key, const char* /*doc*/, F&& fields) {
@@ -167,6 +265,29 @@ class Loader {
     Loader sub(m_.child(key), paths_);
     fields(sub);
   }
+  // A section whose rules hold on its defaults too, when it is absent (they compare with
+  // keys of other sections, visited before it).
+  template <class F>
+  void checked_section(const char* key, const char* /*doc*/, F&& fields) {
+    Loader sub(m_.child_or_empty(key), paths_);
+    fields(sub);
+  }
+  // A step of loading between keys (a preset the later keys refine); not run by the others.
+  template <class F>
+  void apply(F&& step) {
+    step();
+  }
+  // Whole-struct checks after a section's keys were read: `check(where)` throws
+  // std::invalid_argument naming the key under `where` ("station.passivity").
+  template <class F>
+  void validate(F&& check) {
+    const std::string where = m_.path("");
+    try {
+      check(where.empty() ? where : where.substr(0, where.size() - 1));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(m_.display_name() + ": " + e.what());
+    }
+  }
   // An optional list of mappings, each element filled by fields(visitor, element).
   template <class T, class F>
   void list(const char* key, std::vector<T>& out, const char* /*doc*/, F&& fields) {
@@ -179,7 +300,7 @@ class Loader {
   }
 
  private:
-  const Map& m_;
+  Map m_;  // a handle: copies share the mapping and what was read
   FieldPaths& paths_;
 };
 
@@ -207,6 +328,20 @@ class Documenter {
   void operator()(const char* key, NanosAsSeconds n, const char* unit, const Rule& rule, const char* doc) {
     rows_.push_back({prefix_ + key, "number", format_number(static_cast<double>(n.ns) * 1e-9), unit, rule_text(rule), doc});
   }
+  void operator()(const char* key, DurationMs n, const char* unit, const Rule& rule, const char* doc) {
+    rows_.push_back({prefix_ + key, "number", format_number(detail::to_ms(n.d)), unit,
+                     rule_text(detail::duration_rule() & rule), doc});
+  }
+  void operator()(const char* key, OptionalDurationMs n, const char* unit, const Rule& rule, const char* doc) {
+    rows_.push_back({prefix_ + key, "number", n.d ? format_number(detail::to_ms(*n.d)) : "0", unit,
+                     rule_text(detail::duration_rule() & rule) + " (0: none)", doc});
+  }
+  template <class E>
+  void required_choice(const char* key, E& value, Choices<E> choices, const char* doc) {
+    choice(key, value, choices, doc);
+    rows_.back().default_value = "";
+    rows_.back().rule = "required, " + rows_.back().rule;
+  }
   template <class E>
   void choice(const char* key, E& value, Choices<E> choices, const char* doc) {
     std::string names;
@@ -225,6 +360,14 @@ class Documenter {
     Documenter sub(prefix_ + key + ".", rows_, paths_);
     fields(sub);
   }
+  template <class F>
+  void checked_section(const char* key, const char* doc, F&& fields) {
+    section(key, doc, fields);
+  }
+  template <class F>
+  void validate(F&&) {}
+  template <class F>
+  void apply(F&&) {}
   template <class T, class F>
   void list(const char* key, std::vector<T>& /*out*/, const char* doc, F&& fields) {
     rows_.push_back({prefix_ + key, "list", "[]", "", "", doc});
@@ -289,12 +432,22 @@ class Collector {
     (*this)(key, diag, u, r, doc);
   }
   void operator()(const char*, NanosAsSeconds, const char*, const Rule&, const char*) {}
+  void operator()(const char*, DurationMs, const char*, const Rule&, const char*) {}
+  void operator()(const char*, OptionalDurationMs, const char*, const Rule&, const char*) {}
   template <class E>
   void choice(const char*, E&, Choices<E>, const char*) {}
+  template <class E>
+  void required_choice(const char*, E&, Choices<E>, const char*) {}
   template <class F>
   void section(const char*, const char*, F&&) {}
   template <class F>
   void required_section(const char*, const char*, F&&) {}
+  template <class F>
+  void checked_section(const char*, const char*, F&&) {}
+  template <class F>
+  void validate(F&&) {}
+  template <class F>
+  void apply(F&&) {}
   template <class T, class F>
   void list(const char*, std::vector<T>&, const char*, F&&) {}
 
@@ -304,21 +457,23 @@ class Collector {
 
 // Reads `s` from `m` through `fields(Loader&, S&)` (found by argument-dependent lookup, or
 // given). Keys of `m` that the list does not name are left for Map::finish() to reject.
+// Returns where each member visited sits, for checks after loading (Map::fail_path).
 template <class S, class F>
-void read(const Map& m, S& s, F&& fields) {
+FieldPaths read(const Map& m, S& s, F&& fields) {
   FieldPaths paths;
   Loader v(m, paths);
   fields(v, s);
+  return paths;
 }
 
-// The rows of `fields` visited on a default `S`, keys under `prefix` ("rate_control.").
-template <class S, class F>
+// The rows `fields(documenter)` lists, keys under `prefix` ("rate_control."); the defaults
+// shown are those of the structs it visits.
+template <class F>
 std::vector<FieldDoc> document(const std::string& prefix, F&& fields) {
-  S s{};
   std::vector<FieldDoc> rows;
   FieldPaths paths;
   Documenter v(prefix, rows, paths);
-  fields(v, s);
+  fields(v);
   return rows;
 }
 

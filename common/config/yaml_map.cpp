@@ -137,6 +137,11 @@ void Map::fail(const std::string& key, const std::string& value_text,
   throw ConfigError(impl_->file_of(path(key)) + ": '" + path(key) + "' = " + value_text + " " + rule);
 }
 
+void Map::fail_path(const std::string& full_path, const std::string& value_text,
+                    const std::string& rule) const {
+  throw ConfigError(impl_->file_of(full_path) + ": '" + full_path + "' = " + value_text + " " + rule);
+}
+
 namespace {
 
 [[noreturn]] void missing(const Map::Impl& m, const std::string& key) {
@@ -347,6 +352,11 @@ std::optional<Map> Map::optional_child(const std::string& key) const {
     return std::nullopt;
   }
   return child(key);
+}
+
+Map Map::child_or_empty(const std::string& key) const {
+  if (const auto c = optional_child(key)) return *c;
+  return Map(impl_->make_child(YAML::Node(YAML::NodeType::Map), path(key) + "."));
 }
 
 std::vector<Map> Map::list(const std::string& key) const {

@@ -65,6 +65,9 @@ class Map {
   // Nested mappings; child().finish() is covered by the root's finish().
   Map child(const std::string& key) const;
   std::optional<Map> optional_child(const std::string& key) const;
+  // child(key) when present, else an empty mapping at that path (its defaults can be checked
+  // and named like read values).
+  Map child_or_empty(const std::string& key) const;
   // A list of mappings, e.g. scenario segments; elements are named 'key[i]'.
   std::vector<Map> list(const std::string& key) const;
   // Fails unless the key is absent or a list; with it, the same as list().
@@ -80,6 +83,9 @@ class Map {
              const std::string& rule) const;
   [[noreturn]] void fail(const std::string& key, const std::string& value_text,
                          const std::string& rule) const;
+  // The same for a full dotted path ("dds.max_pairs"), e.g. one config::read() returned.
+  [[noreturn]] void fail_path(const std::string& full_path, const std::string& value_text,
+                              const std::string& rule) const;
 
   // "station.yaml", and the dotted path of this map ("" for the root, "dds." for a child).
   const std::string& display_name() const;

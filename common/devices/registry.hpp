@@ -21,8 +21,10 @@
 #include <string>
 #include <vector>
 
+#include "config/fields.hpp"
 #include "config/yaml_map.hpp"
 #include "control/impedance.hpp"
+#include "sim/haptic_arm_fields.hpp"
 #include "devices/haptic_device.hpp"
 #include "devices/vehicle_platform.hpp"
 
@@ -53,9 +55,15 @@ struct Backend {
   std::function<std::unique_ptr<Device>(const config::Map& device, const std::optional<config::Map>& backend_section,
                                         const BackendContext& ctx)>
       make;
+  // The keys of `<haptic|platform>.<name>` with their defaults (docs/config.md).
+  std::function<std::vector<config::FieldDoc>(const std::string& prefix)> keys;
 };
 using HapticBackend = Backend<HapticDevice>;
 using PlatformBackend = Backend<VehiclePlatform>;
+
+// The top-level sections the registries read.
+inline constexpr const char* kHapticSection = sim::kAdmittanceSection[0];
+inline constexpr const char* kPlatformSection = "platform";
 
 const std::vector<HapticBackend>& haptic_backends();
 const std::vector<PlatformBackend>& platform_backends();
@@ -63,6 +71,9 @@ const std::vector<PlatformBackend>& platform_backends();
 // Reads `backend` from `section` (default "simulated"), builds that backend. Throws
 // config::ConfigError for an unknown name or a bad key, DeviceError if the device refuses.
 std::unique_ptr<HapticDevice> make_haptic(const config::Map& section, const BackendContext& ctx);
+// Every key of the `haptic` / `platform` section, each backend's under its name.
+std::vector<config::FieldDoc> haptic_keys();
+std::vector<config::FieldDoc> platform_keys();
 std::unique_ptr<VehiclePlatform> make_platform(const config::Map& section, const BackendContext& ctx);
 
 }  // namespace teleop::devices

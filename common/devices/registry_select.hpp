@@ -17,11 +17,27 @@ std::vector<std::string> names(const std::vector<Backend<Device>>& backends) {
   return out;
 }
 
+inline constexpr const char* kBackendKey = "backend";
+
+// `backend` and each backend's keys under `<section>.<name>.`.
+template <class Device>
+std::vector<config::FieldDoc> keys(const std::vector<Backend<Device>>& backends, const std::string& section) {
+  std::string choices;
+  for (const auto& b : backends) choices += (choices.empty() ? "" : " \\| ") + b.name;
+  std::vector<config::FieldDoc> rows = {
+      {section + "." + kBackendKey, "choice", backends.front().name, "", "one of " + choices, "which device drives this side"}};
+  for (const auto& b : backends) {
+    rows.push_back({section + "." + b.name, "section", "", "", "", "backend " + b.name + ": " + b.what});
+    for (auto& r : b.keys(section + "." + b.name + ".")) rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 template <class Device>
 std::unique_ptr<Device> make(const std::vector<Backend<Device>>& backends, const config::Map& section,
                              const BackendContext& ctx) {
   const std::string name =
-      config::one_of(section, "backend", section.get<std::string>("backend", "simulated"), names(backends));
+      config::one_of(section, kBackendKey, section.get<std::string>(kBackendKey, backends.front().name), names(backends));
   std::unique_ptr<Device> device;
   for (const auto& b : backends) {
     if (b.name == name) device = b.make(section, section.optional_child(b.name), ctx);

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "config/vectors.hpp"
+#include "devices/simulated_fields.hpp"
 
 namespace teleop::devices {
 
@@ -81,18 +81,15 @@ namespace {
 // The operator's script: --scenario, else `scenario` (a file name or an inline mapping).
 sim::Scenario read_scenario(const config::Map& device, const std::optional<config::Map>& own,
                             const BackendContext& ctx) {
+  const FileOrInline scenario = file_or_inline(device, own, "simulated", kScenarioKey, ctx.scenario);
   try {
-    if (own && own->is_mapping("scenario")) {
-      if (!ctx.scenario)
-        return sim::parse_scenario(own->yaml_text("scenario"), own->display_name() + ": " + own->path("scenario"));
-      own->ignore("scenario");  // --scenario wins over the inline one
-    }
-    const std::string from_file = own ? own->get<std::string>("scenario", "") : "";
-    const std::string path = ctx.scenario.value_or(from_file);
-    if (path.empty())
-      throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario "
-                                "('haptic.simulated.scenario' or --scenario)");
-    return sim::load_scenario(path);
+    if (scenario.inline_map)
+      return sim::parse_scenario(own->yaml_text(scenario.name),
+                                 own->display_name() + ": " + scenario.key);
+    if (scenario.file.empty())
+      throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario ('" +
+                                scenario.key + "' or --scenario)");
+    return sim::load_scenario(scenario.file);
   } catch (const config::ConfigError&) {
     throw;
   } catch (const std::runtime_error& e) {  // the scenario loader's own messages
@@ -105,23 +102,25 @@ sim::Scenario read_scenario(const config::Map& device, const std::optional<confi
 std::unique_ptr<HapticDevice> make_simulated_haptic(const config::Map& device, const std::optional<config::Map>& own,
                                                     const BackendContext& ctx) {
   SimulatedHapticConfig c;
-  if (const auto adm = device.optional_child("admittance")) {
-    c.admittance.M_adm = config::get_positive_vec<6>(*adm, "M", c.admittance.M_adm);
-    c.admittance.D_adm = config::get_positive_vec<6>(*adm, "D", c.admittance.D_adm);
-  }
+  config::read(device, c.admittance, [](auto& v, sim::AdmittanceParams& a) { admittance_section(v, a); });
   sim::Scenario scenario = read_scenario(device, own, ctx);
   if (own) {
-    if (const auto op = own->optional_child("operator")) {
-      const auto model = config::one_of(*op, "model", op->get<std::string>("model", "paper_like"), {"paper_like", "perfect"});
-      c.human = model == "perfect" ? sim::perfect_operator() : sim::paper_like_operator();
-      c.human.seed = op->get<std::uint64_t>("seed", c.human.seed);
-    }
-    c.auto_arm = own->get<bool>("auto_arm", c.auto_arm);
-    c.linger_s = config::non_negative(*own, "linger_s", own->get<double>("linger_s", c.linger_s));
-    // Repeat the script: trials from the config override the scenario's.
-    scenario.trials = config::in_range(*own, "trials", own->get<int>("trials", scenario.trials), 1, 100000);
+    OperatorModel model = OperatorModel::kPaperLike;
+    int trials = scenario.trials;
+    config::read(*own, c, [&](auto& v, SimulatedHapticConfig& s) { simulated_haptic_fields(v, s, model, trials); });
+    scenario.trials = trials;
   }
   return std::make_unique<SimulatedHapticDevice>(c, std::move(scenario));
+}
+
+std::vector<config::FieldDoc> simulated_haptic_keys(const std::string& prefix) {
+  SimulatedHapticConfig c;
+  OperatorModel model = OperatorModel::kPaperLike;
+  int trials = 1;
+  auto rows = config::document(prefix, [&](auto& v) { simulated_haptic_fields(v, c, model, trials); });
+  rows.insert(rows.begin(), {prefix + kScenarioKey, "file or section", "", "", "required (or --scenario)",
+                             "the operator's script: deploy/scenarios/*.yaml, or the mapping inline"});
+  return rows;
 }
 
 }  // namespace teleop::devices

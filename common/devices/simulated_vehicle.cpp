@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "config/vectors.hpp"
+#include "devices/simulated_fields.hpp"
 
 namespace teleop::devices {
 
@@ -53,28 +53,15 @@ std::optional<PlatformScene> SimulatedVehicle::scene() const {
 
 namespace {
 
-sim::OmavParams read_plant(const std::optional<config::Map>& m, const control::ImpedanceParams& imp) {
+// The plant the impedance law runs on renders the configured gains (vehicle.impedance, .model).
+sim::OmavParams plant_of(const control::ImpedanceParams& imp) {
   sim::OmavParams p;
   p.M_v = imp.M_v;
   p.D_v = imp.D_v;
   p.K_v = imp.K_v;
   p.mass_kg = imp.mass;
   p.inertia_diag_kgm2 = imp.J.diagonal();
-  if (!m) return p;
-  const auto model = config::one_of(*m, "model", m->get<std::string>("model", "ideal_impedance"),
-                                    {"ideal_impedance", "rigid_body"});
-  p.model = model == "rigid_body" ? sim::OmavParams::kRigidBody : sim::OmavParams::kIdealImpedance;
-  p.wrench_max = config::get_positive_vec<6>(*m, "wrench_max", p.wrench_max);
   return p;
-}
-
-sim::FtSensorParams read_ft(const std::optional<config::Map>& m) {
-  sim::FtSensorParams ft;
-  if (!m) return ft;
-  ft.noise_force_N = config::non_negative(*m, "noise_force_N", m->get<double>("noise_force_N", ft.noise_force_N));
-  ft.noise_torque_Nm = config::non_negative(*m, "noise_torque_Nm", m->get<double>("noise_torque_Nm", ft.noise_torque_Nm));
-  ft.seed = m->get<std::uint64_t>("seed", ft.seed);
-  return ft;
 }
 
 }  // namespace
@@ -83,28 +70,29 @@ std::unique_ptr<VehiclePlatform> make_simulated_platform(const config::Map& devi
                                                          const std::optional<config::Map>& own,
                                                          const BackendContext& ctx) {
   SimulatedVehicleConfig c;
-  std::string world = ctx.world.value_or("");
-  if (own) {
-    c.omav = read_plant(own->optional_child("plant"), ctx.vehicle_impedance);
-    c.ft = read_ft(own->optional_child("ft_sensor"));
-    c.contact_threshold_N =
-        config::positive(*own, "contact_threshold_N", own->get<double>("contact_threshold_N", c.contact_threshold_N));
-    if (!own->is_mapping("world")) {
-      if (const std::string from_file = own->get<std::string>("world", ""); world.empty()) world = from_file;
-    } else if (!world.empty()) {
-      own->ignore("world");  // --world wins over the inline one
-    } else {
-      c.world = sim::read_world(own->child("world"));
-      return std::make_unique<SimulatedVehicle>(c);
-    }
+  c.omav = plant_of(ctx.vehicle_impedance);
+  if (own) config::read(*own, c, [](auto& v, SimulatedVehicleConfig& s) { simulated_platform_fields(v, s); });
+  const FileOrInline world = file_or_inline(device, own, "simulated", kWorldKey, ctx.world);
+  if (world.inline_map) {
+    c.world = sim::read_world(*world.inline_map);
+  } else if (world.file.empty()) {
+    throw config::ConfigError(device.display_name() + ": the simulated platform needs a world ('" + world.key +
+                              "' or --world)");
   } else {
-    c.omav = read_plant(std::nullopt, ctx.vehicle_impedance);
+    c.world = sim::load_world(world.file);
   }
-  if (world.empty())
-    throw config::ConfigError(device.display_name() + ": the simulated platform needs a world "
-                              "('platform.simulated.world' or --world)");
-  c.world = sim::load_world(world);
   return std::make_unique<SimulatedVehicle>(c);
+}
+
+std::vector<config::FieldDoc> simulated_platform_keys(const std::string& prefix) {
+  SimulatedVehicleConfig c;
+  auto rows = config::document(prefix, [&](auto& v) { simulated_platform_fields(v, c); });
+  rows.insert(rows.begin(), {prefix + kWorldKey, "file or section", "", "", "required (or --world)",
+                             "the world: deploy/worlds/*.yaml (keys below under world.), or the mapping inline"});
+  sim::World w;
+  math::Vec4 q(1, 0, 0, 0);
+  for (auto& r : config::document(prefix + kWorldKey + ".", [&](auto& v) { sim::fields(v, w, q); })) rows.push_back(r);
+  return rows;
 }
 
 }  // namespace teleop::devices

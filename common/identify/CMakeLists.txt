@@ -3,7 +3,7 @@ find_package(Ceres REQUIRED)
 teleop_add_library(identify
   SOURCES identify.cpp
   PUBLIC_DEPS teleop::math
-  PRIVATE_DEPS teleop::control teleop::stats Ceres::ceres yaml-cpp)
+  PRIVATE_DEPS teleop::control teleop::sim teleop::config teleop::stats Ceres::ceres yaml-cpp)
 
 # Synthetic data with known parameters, shared by the tests and the benchmark.
 if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)

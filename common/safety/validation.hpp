@@ -17,6 +17,7 @@
 #include <string>
 
 #include "msgs/messages.hpp"
+#include "msgs/watchdog.hpp"
 
 namespace teleop::safety {
 
@@ -143,7 +144,7 @@ class WriterSession {
 // jump's size. No allocation.
 class LateFilter {
  public:
-  static constexpr std::int64_t kDefaultLateAfterNs = 100000000;  // 0.1 s, the deployed watchdogs
+  static constexpr std::int64_t kDefaultLateAfterNs = msgs::kWatchdogTimeoutNs;  // the deployed watchdogs
   static constexpr int kBuckets = 8;
   static constexpr std::int64_t kBucketNs = 1000000000;  // 1 s
 

@@ -38,6 +38,7 @@
 #include "control/feedback.hpp"
 #include "control/reference.hpp"
 #include "msgs/messages.hpp"
+#include "msgs/watchdog.hpp"
 #include "passivity/tdpa.hpp"  // passivity hook
 #include "station/coupling_metrics.hpp"
 #include "station/delay_scaling.hpp"
@@ -54,7 +55,7 @@ struct StationParams {
   control::RateControlParams rate;
   control::FeedbackParams feedback;
   double feedback_ramp_start = 0.002;  // [s] age at which the interaction part starts fading
-  double feedback_timeout = 0.1;       // [s] age at which it is zero; also the echo's freshness bound
+  double feedback_timeout = msgs::kWatchdogTimeoutS;  // [s] age at which it is zero; also the echo's freshness bound
   double arm_ramp_s = 0.5;  // [s] command gain 0 -> 1 once the vehicle tracks (0: no ramp)
   // Passivity controller on the feedback port (passivity/tdpa.hpp); default off.
   passivity::PassivityParams passivity;

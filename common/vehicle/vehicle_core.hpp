@@ -18,6 +18,7 @@
 
 #include "control/impedance.hpp"
 #include "msgs/messages.hpp"
+#include "msgs/watchdog.hpp"
 #include "passivity/tdpa.hpp"
 
 namespace teleop::vehicle {
@@ -29,7 +30,7 @@ using math::Wrench;
 struct VehicleParams {
   std::uint32_t vehicle_id = 1;
   control::ImpedanceParams impedance;
-  double reference_timeout = 0.1;    // [s] age of the last valid reference that forces hold
+  double reference_timeout = msgs::kWatchdogTimeoutS;  // [s] age of the last valid reference that forces hold
   bool extrapolate_reference = true;  // move the held reference with its twist
   // Leaving hold needs a reference that starts where the vehicle holds: a new anchor farther
   // than this from the held pose is refused (e.g. a restarted vehicle receiving the

@@ -23,14 +23,11 @@ dds:
   loopback_only: true           # both services on this machine; see station_two_machines.yaml
   max_pairs: 10                 # pairs on this host and domain: 2 participant slots each + 4
                                 # (docs/cost.md); the same in every service of the domain
-  # deadline_ms 0 (off) on the 1 kHz streams: the vendors' deadline timers are restarted on
-  # every sample (Fast DDS: 25 -> 11 % of a core per service, docs/cost.md); the watchdogs
-  # (vehicle.reference_timeout_s, feedback.timeout_s) do the safety. A reader still asking for
-  # 5 ms matches no writer of this config: update both services' configs together.
-  qos:
-    reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}
-    feedback: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}
-    state: {reliability: reliable, history: keep_last, depth: 4, heartbeat_ms: 20}
+  # QoS: the code defaults (transport::high_rate_qos / state_qos, listed in docs/config.md),
+  # the same in both services so they cannot drift apart: best_effort, keep_last 1, no
+  # deadline on the 1 kHz streams (the vendors restart their deadline timers on every sample,
+  # Fast DDS: 25 -> 11 % of a core per service, docs/cost.md; the watchdogs do the safety);
+  # reliable, keep_last 4, heartbeat 20 ms on state. Override per stream under dds.qos.<stream>.
 
 rate_control:                   # eq. (8)-(9), paper Table I
   v_max: 1.0                    # [1/s] handle offset [m] -> velocity [m/s]
@@ -55,7 +52,8 @@ feedback:                       # eq. (10)-(12)
   recentering: true
   interaction: true
   ramp_start_s: 0.002           # feedback older than this starts fading ...
-  timeout_s: 0.1                # ... and is zero at this age (station clock)
+                                # ... and is zero at timeout_s (station clock; the code default,
+                                # the streams' one watchdog timeout, msgs/watchdog.hpp: 0.1 s)
 
 haptic:
   backend: simulated            # simulated | spacenav | plugin (docs/devices.md); --config an overlay to switch

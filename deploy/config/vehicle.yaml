@@ -5,7 +5,8 @@ vehicle:
   duration_s: 0                 # 0: run until SIGINT/SIGTERM
   log: ""
   state_rate_hz: 50             # VehicleState rate (Feedback goes at the loop rate)
-  reference_timeout_s: 0.1      # hold when the last valid reference is older (vehicle clock)
+  # reference_timeout_s: hold when the last valid reference is older (vehicle clock); the code
+  # default, the streams' one watchdog timeout (msgs/watchdog.hpp: 0.1 s)
   extrapolate_reference: true   # move the last reference with its twist between samples
   passivity:                    # time-domain passivity on the reference port (delayed links)
     mode: off                   # off | observe (energies only) | control
@@ -56,14 +57,11 @@ dds:
   loopback_only: true
   max_pairs: 10                 # pairs on this host and domain: 2 participant slots each + 4
                                 # (docs/cost.md); the same in every service of the domain
-  # deadline_ms 0 (off) on the 1 kHz streams: the vendors' deadline timers are restarted on
-  # every sample (Fast DDS: 25 -> 11 % of a core per service, docs/cost.md); the watchdogs
-  # (vehicle.reference_timeout_s, feedback.timeout_s) do the safety. A reader still asking for
-  # 5 ms matches no writer of this config: update both services' configs together.
-  qos:
-    reference: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}
-    feedback: {reliability: best_effort, history: keep_last, depth: 1, deadline_ms: 0}
-    state: {reliability: reliable, history: keep_last, depth: 4, heartbeat_ms: 20}
+  # QoS: the code defaults (transport::high_rate_qos / state_qos, listed in docs/config.md),
+  # the same in both services so they cannot drift apart: best_effort, keep_last 1, no
+  # deadline on the 1 kHz streams (the vendors restart their deadline timers on every sample,
+  # Fast DDS: 25 -> 11 % of a core per service, docs/cost.md; the watchdogs do the safety);
+  # reliable, keep_last 4, heartbeat 20 ms on state. Override per stream under dds.qos.<stream>.
 
 validation:                     # received samples outside these are rejected and counted
   writer_handover_s: 0.25        # a second writer is heard only after the session writer was silent this long (> reference_timeout_s)

@@ -58,11 +58,15 @@ void fields(V& v, runtime::RealtimeConfig& r) {
   v("cpu", r.cpu, "", rule::at_least(-1), "pin the loop to this CPU (-1: no affinity)");
 }
 
+// An IPv4 or IPv6 literal (no host names: which interface listens must be explicit).
+bool is_ip_address(const std::string& text);
+
 // `telemetry.live`: the Foxglove WebSocket server (absent: off).
 template <class V>
 void fields(V& v, live::LiveConfig& c) {
   v("enabled", c.enabled, "", rule::any(), "serve live telemetry");
-  v("bind", c.bind, "", rule::any(), "IPv4 or IPv6 address (127.0.0.1 = this machine only)");
+  v("bind", c.bind, "", rule::text(is_ip_address, "an IPv4 or IPv6 address (127.0.0.1 = this machine only)"),
+    "address the server listens on");
   v("port", c.port, "", rule::in(0, 65535), "TCP port (0: any free port)");
   v("rate_hz", c.rate_hz, "Hz", rule::in_left_open(0, 1000), "per channel");
 }
@@ -123,7 +127,11 @@ void fields(V& v, LinkConfig& c, const std::vector<std::string>& streams) {
   v("release_priority", c.release_priority, "", rule::in(0, 99), "SCHED_FIFO priority of the release thread (0: normal)");
   v.section("impair", "per outgoing stream", [&](auto& impair) {
     for (const std::string& stream : streams)
-      impair.section(stream.c_str(), "the impairment of this stream", [&](auto& s) { fields(s, c.impair[stream]); });
+      impair.section(stream.c_str(), "the impairment of this stream", [&](auto& s) {
+        link::ImpairmentConfig& i = c.impair[stream];
+        fields(s, i);
+        s.validate([&](const std::string& where) { link::validate(i, where); });
+      });
   });
 }
 
@@ -140,14 +148,18 @@ void handover_fields(V& v, safety::ReceiveTiming& t, const double& watchdog_s) {
 // The sections every service reads the same way, beside `dds` (config/dds_config.hpp): the
 // run keys in the side's own section, `realtime` and `telemetry`. `side_extra(visitor)` adds
 // that side's own keys to its section.
+// `side` nullptr: the telemetry only.
 template <class V, class F>
 void common_fields(V& v, CommonConfig& c, const char* side, F&& side_extra) {
-  v.required_section(side, "this service's run", [&](auto& s) {
-    fields(s, c.run);
-    side_extra(s);
-  });
-  v.section("realtime", "the loop thread (warns and continues where not permitted)",
-            [&](auto& s) { fields(s, c.realtime); });
+  if (side) {
+    v.required_section(side, "this service's run", [&](auto& s) {
+      fields(s, c.run);
+      side_extra(s);
+    });
+  }
+  if (side)
+    v.section("realtime", "the loop thread (warns and continues where not permitted)",
+              [&](auto& s) { fields(s, c.realtime); });
   v.section("telemetry", "live view and recording", [&](auto& t) {
     t.section("live", "Foxglove WebSocket server (docs/live.md)", [&](auto& s) { fields(s, c.live); });
     t.section("record", "MCAP recorder (docs/logging.md)", [&](auto& s) { fields(s, c.record); });
@@ -157,7 +169,10 @@ void common_fields(V& v, CommonConfig& c, const char* side, F&& side_extra) {
 template <class V>
 void passivity_section(V& v, passivity::PassivityParams& p) {
   v.section("passivity", "time-domain passivity controller of this side (docs/control.md)",
-            [&](auto& s) { fields(s, p); });
+            [&](auto& s) {
+              fields(s, p);
+              s.validate([&](const std::string& where) { passivity::validate(p, where); });
+            });
 }
 
 template <class V>

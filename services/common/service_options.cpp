@@ -1,5 +1,7 @@
 #include "service_options.hpp"
 
+#include "common_fields.hpp"
+
 #include <arpa/inet.h>
 #include <signal.h>
 
@@ -133,66 +135,53 @@ transport::Qos load_stream_qos(const config::Map& dds, const std::string& stream
 
 config::Map load_layers(const CommandLine& cli) { return config::Map::load_files(cli.config_paths); }
 
-live::LiveConfig load_live(const config::Map& root) {
-  live::LiveConfig c;
-  const auto telemetry = root.optional_child("telemetry");
-  const auto m = telemetry ? telemetry->optional_child("live") : std::nullopt;
-  if (!m) return c;
-  c.enabled = m->get<bool>("enabled", c.enabled);
-  c.bind = m->get<std::string>("bind", c.bind);
+bool is_ip_address(const std::string& text) {
   unsigned char address[16];
-  m->check("bind", ::inet_pton(AF_INET, c.bind.c_str(), address) == 1 ||
-                       ::inet_pton(AF_INET6, c.bind.c_str(), address) == 1,
-           c.bind, "must be an IPv4 or IPv6 address (127.0.0.1 = this machine only)");
-  c.port = static_cast<std::uint16_t>(config::in_range(*m, "port", m->get<int>("port", c.port), 0, 65535));
-  c.rate_hz = m->get<double>("rate_hz", c.rate_hz);
-  m->check("rate_hz", c.rate_hz > 0.0 && c.rate_hz <= 1000.0, c.rate_hz, "must be in (0, 1000]");
-  return c;
+  return ::inet_pton(AF_INET, text.c_str(), address) == 1 || ::inet_pton(AF_INET6, text.c_str(), address) == 1;
+}
+
+namespace {
+
+template <class V>
+void telemetry_only(V& v, CommonConfig& c) {
+  common_fields(v, c, nullptr, [](auto&) {});
+}
+
+}  // namespace
+
+live::LiveConfig load_live(const config::Map& root) {
+  CommonConfig c;
+  config::read(root, c, [](auto& v, CommonConfig& s) { telemetry_only(v, s); });
+  return c.live;
 }
 
 log::RecorderOptions load_record(const config::Map& root) {
-  log::RecorderOptions o;
-  const auto telemetry = root.optional_child("telemetry");
-  const auto m = telemetry ? telemetry->optional_child("record") : std::nullopt;
-  if (!m) return o;
-  const std::string name = config::one_of(*m, "compression", m->get<std::string>("compression", "zstd"),
-                                          {"none", "zstd", "lz4"});
-  log::mcap::parse_compression(name, o.compression);  // one_of checked the name
-  o.chunk_size = static_cast<std::size_t>(
-      config::in_range(*m, "chunk_size", m->get<double>("chunk_size", static_cast<double>(o.chunk_size)),
-                       4096.0, 64.0 * 1024 * 1024));
-  o.flush_interval = std::chrono::milliseconds(config::in_range(
-      *m, "flush_interval_ms", m->get<int>("flush_interval_ms", static_cast<int>(o.flush_interval.count())), 1, 100));
-  return o;
+  CommonConfig c;
+  config::read(root, c, [](auto& v, CommonConfig& s) { telemetry_only(v, s); });
+  return c.record;
 }
 
-CommonConfig load_common(const config::Map& root, const std::string& section,
-                         const CommandLine& cli) {
-  CommonConfig c;
-  const config::Map run = root.child(section);
-  c.run.vehicle_id = run.required<std::uint32_t>("vehicle_id");
-  c.run.duration_s = config::non_negative(run, "duration_s", run.get<double>("duration_s", 0.0));
-  c.run.log = run.get<std::string>("log", "");
-
+void load_dds(const config::Map& root, const CommandLine& cli, CommonConfig& c) {
   const config::Map dds = root.child("dds");
   c.dds = config::load_participant(dds, cli.domain);  // the slot rule sees the final domain
   c.qos.reference = load_stream_qos(dds, "reference", c.qos.reference);
   c.qos.feedback = load_stream_qos(dds, "feedback", c.qos.feedback);
   c.qos.state = load_stream_qos(dds, "state", c.qos.state);
   if (cli.vendor) c.dds.vendor = transport::vendor_from_string(*cli.vendor);
-  if (const auto rt = root.optional_child("realtime")) {
-    c.realtime.rate_hz = config::positive(*rt, "rate_hz", rt->get<double>("rate_hz", c.realtime.rate_hz));
-    c.realtime.fifo_priority =
-        config::in_range(*rt, "fifo_priority", rt->get<int>("fifo_priority", 0), 0, 99);
-    c.realtime.lock_memory = rt->get<bool>("lock_memory", false);
-    c.realtime.cpu = rt->get<int>("cpu", -1);
-    rt->check("cpu", c.realtime.cpu >= -1, c.realtime.cpu, "must be >= -1");
-  }
-  c.live = load_live(root);
-  c.record = load_record(root);
+}
+
+void apply_command_line(const CommandLine& cli, CommonConfig& c) {
   if (cli.vehicle_id) c.run.vehicle_id = *cli.vehicle_id;
   if (cli.duration_s) c.run.duration_s = *cli.duration_s;
   if (cli.log) c.run.log = *cli.log;
+}
+
+CommonConfig load_common(const config::Map& root, const std::string& section,
+                         const CommandLine& cli) {
+  CommonConfig c;
+  config::read(root, c, [&](auto& v, CommonConfig& s) { common_fields(v, s, section.c_str(), [](auto&) {}); });
+  load_dds(root, cli, c);
+  apply_command_line(cli, c);
   return c;
 }
 

@@ -81,6 +81,11 @@ struct CommonConfig {
 // The layered config of the command line: Map::load_files(cli.config_paths).
 config::Map load_layers(const CommandLine& cli);
 
+// `dds` (required): the participant and the three streams' QoS; --domain and --vendor applied.
+void load_dds(const config::Map& root, const CommandLine& cli, CommonConfig& c);
+// --vehicle-id, --duration and --log over what the config says.
+void apply_command_line(const CommandLine& cli, CommonConfig& c);
+// The sections every service reads (common_fields.hpp) with the command line applied;
 // `section` is "station" or "vehicle": the run keys live there.
 CommonConfig load_common(const config::Map& root, const std::string& section,
                          const CommandLine& cli);

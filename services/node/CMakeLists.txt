@@ -46,6 +46,13 @@ teleop_add_benchmark(mujoco_realism_walk SOURCES bench/mujoco_realism_walk.cpp L
 if(TARGET mujoco_realism_walk)
   target_compile_definitions(mujoco_realism_walk PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-# One-off (not in the suite): the loaded values of config files, for before/after comparisons.
-add_executable(config_dump EXCLUDE_FROM_ALL /tmp/p/config_dump.cpp)
-target_link_libraries(config_dump PRIVATE teleop::node)
+# docs/config.md, generated from the parameter lists; the test fails when the page is stale.
+add_executable(teleop-config-reference config_reference.cpp)
+target_link_libraries(teleop-config-reference PRIVATE teleop::node)
+target_compile_options(teleop-config-reference PRIVATE ${TELEOP_WARNINGS})
+if(TELEOP_BUILD_TESTS)
+  add_test(NAME config_reference
+           COMMAND sh -c "\"$1\" | diff -u \"$2\" - || { echo 'docs/config.md is stale: run teleop-config-reference > docs/config.md'; exit 1; }"
+                   config_reference $<TARGET_FILE:teleop-config-reference> ${PROJECT_SOURCE_DIR}/docs/config.md)
+  set_tests_properties(config_reference PROPERTIES LABELS unit TIMEOUT 30)
+endif()

@@ -85,7 +85,7 @@ void fields(V& v, StationConfig& c) {
   v.section("feedback", "eq. (10)-(12)", [&](auto& s) { feedback_fields(s, c.core); });
   v.section("decoupling", "decoupling aids (default all off: the paper's method)",
             [&](auto& s) { decoupling_fields(s, c.core.decoupling); });
-  v.section("validation", "received samples outside these are rejected and counted", [&](auto& s) {
+  v.checked_section("validation", "received samples outside these are rejected and counted", [&](auto& s) {
     handover_fields(s, c.receive_timing, c.core.feedback_timeout);
     s.section("feedback", "wrench limits of received feedback", [&](auto& f) { fields(f, c.feedback_limits); });
     s.section("state", "motion limits of received vehicle state", [&](auto& f) { motion_limit_fields(f, c.state_limits); });

@@ -38,7 +38,7 @@ void fields(V& v, VehicleConfig& c) {
     vehicle_fields(s, c.state_rate_hz, c.core);
     passivity_section(s, c.core.passivity);
   });
-  v.section("validation", "received samples outside these are rejected and counted", [&](auto& s) {
+  v.checked_section("validation", "received samples outside these are rejected and counted", [&](auto& s) {
     handover_fields(s, c.receive_timing, c.core.reference_timeout);
     s.section("reference", "motion limits of received references",
               [&](auto& f) { motion_limit_fields(f, c.reference_limits); });

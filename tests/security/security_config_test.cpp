@@ -58,11 +58,11 @@ TEST(SecurityConfig, ErrorsNameTheKeyAndTheFile) {
   const std::string perm = cred.trusted_dir + "/station-1/permissions.p7s";
   const std::string missing = cred.work_dir + "/no-such-permissions.p7s";
   EXPECT_EQ(error_of(dds_yaml("fastdds", integration::replace_once(section, perm, missing))),
-            "vehicle.yaml: 'dds.security.permissions' = '" + missing + "' is not a readable file");
+            "vehicle.yaml: 'dds.security.permissions' = '" + missing + "' must be a readable file");
   // A folder is not a document.
   EXPECT_EQ(error_of(dds_yaml("fastdds", integration::replace_once(section, perm, cred.trusted_dir))),
             "vehicle.yaml: 'dds.security.permissions' = '" + cred.trusted_dir +
-                "' is not a readable file");
+                "' must be a readable file");
   const std::string gov_line = "    governance: " + cred.trusted_dir + "/governance.p7s\n";
   EXPECT_EQ(error_of(dds_yaml("fastdds", integration::replace_once(section, gov_line, ""))),
             "vehicle.yaml: missing required key 'dds.security.governance'");
@@ -139,7 +139,7 @@ TEST(SecureServiceConfig, VehicleWithAMissingDocumentExitsNamingIt) {
   run.output = cred.work_dir + "/vehicle_missing_key.out";
   auto p = integration::start(integration::Service::kVehicle, run);
   EXPECT_EQ(p->wait(20s), 2) << p->output();
-  EXPECT_NE(p->output().find("'dds.security.private_key' = '" + missing + "' is not a readable file"),
+  EXPECT_NE(p->output().find("'dds.security.private_key' = '" + missing + "' must be a readable file"),
             std::string::npos)
       << p->output();
 }

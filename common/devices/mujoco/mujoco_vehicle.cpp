@@ -11,7 +11,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "config/vectors.hpp"
+#include "devices/mujoco/mujoco_fields.hpp"
 #include "sim/contact.hpp"
 
 namespace teleop::devices {
@@ -526,70 +526,12 @@ DeviceReport MujocoVehicle::report() const {
           counters_.sim_faults};
 }
 
-namespace {
-
-template <int N>
-Eigen::Matrix<double, N, 1> vec_of(const config::Map& m, const std::string& key) {
-  const auto v = m.required_vector(key, N);
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
-}
-
-double pos(const config::Map& m, const std::string& key, double def) {
-  return config::positive(m, key, m.get<double>(key, def));
-}
-double nonneg(const config::Map& m, const std::string& key, double def) {
-  return config::non_negative(m, key, m.get<double>(key, def));
-}
-
-void read_realism(const config::Map& own, MujocoVehicleConfig& c) {
-  if (const auto t = own.optional_child("tip")) {
-    c.tip_stiffness_N_per_m = pos(*t, "stiffness_N_per_m", c.tip_stiffness_N_per_m);
-    c.tip_damping_Ns_per_m = nonneg(*t, "damping_Ns_per_m", c.tip_damping_Ns_per_m);
-  }
-  if (const auto mo = own.optional_child("motor")) {
-    c.motor_lag = mo->get<bool>("lag", c.motor_lag);
-    c.motor_time_constant_s = config::in_range(*mo, "time_constant_s", mo->get<double>("time_constant_s", c.motor_time_constant_s), 0.001, 1.0);
-    c.thrust_max_N = pos(*mo, "thrust_max_N", c.thrust_max_N);
-  }
-  if (const auto s = own.optional_child("servo")) {
-    c.servo_slew_limit = s->get<bool>("slew_limit", c.servo_slew_limit);
-    c.servo_slew_radps = pos(*s, "slew_rate_radps", c.servo_slew_radps);
-    c.servo_torque_max_Nm = pos(*s, "torque_max_Nm", c.servo_torque_max_Nm);
-  }
-  if (const auto e = own.optional_child("estimator")) {
-    c.estimator = e->get<bool>("enabled", c.estimator);
-    c.pose_rate_hz = config::in_range(*e, "pose_rate_hz", e->get<double>("pose_rate_hz", c.pose_rate_hz), 1.0, 1000.0);
-    c.pose_latency_s = config::in_range(*e, "pose_latency_s", e->get<double>("pose_latency_s", c.pose_latency_s), 0.0,
-                                        (vehicle::PoseEstimator::kHistory - 1) * 0.001);
-    c.pose_noise_m = nonneg(*e, "pose_noise_m", c.pose_noise_m);
-    c.pose_noise_rad = nonneg(*e, "pose_noise_rad", c.pose_noise_rad);
-    c.gyro_noise_radps = nonneg(*e, "gyro_noise_radps", c.gyro_noise_radps);
-    c.accel_noise_mps2 = nonneg(*e, "accel_noise_mps2", c.accel_noise_mps2);
-  }
-  if (const auto f = own.optional_child("ft_sensor")) {
-    c.ft_noise_force_N = nonneg(*f, "noise_force_N", c.ft_noise_force_N);
-    c.ft_noise_torque_Nm = nonneg(*f, "noise_torque_Nm", c.ft_noise_torque_Nm);
-  }
-}
-
-}  // namespace
-
 MujocoVehicleConfig read_mujoco_config(const config::Map& device, const std::optional<config::Map>& own) {
   if (!own) throw config::ConfigError(device.display_name() + ": the mujoco platform needs 'platform.mujoco' "
                                       "(vehicle_model, structure, start)");
   MujocoVehicleConfig c;
-  c.vehicle_model = own->required<std::string>("vehicle_model");
-  c.structure = own->required<std::string>("structure");
-  const config::Map start = own->child("start");
-  c.start.p = vec_of<3>(start, "p_W");
-  if (start.has("q_WS")) {
-    const math::Vec4 q = vec_of<4>(start, "q_WS");
-    start.check("q_WS", std::abs(q.norm() - 1.0) <= 1e-6, q.norm(), "must be a unit quaternion [w, x, y, z] (norm shown)");
-    c.start.R = math::quat_from_wxyz(q.normalized()).toRotationMatrix();
-  }
-  read_realism(*own, c);
-  c.seed = own->get<std::uint64_t>("seed", c.seed);
-  c.contact_threshold_N = pos(*own, "contact_threshold_N", c.contact_threshold_N);
+  math::Vec4 q(1, 0, 0, 0);
+  config::read(*own, c, [&](auto& v, MujocoVehicleConfig& m) { fields(v, m, q); });
   return c;
 }
 
@@ -620,6 +562,12 @@ std::unique_ptr<VehiclePlatform> make_mujoco_platform(const config::Map& device,
   auto v = std::make_unique<MujocoVehicle>(c);
   check_plant_model(*v, c, ctx.vehicle_impedance);
   return v;
+}
+
+std::vector<config::FieldDoc> mujoco_keys(const std::string& prefix) {
+  MujocoVehicleConfig c;
+  math::Vec4 q(1, 0, 0, 0);
+  return config::document(prefix, [&](auto& v) { fields(v, c, q); });
 }
 
 }  // namespace teleop::devices

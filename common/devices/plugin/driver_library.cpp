@@ -10,17 +10,16 @@
 
 namespace teleop::devices {
 
+bool names_a_file(const std::string& path) { return !path.empty(); }
+
 PluginConfig load_plugin_config(const config::Map& device, const std::optional<config::Map>& section) {
   if (!section) {
     device.fail("plugin", "(absent)", "is required with backend 'plugin' (path: <driver.so>)");
   }
   const config::Map& m = *section;
   PluginConfig c;
-  c.path = m.required<std::string>("path");
-  m.check("path", !c.path.empty(), c.path, "must name the driver's shared library");
-  c.call_budget_us = config::positive(m, "call_budget_us", m.get<double>("call_budget_us", c.call_budget_us));
-  c.overrun_limit = config::positive(m, "overrun_limit", m.get<int>("overrun_limit", c.overrun_limit));
-  if (m.has("config")) c.config_yaml = m.yaml_text("config");
+  config::read(m, c, [](auto& v, PluginConfig& p) { fields(v, p); });
+  c.config_yaml = m.yaml_text(kDriverConfigKey);
   return c;
 }
 
@@ -56,6 +55,13 @@ std::vector<std::pair<std::string, double>> GuardedCalls::figures() const {
           {"write_us_p50", write_.percentile_us(0.5)},  {"write_us_p99.9", write_.percentile_us(0.999)},
           {"calls_over_budget", static_cast<double>(read_.overruns() + write_.overruns())},
           {"failed_calls", static_cast<double>(failed_)}, {"faulted", faulted() ? 1.0 : 0.0}};
+}
+
+std::vector<config::FieldDoc> plugin_keys(const std::string& prefix) {
+  PluginConfig c;
+  auto rows = config::document(prefix, [&](auto& v) { fields(v, c); });
+  rows.push_back({prefix + kDriverConfigKey, "section", "", "", "", "the driver's own config, passed through as YAML text"});
+  return rows;
 }
 
 }  // namespace teleop::devices

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "config/fields.hpp"
 #include "config/yaml_map.hpp"
 #include "devices/plugin/call_timer.hpp"
 #include "devices/registry.hpp"
@@ -25,8 +26,22 @@ struct PluginConfig {
   std::string config_yaml;    // `config:` subtree, passed through as YAML text ("" if absent)
 };
 
+bool names_a_file(const std::string& path);  // not empty
+inline constexpr const char* kDriverConfigKey = "config";
+
+// The keys of `<haptic|platform>.plugin` (config/fields.hpp) beside `config`, the driver's own
+// subtree passed through as YAML text.
+template <class V>
+void fields(V& v, PluginConfig& c) {
+  namespace rule = config::rule;
+  v("path", c.path, "", rule::required() & rule::text(names_a_file, "the driver's shared library"), "the driver .so");
+  v("call_budget_us", c.call_budget_us, "us", rule::positive(), "per read()/write() call");
+  v("overrun_limit", c.overrun_limit, "", rule::positive(), "consecutive calls over budget that fault the device");
+}
+
 // Strict load of `<haptic|platform>.plugin`; the section is required (it names the file).
 PluginConfig load_plugin_config(const config::Map& device, const std::optional<config::Map>& section);
+std::vector<config::FieldDoc> plugin_keys(const std::string& prefix);
 
 class DriverLibrary {
  public:

@@ -75,9 +75,17 @@ DeviceReport PluginHapticDevice::report() const {
 std::unique_ptr<HapticDevice> make_plugin_haptic(const config::Map& device, const std::optional<config::Map>& own,
                                                  const BackendContext& ctx) {
   PluginConfig config = load_plugin_config(device, own);
-  const double stale_timeout_s =
-      config::non_negative(*own, "stale_timeout_s", own->get<double>("stale_timeout_s", 0.1));
+  double stale_timeout_s = kDefaultStaleTimeoutS;
+  config::read(*own, config, [&](auto& v, PluginConfig& c) { plugin_haptic_fields(v, c, stale_timeout_s); });
   return std::make_unique<PluginHapticDevice>(config, device.display_name(), ctx.rate_hz, stale_timeout_s);
+}
+
+std::vector<config::FieldDoc> plugin_haptic_keys(const std::string& prefix) {
+  PluginConfig c;
+  double stale_timeout_s = kDefaultStaleTimeoutS;
+  auto rows = config::document(prefix, [&](auto& v) { plugin_haptic_fields(v, c, stale_timeout_s); });
+  rows.push_back({prefix + kDriverConfigKey, "section", "", "", "", "the driver's own config, passed through as YAML text"});
+  return rows;
 }
 
 }  // namespace teleop::devices

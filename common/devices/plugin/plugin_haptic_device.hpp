@@ -22,6 +22,17 @@ struct teleop_haptic_reading;
 
 namespace teleop::devices {
 
+inline constexpr double kDefaultStaleTimeoutS = 0.1;  // [s]
+
+// `haptic.plugin`: the plugin keys (driver_library.hpp) and the haptic side's own.
+template <class V>
+void plugin_haptic_fields(V& v, PluginConfig& c, double& stale_timeout_s) {
+  fields(v, c);
+  v("stale_timeout_s", stale_timeout_s, "s", config::rule::non_negative(),
+    "a reading older than this is not ok (hold)");
+}
+std::vector<config::FieldDoc> plugin_haptic_keys(const std::string& prefix);
+
 class PluginHapticDevice final : public HapticDevice {
  public:
   // Loads the plugin and calls its create(); throws DeviceError naming the device, the config

@@ -70,27 +70,11 @@ std::string open_connection() {
 
 }  // namespace
 
+bool is_signed_axis(double a) { return a == std::round(a) && std::abs(a) >= 1 && std::abs(a) <= 6; }
+
 SpacenavConfig load_spacenav_config(const std::optional<config::Map>& section) {
   SpacenavConfig c;
-  if (!section) return c;
-  const config::Map& m = *section;
-  c.full_scale = config::positive(m, "full_scale", m.get<double>("full_scale", c.full_scale));
-  c.translation_m = config::non_negative(m, "translation_m", m.get<double>("translation_m", c.translation_m));
-  c.rotation_rad = config::in_range(m, "rotation_rad", m.get<double>("rotation_rad", c.rotation_rad), 0.0, M_PI);
-  const std::vector<double> identity(c.axis_map.begin(), c.axis_map.end());
-  const std::vector<double> map = m.has("axis_map") ? m.required_vector("axis_map", 6) : identity;
-  for (std::size_t i = 0; i < 6; ++i) {
-    const double a = map[i];
-    m.check("axis_map", a == std::round(a) && std::abs(a) >= 1 && std::abs(a) <= 6, a,
-            "must hold signed device axes 1..6 (e.g. [1, 2, 3, 4, 5, 6], -3 = inverted z)");
-    c.axis_map[i] = static_cast<int>(a);
-  }
-  c.arm_button = config::non_negative(m, "arm_button", m.get<int>("arm_button", c.arm_button));
-  c.disarm_button = config::non_negative(m, "disarm_button", m.get<int>("disarm_button", c.disarm_button));
-  m.check("disarm_button", c.disarm_button != c.arm_button, c.disarm_button, "must differ from 'arm_button'");
-  c.stale_timeout_s = config::positive(m, "stale_timeout_s", m.get<double>("stale_timeout_s", c.stale_timeout_s));
-  c.reconnect_interval_s =
-      config::positive(m, "reconnect_interval_s", m.get<double>("reconnect_interval_s", c.reconnect_interval_s));
+  if (section) config::read(*section, c, [](auto& v, SpacenavConfig& s) { fields(v, s); });
   return c;
 }
 
@@ -260,6 +244,11 @@ DeviceReport SpacenavDevice::report() const {
 std::unique_ptr<HapticDevice> make_spacenav(const config::Map& device, const std::optional<config::Map>& own,
                                             const BackendContext& /*ctx*/) {
   return std::make_unique<SpacenavDevice>(load_spacenav_config(own), device.display_name());
+}
+
+std::vector<config::FieldDoc> spacenav_keys(const std::string& prefix) {
+  SpacenavConfig c;
+  return config::document(prefix, [&](auto& v) { fields(v, c); });
 }
 
 }  // namespace teleop::devices

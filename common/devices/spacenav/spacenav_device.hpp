@@ -36,6 +36,7 @@
 #include <string>
 #include <thread>
 
+#include "config/fields.hpp"
 #include "config/yaml_map.hpp"
 #include "devices/haptic_device.hpp"
 #include "devices/registry.hpp"
@@ -56,8 +57,34 @@ struct SpacenavConfig {
   double reconnect_interval_s = 0.5;  // between attempts to reach a daemon that went away [s]
 };
 
+bool is_signed_axis(double a);  // 1..6 or -6..-1, whole
+
+// The keys of `haptic.spacenav` (config/fields.hpp).
+template <class V>
+void fields(V& v, SpacenavConfig& c) {
+  namespace rule = config::rule;
+  v("full_scale", c.full_scale, "counts", rule::positive(), "device counts at full deflection (SpaceNavigator: ~350)");
+  v("translation_m", c.translation_m, "m", rule::non_negative(), "handle offset at full deflection");
+  v("rotation_rad", c.rotation_rad, "rad", rule::in(0.0, M_PI), "handle rotation at full deflection");
+  Eigen::Matrix<double, 6, 1> axes;
+  for (int i = 0; i < 6; ++i) axes[i] = c.axis_map[static_cast<std::size_t>(i)];
+  v("axis_map", axes, "",
+    rule::number(is_signed_axis, "hold signed device axes 1..6 (e.g. [1, 2, 3, 4, 5, 6], -3 = inverted z)"),
+    "for each axis of M (x, y, z, rx, ry, rz): the device axis it reads, negative to invert");
+  v.apply([&] {
+    for (int i = 0; i < 6; ++i) c.axis_map[static_cast<std::size_t>(i)] = static_cast<int>(axes[i]);
+  });
+  v("arm_button", c.arm_button, "", rule::non_negative(), "spacenavd button number that arms");
+  v("disarm_button", c.disarm_button, "", rule::non_negative() & rule::differs_from(c.arm_button),
+    "spacenavd button number that disarms");
+  v("stale_timeout_s", c.stale_timeout_s, "s", rule::positive(), "deflected and no motion event this long: not ok (hold)");
+  v("reconnect_interval_s", c.reconnect_interval_s, "s", rule::positive(),
+    "between attempts to reach a daemon that went away");
+}
+
 // Strict load of `haptic.spacenav` (absent: defaults). Errors name the file and the key.
 SpacenavConfig load_spacenav_config(const std::optional<config::Map>& section);
+std::vector<config::FieldDoc> spacenav_keys(const std::string& prefix);
 
 class SpacenavDevice final : public HapticDevice {
  public:

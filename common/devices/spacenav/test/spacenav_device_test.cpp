@@ -343,11 +343,11 @@ TEST(SpacenavConfig, BadKeysNameFileKeyAndRule) {
   };
   EXPECT_EQ(error("spacenav: {axis_map: [1, 2, 7, 4, 5, 6]}"),
             "station.yaml: 'spacenav.axis_map' = 7 must hold signed device axes 1..6 (e.g. [1, 2, 3, 4, 5, 6], -3 = "
-            "inverted z)");
+            "inverted z) (entry 2)");
   EXPECT_EQ(error("spacenav: {full_scale: 0}"), "station.yaml: 'spacenav.full_scale' = 0 must be > 0");
   EXPECT_EQ(error("spacenav: {reconnect_interval_s: 0}"), "station.yaml: 'spacenav.reconnect_interval_s' = 0 must be > 0");
   EXPECT_EQ(error("spacenav: {arm_button: 2, disarm_button: 2}"),
-            "station.yaml: 'spacenav.disarm_button' = 2 must differ from 'arm_button'");
+            "station.yaml: 'spacenav.disarm_button' = 2 must differ from 'spacenav.arm_button'");
   EXPECT_EQ(error("spacenav: {full_scael: 300}"), "station.yaml: unknown key 'spacenav.full_scael' (did you mean 'spacenav.full_scale'?)");
 }
 
