@@ -1,18 +1,7 @@
 #pragma once
-// deploy/config/station.yaml -> plain structs. Keys (all strict, see README):
-//   station:    vehicle_id, duration_s, log, passivity.{mode, energy_reserve_J}
-//   realtime:   rate_hz, fifo_priority, lock_memory, cpu
-//   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
-//   rate_control: v_max, w_max, v_ref_limit[3], w_ref_limit[3], a_ref_limit[3], alpha_ref_limit[3],
-//               arm_ramp_s
-//   feedback:   K_rec[6], r_ST[3], force_limit[3], torque_limit[3], recentering, interaction,
-//               ramp_start_s, timeout_s
-//   haptic:     backend (devices/registry.hpp), admittance.{M[6], D[6]}, <backend>.{...}
-//   decoupling: adaptive.{enabled, K_extra[6], D_extra[6]}, snap.{enabled, enter_ratio, exit_ratio},
-//               lock.{enabled, initial (free|translation_only|rotation_only|x|y|z|roll|pitch|yaw)}
-//   validation: feedback.{force_abs_max_N, torque_abs_max_Nm},
-//               state.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
-//   link:       impair.reference.{...}, release_priority (see link_config.hpp)
+// deploy/config/station.yaml -> plain structs. Every key, its default, unit and rule is in
+// one parameter list (station_fields.hpp, common_fields.hpp, the devices' lists), listed in
+// docs/config.md (generated: teleop-config-reference).
 
 #include <memory>
 

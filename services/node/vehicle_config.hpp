@@ -1,17 +1,7 @@
 #pragma once
-// deploy/config/vehicle.yaml -> plain structs. Keys (all strict, see README):
-//   vehicle:    vehicle_id, duration_s, log,
-//               state_rate_hz, reference_timeout_s, extrapolate_reference,
-//               impedance.{M[6], D[6], K[6]},  (eq. 3, rendered; identify writes these keys)
-//               model.{mass_kg, inertia[3]},   (the controller's plant model)
-//               control.{force_limit[3], torque_limit[3], external_wrench_feedforward},
-//               passivity.{mode, energy_reserve_J, drift_return_rate, drift_return_speed_max,
-//                          drift_return_max_wrench}
-//   platform:   backend (devices/registry.hpp), <backend>.{...} (simulated: world, plant, ft_sensor)
-//   realtime:   rate_hz, fifo_priority, lock_memory, cpu
-//   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
-//   validation: reference.{position_abs_max_m, linear_speed_max_mps, angular_speed_max_radps}
-//   link:       impair.{feedback,vehicle_state}.{...}, release_priority (see link_config.hpp)
+// deploy/config/vehicle.yaml -> plain structs. Every key, its default, unit and rule is in
+// one parameter list (vehicle_fields.hpp, common_fields.hpp, the devices' lists), listed in
+// docs/config.md (generated: teleop-config-reference).
 
 #include <memory>
 

@@ -34,7 +34,7 @@ inline constexpr const char* kDriverConfigKey = "config";
 template <class V>
 void fields(V& v, PluginConfig& c) {
   namespace rule = config::rule;
-  v("path", c.path, "", rule::required() & rule::text(names_a_file, "the driver's shared library"), "the driver .so");
+  v("path", c.path, "", rule::required() & rule::text(names_a_file, "the path of the driver's shared library"), "the driver .so");
   v("call_budget_us", c.call_budget_us, "us", rule::positive(), "per read()/write() call");
   v("overrun_limit", c.overrun_limit, "", rule::positive(), "consecutive calls over budget that fault the device");
 }
