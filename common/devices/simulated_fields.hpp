@@ -11,22 +11,22 @@
 namespace teleop::devices {
 
 // A key of a simulated device that names a file or holds the mapping inline (the scenario,
-// the world); the command line's file (`given`) wins over both. Empty `file` and no `inline_map`:
-// nothing given.
+// the world); the command line's file (`given`) wins over both. Empty `file` and not
+// `is_inline`: nothing given.
 struct FileOrInline {
   const char* name;  // "world"
   std::string key;   // "platform.simulated.world", for messages
   std::string file;
-  std::optional<config::Map> inline_map;
+  bool is_inline = false;  // read it from own->child(name) or own->yaml_text(name)
 };
 
 inline FileOrInline file_or_inline(const config::Map& device, const std::optional<config::Map>& own, const char* backend,
                                    const char* key, const std::optional<std::string>& given) {
-  FileOrInline r{key, device.path(std::string(backend) + "." + key), given.value_or(""), std::nullopt};
+  FileOrInline r{key, device.path(std::string(backend) + "." + key), given.value_or(""), false};
   if (!own) return r;
   if (own->is_mapping(key)) {
     if (given) own->ignore(key);  // the command line wins over the inline one
-    else r.inline_map = own->child(key);
+    else r.is_inline = true;
   } else if (const std::string from_file = own->get<std::string>(key, ""); !given) {
     r.file = from_file;
   }

@@ -83,7 +83,7 @@ sim::Scenario read_scenario(const config::Map& device, const std::optional<confi
                             const BackendContext& ctx) {
   const FileOrInline scenario = file_or_inline(device, own, "simulated", kScenarioKey, ctx.scenario);
   try {
-    if (scenario.inline_map)
+    if (scenario.is_inline)
       return sim::parse_scenario(own->yaml_text(scenario.name),
                                  own->display_name() + ": " + scenario.key);
     if (scenario.file.empty())

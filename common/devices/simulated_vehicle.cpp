@@ -73,8 +73,8 @@ std::unique_ptr<VehiclePlatform> make_simulated_platform(const config::Map& devi
   c.omav = plant_of(ctx.vehicle_impedance);
   if (own) config::read(*own, c, [](auto& v, SimulatedVehicleConfig& s) { simulated_platform_fields(v, s); });
   const FileOrInline world = file_or_inline(device, own, "simulated", kWorldKey, ctx.world);
-  if (world.inline_map) {
-    c.world = sim::read_world(*world.inline_map);
+  if (world.is_inline) {
+    c.world = sim::read_world(own->child(world.name));
   } else if (world.file.empty()) {
     throw config::ConfigError(device.display_name() + ": the simulated platform needs a world ('" + world.key +
                               "' or --world)");

@@ -64,9 +64,10 @@ INSTANTIATE_TEST_SUITE_P(
     Services, BadConfigExits,
     ::testing::Values(
         // A typo'd key (reference_timeout for reference_timeout_s) must not be ignored.
-        BadConfig{"vehicle_unknown_key", Service::kVehicle, "  reference_timeout_s: 0.1",
-                  "  reference_timeout_s: 0.1\n  reference_timeout: 0.1", "", "reference_timeout"},
-        BadConfig{"vehicle_out_of_range", Service::kVehicle, "reference_timeout_s: 0.1", "reference_timeout_s: -0.1",
+        BadConfig{"vehicle_unknown_key", Service::kVehicle, "  extrapolate_reference: true",
+                  "  extrapolate_reference: true\n  reference_timeout: 0.1", "", "reference_timeout"},
+        BadConfig{"vehicle_out_of_range", Service::kVehicle, "  extrapolate_reference: true",
+                  "  extrapolate_reference: true\n  reference_timeout_s: -0.1",
                   "", "reference_timeout_s"},
         BadConfig{"vehicle_missing_world", Service::kVehicle, "", "", "", kMissingWorld, kMissingWorld},
         BadConfig{"vehicle_malformed_world", Service::kVehicle, "", "", "", "malformed.world.yaml: unknown key 'wal'",
