@@ -36,13 +36,6 @@ if(TELEOP_BUILD_TESTS)
   # ~20 s: the MuJoCo vehicle against the analytic rigid body (docs/mujoco.md).
   teleop_add_gtest(mujoco_ladder_test SOURCES test/mujoco_ladder_test.cpp LIBS teleop::node teleop::mujoco_platform
                    LABELS integration TIMEOUT 180)
-  target_compile_definitions(mujoco_ladder_test PRIVATE TELEOP_NODE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 teleop_add_benchmark(mujoco_bench SOURCES bench/mujoco_bench.cpp LIBS teleop::node)
-if(TARGET mujoco_bench)
-  target_compile_definitions(mujoco_bench PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
 teleop_add_benchmark(mujoco_realism_walk SOURCES bench/mujoco_realism_walk.cpp LIBS teleop::node teleop::mujoco_platform)
-if(TARGET mujoco_realism_walk)
-  target_compile_definitions(mujoco_realism_walk PRIVATE TELEOP_NODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()

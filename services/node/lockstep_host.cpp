@@ -29,9 +29,21 @@ void copy_to(const V& v, std::array<double, N>& out) {
 
 }  // namespace
 
-std::string deployed_config_path(const std::string& side) {
+namespace {
+std::string source_dir() {
   const char* src = std::getenv("TELEOP_SOURCE_DIR");
-  return std::string(src ? src : TELEOP_NODE_SOURCE_DIR) + "/deploy/config/" + side + ".yaml";
+  return src ? src : TELEOP_NODE_SOURCE_DIR;
+}
+}  // namespace
+
+std::string deployed_config_path(const std::string& side) { return source_dir() + "/deploy/config/" + side + ".yaml"; }
+
+std::pair<std::string, std::string> deployed_layer(const std::string& file) {
+  std::string text = read_file(source_dir() + "/deploy/config/" + file);
+  const std::string relative = ": deploy/", absolute = ": " + source_dir() + "/deploy/";
+  for (auto at = text.find(relative); at != std::string::npos; at = text.find(relative, at + absolute.size()))
+    text.replace(at, relative.size(), absolute);
+  return {file, text};
 }
 
 config::Map deployed_config(const std::string& side, const std::vector<std::pair<std::string, std::string>>& layers) {

@@ -39,6 +39,10 @@ struct LockstepOverrides {
 // The deployed config file of a side ("station" | "vehicle"), from TELEOP_SOURCE_DIR or the
 // source tree this was built from.
 std::string deployed_config_path(const std::string& side);
+// A deployed overlay, deploy/config/<file> (e.g. "vehicle_mujoco.yaml"), as a layer whose
+// `deploy/...` values are absolute paths into the same source tree, so it loads from any
+// working directory.
+std::pair<std::string, std::string> deployed_layer(const std::string& file);
 // The deployed config of a side with `layers` on top.
 config::Map deployed_config(const std::string& side, const std::vector<std::pair<std::string, std::string>>& layers);
 // Every key whose value differs from the deployed file (or that it does not have), as

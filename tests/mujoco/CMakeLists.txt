@@ -11,8 +11,22 @@ teleop_add_gtest_case(mujoco_bad_model mujoco_pair_test FILTER MujocoBadModel.* 
 add_test(NAME mujoco_link_sides COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_sides_test.sh
          $<TARGET_FILE:teleop-station> $<TARGET_FILE:teleop-vehicle>)
 set_tests_properties(mujoco_link_sides PROPERTIES LABELS unit TIMEOUT 30)
-# A separate command (~1-2 min), not a test: the stability sweep on the MuJoCo vehicle.
+# Separate commands, not tests: the stability sweep on the MuJoCo vehicle (the suite's
+# run_point and criteria with the MuJoCo plant, mujoco_plant.hpp), in lockstep (~1 min) and
+# over DDS (two processes per point, ~10 min; docs/mujoco.md).
+add_library(teleop_mujoco_plant STATIC mujoco_plant.cpp)
+target_link_libraries(teleop_mujoco_plant PUBLIC teleop_stability_suite)
+target_include_directories(teleop_mujoco_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(teleop_mujoco_plant PRIVATE ${TELEOP_WARNINGS})
 add_executable(mujoco_stability_sweep mujoco_stability_sweep.cpp)
-target_link_libraries(mujoco_stability_sweep PRIVATE teleop_stability_suite)
+target_link_libraries(mujoco_stability_sweep PRIVATE teleop_mujoco_plant)
 target_compile_options(mujoco_stability_sweep PRIVATE ${TELEOP_WARNINGS})
-target_compile_definitions(mujoco_stability_sweep PRIVATE TELEOP_MUJOCO_SWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(mujoco_stability_dds_sweep mujoco_stability_dds_sweep.cpp)
+target_link_libraries(mujoco_stability_dds_sweep PRIVATE teleop_mujoco_plant teleop_stability_dds Threads::Threads)
+target_compile_options(mujoco_stability_dds_sweep PRIVATE ${TELEOP_WARNINGS})
+add_dependencies(mujoco_stability_dds_sweep teleop-station teleop-vehicle)
+# A separate command, not a test (~3 min): the identification scenario on the MuJoCo vehicle
+# in lockstep, one realism part off per row, each fitted by teleop-identify (docs/mujoco.md).
+add_executable(mujoco_identification_walk mujoco_identification_walk.cpp)
+target_link_libraries(mujoco_identification_walk PRIVATE teleop::node teleop::mujoco_platform teleop_identify_tool)
+target_compile_options(mujoco_identification_walk PRIVATE ${TELEOP_WARNINGS})

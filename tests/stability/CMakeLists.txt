@@ -20,8 +20,9 @@ teleop_add_benchmark(stability_sweep_bench SOURCES stability_sweep_bench.cpp
 # Points over real DDS (two processes, the services' impairment layer; dds_point.hpp). In CI
 # three of them: 25 kN/m, 10 % loss, 0 / 1 / 2 s round trip, ~23 s each; RUN_SERIAL like the
 # other timing-sensitive pair runs (a loop descheduled for > 100 ms holds the vehicle and
-# restarts the transient). The whole grid is a separate command, stability_dds_sweep.
-add_library(teleop_stability_dds STATIC dds_point.cpp)
+# restarts the transient). The whole grid is a separate command, stability_dds_sweep (on the
+# MuJoCo vehicle: tests/mujoco, mujoco_stability_dds_sweep).
+add_library(teleop_stability_dds STATIC dds_point.cpp dds_sweep.cpp)
 target_link_libraries(teleop_stability_dds PUBLIC teleop_stability_suite teleop_integration_harness)
 target_compile_options(teleop_stability_dds PRIVATE ${TELEOP_WARNINGS})
 

@@ -15,17 +15,19 @@ using integration::Service;
 using integration::ServiceRun;
 using integration::Stamped;
 
+// One service's run in `dir`: its layers written as --config overlays (name_<layer name>).
 ServiceRun run_of(const char* vendor, std::uint32_t domain, const std::string& dir, const std::string& name,
-                  const std::string& overlay_yaml) {
+                  const std::vector<std::pair<std::string, std::string>>& layers) {
   ServiceRun run;
   run.vendor = vendor;
   run.domain = domain;
   run.log = dir + "/" + name + ".mcap";
   run.output = dir + "/" + name + ".out";
   run.summary = dir + "/" + name + "_summary.yaml";
-  const std::string overlay = dir + "/" + name + "_point.yaml";
-  integration::write_text(overlay, overlay_yaml);
-  run.overlays = {overlay};
+  for (const auto& [file, yaml] : layers) {
+    run.overlays.push_back(dir + "/" + name + "_" + file);
+    integration::write_text(run.overlays.back(), yaml);
+  }
   return run;
 }
 
@@ -72,8 +74,8 @@ namespace {
 
 DdsPointRun run_once(const Point& p, const DdsPair& pair, const std::string& dir) {
   const service::LockstepOverrides layers = point_overrides(p);
-  const ServiceRun vehicle_run = run_of(pair.vehicle_vendor.c_str(), pair.domain, dir, "vehicle", layers.vehicle[0].second);
-  const ServiceRun station_run = run_of(pair.station_vendor.c_str(), pair.domain, dir, "station", layers.station[0].second);
+  const ServiceRun vehicle_run = run_of(pair.vehicle_vendor.c_str(), pair.domain, dir, "vehicle", layers.vehicle);
+  const ServiceRun station_run = run_of(pair.station_vendor.c_str(), pair.domain, dir, "station", layers.station);
   const double duration_s = sim::total_duration_s(sim::load_scenario(scenario_path()));
   auto vehicle = integration::start(Service::kVehicle, vehicle_run);
   auto station = integration::start(Service::kStation, station_run);

@@ -32,7 +32,7 @@ struct DdsPointRun {
   bool disturbed() const { return arms > 1; }
 };
 
-// Runs `p` over DDS with its files in `dir` (station/vehicle .mcap, .out, _point.yaml,
+// Runs `p` over DDS with its files in `dir` (station/vehicle .mcap, .out, _<layer>.yaml,
 // _summary.yaml); once more (in dir/again) if the first run was disturbed.
 DdsPointRun run_point_over_dds(const Point& p, const DdsPair& pair, const std::string& dir);
 

@@ -1,78 +1,14 @@
-// The stability grid over real DDS (dds_point.hpp): every wall stiffness x round trip, 10 %
-// loss, the deployed delay-scaled rate control, one pair of processes at a time (real time:
-// ~23 s per point), the vendor pairing rotating over the four. Prints one row per point
-// beside the same point in lockstep. A run disturbed by a loop stall (the station re-armed
-// after a watchdog hold) is run once more and the second run counts ("(re-armed)" if that
-// one was disturbed too).
-//
-//   stability_dds_sweep [--stiffness 5000,10000,25000,50000] [--rtts 0,0.5,1,1.5,2]
-//                       [--method scaled] [--dir /tmp/stability-dds-sweep]
-// Exit code 1 if a point is not stable over DDS.
+// The stability grid over real DDS on the analytic plant (dds_sweep.hpp: arguments, output).
+// Exit code 1 if a point is not stable over DDS, 2 on a bad argument.
 
 #include <cstdio>
-#include <filesystem>
-#include <stdexcept>
-#include <string>
-#include <vector>
+#include <exception>
 
-#include "dds_point.hpp"
-#include "sweep_args.hpp"
-
-namespace {
-
-using namespace teleop::stability;
-
-using args::numbers;
-
-int run(int argc, char** argv) {
-  std::vector<double> walls = {5000, 10000, 25000, 50000}, rtts = {0, 0.5, 1.0, 1.5, 2.0};
-  Method m = method("scaled");
-  std::string dir = "/tmp/stability-dds-sweep";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) throw std::invalid_argument(a + ": needs a value (see the header of stability_dds_sweep.cpp)");
-    const std::string v = argv[++i];
-    if (a == "--stiffness") walls = numbers(a, v);
-    else if (a == "--rtts") rtts = numbers(a, v);
-    else if (a == "--method") m = method(v);
-    else if (a == "--dir") dir = v;
-    else throw std::invalid_argument("unknown argument '" + a + "' (see the header of stability_dds_sweep.cpp)");
-  }
-  const DdsPair pairs[] = {{"fastdds", "fastdds", 203}, {"cyclonedds", "cyclonedds", 203},
-                           {"fastdds", "cyclonedds", 203}, {"cyclonedds", "fastdds", 203}};
-  const teleop::sim::Scenario scenario = teleop::sim::load_scenario(scenario_path());
-  std::printf("%6s %7s %-22s %-16s %9s %8s %5s %7s %7s | %-10s %9s %8s\n", "K_wall", "rtt_ms", "station/vehicle",
-              "over DDS", "overshoot", "settle_s", "x", "f_N", "transp", "lockstep", "overshoot", "settle_s");
-  int unstable = 0, k = 0;
-  for (const double wall : walls)
-    for (const double rtt : rtts) {
-      const DdsPair& pair = pairs[k++ % 4];
-      const Point p{rtt, lossy(), m, wall};
-      const std::string point_dir = dir + "/" + std::to_string(k);
-      std::filesystem::create_directories(point_dir);
-      const DdsPointRun run = run_point_over_dds(p, pair, point_dir);
-      const PointResult& r = run.result;
-      const PointResult l = run_point(scenario, p);
-      const std::string vendors = pair.station_vendor + "/" + pair.vehicle_vendor;
-      std::string verdict = run.station_rc != 0 ? "station rc " + std::to_string(run.station_rc)
-                                                : (r.stable ? "stable" : r.why);
-      if (run.disturbed()) verdict += " (re-armed)";
-      std::printf("%6.0f %7.0f %-22s %-16s %9.3f %8.2f %2d/%-2d %7.2f %7.4f | %-10s %9.3f %8.2f\n", wall, rtt * 1e3,
-                  vendors.c_str(), verdict.c_str(), r.overshoot, r.settling_time_s, r.crossings_push, r.crossings_slide,
-                  r.f_late_mean_N, r.transparency_error, l.stable ? "stable" : l.why.c_str(), l.overshoot,
-                  l.settling_time_s);
-      std::fflush(stdout);
-      unstable += r.stable ? 0 : 1;
-    }
-  std::printf("%d of %d points not stable over DDS (files in %s)\n", unstable, k, dir.c_str());
-  return unstable == 0 ? 0 : 1;
-}
-
-}  // namespace
+#include "dds_sweep.hpp"
 
 int main(int argc, char** argv) {
   try {
-    return run(argc, argv);
+    return teleop::stability::run_dds_sweep({argv + 1, argv + argc}, teleop::stability::Plant{});
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stability_dds_sweep: %s\n", e.what());
     return 2;

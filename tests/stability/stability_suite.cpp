@@ -106,7 +106,10 @@ service::LockstepOverrides point_overrides(const Point& p) {
       std::to_string(p.seed * 7919 + 2) + "}}}\n"
       "link: {impair: {" + impair("feedback", one_way, p.link, 0xFEED) + ", " +
       impair("vehicle_state", one_way, p.link, 0x57A7E) + "}}\n";
-  return {{{"stability_point.yaml", station}}, {{"stability_point.yaml", vehicle}}};
+  service::LockstepOverrides o{{{"stability_point.yaml", station}}, {{"stability_point.yaml", vehicle}}};
+  if (p.plant.vehicle_layers)
+    for (auto& layer : p.plant.vehicle_layers(p)) o.vehicle.push_back(std::move(layer));
+  return o;
 }
 
 namespace {

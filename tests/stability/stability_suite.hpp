@@ -8,7 +8,9 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lockstep_host.hpp"
@@ -37,6 +39,18 @@ struct Method {
 std::vector<Method> methods();                // the four above
 Method method(const std::string& name);       // throws std::invalid_argument naming the choices
 
+struct Point;
+
+// The vehicle a point runs on. Default: the deployed (analytic) plant against the suite's
+// wall. Another plant (e.g. the MuJoCo vehicle, tests/mujoco/mujoco_plant.hpp) gives config
+// layers that go over the point's vehicle overrides, built from the point (its wall
+// stiffness is the plant's contact stiffness); the run, the trace and the criteria stay the
+// suite's, in lockstep (run_point) and over DDS (dds_point.hpp).
+struct Plant {
+  std::string name = "analytic";
+  std::function<std::vector<std::pair<std::string, std::string>>(const Point&)> vehicle_layers;  // empty: none
+};
+
 // One point of the sweep.
 struct Point {
   double rtt_s = 0.0;               // round-trip delay (split evenly between directions) [s]
@@ -45,6 +59,7 @@ struct Point {
   double wall_N_per_m = 10000.0;    // wall stiffness (the suite's world otherwise) [N/m]
   std::uint64_t seed = 1;
   double reference_rtt_s = 0.0;     // delay scaling's reference round trip; 0 = the deployed one [s]
+  Plant plant{};                    // default: the analytic plant
 };
 
 struct SuiteSettings {
@@ -84,8 +99,9 @@ struct PointResult {
 // The overrides of the deployed configs for one point (everything else is deployed): the
 // suite's scenario and stiff wall, a perfect operator (the oscillation must come from the
 // loop, not the hand), translation-only rate control, the link, the passivity mode.
-// The keys (prefixes) point_overrides may change, by side; everything else runs as deployed
-// (tests/guard checks it). Printed by the sweep.
+// The keys (prefixes) point_overrides may change, by side, on the analytic plant; everything
+// else runs as deployed (tests/guard checks it). Printed by the sweep. Another plant's layers
+// come after them (Plant).
 struct NamedOverrides {
   std::vector<std::string> station, vehicle;
 };

@@ -3,13 +3,10 @@
 //   * per 1 ms tick, the platform's read() + write(): MuJoCo step, tiltrotor allocation,
 //     estimator, F/T (p50, p99.9; goal <= 100 us p99.9);
 //   * the whole lockstep (station + vehicle nodes, links) against real time (goal >= 50x).
-//   mujoco_bench [source dir]     (default: TELEOP_SOURCE_DIR or the tree it was built from)
+//   mujoco_bench     (the models and configs from TELEOP_SOURCE_DIR or the tree it was built from)
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "lockstep_host.hpp"
 #include "stats/percentiles.hpp"
@@ -45,13 +42,6 @@ class TimedPlatform final : public devices::VehiclePlatform {
   double tick_us_ = 0;
 };
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 const char* kScenario = R"(
 haptic:
   simulated:
@@ -66,11 +56,8 @@ haptic:
         - {start_s: 55, end_s: 60, kind: hold_displacement, axis: 0, value: -0.1, ramp_s: 0.5}
 )";
 
-int run(const std::string& src) {
-  std::string overlay = read(src + "/deploy/config/vehicle_mujoco.yaml");
-  for (const std::string key : {"vehicle_model: deploy/", "structure: deploy/"})
-    overlay.replace(overlay.find(key), key.size(), key.substr(0, key.size() - 7) + src + "/deploy/");
-  VehicleSetup vehicle = load_vehicle(deployed_config("vehicle", {{"vehicle_mujoco.yaml", overlay}}), {});
+int run() {
+  VehicleSetup vehicle = load_vehicle(deployed_config("vehicle", {deployed_layer("vehicle_mujoco.yaml")}), {});
   auto timed = std::make_unique<TimedPlatform>(std::move(vehicle.platform));
   TimedPlatform* t = timed.get();
   vehicle.platform = std::move(timed);
@@ -94,11 +81,9 @@ int run(const std::string& src) {
 }  // namespace
 }  // namespace teleop::service
 
-int main(int argc, char** argv) {
-  const char* env = std::getenv("TELEOP_SOURCE_DIR");
-  const std::string src = argc > 1 ? argv[1] : (env ? env : TELEOP_NODE_SOURCE_DIR);
+int main() {
   try {
-    return teleop::service::run(src);
+    return teleop::service::run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mujoco_bench: %s\n", e.what());
     return 2;

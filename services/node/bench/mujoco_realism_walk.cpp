@@ -1,14 +1,12 @@
 // The validation ladder walked one realism part at a time on the MuJoCo vehicle, and the tip
 // stiffness swept with everything on, in lockstep (5 ms each way on the link): push-and-slide
 // 0.1 m ahead of the tip (10 N, slide up 20-25 s, down 25-30 s), figures per row.
-//   mujoco_realism_walk [source dir]
+//   mujoco_realism_walk     (the models and configs from TELEOP_SOURCE_DIR or the tree it was built from)
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "devices/mujoco/mujoco_vehicle.hpp"
 #include "lockstep_host.hpp"
@@ -17,13 +15,6 @@ namespace teleop::service {
 namespace {
 
 using Layer = std::pair<std::string, std::string>;
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 const char* kStation = R"(
 haptic:
@@ -81,14 +72,11 @@ void run_row(const char* name, const std::vector<Layer>& vehicle) {
               static_cast<unsigned long long>(c.sim_faults));
 }
 
-int run(const std::string& src) {
-  std::string overlay = read(src + "/deploy/config/vehicle_mujoco.yaml");
-  for (const std::string key : {"vehicle_model: deploy/", "structure: deploy/"})
-    overlay.replace(overlay.find(key), key.size(), key.substr(0, key.size() - 7) + src + "/deploy/");
+int run() {
   const std::string wall = (std::filesystem::temp_directory_path() / "teleop_walk_wall.xml").string();
   std::ofstream(wall) << "<mujoco><worldbody><geom type=\"plane\" pos=\"0.7 0 1.5\" zaxis=\"-1 0 0\" size=\"1 1 0.01\""
                          " friction=\"0.4 0 0\"/></worldbody></mujoco>\n";
-  const Layer base{"vehicle_mujoco.yaml", overlay};
+  const Layer base = deployed_layer("vehicle_mujoco.yaml");
   const Layer structure{"wall.yaml", "platform: {mujoco: {structure: " + wall + "}}\n"};
   const Layer delays{"delays.yaml", kDelays};
   const auto layer = [](const std::string& lag, const std::string& slew, const std::string& est, const std::string& noise) {
@@ -123,11 +111,9 @@ int run(const std::string& src) {
 }  // namespace
 }  // namespace teleop::service
 
-int main(int argc, char** argv) {
-  const char* env = std::getenv("TELEOP_SOURCE_DIR");
-  const std::string src = argc > 1 ? argv[1] : (env ? env : TELEOP_NODE_SOURCE_DIR);
+int main() {
   try {
-    return teleop::service::run(src);
+    return teleop::service::run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mujoco_realism_walk: %s\n", e.what());
     return 2;

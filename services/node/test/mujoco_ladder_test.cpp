@@ -20,18 +20,6 @@ namespace {
 
 using Layer = std::pair<std::string, std::string>;
 
-std::string source_dir() {
-  const char* s = std::getenv("TELEOP_SOURCE_DIR");
-  return s ? s : TELEOP_NODE_TEST_SOURCE_DIR;
-}
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A structure file of the test's own, as a user would bring one.
 std::string write_structure(const std::string& name, const std::string& geoms) {
   const auto path = std::filesystem::temp_directory_path() / ("teleop_ladder_" + name + ".xml");
@@ -39,14 +27,13 @@ std::string write_structure(const std::string& name, const std::string& geoms) {
   return path.string();
 }
 
-// The shipped overlay (deploy/config/vehicle_mujoco.yaml) with absolute model paths.
-Layer mujoco_overlay(const std::string& structure) {
-  std::string text = read(source_dir() + "/deploy/config/vehicle_mujoco.yaml");
-  const std::string key = "vehicle_model: deploy/";
-  text.replace(text.find(key), key.size(), "vehicle_model: " + source_dir() + "/deploy/");
-  const std::string skey = "structure: deploy/mujoco/whiteboard.xml";
-  text.replace(text.find(skey), skey.size(), "structure: " + structure);
-  return {"vehicle_mujoco.yaml", text};
+// The shipped overlay (deploy/config/vehicle_mujoco.yaml) on `structure` instead of its whiteboard.
+std::vector<Layer> mujoco_on(const std::string& structure) {
+  return {deployed_layer("vehicle_mujoco.yaml"), {"structure.yaml", "platform: {mujoco: {structure: " + structure + "}}\n"}};
+}
+std::vector<Layer> with(std::vector<Layer> layers, const std::vector<Layer>& more) {
+  layers.insert(layers.end(), more.begin(), more.end());
+  return layers;
 }
 
 const Layer kRealismOff{"realism_off.yaml", R"(
@@ -131,7 +118,7 @@ const devices::MujocoVehicle& mujoco(const LockstepHost& h) {
 // MuJoCo vehicle's pose stays within 1 mm of the rigid body's (the issue's tolerance).
 TEST(MujocoLadder, FreeFlightPoseWithin1mmOfTheRigidBody) {
   const auto free = write_structure("free", "");
-  const auto mj = run({kFlight, kPerfectOperator}, {mujoco_overlay(free), kRealismOff});
+  const auto mj = run({kFlight, kPerfectOperator}, with(mujoco_on(free), {kRealismOff}));
   const auto rb = run({kFlight, kPerfectOperator}, {rigid_body("")});
   const auto& a = mj->trace();
   const auto& b = rb->trace();
@@ -159,7 +146,7 @@ TEST(MujocoLadder, FreeFlightPoseWithin1mmOfTheRigidBody) {
 TEST(MujocoLadder, ContactForceAndFrictionWithin2PercentOfTheAnalyticWall) {
   const auto wall = write_structure("wall", "<geom type=\"plane\" pos=\"0.7 0 1.5\" zaxis=\"-1 0 0\" size=\"1 1 0.01\" friction=\"0.4 0 0\"/>");
   const std::vector<Layer> station{kPushSlide, kPerfectOperator, kTranslationOnly};
-  const auto mj = run(station, {mujoco_overlay(wall), kRealismOff});
+  const auto mj = run(station, with(mujoco_on(wall), {kRealismOff}));
   const auto rb = run(station, {rigid_body("wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 0], stiffness_N_per_m: 2000,"
                                            " damping_Ns_per_m: 30, mu_coulomb: 0.4, viscous_Ns_per_m: 0}, ")});
   const auto fx = [](const LockstepSample& s) { return s.tau_ext_S[0]; };
@@ -210,9 +197,9 @@ haptic:
   const std::vector<Layer> station{push, kPerfectOperator, kTranslationOnly};
   const Layer other_seed{"seed.yaml", "platform: {mujoco: {seed: 3}}\n"};
   std::ostringstream a, b, c;
-  run(station, {mujoco_overlay(wall)})->write_csv(a);
-  run(station, {mujoco_overlay(wall)})->write_csv(b);
-  run(station, {mujoco_overlay(wall), other_seed})->write_csv(c);
+  run(station, mujoco_on(wall))->write_csv(a);
+  run(station, mujoco_on(wall))->write_csv(b);
+  run(station, with(mujoco_on(wall), {other_seed}))->write_csv(c);
   EXPECT_GT(a.str().size(), 100000u);  // ~9 s of 1 kHz rows
   EXPECT_TRUE(a.str() == b.str());
   EXPECT_FALSE(a.str() == c.str());
@@ -232,7 +219,7 @@ haptic:
       intents:
         - {start_s: 1, end_s: 14, kind: push, axis: 0, value: 8, ramp_s: 0.5}
 )"};
-  const auto r = run({push, kPerfectOperator, kTranslationOnly}, {mujoco_overlay(pipe)});
+  const auto r = run({push, kPerfectOperator, kTranslationOnly}, mujoco_on(pipe));
   const auto& tr = r->trace();
   const auto in_contact = [](const LockstepSample& s) { return s.in_contact ? 1.0 : 0.0; };
   const auto fn = [](const LockstepSample& s) { return Eigen::Vector3d(s.tau_ext_S.data()).norm(); };
