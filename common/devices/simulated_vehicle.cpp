@@ -43,11 +43,7 @@ void SimulatedVehicle::write(double t, const PlatformCommand& command) {
 std::optional<PlatformScene> SimulatedVehicle::scene() const {
   PlatformScene s;
   s.r_ST_S = config_.world.tool.r_ST_S;
-  if (config_.world.wall) {
-    s.has_wall = true;
-    s.wall_normal_W = config_.world.wall->normal_W;
-    s.wall_point_W = config_.world.wall->point_W;
-  }
+  if (config_.world.wall) s.structure.push_back(plane_shape(config_.world.wall->normal_W, config_.world.wall->point_W));
   return s;
 }
 

@@ -7,9 +7,11 @@
 
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "control/models.hpp"
 #include "devices/haptic_device.hpp"  // DeviceReport
+#include "devices/world_shape.hpp"
 #include "math/lie.hpp"
 
 namespace teleop::devices {
@@ -45,12 +47,11 @@ struct PlatformTruth {
   Vec3 tip_force_W = Vec3::Zero();           // true force of the wall on the tip, in W [N]
 };
 
-// What a viewer can draw of the platform: the tool and, if known, the surface it touches.
+// What a viewer can draw of the platform: the tool and the structure's shapes (the analytic
+// world's wall is one plane; a MuJoCo structure lists its geoms).
 struct PlatformScene {
   Vec3 r_ST_S = Vec3(0.6, 0, 0);  // tool tip from the CoM, in S [m]
-  bool has_wall = false;
-  Vec3 wall_normal_W = -Vec3::UnitX();  // unit, out of the wall, in W
-  Vec3 wall_point_W = Vec3::Zero();     // a point of the wall surface, in W [m]
+  std::vector<WorldShape> structure;
 };
 
 // What a viewer can draw of the actuators each cycle, if the platform knows them (a

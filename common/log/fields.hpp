@@ -244,6 +244,13 @@ void visit_fields(S& s, V& v) {
   v.nested("color", s.color);
 }
 
+template <class S, class V, IfStruct<S, fg::SpherePrimitive> = 0>
+void visit_fields(S& s, V& v) {
+  v.nested("pose", s.pose);
+  v.nested("size", s.size);
+  v.nested("color", s.color);
+}
+
 template <class S, class V, IfStruct<S, fg::CylinderPrimitive> = 0>
 void visit_fields(S& s, V& v) {
   v.nested("pose", s.pose);

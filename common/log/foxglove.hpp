@@ -3,7 +3,7 @@
 // order identical; meaning, units and frames documented there), for recording at 1 kHz
 // through the Recorder like every other signal. Capacities are what this project sends:
 // frame names up to 15 characters, up to 4 transforms per FrameTransforms, one entity per
-// SceneUpdate with at most one arrow, cube and cylinder. Builders from poses and wrenches
+// SceneUpdate with at most one arrow, cube, sphere and cylinder. Builders from poses and wrenches
 // are in services/common/foxglove_scene.hpp.
 
 #include <cstdint>
@@ -63,6 +63,11 @@ struct CubePrimitive {
   Vector3 size;
   Color color;
 };
+struct SpherePrimitive {
+  Pose pose;
+  Vector3 size;
+  Color color;
+};
 struct CylinderPrimitive {
   Pose pose;
   Vector3 size;
@@ -79,7 +84,7 @@ struct SceneEntity {
   EmptySequence metadata;
   BoundedSequence<ArrowPrimitive, 1> arrows;
   BoundedSequence<CubePrimitive, 1> cubes;
-  EmptySequence spheres;
+  BoundedSequence<SpherePrimitive, 1> spheres;
   BoundedSequence<CylinderPrimitive, 1> cylinders;
   EmptySequence lines, triangles, texts, models;
 };

@@ -69,8 +69,8 @@ struct ChannelId {
 class Recorder {
  public:
   // Largest encoded sample a ring slot holds: a full foxglove::SceneUpdate (one entity with
-  // an arrow, a cube and a cylinder) is the largest type; VehicleState is 276 B.
-  static constexpr std::size_t kSlotPayload = 512;
+  // an arrow, a cube, a sphere and a cylinder: 596 B) is the largest type; VehicleState is 276 B.
+  static constexpr std::size_t kSlotPayload = 640;
 
   // Creates/truncates `path`, writes the MCAP header and starts the writer thread.
   // Throws std::runtime_error naming the path and the errno text if it cannot be opened,

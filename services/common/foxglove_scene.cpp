@@ -1,5 +1,7 @@
 #include "foxglove_scene.hpp"
 
+#include <cmath>
+
 namespace teleop::service::scene {
 namespace {
 
@@ -59,16 +61,46 @@ fg::PoseInFrame pose_in_frame(std::int64_t t_ns, std::string_view frame, const m
   return p;
 }
 
-fg::SceneUpdate wall(std::int64_t t_ns, const math::Vec3& normal_W, const math::Vec3& point_W) {
-  constexpr double kThickness_m = 0.02, kSide_m = 2.0;
-  fg::SceneUpdate u = entity(t_ns, "W", "wall");
-  fg::CubePrimitive* cube = u.entities.items[0].cubes.push();
-  const math::Vec3 n = normal_W.normalized();
-  // The cube's x axis along the normal, its centre half a thickness behind the face.
-  cube->pose = pose(point_W - 0.5 * kThickness_m * n, align(math::Vec3::UnitX(), n));
-  cube->size = {kThickness_m, kSide_m, kSide_m};
-  cube->color = {0.6, 0.6, 0.65, 0.8};
+fg::SceneUpdate structure_shape(std::int64_t t_ns, std::string_view id, const devices::WorldShape& shape) {
+  using Kind = devices::WorldShape::Kind;
+  constexpr double kPlaneThickness_m = 0.02, kUnboundedSide_m = 2.0;
+  fg::SceneUpdate u = entity(t_ns, "W", id);
+  fg::SceneEntity& e = u.entities.items[0];
+  const fg::Color color{shape.rgba[0], shape.rgba[1], shape.rgba[2], shape.rgba[3]};
+  const math::Quat q(shape.X_WG.R);
+  const math::Vec3& size = shape.size_m;
+  switch (shape.kind) {
+    case Kind::kPlane: {
+      // The cube's x axis along the normal z_G (its y along y_G), its free face on the surface.
+      fg::CubePrimitive* cube = e.cubes.push();
+      const math::Quat x_along_z(Eigen::AngleAxisd(-M_PI / 2, math::Vec3::UnitY()));
+      cube->pose = pose(shape.X_WG.p - 0.5 * kPlaneThickness_m * shape.X_WG.R.col(2), q * x_along_z);
+      cube->size = {kPlaneThickness_m, size.y() > 0 ? size.y() : kUnboundedSide_m,
+                    size.x() > 0 ? size.x() : kUnboundedSide_m};
+      cube->color = color;
+      break;
+    }
+    case Kind::kBox:
+      *e.cubes.push() = {pose(shape.X_WG.p, q), vector3(size), color};
+      break;
+    case Kind::kCylinder:
+    case Kind::kCapsule: {
+      fg::CylinderPrimitive* c = e.cylinders.push();  // cylinders run along z, as z_G
+      c->pose = pose(shape.X_WG.p, q);
+      const double caps = shape.kind == Kind::kCapsule ? size.x() : 0.0;
+      c->size = {size.x(), size.y(), size.z() + caps};
+      c->color = color;
+      break;
+    }
+    case Kind::kSphere:
+      *e.spheres.push() = {pose(shape.X_WG.p, q), vector3(size), color};
+      break;
+  }
   return u;
+}
+
+fg::SceneUpdate wall(std::int64_t t_ns, const math::Vec3& normal_W, const math::Vec3& point_W) {
+  return structure_shape(t_ns, "wall", devices::plane_shape(normal_W, point_W));
 }
 
 fg::SceneUpdate tool_rod(std::int64_t t_ns, const math::Vec3& r_ST_S) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "devices/world_shape.hpp"
 #include "log/foxglove.hpp"
 #include "math/lie.hpp"
 
@@ -25,8 +26,13 @@ fg::FrameTransform frame_transform(std::int64_t t_ns, std::string_view parent,
 bool add_transform(fg::FrameTransforms& out, const fg::FrameTransform& transform);
 fg::PoseInFrame pose_in_frame(std::int64_t t_ns, std::string_view frame, const math::SE3& X_frame_body);
 
-// The wall as a 2 m x 2 m x 2 cm grey cube in W, its free face on the plane through
-// point_W with outward unit normal normal_W (as sim::WallParams) [m].
+// One shape of the structure as entity `id` (e.g. "structure3", at most 15 characters) in W,
+// in the shape's colour: a plane as a 2 cm thick cube behind its surface (2 m x 2 m where it
+// is unbounded), a box as a cube, a cylinder as a cylinder, a capsule as a cylinder of its
+// full length (caps included), a sphere or ellipsoid as a sphere [m].
+fg::SceneUpdate structure_shape(std::int64_t t_ns, std::string_view id, const devices::WorldShape& shape);
+// The analytic world's wall: the unbounded plane through point_W with outward normal normal_W
+// (as sim::WallParams) [m], as structure_shape draws it, entity "wall".
 fg::SceneUpdate wall(std::int64_t t_ns, const math::Vec3& normal_W, const math::Vec3& point_W);
 // The tool rod: a 2 cm cylinder in S from the CoM to the tip r_ST_S [m].
 fg::SceneUpdate tool_rod(std::int64_t t_ns, const math::Vec3& r_ST_S);

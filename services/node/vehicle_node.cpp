@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "foxglove_scene.hpp"
 #include "transport/transport.hpp"
@@ -22,7 +23,8 @@ struct VehicleNode::Channels {
   log::ChannelId<log::signals::ModeSignal> mode;
   // Foxglove-native, for the 3D panel (docs/live.md).
   log::ChannelId<log::foxglove::FrameTransforms> tf;
-  log::ChannelId<log::foxglove::SceneUpdate> arrow, wall, tool;
+  log::ChannelId<log::foxglove::SceneUpdate> arrow, structure, tool;
+  std::vector<std::string> structure_ids;  // one entity per shape of the structure: "structure<k>"
   // One thrust arrow per tilt arm, if the platform knows its actuators (the MuJoCo vehicle).
   std::array<log::ChannelId<log::foxglove::SceneUpdate>, devices::PlatformActuators::kMaxArms> rotors{};
   int rotor_count = 0;
@@ -44,8 +46,11 @@ struct VehicleNode::Channels {
     passivity = log.channel<log::signals::VehiclePassivity>("vehicle/passivity");
     tf = log.channel<log::foxglove::FrameTransforms>("vehicle/tf");
     arrow = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
-    wall = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/wall");
+    structure = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");
     tool = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
+  }
+  void name_structure(std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) structure_ids.push_back("structure" + std::to_string(k));
   }
   void add_rotors(SessionLog& log, int n) {
     rotor_count = std::min(n, devices::PlatformActuators::kMaxArms);
@@ -66,6 +71,7 @@ VehicleNode::VehicleNode(const VehicleConfig& config, std::unique_ptr<devices::V
       state_every_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(config.common.realtime.rate_hz / config.state_rate_hz)))) {
   if (const auto a = platform_->actuators()) ch_->add_rotors(log_, a->arms);
+  if (scene_) ch_->name_structure(scene_->structure.size());
 }
 
 VehicleNode::~VehicleNode() = default;
@@ -155,7 +161,8 @@ void VehicleNode::record(std::int64_t now, const vehicle::VehicleOutput& out, bo
   record_scene(now, out);
 }
 
-// The 3D view: frames at 100 Hz, the contact force at 50 Hz, the wall and the tool at 1 Hz.
+// The 3D view: frames at 100 Hz, the contact force at 50 Hz, the structure's shapes and the
+// tool at 1 Hz.
 void VehicleNode::record_scene(std::int64_t now, const vehicle::VehicleOutput& out) {
   const math::Vec3 r_ST_S = scene_ ? scene_->r_ST_S : math::Vec3::Zero();
   if (cycles_ % 10 == 0) {
@@ -179,8 +186,8 @@ void VehicleNode::record_scene(std::int64_t now, const vehicle::VehicleOutput& o
         log_.record(ch_->rotors[k], scene::thrust_arrow(now, kRotorIds[k], a->p_S[k], a->thrust_S[k]), now, now);
   }
   if (scene_ && cycles_ % 1000 == 0) {
-    if (scene_->has_wall)
-      log_.record(ch_->wall, scene::wall(now, scene_->wall_normal_W, scene_->wall_point_W), now, now);
+    for (std::size_t k = 0; k < scene_->structure.size(); ++k)
+      log_.record(ch_->structure, scene::structure_shape(now, ch_->structure_ids[k], scene_->structure[k]), now, now);
     log_.record(ch_->tool, scene::tool_rod(now, r_ST_S), now, now);
   }
 }

@@ -97,7 +97,25 @@ void push_and_slide(bool on_mujoco) {
   const auto& contact = log.channel<Wrench>("vehicle/contact_wrench_S");
   const auto& pose = log.channel<Pose>("vehicle/pose_W");
   const auto* rotor = on_mujoco ? &log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor3") : nullptr;
+  const auto& structure = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");
   log.read();
+  // The 3D view draws the structure (1 Hz): the whiteboard, as its MJCF box on MuJoCo
+  // (whiteboard.xml: half sizes 0.01 1.0 0.8 at [1.01, 0, 1.5]), as the analytic world's plane
+  // (unbounded: a 2 m x 2 m x 2 cm cube) otherwise. 1e-12: the MJCF values through a doubling.
+  ASSERT_GT(structure.size(), 15u);  // > 15 s of the ~25 s run
+  const auto& board = structure.front().value.entities.items[0];
+  EXPECT_EQ(board.id.view(), "structure0");
+  EXPECT_EQ(board.frame_id.view(), "W");
+  ASSERT_EQ(board.cubes.size, 1u);
+  const auto& cube = board.cubes.items[0];
+  if (on_mujoco) {
+    EXPECT_NEAR(cube.pose.position.x, 1.01, 1e-12);
+    EXPECT_NEAR(cube.size.y, 2.0, 1e-12);
+    EXPECT_NEAR(cube.size.z, 1.6, 1e-12);
+  } else {
+    EXPECT_EQ(cube.size.x, 0.02);
+    EXPECT_EQ(cube.size.y, 2.0);
+  }
   // The 3D view draws the arms' thrusts (10 Hz): about a sixth of the weight each, in hover.
   if (rotor) {
     ASSERT_GT(rotor->size(), 150u);  // > 15 s of the ~25 s run

@@ -495,7 +495,35 @@ std::optional<PlatformScene> MujocoVehicle::scene() const {
   PlatformScene s;
   const math::SE3 X = true_pose();
   s.r_ST_S = X.R.transpose() * (vec3(sim_->d->site_xpos + 3 * sim_->tip_site) - X.p);
+  s.structure = structure_shapes();
   return s;
+}
+
+// The structure's geoms (every geom outside the vehicle's tree) as shapes, at their poses
+// now; kinds a viewer cannot draw as a primitive (mesh, height field) are left out.
+std::vector<WorldShape> MujocoVehicle::structure_shapes() const {
+  const mjModel* m = sim_->m.get();
+  const mjData* d = sim_->d.get();
+  std::vector<WorldShape> out;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->body_rootid[m->geom_bodyid[g]] == sim_->body) continue;  // the vehicle's own
+    const mjtNum* size = m->geom_size + 3 * g;
+    WorldShape w;
+    switch (m->geom_type[g]) {
+      case mjGEOM_PLANE: w.kind = WorldShape::Kind::kPlane, w.size_m = math::Vec3(2 * size[0], 2 * size[1], 0); break;
+      case mjGEOM_BOX: w.kind = WorldShape::Kind::kBox, w.size_m = 2 * vec3(size); break;
+      case mjGEOM_CYLINDER: w.kind = WorldShape::Kind::kCylinder, w.size_m = 2 * math::Vec3(size[0], size[0], size[1]); break;
+      case mjGEOM_CAPSULE: w.kind = WorldShape::Kind::kCapsule, w.size_m = 2 * math::Vec3(size[0], size[0], size[1]); break;
+      case mjGEOM_SPHERE: w.kind = WorldShape::Kind::kSphere, w.size_m = math::Vec3::Constant(2 * size[0]); break;
+      case mjGEOM_ELLIPSOID: w.kind = WorldShape::Kind::kSphere, w.size_m = 2 * vec3(size); break;
+      default: continue;
+    }
+    w.X_WG.p = vec3(d->geom_xpos + 3 * g);
+    w.X_WG.R = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g);
+    for (int i = 0; i < 4; ++i) w.rgba[i] = m->geom_rgba[4 * g + i];
+    out.push_back(w);
+  }
+  return out;
 }
 
 std::optional<PlatformActuators> MujocoVehicle::actuators() const {

@@ -34,6 +34,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "devices/registry.hpp"
 #include "vehicle/pose_estimator.hpp"
@@ -98,6 +99,8 @@ class MujocoVehicle final : public VehiclePlatform {
   std::array<double, vehicle::kTiltArms> arm_thrusts_N() const;
   double mass_kg() const { return mass_kg_; }
   math::Vec3 inertia_diag_kgm2() const;  // composite inertia at the CoM, in S [kg m^2]
+  // The structure's geoms (every geom not on the vehicle) as shapes in W, at their poses now.
+  std::vector<WorldShape> structure_shapes() const;
 
  private:
  public:

@@ -136,5 +136,57 @@ TEST(MujocoVehicle, NonFiniteStateIsACountedPlatformFault) {
   EXPECT_TRUE(v.read(0.003).ok);  // the fault is one reading, not a latch
 }
 
+// What the viewer draws of the structure: the shipped models' geoms with their poses in W and
+// full sizes (MJCF gives half sizes), none of the vehicle's own geoms. Tolerance 1e-9: the
+// MJCF values through MuJoCo's frame conversion (zaxis -> quaternion -> matrix), a few ulp.
+TEST(MujocoVehicleScene, ShippedStructuresAreDescribedAsShapesInW) {
+  using Kind = WorldShape::Kind;
+  const auto structure = [](const std::string& file) {
+    return MujocoVehicle(config(source_dir() + "/deploy/mujoco/" + file)).scene()->structure;
+  };
+  const auto pipe = structure("pipe.xml");  // cylinder r 0.1, half length 1.0, at [1.1, 0, 1.5], axis y_W
+  ASSERT_EQ(pipe.size(), 1u);
+  EXPECT_EQ(pipe[0].kind, Kind::kCylinder);
+  EXPECT_LT((pipe[0].X_WG.p - math::Vec3(1.1, 0, 1.5)).norm(), 1e-9);
+  EXPECT_LT((pipe[0].X_WG.R.col(2) - math::Vec3::UnitY()).norm(), 1e-9);
+  EXPECT_LT((pipe[0].size_m - math::Vec3(0.2, 0.2, 2.0)).norm(), 1e-9);
+  EXPECT_EQ(pipe[0].rgba, (std::array<double, 4>{0.7f, 0.7f, 0.75f, 1.0f}));  // MuJoCo stores float
+  const auto board = structure("whiteboard.xml");  // box half sizes 0.01 1.0 0.8 at [1.01, 0, 1.5]
+  ASSERT_EQ(board.size(), 1u);
+  EXPECT_EQ(board[0].kind, Kind::kBox);
+  EXPECT_LT((board[0].X_WG.p - math::Vec3(1.01, 0, 1.5)).norm(), 1e-9);
+  EXPECT_LT((board[0].X_WG.R - math::Mat3::Identity()).norm(), 1e-9);
+  EXPECT_LT((board[0].size_m - math::Vec3(0.02, 2.0, 1.6)).norm(), 1e-9);
+  EXPECT_TRUE(structure("free_flight.xml").empty());
+}
+
+// A user's structure: each primitive kind, a body of its own, and a mesh (not a primitive: left out).
+TEST(MujocoVehicleScene, EveryPrimitiveKindOfAUserStructureIsDescribed) {
+  using Kind = WorldShape::Kind;
+  const std::string path = temp_file("kinds.xml", R"(<mujoco><asset>
+    <mesh name="tet" vertex="0 0 0 1 0 0 0 1 0 0 0 1"/></asset><worldbody>
+    <geom type="plane" pos="0 0 0.1" size="3 4 0.1"/>
+    <geom type="sphere" pos="2 0 1" size="0.05"/>
+    <geom type="capsule" pos="2 1 1" size="0.03 0.2"/>
+    <geom type="ellipsoid" pos="2 2 1" size="0.1 0.2 0.3"/>
+    <geom type="mesh" mesh="tet" pos="5 5 5"/>
+    <body pos="3 0 1"><geom type="box" pos="0 0 0.5" size="0.1 0.1 0.1"/></body>
+  </worldbody></mujoco>
+)");
+  const auto shapes = MujocoVehicle(config(path)).scene()->structure;
+  ASSERT_EQ(shapes.size(), 5u);
+  EXPECT_EQ(shapes[0].kind, Kind::kPlane);
+  EXPECT_LT((shapes[0].size_m - math::Vec3(6, 8, 0)).norm(), 1e-12);
+  EXPECT_LT((shapes[0].X_WG.R.col(2) - math::Vec3::UnitZ()).norm(), 1e-12);  // the plane's normal
+  EXPECT_EQ(shapes[1].kind, Kind::kSphere);
+  EXPECT_LT((shapes[1].size_m - math::Vec3::Constant(0.1)).norm(), 1e-12);
+  EXPECT_EQ(shapes[2].kind, Kind::kCapsule);
+  EXPECT_LT((shapes[2].size_m - math::Vec3(0.06, 0.06, 0.4)).norm(), 1e-12);
+  EXPECT_EQ(shapes[3].kind, Kind::kSphere);  // an ellipsoid: the sphere's three diameters
+  EXPECT_LT((shapes[3].size_m - math::Vec3(0.2, 0.4, 0.6)).norm(), 1e-12);
+  EXPECT_EQ(shapes[4].kind, Kind::kBox);
+  EXPECT_LT((shapes[4].X_WG.p - math::Vec3(3, 0, 1.5)).norm(), 1e-12);  // the body's pose composed
+}
+
 }  // namespace
 }  // namespace teleop::devices
