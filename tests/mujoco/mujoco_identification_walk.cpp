@@ -3,9 +3,10 @@
 // identification_board.xml in lockstep (deterministic; 5 ms each way on the link), one row
 // per realism part off, all off, the law's rotational inertia set to the vehicle's, and the
 // tool made 100x lighter; each row's logs fitted by teleop-identify (in-process) against the
-// row's configured values. A separate command, not a test (~2-4 min):
+// row's configured values. A separate command, not a test (~6 min):
 //   mujoco_identification_walk [--dir /tmp/mujoco-identification-walk]
-// The lockstep loop is paced at 10x real time so the recorders keep up (drops are printed).
+// The lockstep loop is paced at 2x real time so the recorders' writer threads keep up on a
+// loaded machine (at 10x, load 15, they dropped 0.1-1.4 % of the samples); drops are printed.
 
 #include <chrono>
 #include <cstdio>
@@ -67,27 +68,25 @@ struct Row {
 };
 
 void run_row(const Row& row, const std::string& dir, const std::string& src, const std::vector<Layer>& base) {
-  const std::string st = dir + "/station.mcap", ve = dir + "/vehicle.mcap", cmp = dir + "/configured.yaml";
+  const std::string ve = dir + "/vehicle.mcap", cmp = dir + "/configured.yaml";
   {
     std::vector<Layer> vehicle = base;
     vehicle.insert(vehicle.end(), row.vehicle.begin(), row.vehicle.end());
     vehicle.push_back({"log.yaml", "vehicle: {log: " + ve + "}\n" + row.impedance});
-    const Layer station{"run.yaml", "station: {log: " + st + "}\nhaptic: {simulated: {scenario: " + src +
+    const Layer station{"run.yaml", "haptic: {simulated: {scenario: " + src +
                                         "/deploy/scenarios/identification.yaml}}\n"
                                         "link: {impair: {reference: {enabled: true, delay_s: 0.005, seed: 1519}}}\n"};
     service::LockstepHost h(service::LockstepOverrides{{station}, vehicle}, false);
     const auto t0 = std::chrono::steady_clock::now();
-    while (h.time() < 66.0 && !h.station().finished(static_cast<std::int64_t>(h.time() * 1e9))) {
+    for (int k = 1; h.time() < 66.0 && !h.station().finished(static_cast<std::int64_t>(h.time() * 1e9)); ++k) {
       h.step();
-      const auto due = t0 + std::chrono::duration<double>(h.time() / 10.0);  // pacing: 10x real time
-      if (std::chrono::steady_clock::now() < due) std::this_thread::sleep_until(due);
+      if (k % 100 == 0) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(h.time() / 2.0));  // 2x real time
     }
-    std::printf("  %s\n  station %s\n  vehicle %s\n", row.name.c_str(), h.station().recording_status().c_str(),
-                h.vehicle().recording_status().c_str());
+    std::printf("  %s\n  vehicle %s\n", row.name.c_str(), h.vehicle().recording_status().c_str());
   }
   // The configured values compared against: the deployed configs plus the row's impedance.
   std::ofstream(cmp) << (row.impedance.empty() ? "{}\n" : row.impedance);
-  std::vector<std::string> args = {st, ve, "--side", "vehicle", "--quiet", "--compare", service::deployed_config_path("vehicle")};
+  std::vector<std::string> args = {ve, "--quiet", "--compare", service::deployed_config_path("vehicle")};
   if (!row.impedance.empty()) args.insert(args.end(), {"--compare", cmp});
   std::ostringstream out, err;
   const int rc = identify_tool::run_tool(args, out, err);
