@@ -13,7 +13,9 @@ add_test(NAME mujoco_link_sides COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_sides_t
 set_tests_properties(mujoco_link_sides PROPERTIES LABELS unit TIMEOUT 30)
 # Separate commands, not tests: the stability sweep on the MuJoCo vehicle (the suite's
 # run_point and criteria with the MuJoCo plant, mujoco_plant.hpp), in lockstep (~1 min) and
-# over DDS (two processes per point, ~10 min; docs/mujoco.md).
+# over DDS (two processes per point, ~13 min; docs/mujoco.md). The DDS grid and the
+# identification walk are not built by default (CI does not run them):
+#   cmake --build build --target mujoco_stability_dds_sweep mujoco_identification_walk
 add_library(teleop_mujoco_plant STATIC mujoco_plant.cpp)
 target_link_libraries(teleop_mujoco_plant PUBLIC teleop_stability_suite)
 target_include_directories(teleop_mujoco_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -21,12 +23,12 @@ target_compile_options(teleop_mujoco_plant PRIVATE ${TELEOP_WARNINGS})
 add_executable(mujoco_stability_sweep mujoco_stability_sweep.cpp)
 target_link_libraries(mujoco_stability_sweep PRIVATE teleop_mujoco_plant)
 target_compile_options(mujoco_stability_sweep PRIVATE ${TELEOP_WARNINGS})
-add_executable(mujoco_stability_dds_sweep mujoco_stability_dds_sweep.cpp)
+add_executable(mujoco_stability_dds_sweep EXCLUDE_FROM_ALL mujoco_stability_dds_sweep.cpp)
 target_link_libraries(mujoco_stability_dds_sweep PRIVATE teleop_mujoco_plant teleop_stability_dds Threads::Threads)
 target_compile_options(mujoco_stability_dds_sweep PRIVATE ${TELEOP_WARNINGS})
 add_dependencies(mujoco_stability_dds_sweep teleop-station teleop-vehicle)
-# A separate command, not a test (~3 min): the identification scenario on the MuJoCo vehicle
+# A separate command, not a test (~6 min): the identification scenario on the MuJoCo vehicle
 # in lockstep, one realism part off per row, each fitted by teleop-identify (docs/mujoco.md).
-add_executable(mujoco_identification_walk mujoco_identification_walk.cpp)
+add_executable(mujoco_identification_walk EXCLUDE_FROM_ALL mujoco_identification_walk.cpp)
 target_link_libraries(mujoco_identification_walk PRIVATE teleop::node teleop::mujoco_platform teleop_identify_tool)
 target_compile_options(mujoco_identification_walk PRIVATE ${TELEOP_WARNINGS})
