@@ -136,17 +136,12 @@ void StationCore::step_command_gain(const StationInput& in, double dt, bool hear
   }
 }
 
-const StationOutput& StationCore::step(const StationInput& in) {
-  StationOutput& out = state_.out;
-  out.status = StationStatus::kOk;
-  const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
-  const bool input_ok = std::isfinite(in.t) && finite_pose(in.X_MH) &&
-                        (!state_.has_last_t || dt > 0.0);
-  out.feedback_age = in.feedback != nullptr ? in.t - in.feedback_received_t : -1.0;
-
-  // Operator commands and the vehicle's view of the session.
-  handle_command(in, out);
-  if (in.set_axis_lock) decoupler_.set_lock(in.axis_lock);
+// Stage 1: the vehicle's view of the session. A VehicleState tracking our anchor confirms the
+// arm; one holding after that disarms. Until the vehicle tracks our anchor, each new
+// VehicleState puts the reference back on the pose the vehicle holds: what is integrated while
+// nobody follows it would become a jump when the vehicle arms on it (after a long reference
+// outage, or with a restarted vehicle).
+void StationCore::follow_vehicle_state(const StationInput& in, StationOutput& out) {
   if (state_.armed && in.vehicle_state != nullptr) {
     const msgs::VehicleState& vs = *in.vehicle_state;
     if (vs.mode == msgs::Mode::kTrack && vs.anchor_id == state_.anchor_id) {
@@ -158,9 +153,6 @@ const StationOutput& StationCore::step(const StationInput& in) {
   }
   if (state_.armed && !state_.vehicle_confirmed) out.status = StationStatus::kWaitingForTrack;
 
-  // Until the vehicle tracks our anchor, each new VehicleState puts the reference back on the
-  // pose the vehicle holds: what is integrated while nobody follows it would become a jump
-  // when the vehicle arms on it (after a long reference outage, or with a restarted vehicle).
   if (in.vehicle_state != nullptr) {
     const msgs::VehicleState& vs = *in.vehicle_state;
     if (state_.armed && !state_.vehicle_confirmed && vs.anchor_id != state_.anchor_id &&
@@ -168,17 +160,24 @@ const StationOutput& StationCore::step(const StationInput& in) {
       state_.ref.X_WSref = reference_pose_of(vs);
     state_.last_state_sequence = vs.header.sequence_number;
   }
+}
 
-  // Round trip of the newest Feedback: its echo of our reference stamp, minus the time the
-  // vehicle held that reference.
+// Stage 2: round trip of the newest Feedback (its echo of our reference stamp, minus the time
+// the vehicle held that reference) and the delay scale it gives the command.
+double StationCore::measure_delay(const StationInput& in, StationOutput& out, bool input_ok,
+                                  double dt) {
   const bool echoed = in.feedback != nullptr && in.feedback->echo_sequence != 0;
   out.round_trip = echoed ? in.feedback_received_t - 1e-9 * static_cast<double>(in.feedback->echo_stamp_ns +
                                                                                   in.feedback->echo_held_ns)
                           : -1.0;
-  const double scale = delay_scale_step(params_.delay_scaling, out.delay, echoed, out.round_trip,
-                                        out.feedback_age, input_ok ? dt : 0.0);
+  return delay_scale_step(params_.delay_scaling, out.delay, echoed, out.round_trip,
+                          out.feedback_age, input_ok ? dt : 0.0);
+}
 
-  // Reference: integrate only while armed; hold mode freezes it (the vehicle ignores it).
+// Stage 3: the reference. Integrate only while armed; hold mode freezes it (the vehicle
+// ignores it).
+void StationCore::integrate_reference(const StationInput& in, StationOutput& out, bool input_ok,
+                                      double dt, double scale) {
   if (input_ok && dt > 0.0) step_command_gain(in, dt, out.vehicle_hears);
   if (!input_ok) state_.command_gain = 0.0;
   out.command_gain = state_.command_gain;
@@ -195,7 +194,10 @@ const StationOutput& StationCore::step(const StationInput& in) {
     state_.last_t = in.t;
     state_.has_last_t = true;
   }
+}
 
+// Stage 4: the Reference sample to publish.
+void StationCore::write_reference(const StationInput& in, StationOutput& out) {
   msgs::Reference& r = out.reference;
   r.header.vehicle_id = params_.vehicle_id;
   r.header.sequence_number = ++state_.sequence;
@@ -210,9 +212,12 @@ const StationOutput& StationCore::step(const StationInput& in) {
   r.mode = state_.armed ? msgs::Mode::kTrack : msgs::Mode::kHold;
   r.anchor_id = state_.anchor_id;
   out.mode = r.mode;
-  meter_coupling(in);
+}
 
-  // Feedback with its watchdog.
+// Stage 5: the feedback wrench of eq. (12) with its watchdog gain, the passivity hook, and the
+// status the feedback gives.
+void StationCore::render_feedback(const StationInput& in, StationOutput& out, bool input_ok,
+                                  double dt) {
   Wrench wrench_ext = Wrench::Zero();
   out.feedback_gain = 0.0;
   if (in.feedback != nullptr) {
@@ -232,32 +237,51 @@ const StationOutput& StationCore::step(const StationInput& in) {
   }
   if (input_ok) {
     out.fb = control::feedback_wrench(params_.feedback, in.X_MH, wrench_ext, out.feedback_gain);
-    // --- passivity hook (optional, default off) -------------------------------------------
-    // The PC damps the interaction part against the commanded rate when the energy the
-    // vehicle reported (Feedback::passivity_energy_J) does not cover what the link would give
-    // the operator. Our own goes out in Reference::passivity_energy_J.
-    if (params_.passivity.mode != passivity::Mode::kOff) {
-      const double remote_in_J = in.feedback != nullptr ? in.feedback->passivity_energy_J : 0.0;
-      Twist xi_cmd_S;
-      xi_cmd_S << state_.ref.v_ref_S, state_.ref.w_ref_S;
-      const Wrench F_M = passivity::force_port_step(params_.passivity, out.passivity_port,
-                                                    out.fb.interaction_M, xi_cmd_S,
-                                                    remote_in_J, dt,
-                                                    &out.passivity);
-      if (out.passivity.damping > 0.0) {
-        out.fb.interaction_M = F_M;
-        out.fb.total_M = control::clamp_wrench(Wrench(out.fb.recentering_M + F_M),
-                                               params_.feedback.force_limit_M,
-                                               params_.feedback.torque_limit_M);
-      }
-    }
+    if (params_.passivity.mode != passivity::Mode::kOff) apply_passivity(in, out, dt);
     out.passivity_energy_J = out.passivity_port.energy_in_J;
     out.reference.passivity_energy_J = out.passivity_energy_J;
-    // --- end passivity hook ---------------------------------------------------------------
   } else {
     out.fb = control::FeedbackWrenches{};
     out.status = StationStatus::kInvalidInput;
   }
+}
+
+// Passivity hook (optional, default off). The PC damps the interaction part against the
+// commanded rate when the energy the vehicle reported (Feedback::passivity_energy_J) does not
+// cover what the link would give the operator. Our own goes out in
+// Reference::passivity_energy_J.
+void StationCore::apply_passivity(const StationInput& in, StationOutput& out, double dt) {
+  const double remote_in_J = in.feedback != nullptr ? in.feedback->passivity_energy_J : 0.0;
+  Twist xi_cmd_S;
+  xi_cmd_S << state_.ref.v_ref_S, state_.ref.w_ref_S;
+  const Wrench F_M = passivity::force_port_step(params_.passivity, out.passivity_port,
+                                                out.fb.interaction_M, xi_cmd_S,
+                                                remote_in_J, dt,
+                                                &out.passivity);
+  if (out.passivity.damping > 0.0) {
+    out.fb.interaction_M = F_M;
+    out.fb.total_M = control::clamp_wrench(Wrench(out.fb.recentering_M + F_M),
+                                           params_.feedback.force_limit_M,
+                                           params_.feedback.torque_limit_M);
+  }
+}
+
+const StationOutput& StationCore::step(const StationInput& in) {
+  StationOutput& out = state_.out;
+  out.status = StationStatus::kOk;
+  const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
+  const bool input_ok = std::isfinite(in.t) && finite_pose(in.X_MH) &&
+                        (!state_.has_last_t || dt > 0.0);
+  out.feedback_age = in.feedback != nullptr ? in.t - in.feedback_received_t : -1.0;
+
+  handle_command(in, out);
+  if (in.set_axis_lock) decoupler_.set_lock(in.axis_lock);
+  follow_vehicle_state(in, out);
+  const double scale = measure_delay(in, out, input_ok, dt);
+  integrate_reference(in, out, input_ok, dt, scale);
+  write_reference(in, out);
+  meter_coupling(in);
+  render_feedback(in, out, input_ok, dt);
   // Armed, but the vehicle's echo is not fresh: the command is held at zero (say why).
   if (state_.armed && !out.vehicle_hears &&
       (out.status == StationStatus::kOk || out.status == StationStatus::kFeedbackStale))

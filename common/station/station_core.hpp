@@ -162,6 +162,14 @@ class StationCore {
   bool vehicle_hears(const StationInput& in, double feedback_age) const;
   void step_command_gain(const StationInput& in, double dt, bool heard);
   double watchdog_gain(double age) const;
+  // The stages of step(), in order; each writes its part of state_.out.
+  void follow_vehicle_state(const StationInput& in, StationOutput& out);
+  double measure_delay(const StationInput& in, StationOutput& out, bool input_ok, double dt);
+  void integrate_reference(const StationInput& in, StationOutput& out, bool input_ok, double dt,
+                           double scale);
+  void write_reference(const StationInput& in, StationOutput& out);
+  void render_feedback(const StationInput& in, StationOutput& out, bool input_ok, double dt);
+  void apply_passivity(const StationInput& in, StationOutput& out, double dt);
   // Decoupling: shapes the eq. (8)-(9) command; the aid wrench goes into render_aid().
   math::Twist decouple(const StationInput& in, const math::Twist& command, double dt);
   void render_aid(StationOutput& out, bool input_ok);

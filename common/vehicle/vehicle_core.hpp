@@ -119,6 +119,19 @@ class VehicleCore {
   };
 
   void enter_hold(const SE3& X_WS);
+  // The stages of step(), in order; each writes its part of state_.out.
+  const msgs::Reference* update_mode(const VehicleInput& in, const SE3& X_WS, double* ref_age);
+  void try_arm(const msgs::Reference& ref);
+  void set_reference(const VehicleInput& in, const msgs::Reference* ref, double ref_age,
+                     const Wrench& wrench_ext);
+  void apply_passivity(const VehicleInput& in, const msgs::Reference& ref,
+                       const Wrench& wrench_ext, SE3* X_ref, Vec3* v_ref_S, Vec3* w_ref_S);
+  void run_impedance(const VehicleInput& in, const MeasuredState& x, const Wrench& wrench_ext,
+                     bool measurement_ok);
+  void write_feedback(const VehicleInput& in, const msgs::Reference* ref,
+                      const Wrench& wrench_ext, std::int64_t stamp);
+  void write_vehicle_state(const MeasuredState& x, const Wrench& wrench_ext,
+                           std::int64_t stamp);
 
   VehicleParams params_;
   State state_;
