@@ -1,7 +1,7 @@
 # teleop::identify: offline identification of eq. (2) and (3). The only Ceres user.
 find_package(Ceres REQUIRED)
 teleop_add_library(identify
-  SOURCES identify.cpp
+  SOURCES identify.cpp fit.cpp intervals.cpp output.cpp
   PUBLIC_DEPS teleop::math
   PRIVATE_DEPS teleop::control teleop::stats Ceres::ceres yaml-cpp)
 
