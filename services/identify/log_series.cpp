@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -320,103 +321,234 @@ VehicleSeries load_vehicle(const std::vector<std::string>& paths, const LoadOpti
   return load_vehicle(ptrs, opt);
 }
 
-HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
-  struct Tick {
-    double t;
-    Vec6 V, tau_H, fb_M;
-    Mat3 R;
-  };
-  std::vector<std::vector<Tick>> logs;
-  std::vector<std::vector<std::int64_t>> stamps;
-  HapticSeries out;
-  for (const LogContents* log : contents) {
-    const LogContents& raw = *log;
-    const std::string& path = raw.path;
-    const auto& twist = raw.streams->handle_twist;
-    const auto& human = raw.streams->human;
-    const auto& fb = raw.streams->feedback;
-    const auto& pose = raw.streams->handle_pose;
-    require_channels(raw, haptic_channels(), vehicle_channels(), "station (haptic side)", "vehicle");
-    if (raw.torn) out.notes.push_back(torn_note(raw));
-    // Ticks with every channel present (a torn tail may cut the last tick half-way).
-    SkippedTicks skipped;
-    std::vector<Tick> ticks;
-    std::vector<std::int64_t> st;
-    for (std::size_t k = 0; k < twist.value.size(); ++k) {
-      const std::int64_t s = twist.stamp[k];
-      const auto *h = human.find(k, s);
-      const auto *f = fb.find(k, s);
-      const auto *p = pose.find(k, s);
-      if (!h || !f || !p) {
-        ++skipped.incomplete;
-        continue;
-      }
-      if (!st.empty() && s <= st.back()) {
-        ++skipped.backwards;
-        continue;
-      }
-      ticks.push_back({s * 1e-9, vec6(twist.value[k].twist), vec6(h->wrench), vec6(f->wrench), rotation(*p)});
-      st.push_back(s);
+namespace {
+
+// The stamp-join of one log, shared by both sides: the samples of the log's first channel
+// (`first`: its stamps) at which every other channel has a sample with the same stamp, in
+// strictly increasing stamp order. join(k, s) builds the tick at sample k, stamp s, or
+// returns nullopt when a channel misses that stamp. Skipped ticks go into a note, the kept
+// stamps into the side's timing and onto `stamps`; `what` names the ticks when there are too
+// few.
+template <class Tick, class Join>
+std::vector<Tick> join_ticks(const LogContents& raw, const std::vector<std::int64_t>& first,
+                             const Join& join, const std::string& what, const LoadOptions& opt,
+                             std::vector<std::string>& notes, TimingInfo& timing,
+                             std::vector<std::vector<std::int64_t>>& stamps) {
+  SkippedTicks skipped;
+  std::vector<Tick> ticks;
+  std::vector<std::int64_t> st;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const std::int64_t s = first[k];
+    std::optional<Tick> tick = join(k, s);
+    if (!tick) {
+      ++skipped.incomplete;
+      continue;
     }
-    skipped.add_note(out.notes, path, ticks.size());
-    if (ticks.size() < 4)
-      throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
-                               " complete station ticks (handle twist + human wrench + feedback + "
-                               "handle pose); nothing to identify");
-    add_timing(out.timing, st, opt.stall_s);
-    logs.push_back(std::move(ticks));
-    stamps.push_back(std::move(st));
+    if (!st.empty() && s <= st.back()) {
+      ++skipped.backwards;
+      continue;
+    }
+    ticks.push_back(*tick);
+    st.push_back(s);
   }
-  const double dt = choose_dt(stamps, opt.dt);
-  out.data.dt = dt;
-  double t_offset = 0.0;
+  skipped.add_note(notes, raw.path, ticks.size());
+  if (ticks.size() < 4)
+    throw std::runtime_error(raw.path + ": only " + std::to_string(ticks.size()) + " complete " + what +
+                             "; nothing to identify");
+  add_timing(timing, st, opt.stall_s);
+  stamps.push_back(std::move(st));
+  return ticks;
+}
+
+struct HapticTick {
+  double t;
+  Vec6 V, tau_H, fb_M;
+  Mat3 R;
+};
+
+std::vector<HapticTick> haptic_ticks(const LogContents& raw, const LoadOptions& opt, HapticSeries& out,
+                                     std::vector<std::vector<std::int64_t>>& stamps) {
+  const auto& twist = raw.streams->handle_twist;
+  const auto& human = raw.streams->human;
+  const auto& fb = raw.streams->feedback;
+  const auto& pose = raw.streams->handle_pose;
+  require_channels(raw, haptic_channels(), vehicle_channels(), "station (haptic side)", "vehicle");
+  if (raw.torn) out.notes.push_back(torn_note(raw));
+  // Ticks with every channel present (a torn tail may cut the last tick half-way).
+  auto join = [&](std::size_t k, std::int64_t s) -> std::optional<HapticTick> {
+    const auto *h = human.find(k, s);
+    const auto *f = fb.find(k, s);
+    const auto *p = pose.find(k, s);
+    if (!h || !f || !p) return std::nullopt;
+    return HapticTick{s * 1e-9, vec6(twist.value[k].twist), vec6(h->wrench), vec6(f->wrench), rotation(*p)};
+  };
+  return join_ticks<HapticTick>(raw, twist.stamp, join,
+                                "station ticks (handle twist + human wrench + feedback + handle pose)", opt,
+                                out.notes, out.timing, stamps);
+}
+
+// Runs of one log not cut by the spans it dropped, appended to the series.
+struct RunTally {
+  double t_offset = 0.0;  // where the next log starts on the series' time axis [s]
   std::size_t dropped = 0;
   double dropped_s = 0.0;
-  for (std::size_t l = 0; l < logs.size(); ++l) {
-    const auto& ticks = logs[l];
-    const double t_log0 = ticks.front().t;
-    // Runs between stalls: a stalled loop integrated an interval with stale inputs.
-    std::size_t a = 0;
-    for (std::size_t e = 1; e <= ticks.size(); ++e) {
-      if (e < ticks.size() && ticks[e].t - ticks[e - 1].t <= opt.stall_s) continue;
-      // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1}; over the interval into
-      // sample k+1 the device integrated the feedback of tick k and the human wrench the
-      // step produced, logged at tick k+1 (backward Euler: the wrench at the step's end).
-      std::vector<double> tau;
-      std::vector<Vec6> V, tH, tF;
-      for (std::size_t k = a + 1; k < e; ++k) {
-        tau.push_back(ticks[k - 1].t);
-        V.push_back(ticks[k].V);
-        if (k + 1 < e) {
-          const Mat3 Rt = ticks[k].R.transpose();
-          Vec6 fb_H;
-          fb_H << Rt * ticks[k].fb_M.head<3>(), Rt * ticks[k].fb_M.tail<3>();
-          tH.push_back(ticks[k + 1].tau_H);
-          tF.push_back(fb_H);
-        }
+};
+
+void add_haptic_runs(const std::vector<HapticTick>& ticks, double dt, const LoadOptions& opt, HapticSeries& out,
+                     RunTally& tally) {
+  const double t_log0 = ticks.front().t;
+  // Runs between stalls: a stalled loop integrated an interval with stale inputs.
+  std::size_t a = 0;
+  for (std::size_t e = 1; e <= ticks.size(); ++e) {
+    if (e < ticks.size() && ticks[e].t - ticks[e - 1].t <= opt.stall_s) continue;
+    // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1}; over the interval into
+    // sample k+1 the device integrated the feedback of tick k and the human wrench the
+    // step produced, logged at tick k+1 (backward Euler: the wrench at the step's end).
+    std::vector<double> tau;
+    std::vector<Vec6> V, tH, tF;
+    for (std::size_t k = a + 1; k < e; ++k) {
+      tau.push_back(ticks[k - 1].t);
+      V.push_back(ticks[k].V);
+      if (k + 1 < e) {
+        const Mat3 Rt = ticks[k].R.transpose();
+        Vec6 fb_H;
+        fb_H << Rt * ticks[k].fb_M.head<3>(), Rt * ticks[k].fb_M.tail<3>();
+        tH.push_back(ticks[k + 1].tau_H);
+        tF.push_back(fb_H);
       }
-      const Resampled r = opt.tick_steps ? on_ticks(tau, V, tH, tF) : resample(tau, {&V}, {&tH, &tF}, dt);
-      const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
-      if (len >= opt.min_run_s) {
-        if (!out.data.V_H.empty()) out.data.breaks.push_back(out.data.V_H.size());
-        for (std::size_t j = 0; j < r.tau.size(); ++j) {
-          out.t.push_back(t_offset + r.tau[j] - t_log0);
-          out.data.V_H.push_back(r.states[0][j]);
-          out.data.tau_H.push_back(r.inputs[0][j]);
-          out.data.tau_fb.push_back(r.inputs[1][j]);
-          if (opt.tick_steps) out.data.h.push_back(r.h[j]);
-        }
-      } else if (!tau.empty()) {
-        ++dropped;
-        dropped_s += len;
-      }
-      a = e;
     }
-    t_offset += ticks.back().t - t_log0 + 1.0;
+    const Resampled r = opt.tick_steps ? on_ticks(tau, V, tH, tF) : resample(tau, {&V}, {&tH, &tF}, dt);
+    const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
+    if (len >= opt.min_run_s) {
+      if (!out.data.V_H.empty()) out.data.breaks.push_back(out.data.V_H.size());
+      for (std::size_t j = 0; j < r.tau.size(); ++j) {
+        out.t.push_back(tally.t_offset + r.tau[j] - t_log0);
+        out.data.V_H.push_back(r.states[0][j]);
+        out.data.tau_H.push_back(r.inputs[0][j]);
+        out.data.tau_fb.push_back(r.inputs[1][j]);
+        if (opt.tick_steps) out.data.h.push_back(r.h[j]);
+      }
+    } else if (!tau.empty()) {
+      ++tally.dropped;
+      tally.dropped_s += len;
+    }
+    a = e;
   }
-  if (dropped)
-    out.notes.push_back("haptic: dropped " + std::to_string(dropped) + " run(s) between stalls shorter than " +
-                        fmt(opt.min_run_s, 1) + " s (" + fmt(dropped_s, 2) + " s in all)");
+  tally.t_offset += ticks.back().t - t_log0 + 1.0;
+}
+
+struct VehicleTick {
+  double t;
+  Vec6 e_pose, e_twist, tau_ext, twist;  // twist: [v in W; w in S]
+  Mat3 R;
+  bool track;
+};
+
+std::vector<VehicleTick> vehicle_ticks(const LogContents& raw, const LoadOptions& opt, VehicleSeries& out,
+                                       std::vector<std::vector<std::int64_t>>& stamps) {
+  const auto& ep = raw.streams->error_pose;
+  const auto& et = raw.streams->error_twist;
+  const auto& tw = raw.streams->vehicle_twist;
+  const auto& contact = raw.streams->contact;
+  const auto& pose = raw.streams->vehicle_pose;
+  const auto& mode = raw.streams->mode;
+  require_channels(raw, vehicle_channels(), haptic_channels(), "vehicle", "station");
+  if (raw.torn) out.notes.push_back(torn_note(raw));
+  auto join = [&](std::size_t k, std::int64_t s) -> std::optional<VehicleTick> {
+    const auto *a = et.find(k, s);
+    const auto *b = tw.find(k, s);
+    const auto *c = contact.find(k, s);
+    const auto *p = pose.find(k, s);
+    const auto *md = mode.find(k, s);
+    if (!a || !b || !c || !p || !md) return std::nullopt;
+    return VehicleTick{s * 1e-9, vec6(ep.value[k].twist), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
+                       rotation(*p), md->mode == 1};
+  };
+  return join_ticks<VehicleTick>(raw, ep.stamp, join, "vehicle ticks", opt, out.notes, out.timing, stamps);
+}
+
+// The steps of one track run [a, e), as samples of the impedance law. State samples k in
+// [a+1, e-1] live at t_{k-1} (the first interval of a run may follow a stall or a hold: it is
+// skipped). The step k -> k+1 lasts the tick interval before it and is explicit: the error
+// and the external wrench of tick k act over it. The kinematic offsets are defined per step
+// so that, with the logged states, the plant's semi-implicit Euler law holds exactly
+// (identify::ImpedanceData):
+//   e_v(k+1) - e_v(k) = h ((tau_ext - D e_v - K e_p)(k) / M - c),
+//   e_p(k+1) - e_p(k) = h (e_v(k+1) - b).
+Resampled vehicle_run(const std::vector<VehicleTick>& ticks, std::size_t a, std::size_t e, double dt) {
+  std::vector<double> tau;
+  std::vector<Vec6> ep, et, tx, bb, cc;
+  for (std::size_t k = a + 1; k < e; ++k) {
+    tau.push_back(ticks[k - 1].t);
+    ep.push_back(ticks[k].e_pose);
+    et.push_back(ticks[k].e_twist);
+    if (k + 1 == e) break;
+    const double h = ticks[k].t - ticks[k - 1].t;
+    const VehicleTick& x = ticks[k];
+    const VehicleTick& y = ticks[k + 1];
+    Vec6 acc_S;  // the vehicle's own acceleration [a; alpha] in S
+    acc_S << x.R.transpose() * (y.twist.head<3>() - x.twist.head<3>()) / h,
+        (y.twist.tail<3>() - x.twist.tail<3>()) / h;
+    tx.push_back(x.tau_ext);
+    cc.push_back(acc_S - (y.e_twist - x.e_twist) / h);
+    bb.push_back(y.e_twist - (y.e_pose - x.e_pose) / h);
+  }
+  return resample(tau, {&ep, &et}, {&tx, &bb, &cc}, dt);
+}
+
+void add_vehicle_runs(const std::vector<VehicleTick>& ticks, double dt, const LoadOptions& opt,
+                      VehicleSeries& out, RunTally& tally, double& track_s, double& hold_s) {
+  const double t_log0 = ticks.front().t;
+  for (std::size_t k = 1; k < ticks.size(); ++k)
+    (ticks[k].track ? track_s : hold_s) += ticks[k].t - ticks[k - 1].t;
+  // Runs: consecutive track-mode ticks without a stall. The mode of tick k decides the
+  // error that drives the step k -> k+1, so a sample needs track at k and k+1.
+  std::size_t a = 0;
+  while (a < ticks.size()) {
+    if (!ticks[a].track) {
+      ++a;
+      continue;
+    }
+    std::size_t e = a + 1;
+    while (e < ticks.size() && ticks[e].track && ticks[e].t - ticks[e - 1].t <= opt.stall_s) ++e;
+    const Resampled r = vehicle_run(ticks, a, e, dt);
+    const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
+    if (len >= opt.min_run_s) {
+      if (!out.data.e_pose.empty()) out.data.breaks.push_back(out.data.e_pose.size());
+      for (std::size_t j = 0; j < r.tau.size(); ++j) {
+        out.t.push_back(tally.t_offset + r.tau[j] - t_log0);
+        out.data.e_pose.push_back(r.states[0][j]);
+        out.data.e_twist.push_back(r.states[1][j]);
+        out.data.tau_ext.push_back(r.inputs[0][j]);
+        if (opt.kinematic_offsets) {
+          out.data.pose_rate_offset.push_back(r.inputs[1][j]);
+          out.data.twist_rate_offset.push_back(r.inputs[2][j]);
+        }
+      }
+      out.track_samples += r.tau.size();
+    } else if (e > a + 1) {
+      ++tally.dropped;
+      tally.dropped_s += len;
+    }
+    a = e;
+  }
+  tally.t_offset += ticks.back().t - t_log0 + 1.0;
+}
+
+}  // namespace
+
+HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
+  std::vector<std::vector<HapticTick>> logs;
+  std::vector<std::vector<std::int64_t>> stamps;
+  HapticSeries out;
+  for (const LogContents* log : contents) logs.push_back(haptic_ticks(*log, opt, out, stamps));
+  const double dt = choose_dt(stamps, opt.dt);
+  out.data.dt = dt;
+  RunTally tally;
+  for (const auto& ticks : logs) add_haptic_runs(ticks, dt, opt, out, tally);
+  if (tally.dropped)
+    out.notes.push_back("haptic: dropped " + std::to_string(tally.dropped) + " run(s) between stalls shorter than " +
+                        fmt(opt.min_run_s, 1) + " s (" + fmt(tally.dropped_s, 2) + " s in all)");
   out.notes.push_back(timing_note("haptic", out.timing, opt.tick_steps ? 0.0 : dt));
   out.notes.push_back(rms_note("haptic: input tau_H + tau_fb [N; N m]", out.data.tau_H, &out.data.tau_fb));
   if (out.data.V_H.empty())
@@ -425,129 +557,21 @@ HapticSeries load_haptic(const std::vector<const LogContents*>& contents, const 
 }
 
 VehicleSeries load_vehicle(const std::vector<const LogContents*>& contents, const LoadOptions& opt) {
-  struct Tick {
-    double t;
-    Vec6 e_pose, e_twist, tau_ext, twist;  // twist: [v in W; w in S]
-    Mat3 R;
-    bool track;
-  };
-  std::vector<std::vector<Tick>> logs;
+  std::vector<std::vector<VehicleTick>> logs;
   std::vector<std::vector<std::int64_t>> stamps;
   VehicleSeries out;
-  for (const LogContents* log : contents) {
-    const LogContents& raw = *log;
-    const std::string& path = raw.path;
-    const auto& ep = raw.streams->error_pose;
-    const auto& et = raw.streams->error_twist;
-    const auto& tw = raw.streams->vehicle_twist;
-    const auto& contact = raw.streams->contact;
-    const auto& pose = raw.streams->vehicle_pose;
-    const auto& mode = raw.streams->mode;
-    require_channels(raw, vehicle_channels(), haptic_channels(), "vehicle", "station");
-    if (raw.torn) out.notes.push_back(torn_note(raw));
-    SkippedTicks skipped;
-    std::vector<Tick> ticks;
-    std::vector<std::int64_t> st;
-    for (std::size_t k = 0; k < ep.value.size(); ++k) {
-      const std::int64_t s = ep.stamp[k];
-      const auto *a = et.find(k, s);
-      const auto *b = tw.find(k, s);
-      const auto *c = contact.find(k, s);
-      const auto *p = pose.find(k, s);
-      const auto *md = mode.find(k, s);
-      if (!a || !b || !c || !p || !md) {
-        ++skipped.incomplete;
-        continue;
-      }
-      if (!st.empty() && s <= st.back()) {
-        ++skipped.backwards;
-        continue;
-      }
-      ticks.push_back({s * 1e-9, vec6(ep.value[k].twist), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
-                       rotation(*p), md->mode == 1});
-      st.push_back(s);
-    }
-    skipped.add_note(out.notes, path, ticks.size());
-    if (ticks.size() < 4)
-      throw std::runtime_error(path + ": only " + std::to_string(ticks.size()) +
-                               " complete vehicle ticks; nothing to identify");
-    add_timing(out.timing, st, opt.stall_s);
-    logs.push_back(std::move(ticks));
-    stamps.push_back(std::move(st));
-  }
+  for (const LogContents* log : contents) logs.push_back(vehicle_ticks(*log, opt, out, stamps));
   const double dt = choose_dt(stamps, opt.dt);
   out.data.dt = dt;
-  double t_offset = 0.0, track_s = 0.0, hold_s = 0.0;
-  std::size_t dropped = 0;
-  double dropped_s = 0.0;
-  for (std::size_t l = 0; l < logs.size(); ++l) {
-    const auto& ticks = logs[l];
-    const double t_log0 = ticks.front().t;
-    for (std::size_t k = 1; k < ticks.size(); ++k)
-      (ticks[k].track ? track_s : hold_s) += ticks[k].t - ticks[k - 1].t;
-    // Runs: consecutive track-mode ticks without a stall. The mode of tick k decides the
-    // error that drives the step k -> k+1, so a sample needs track at k and k+1.
-    std::size_t a = 0;
-    while (a < ticks.size()) {
-      if (!ticks[a].track) {
-        ++a;
-        continue;
-      }
-      std::size_t e = a + 1;
-      while (e < ticks.size() && ticks[e].track && ticks[e].t - ticks[e - 1].t <= opt.stall_s) ++e;
-      // Run [a, e). State samples k in [a+1, e-1] live at t_{k-1} (the first interval of a
-      // run may follow a stall or a hold: it is skipped). The step k -> k+1 lasts the tick
-      // interval before it and is explicit: the error and the external wrench of tick k act
-      // over it. The kinematic offsets are defined per step so that, with the logged states,
-      // the plant's semi-implicit Euler law holds exactly (identify::ImpedanceData):
-      //   e_v(k+1) - e_v(k) = h ((tau_ext - D e_v - K e_p)(k) / M - c),
-      //   e_p(k+1) - e_p(k) = h (e_v(k+1) - b).
-      std::vector<double> tau;
-      std::vector<Vec6> ep, et, tx, bb, cc;
-      for (std::size_t k = a + 1; k < e; ++k) {
-        tau.push_back(ticks[k - 1].t);
-        ep.push_back(ticks[k].e_pose);
-        et.push_back(ticks[k].e_twist);
-        if (k + 1 == e) break;
-        const double h = ticks[k].t - ticks[k - 1].t;
-        const Tick& x = ticks[k];
-        const Tick& y = ticks[k + 1];
-        Vec6 acc_S;  // the vehicle's own acceleration [a; alpha] in S
-        acc_S << x.R.transpose() * (y.twist.head<3>() - x.twist.head<3>()) / h,
-            (y.twist.tail<3>() - x.twist.tail<3>()) / h;
-        tx.push_back(x.tau_ext);
-        cc.push_back(acc_S - (y.e_twist - x.e_twist) / h);
-        bb.push_back(y.e_twist - (y.e_pose - x.e_pose) / h);
-      }
-      const Resampled r = resample(tau, {&ep, &et}, {&tx, &bb, &cc}, dt);
-      const double len = r.tau.empty() ? 0.0 : r.tau.back() - r.tau.front();
-      if (len >= opt.min_run_s) {
-        if (!out.data.e_pose.empty()) out.data.breaks.push_back(out.data.e_pose.size());
-        for (std::size_t j = 0; j < r.tau.size(); ++j) {
-          out.t.push_back(t_offset + r.tau[j] - t_log0);
-          out.data.e_pose.push_back(r.states[0][j]);
-          out.data.e_twist.push_back(r.states[1][j]);
-          out.data.tau_ext.push_back(r.inputs[0][j]);
-          if (opt.kinematic_offsets) {
-            out.data.pose_rate_offset.push_back(r.inputs[1][j]);
-            out.data.twist_rate_offset.push_back(r.inputs[2][j]);
-          }
-        }
-        out.track_samples += r.tau.size();
-      } else if (e > a + 1) {
-        ++dropped;
-        dropped_s += len;
-      }
-      a = e;
-    }
-    t_offset += ticks.back().t - t_log0 + 1.0;
-  }
+  RunTally tally;
+  double track_s = 0.0, hold_s = 0.0;
+  for (const auto& ticks : logs) add_vehicle_runs(ticks, dt, opt, out, tally, track_s, hold_s);
   out.hold_samples = static_cast<std::size_t>(std::llround(hold_s / dt));
   out.notes.push_back("vehicle: track mode " + fmt(track_s, 1) + " s, hold " + fmt(hold_s, 1) +
                       " s (hold spans are not used)");
-  if (dropped)
-    out.notes.push_back("vehicle: dropped " + std::to_string(dropped) + " track run(s) shorter than " +
-                        fmt(opt.min_run_s, 1) + " s (" + fmt(dropped_s, 2) + " s in all)");
+  if (tally.dropped)
+    out.notes.push_back("vehicle: dropped " + std::to_string(tally.dropped) + " track run(s) shorter than " +
+                        fmt(opt.min_run_s, 1) + " s (" + fmt(tally.dropped_s, 2) + " s in all)");
   out.notes.push_back(timing_note("vehicle", out.timing, dt));
   {
     std::size_t contact = 0;
