@@ -449,6 +449,118 @@ SideRun<Series> run_side(const std::vector<const LogContents*>& logs, const char
   return r;
 }
 
+// Every log is read once, all in parallel.
+std::vector<LogContents> read_all(const std::vector<std::string>& paths) {
+  std::vector<LogContents> logs(paths.size());
+  std::vector<std::future<LogContents>> reads;
+  for (const auto& path : paths) reads.push_back(std::async(std::launch::async, [&path] { return read_log(path); }));
+  for (std::size_t i = 0; i < reads.size(); ++i) logs[i] = reads[i].get();
+  return logs;
+}
+
+// Which side each log feeds: from its channels, or as --side says. Throws naming a log that
+// fits no side, or the side --side both finds no log for.
+void assign_sides(const Cli& cli, const std::vector<LogContents>& logs, std::vector<const LogContents*>& haptic_logs,
+                  std::vector<const LogContents*>& vehicle_logs) {
+  for (const LogContents& info : logs) {
+    const bool want_h = cli.side == SideChoice::kHaptic || cli.side == SideChoice::kBoth;
+    const bool want_v = cli.side == SideChoice::kVehicle || cli.side == SideChoice::kBoth;
+    if (cli.side == SideChoice::kAuto) {
+      if (!info.station && !info.vehicle) {
+        std::string list;
+        for (const auto& c : haptic_channels()) list += " " + c;
+        std::string vlist;
+        for (const auto& c : vehicle_channels()) vlist += " " + c;
+        throw std::runtime_error(info.path + ": neither a station log (needs" + list +
+                                 ") nor a vehicle log (needs" + vlist + ")");
+      }
+      if (info.station) haptic_logs.push_back(&info);
+      if (info.vehicle) vehicle_logs.push_back(&info);
+    } else if (cli.side == SideChoice::kBoth) {
+      // Each log feeds the side it holds; a log with neither is named by the loaders.
+      if (info.station) haptic_logs.push_back(&info);
+      if (info.vehicle) vehicle_logs.push_back(&info);
+      if (!info.station && !info.vehicle) haptic_logs.push_back(&info);
+    } else {
+      if (want_h) haptic_logs.push_back(&info);
+      if (want_v) vehicle_logs.push_back(&info);
+    }
+  }
+  if (cli.side == SideChoice::kBoth && (haptic_logs.empty() || vehicle_logs.empty()))
+    throw std::runtime_error(std::string("--side both: no ") + (haptic_logs.empty() ? "station" : "vehicle") +
+                             " log among the inputs");
+}
+
+// Both sides' pipelines, re-timing then fitting, side by side (the sides are independent; the
+// threads are split between them).
+struct Fits {
+  SideRun<HapticSeries> haptic;
+  SideRun<VehicleSeries> vehicle;
+  double wall = 0.0;  // [s]
+};
+
+Fits run_fits(const Cli& cli, const std::vector<const LogContents*>& haptic_logs,
+              const std::vector<const LogContents*>& vehicle_logs, std::ostream& err) {
+  LoadOptions lo;
+  lo.dt = cli.dt;
+  lo.min_run_s = cli.segment_s;
+  lo.kinematic_offsets = cli.kinematic_offsets;
+  ProgressPrinter progress(err, cli.quiet);
+  const bool both = !haptic_logs.empty() && !vehicle_logs.empty();
+  identify::Options opt;
+  opt.segment_seconds = cli.segment_s;
+  opt.bootstrap_samples = cli.bootstrap;
+  opt.device_substep_s = cli.device_substep_s;
+  opt.num_threads = both ? std::max(1, cli.threads / 2) : cli.threads;
+  opt.progress = [&](const identify::Progress& p) { progress(p); };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto haptic = std::async(std::launch::async, [&] {
+    return run_side<HapticSeries>(haptic_logs, "haptic", "samples", [&] { return load_haptic(haptic_logs, lo); },
+                                  [&](const HapticSeries& s) { return identify::identify_admittance(s.data, opt); });
+  });
+  auto vehicle = std::async(std::launch::async, [&] {
+    return run_side<VehicleSeries>(vehicle_logs, "vehicle", "track-mode samples",
+                                   [&] { return load_vehicle(vehicle_logs, lo); },
+                                   [&](const VehicleSeries& s) { return identify::identify_impedance(s.data, opt); });
+  });
+  Fits f;
+  f.haptic = haptic.get();
+  f.vehicle = vehicle.get();
+  progress.done();
+  f.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return f;
+}
+
+// --csv / --figure: the series with the fitted models' simulated outputs, and the plot made
+// of them. Returns `code`, or kExitBadData when the plot fails.
+int write_figure(const Cli& cli, const Fits& fits, int code, std::ostream& out, std::ostream& err) {
+  const std::optional<HapticSeries>& hs = fits.haptic.series;
+  const std::optional<VehicleSeries>& vs = fits.vehicle.series;
+  const std::optional<IdentificationResult>& hr = fits.haptic.result;
+  const std::optional<IdentificationResult>& vr = fits.vehicle.result;
+  std::vector<identify::Vec6> hy, vy;
+  if (hr) hy = simulate_haptic(*hs, *hr, cli.segment_s);
+  if (vr) vy = simulate_vehicle(*vs, *vr, cli.segment_s);
+  std::string csv = cli.csv;
+  if (csv.empty()) csv = cli.figure + ".csv";
+  write_csv(csv, hr ? &*hs : nullptr, hr ? &hy : nullptr, vr ? &*vs : nullptr, vr ? &vy : nullptr);
+  out << "wrote " << csv << "\n";
+  if (cli.figure.empty()) return code;
+  std::string py = cli.python;
+  if (py.empty()) py = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  const std::string cmd = shell_quote(py) + " " + shell_quote(plot_script()) + " " + shell_quote(csv) + " " +
+                          shell_quote(cli.figure);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    err << "teleop-identify: figure: '" << cmd << "' failed (exit " << rc
+        << "); the data is in " << csv << "\n";
+    if (code == kExitOk) code = kExitBadData;
+  } else {
+    out << "wrote " << cli.figure << "\n";
+  }
+  return code;
+}
+
 }  // namespace
 
 std::string usage() {
@@ -483,124 +595,41 @@ int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kExitBadArguments;
   }
 
-  // Every log is read once, all in parallel; which side each feeds follows from its channels.
-  std::vector<LogContents> logs(cli.logs.size());
+  std::vector<LogContents> logs;
   std::vector<const LogContents*> haptic_logs, vehicle_logs;
   try {
-    std::vector<std::future<LogContents>> reads;
-    for (const auto& path : cli.logs) reads.push_back(std::async(std::launch::async, [&path] { return read_log(path); }));
-    for (std::size_t i = 0; i < reads.size(); ++i) logs[i] = reads[i].get();
-    for (const LogContents& info : logs) {
-      const bool want_h = cli.side == SideChoice::kHaptic || cli.side == SideChoice::kBoth;
-      const bool want_v = cli.side == SideChoice::kVehicle || cli.side == SideChoice::kBoth;
-      if (cli.side == SideChoice::kAuto) {
-        if (!info.station && !info.vehicle) {
-          std::string list;
-          for (const auto& c : haptic_channels()) list += " " + c;
-          std::string vlist;
-          for (const auto& c : vehicle_channels()) vlist += " " + c;
-          throw std::runtime_error(info.path + ": neither a station log (needs" + list +
-                                   ") nor a vehicle log (needs" + vlist + ")");
-        }
-        if (info.station) haptic_logs.push_back(&info);
-        if (info.vehicle) vehicle_logs.push_back(&info);
-      } else if (cli.side == SideChoice::kBoth) {
-        // Each log feeds the side it holds; a log with neither is named by the loaders.
-        if (info.station) haptic_logs.push_back(&info);
-        if (info.vehicle) vehicle_logs.push_back(&info);
-        if (!info.station && !info.vehicle) haptic_logs.push_back(&info);
-      } else {
-        if (want_h) haptic_logs.push_back(&info);
-        if (want_v) vehicle_logs.push_back(&info);
-      }
-    }
-    if (cli.side == SideChoice::kBoth && (haptic_logs.empty() || vehicle_logs.empty()))
-      throw std::runtime_error(std::string("--side both: no ") + (haptic_logs.empty() ? "station" : "vehicle") +
-                               " log among the inputs");
+    logs = read_all(cli.logs);
+    assign_sides(cli, logs, haptic_logs, vehicle_logs);
   } catch (const std::exception& e) {
     err << "teleop-identify: " << e.what() << "\n";
     return kExitBadData;
   }
 
-  // One pipeline per side, re-timing then fitting (the sides are independent; the threads
-  // are split between them).
-  LoadOptions lo;
-  lo.dt = cli.dt;
-  lo.min_run_s = cli.segment_s;
-  lo.kinematic_offsets = cli.kinematic_offsets;
-  ProgressPrinter progress(err, cli.quiet);
-  const bool both = !haptic_logs.empty() && !vehicle_logs.empty();
-  identify::Options opt;
-  opt.segment_seconds = cli.segment_s;
-  opt.bootstrap_samples = cli.bootstrap;
-  opt.device_substep_s = cli.device_substep_s;
-  opt.num_threads = both ? std::max(1, cli.threads / 2) : cli.threads;
-  opt.progress = [&](const identify::Progress& p) { progress(p); };
-  const auto t0 = std::chrono::steady_clock::now();
-  auto haptic = std::async(std::launch::async, [&] {
-    return run_side<HapticSeries>(haptic_logs, "haptic", "samples", [&] { return load_haptic(haptic_logs, lo); },
-                                  [&](const HapticSeries& s) { return identify::identify_admittance(s.data, opt); });
-  });
-  auto vehicle = std::async(std::launch::async, [&] {
-    return run_side<VehicleSeries>(vehicle_logs, "vehicle", "track-mode samples",
-                                   [&] { return load_vehicle(vehicle_logs, lo); },
-                                   [&](const VehicleSeries& s) { return identify::identify_impedance(s.data, opt); });
-  });
-  SideRun<HapticSeries> hrun = haptic.get();
-  SideRun<VehicleSeries> vrun = vehicle.get();
-  progress.done();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto* notes : {&hrun.notes, &vrun.notes})
+  const Fits fits = run_fits(cli, haptic_logs, vehicle_logs, err);
+  for (const auto* notes : {&fits.haptic.notes, &fits.vehicle.notes})
     for (const auto& n : *notes) err << "teleop-identify: note: " << n << "\n";
-  for (const auto* e : {&hrun.error, &vrun.error})
+  for (const auto* e : {&fits.haptic.error, &fits.vehicle.error})
     if (!e->empty()) {
       err << "teleop-identify: " << *e << "\n";
       return kExitBadData;
     }
-  std::optional<HapticSeries>& hs = hrun.series;
-  std::optional<VehicleSeries>& vs = vrun.series;
-  std::optional<IdentificationResult>& hr = hrun.result;
-  std::optional<IdentificationResult>& vr = vrun.result;
+  const std::optional<IdentificationResult>& hr = fits.haptic.result;
+  const std::optional<IdentificationResult>& vr = fits.vehicle.result;
   bool complete = true;
-
-  if (hr) {
-    print_table(out, *hr, ref);
-    if (!hr->all_identifiable()) complete = false;
+  for (const auto* r : {&hr, &vr}) {
+    if (!*r) continue;
+    print_table(out, **r, ref);
+    if (!(*r)->all_identifiable()) complete = false;
   }
-  if (vr) {
-    print_table(out, *vr, ref);
-    if (!vr->all_identifiable()) complete = false;
-  }
-  out << "identification wall time " << std::fixed << std::setprecision(2) << wall << " s"
+  out << "identification wall time " << std::fixed << std::setprecision(2) << fits.wall << " s"
       << (cli.bootstrap > 0 ? " (with bootstrap)" : "") << "\n" << std::defaultfloat;
 
   int code = complete ? kExitOk : kExitBadData;
   if (!cli.out.empty() && !write_outputs(cli.out, hr ? &*hr : nullptr, vr ? &*vr : nullptr, out, err))
     return kExitBadData;
-
   if (!cli.figure.empty() || !cli.csv.empty()) {
     try {
-      std::vector<identify::Vec6> hy, vy;
-      if (hr) hy = simulate_haptic(*hs, *hr, cli.segment_s);
-      if (vr) vy = simulate_vehicle(*vs, *vr, cli.segment_s);
-      std::string csv = cli.csv;
-      if (csv.empty()) csv = cli.figure + ".csv";
-      write_csv(csv, hr ? &*hs : nullptr, hr ? &hy : nullptr, vr ? &*vs : nullptr, vr ? &vy : nullptr);
-      out << "wrote " << csv << "\n";
-      if (!cli.figure.empty()) {
-        std::string py = cli.python;
-        if (py.empty()) py = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-        const std::string cmd = shell_quote(py) + " " + shell_quote(plot_script()) + " " + shell_quote(csv) + " " +
-                                shell_quote(cli.figure);
-        const int rc = std::system(cmd.c_str());
-        if (rc != 0) {
-          err << "teleop-identify: figure: '" << cmd << "' failed (exit " << rc
-              << "); the data is in " << csv << "\n";
-          if (code == kExitOk) code = kExitBadData;
-        } else {
-          out << "wrote " << cli.figure << "\n";
-        }
-      }
+      code = write_figure(cli, fits, code, out, err);
     } catch (const std::exception& e) {
       err << "teleop-identify: " << e.what() << "\n";
       return kExitBadData;
