@@ -371,7 +371,19 @@ void Reader::on_data_record(Pass& pass, std::uint8_t opcode, Cursor& c, std::uin
   }
 }
 
-void Reader::for_each_message(const MessageCallback& callback) {
+// What one pass keeps between records: the section it is in, the running CRCs and what the
+// summary's Statistics record claims (checked against the pass at the end).
+struct Reader::Scan {
+  enum class Section { kData, kSummary } section = Section::kData;
+  std::uint32_t data_crc = 0;
+  std::uint64_t summary_begin = 0;
+  std::uint32_t summary_crc = 0;
+  bool stats_seen = false;
+  std::uint64_t stats_count = 0, stats_chunks = 0;
+  std::map<std::uint16_t, std::uint64_t> stats_channels;
+};
+
+void Reader::reset_summary() {
   FileSummary& s = summary_;
   s.schemas.clear();
   s.channels.clear();
@@ -381,133 +393,166 @@ void Reader::for_each_message(const MessageCallback& callback) {
   s.statistics_present = s.statistics_match = false;
   s.chunk_count = 0;
   s.compression.clear();
-  Pass pass{callback, {}, {}, {}};
+}
 
+// Reads the record at `offset` (prefix, then its body into buffer_). False where the file
+// ends inside it (torn, or simply unfinished); throws on a record that cannot be valid.
+bool Reader::read_record(std::uint64_t offset, std::uint8_t* prefix, std::uint64_t& length) {
+  const std::uint64_t remaining = summary_.file_size - offset;
+  if (remaining < mcap::kRecordPrefix) return false;
+  read_at(offset, prefix, mcap::kRecordPrefix);
+  const std::uint8_t opcode = prefix[0];
+  length = 0;
+  for (int i = 0; i < 8; ++i) length |= std::uint64_t{prefix[1 + i]} << (8 * i);
+  // A crash after the file grew but before its pages were written leaves zeros.
+  if (opcode == 0 && zeros_from(offset)) return false;
+  if (length > remaining - mcap::kRecordPrefix) return false;  // torn record
+  if (opcode == 0) throw FormatError{"invalid opcode 0x00", offset};
+  if (length > kMaxRecordLength) {
+    throw FormatError{"record length " + std::to_string(length) + " exceeds the 256 MiB limit",
+                      offset};
+  }
+  buffer_.resize(static_cast<std::size_t>(length));
+  if (!read_at(offset + mcap::kRecordPrefix, buffer_.data(), buffer_.size())) {
+    throw FormatError{"read error", offset};
+  }
+  return true;
+}
+
+// The Footer (record at `offset`, `next` just after it): checks the summary it points to and
+// the trailing magic; the file is complete when both hold and nothing follows.
+void Reader::on_footer(Scan& scan, const std::uint8_t* prefix, Cursor& c, std::uint64_t offset,
+                       std::uint64_t next) {
+  FileSummary& s = summary_;
+  if (buffer_.size() != 20) throw FormatError{"Footer length " + std::to_string(buffer_.size()) + " is not 20", offset};
+  const std::uint64_t summary_start = c.u64("footer summary_start");
+  c.u64("footer summary_offset_start");
+  const std::uint32_t crc = c.u32("footer summary_crc");
+  if (scan.section == Scan::Section::kSummary) {
+    if (summary_start != 0 && summary_start != scan.summary_begin) {
+      throw FormatError{"footer summary_start " + std::to_string(summary_start) +
+                            " is not where the summary begins (" +
+                            std::to_string(scan.summary_begin) + ")",
+                        offset};
+    }
+    scan.summary_crc = mcap::crc32_update(scan.summary_crc, prefix, mcap::kRecordPrefix);
+    scan.summary_crc = mcap::crc32_update(scan.summary_crc, buffer_.data(), 16);
+    if (summary_start != 0 && crc != 0 && crc != scan.summary_crc) {
+      throw FormatError{"summary CRC mismatch", offset};
+    }
+    s.has_summary = summary_start != 0;
+  }
+  std::uint8_t magic[8];
+  if (s.file_size - next < sizeof(magic)) return;  // torn inside the trailing magic
+  read_at(next, magic, sizeof(magic));
+  if (std::memcmp(magic, mcap::kMagic, sizeof(magic)) != 0) {
+    throw FormatError{"bad trailing magic", next};
+  }
+  if (s.file_size != next + sizeof(magic)) {
+    throw FormatError{std::to_string(s.file_size - next - sizeof(magic)) +
+                          " bytes after the trailing magic",
+                      next + sizeof(magic)};
+  }
+  s.complete = true;
+  s.valid_end = s.file_size;
+}
+
+// A record of the summary section (after DataEnd): only the Statistics record is read; the
+// others are indexes this reader does not need. Every byte goes into the summary CRC.
+void Reader::on_summary_record(Scan& scan, const std::uint8_t* prefix, Cursor& c,
+                               std::uint64_t offset) {
+  const std::uint8_t opcode = prefix[0];
+  switch (opcode) {
+    case mcap::kStatistics:
+      read_statistics(scan, c, offset);
+      break;
+    case mcap::kSchema:
+    case mcap::kChannel:
+    case mcap::kSummaryOffset:
+    case mcap::kChunkIndex:
+    case mcap::kAttachmentIndex:
+    case mcap::kMetadataIndex:
+      break;
+    default:
+      if (opcode <= mcap::kDataEnd) {
+        throw FormatError{"record opcode " + hex2(opcode) + " not allowed in the summary", offset};
+      }
+      break;
+  }
+  scan.summary_crc = mcap::crc32_update(scan.summary_crc, prefix, mcap::kRecordPrefix);
+  scan.summary_crc = mcap::crc32_update(scan.summary_crc, buffer_.data(), buffer_.size());
+}
+
+void Reader::read_statistics(Scan& scan, Cursor& c, std::uint64_t offset) {
+  if (scan.stats_seen) throw FormatError{"duplicate Statistics record", offset};
+  scan.stats_seen = true;
+  scan.stats_count = c.u64("statistics message_count");
+  c.u16("statistics schema_count");
+  c.u32("statistics channel_count");
+  c.u32("statistics attachment_count");
+  c.u32("statistics metadata_count");
+  scan.stats_chunks = c.u32("statistics chunk_count");
+  c.u64("statistics message_start_time");
+  c.u64("statistics message_end_time");
+  const std::uint32_t n = c.u32("statistics channel_message_counts");
+  if (n > c.remaining() || n % 10 != 0) {
+    throw FormatError{"bad statistics channel_message_counts length", c.file_offset()};
+  }
+  for (std::uint32_t i = 0; i < n / 10; ++i) {
+    const std::uint16_t id = c.u16("statistics channel id");
+    scan.stats_channels[id] = c.u64("statistics channel count");
+  }
+}
+
+// Whether the Statistics record (if any) matches what the pass counted.
+void Reader::check_statistics(const Scan& scan) {
+  FileSummary& s = summary_;
+  if (!scan.stats_seen) return;
+  s.statistics_present = true;
+  bool match = scan.stats_count == s.message_count && scan.stats_chunks == s.chunk_count;
+  for (const auto& ch : s.channels) {
+    auto it = scan.stats_channels.find(ch.id);
+    const std::uint64_t counted = it == scan.stats_channels.end() ? 0 : it->second;
+    match = match && counted == ch.message_count;
+  }
+  s.statistics_match = match;
+}
+
+void Reader::for_each_message(const MessageCallback& callback) {
+  FileSummary& s = summary_;
+  reset_summary();
+  Pass pass{callback, {}, {}, {}};
+  Scan scan;
   // The data section CRC covers every byte before DataEnd, magic and header included.
-  std::uint32_t data_crc = 0;
   {
     std::vector<std::uint8_t> head(static_cast<std::size_t>(data_start_));
     read_at(0, head.data(), head.size());
-    data_crc = mcap::crc32_update(0, head.data(), head.size());
+    scan.data_crc = mcap::crc32_update(0, head.data(), head.size());
   }
-
-  enum class Section { kData, kSummary } section = Section::kData;
-  std::uint64_t summary_begin = 0;
-  std::uint32_t summary_crc = 0;
-  bool stats_seen = false;
-  std::uint64_t stats_count = 0, stats_chunks = 0;
-  std::map<std::uint16_t, std::uint64_t> stats_channels;
-
   std::uint64_t offset = data_start_;
   s.valid_end = offset;
   try {
-    for (;;) {
-      const std::uint64_t remaining = s.file_size - offset;
-      std::uint8_t prefix[mcap::kRecordPrefix];
-      if (remaining < sizeof(prefix)) break;  // torn (or simply unfinished)
-      read_at(offset, prefix, sizeof(prefix));
+    std::uint8_t prefix[mcap::kRecordPrefix];
+    std::uint64_t length = 0;
+    while (read_record(offset, prefix, length)) {
       const std::uint8_t opcode = prefix[0];
-      std::uint64_t length = 0;
-      for (int i = 0; i < 8; ++i) length |= std::uint64_t{prefix[1 + i]} << (8 * i);
-      // A crash after the file grew but before its pages were written leaves zeros.
-      if (opcode == 0 && zeros_from(offset)) break;
-      if (length > remaining - sizeof(prefix)) break;  // torn record
-      if (opcode == 0) throw FormatError{"invalid opcode 0x00", offset};
-      if (length > kMaxRecordLength) {
-        throw FormatError{"record length " + std::to_string(length) + " exceeds the 256 MiB limit",
-                          offset};
-      }
-      buffer_.resize(static_cast<std::size_t>(length));
-      if (!read_at(offset + sizeof(prefix), buffer_.data(), buffer_.size())) {
-        throw FormatError{"read error", offset};
-      }
       Cursor c(buffer_.data(), buffer_.size(), offset + sizeof(prefix));
       const std::uint64_t next = offset + sizeof(prefix) + length;
-
       if (opcode == mcap::kFooter) {
-        if (length != 20) throw FormatError{"Footer length " + std::to_string(length) + " is not 20", offset};
-        const std::uint64_t summary_start = c.u64("footer summary_start");
-        c.u64("footer summary_offset_start");
-        const std::uint32_t crc = c.u32("footer summary_crc");
-        if (section == Section::kSummary) {
-          if (summary_start != 0 && summary_start != summary_begin) {
-            throw FormatError{"footer summary_start " + std::to_string(summary_start) +
-                                  " is not where the summary begins (" +
-                                  std::to_string(summary_begin) + ")",
-                              offset};
-          }
-          summary_crc = mcap::crc32_update(summary_crc, prefix, sizeof(prefix));
-          summary_crc = mcap::crc32_update(summary_crc, buffer_.data(), 16);
-          if (summary_start != 0 && crc != 0 && crc != summary_crc) {
-            throw FormatError{"summary CRC mismatch", offset};
-          }
-          s.has_summary = summary_start != 0;
-        }
-        std::uint8_t magic[8];
-        if (s.file_size - next < sizeof(magic)) break;  // torn inside the trailing magic
-        read_at(next, magic, sizeof(magic));
-        if (std::memcmp(magic, mcap::kMagic, sizeof(magic)) != 0) {
-          throw FormatError{"bad trailing magic", next};
-        }
-        if (s.file_size != next + sizeof(magic)) {
-          throw FormatError{std::to_string(s.file_size - next - sizeof(magic)) +
-                                " bytes after the trailing magic",
-                            next + sizeof(magic)};
-        }
-        s.complete = true;
-        s.valid_end = s.file_size;
+        on_footer(scan, prefix, c, offset, next);
         break;
       }
-
-      if (section == Section::kData) {
-        if (opcode == mcap::kDataEnd) {
-          const std::uint32_t crc = c.u32("data_end data_section_crc");
-          if (crc != 0 && crc != data_crc) throw FormatError{"data section CRC mismatch", offset};
-          section = Section::kSummary;
-          summary_begin = next;
-        } else {
-          on_data_record(pass, opcode, c, offset);
-          data_crc = mcap::crc32_update(data_crc, prefix, sizeof(prefix));
-          data_crc = mcap::crc32_update(data_crc, buffer_.data(), buffer_.size());
-        }
+      if (scan.section == Scan::Section::kSummary) {
+        on_summary_record(scan, prefix, c, offset);
+      } else if (opcode == mcap::kDataEnd) {
+        const std::uint32_t crc = c.u32("data_end data_section_crc");
+        if (crc != 0 && crc != scan.data_crc) throw FormatError{"data section CRC mismatch", offset};
+        scan.section = Scan::Section::kSummary;
+        scan.summary_begin = next;
       } else {
-        switch (opcode) {
-          case mcap::kStatistics: {
-            if (stats_seen) throw FormatError{"duplicate Statistics record", offset};
-            stats_seen = true;
-            stats_count = c.u64("statistics message_count");
-            c.u16("statistics schema_count");
-            c.u32("statistics channel_count");
-            c.u32("statistics attachment_count");
-            c.u32("statistics metadata_count");
-            stats_chunks = c.u32("statistics chunk_count");
-            c.u64("statistics message_start_time");
-            c.u64("statistics message_end_time");
-            const std::uint32_t n = c.u32("statistics channel_message_counts");
-            if (n > c.remaining() || n % 10 != 0) {
-              throw FormatError{"bad statistics channel_message_counts length", c.file_offset()};
-            }
-            for (std::uint32_t i = 0; i < n / 10; ++i) {
-              const std::uint16_t id = c.u16("statistics channel id");
-              stats_channels[id] = c.u64("statistics channel count");
-            }
-            break;
-          }
-          case mcap::kSchema:
-          case mcap::kChannel:
-          case mcap::kSummaryOffset:
-          case mcap::kChunkIndex:
-          case mcap::kAttachmentIndex:
-          case mcap::kMetadataIndex:
-            break;
-          default:
-            if (opcode <= mcap::kDataEnd) {
-              throw FormatError{"record opcode " + hex2(opcode) + " not allowed in the summary", offset};
-            }
-            break;
-        }
-        summary_crc = mcap::crc32_update(summary_crc, prefix, sizeof(prefix));
-        summary_crc = mcap::crc32_update(summary_crc, buffer_.data(), buffer_.size());
+        on_data_record(pass, opcode, c, offset);
+        scan.data_crc = mcap::crc32_update(scan.data_crc, prefix, sizeof(prefix));
+        scan.data_crc = mcap::crc32_update(scan.data_crc, buffer_.data(), buffer_.size());
       }
       offset = next;
       s.valid_end = offset;
@@ -517,16 +562,7 @@ void Reader::for_each_message(const MessageCallback& callback) {
     garbage(e.what, e.offset);
   }
   s.torn_tail = !s.complete;
-  if (stats_seen) {
-    s.statistics_present = true;
-    bool match = stats_count == s.message_count && stats_chunks == s.chunk_count;
-    for (const auto& ch : s.channels) {
-      auto it = stats_channels.find(ch.id);
-      const std::uint64_t counted = it == stats_channels.end() ? 0 : it->second;
-      match = match && counted == ch.message_count;
-    }
-    s.statistics_match = match;
-  }
+  check_statistics(scan);
   scanned_ = true;
 }
 

@@ -131,6 +131,15 @@ class Reader {
 
  private:
   struct Pass;
+  struct Scan;
+  void reset_summary();
+  bool read_record(std::uint64_t offset, std::uint8_t* prefix, std::uint64_t& length);
+  void on_footer(Scan& scan, const std::uint8_t* prefix, detail::Cursor& c, std::uint64_t offset,
+                 std::uint64_t next);
+  void on_summary_record(Scan& scan, const std::uint8_t* prefix, detail::Cursor& c,
+                         std::uint64_t offset);
+  void read_statistics(Scan& scan, detail::Cursor& c, std::uint64_t offset);
+  void check_statistics(const Scan& scan);
   void on_data_record(Pass& pass, std::uint8_t opcode, detail::Cursor& c, std::uint64_t offset);
   void on_schema(Pass& pass, detail::Cursor& c, std::uint64_t offset);
   void on_channel(Pass& pass, detail::Cursor& c, std::uint64_t offset);
