@@ -123,6 +123,17 @@ class Decoupler {
   const DecouplingParams& params() const { return params_; }
 
  private:
+  // What step() learns of the operator's intent this cycle.
+  struct Intent {
+    double level_max = 0.0;
+    int dominant = -1;
+    bool active = false, at_rest = false, stiffen = false, fresh = false;
+  };
+  Intent update_intent(const Twist& command_S, double dt, bool engaged);
+  void snap_axis(int i, const Intent& in, double r, bool locked, double weight_step);
+  void aid_axis(int i, const Intent& in, double r, double locked, double e_M, double v_M,
+                double dt);
+
   DecouplingParams params_;
   DecouplingStatus status_;
   bool snapped_[6] = {false, false, false, false, false, false};
