@@ -58,6 +58,42 @@ void ImpairmentCore::record_delay(TimeNs delay_ns) {
   if (d > counters_.delay_max_s) counters_.delay_max_s = d;
 }
 
+bool ImpairmentCore::in_outage(TimeNs t_offer_ns) const {
+  const TimeNs t_rel = t_offer_ns - t_start_ns_;
+  for (const auto& [begin, end] : outages_ns_)
+    if (t_rel >= begin && t_rel < end) return true;
+  return false;
+}
+
+// The loss model; the Gilbert-Elliott state moves on u_state whether or not the sample is lost.
+bool ImpairmentCore::lose(double u_loss, double u_state) {
+  bool lost = false;
+  const LossConfig& loss = config_.loss;
+  switch (loss.kind) {
+    case LossKind::kNone: break;
+    case LossKind::kBernoulli: lost = u_loss < loss.p; break;
+    case LossKind::kGilbertElliott:
+      lost = u_loss < (ge_bad_ ? loss.loss_in_bad : loss.loss_in_good);
+      if (ge_bad_ ? u_state < loss.p_bad_to_good : u_state < loss.p_good_to_bad)
+        ge_bad_ = !ge_bad_;
+      break;
+  }
+  return lost;
+}
+
+// The jitter of sample k [s].
+double ImpairmentCore::jitter_s(std::uint64_t k, double u_jitter_1, double u_jitter_2) const {
+  switch (config_.jitter.kind) {
+    case JitterKind::kNone: break;
+    case JitterKind::kUniform: return config_.jitter.a * (2.0 * u_jitter_1 - 1.0);
+    case JitterKind::kNormal:  // Box-Muller; 1 - u keeps the log argument in (0, 1]
+      return config_.jitter.a * std::sqrt(-2.0 * std::log(1.0 - u_jitter_1)) *
+             std::cos(2.0 * kPi * u_jitter_2);
+    case JitterKind::kTrace: return trace_s_[k % trace_s_.size()];
+  }
+  return 0.0;
+}
+
 int ImpairmentCore::decide(TimeNs t_offer_ns, std::size_t in_flight, TimeNs release_ns[2]) {
   const std::uint64_t k = counters_.offered++;
   if (!config_.enabled) {
@@ -75,41 +111,15 @@ int ImpairmentCore::decide(TimeNs t_offer_ns, std::size_t in_flight, TimeNs rele
   const double u_duplicate = uniform(duplicate_rng_);
   const double u_reorder = uniform(reorder_rng_);
 
-  const TimeNs t_rel = t_offer_ns - t_start_ns_;
-  for (const auto& [begin, end] : outages_ns_) {
-    if (t_rel >= begin && t_rel < end) {
-      ++counters_.dropped_outage;
-      return 0;
-    }
+  if (in_outage(t_offer_ns)) {
+    ++counters_.dropped_outage;
+    return 0;
   }
-
-  bool lost = false;
-  const LossConfig& loss = config_.loss;
-  switch (loss.kind) {
-    case LossKind::kNone: break;
-    case LossKind::kBernoulli: lost = u_loss < loss.p; break;
-    case LossKind::kGilbertElliott:
-      lost = u_loss < (ge_bad_ ? loss.loss_in_bad : loss.loss_in_good);
-      if (ge_bad_ ? u_state < loss.p_bad_to_good : u_state < loss.p_good_to_bad)
-        ge_bad_ = !ge_bad_;
-      break;
-  }
-  if (lost) {
+  if (lose(u_loss, u_state)) {
     ++counters_.dropped_loss;
     return 0;
   }
-
-  double jitter_s = 0.0;
-  switch (config_.jitter.kind) {
-    case JitterKind::kNone: break;
-    case JitterKind::kUniform: jitter_s = config_.jitter.a * (2.0 * u_jitter_1 - 1.0); break;
-    case JitterKind::kNormal:  // Box-Muller; 1 - u keeps the log argument in (0, 1]
-      jitter_s = config_.jitter.a * std::sqrt(-2.0 * std::log(1.0 - u_jitter_1)) *
-                 std::cos(2.0 * kPi * u_jitter_2);
-      break;
-    case JitterKind::kTrace: jitter_s = trace_s_[k % trace_s_.size()]; break;
-  }
-  TimeNs delay_ns = std::max<TimeNs>(0, delay_ns_ + to_ns(jitter_s));
+  TimeNs delay_ns = std::max<TimeNs>(0, delay_ns_ + to_ns(jitter_s(k, u_jitter_1, u_jitter_2)));
   if (u_reorder < config_.reorder_p) {
     delay_ns += reorder_extra_ns_;
     ++counters_.reordered;

@@ -70,6 +70,10 @@ class ImpairmentCore {
  private:
   double uniform(std::mt19937_64& rng);  // [0, 1)
   void record_delay(TimeNs delay_ns);
+  // The stages of decide().
+  bool in_outage(TimeNs t_offer_ns) const;
+  bool lose(double u_loss, double u_state);
+  double jitter_s(std::uint64_t k, double u_jitter_1, double u_jitter_2) const;
 
   ImpairmentConfig config_;
   TimeNs t_start_ns_;
