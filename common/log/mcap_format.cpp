@@ -225,6 +225,69 @@ void Writer::finish() {
   write_summary_records();
 }
 
+void Writer::write_summary_schemas() {
+  for (const auto& s : schemas_) {
+    const auto at = begin_record(pending_, kSchema);
+    put_u16(pending_, s.id);
+    put_string(pending_, s.name);
+    put_string(pending_, s.encoding);
+    put_string(pending_, s.data);
+    end_record(pending_, at);
+  }
+}
+
+void Writer::write_summary_channels() {
+  for (const auto& c : channels_) {
+    const auto at = begin_record(pending_, kChannel);
+    put_u16(pending_, c.id);
+    put_u16(pending_, c.schema_id);
+    put_string(pending_, c.topic);
+    put_string(pending_, c.message_encoding);
+    put_metadata(pending_, c.metadata);
+    end_record(pending_, at);
+  }
+}
+
+void Writer::write_statistics() {
+  const auto at = begin_record(pending_, kStatistics);
+  put_u64(pending_, message_count_);
+  put_u16(pending_, static_cast<std::uint16_t>(schemas_.size()));
+  put_u32(pending_, static_cast<std::uint32_t>(channels_.size()));
+  put_u32(pending_, 0);  // attachments
+  put_u32(pending_, 0);  // metadata
+  put_u32(pending_, static_cast<std::uint32_t>(chunk_indexes_.size()));
+  put_u64(pending_, start_time_);
+  put_u64(pending_, end_time_);
+  put_u32(pending_, static_cast<std::uint32_t>(channels_.size() * (2 + 8)));
+  for (const auto& c : channels_) {
+    put_u16(pending_, c.id);
+    put_u64(pending_, c.message_count);
+  }
+  end_record(pending_, at);
+}
+
+void Writer::write_chunk_indexes() {
+  for (const auto& c : chunk_indexes_) {
+    const auto at = begin_record(pending_, kChunkIndex);
+    put_u64(pending_, c.start_time);
+    put_u64(pending_, c.end_time);
+    put_u64(pending_, c.offset);
+    put_u64(pending_, c.length);
+    put_u32(pending_, static_cast<std::uint32_t>(c.message_index_offsets.size() * (2 + 8)));
+    for (const auto& [channel, offset] : c.message_index_offsets) {
+      put_u16(pending_, channel);
+      put_u64(pending_, offset);
+    }
+    put_u64(pending_, c.message_index_length);
+    put_string(pending_, compression_name(compressor_.compression()));
+    put_u64(pending_, c.compressed_size);
+    put_u64(pending_, c.uncompressed_size);
+    end_record(pending_, at);
+  }
+}
+
+// The summary section (schemas, channels, statistics, chunk indexes), its offsets and the
+// footer, with the trailing magic.
 void Writer::write_summary_records() {
   const std::uint64_t summary_start = bytes_produced();
   const std::size_t summary_begin = pending_.size();
@@ -234,69 +297,15 @@ void Writer::write_summary_records() {
   };
   std::vector<Group> groups;
   // Runs `write` and records the summary offset of what it wrote, if anything.
-  auto group = [&](Opcode opcode, auto&& write) {
+  auto group = [&](Opcode opcode, void (Writer::*write)()) {
     const std::uint64_t start = bytes_produced();
-    write();
+    (this->*write)();
     if (bytes_produced() > start) groups.push_back({opcode, start, bytes_produced() - start});
   };
-
-  group(kSchema, [&] {
-    for (const auto& s : schemas_) {
-      const auto at = begin_record(pending_, kSchema);
-      put_u16(pending_, s.id);
-      put_string(pending_, s.name);
-      put_string(pending_, s.encoding);
-      put_string(pending_, s.data);
-      end_record(pending_, at);
-    }
-  });
-  group(kChannel, [&] {
-    for (const auto& c : channels_) {
-      const auto at = begin_record(pending_, kChannel);
-      put_u16(pending_, c.id);
-      put_u16(pending_, c.schema_id);
-      put_string(pending_, c.topic);
-      put_string(pending_, c.message_encoding);
-      put_metadata(pending_, c.metadata);
-      end_record(pending_, at);
-    }
-  });
-  group(kStatistics, [&] {
-    const auto at = begin_record(pending_, kStatistics);
-    put_u64(pending_, message_count_);
-    put_u16(pending_, static_cast<std::uint16_t>(schemas_.size()));
-    put_u32(pending_, static_cast<std::uint32_t>(channels_.size()));
-    put_u32(pending_, 0);  // attachments
-    put_u32(pending_, 0);  // metadata
-    put_u32(pending_, static_cast<std::uint32_t>(chunk_indexes_.size()));
-    put_u64(pending_, start_time_);
-    put_u64(pending_, end_time_);
-    put_u32(pending_, static_cast<std::uint32_t>(channels_.size() * (2 + 8)));
-    for (const auto& c : channels_) {
-      put_u16(pending_, c.id);
-      put_u64(pending_, c.message_count);
-    }
-    end_record(pending_, at);
-  });
-  group(kChunkIndex, [&] {
-    for (const auto& c : chunk_indexes_) {
-      const auto at = begin_record(pending_, kChunkIndex);
-      put_u64(pending_, c.start_time);
-      put_u64(pending_, c.end_time);
-      put_u64(pending_, c.offset);
-      put_u64(pending_, c.length);
-      put_u32(pending_, static_cast<std::uint32_t>(c.message_index_offsets.size() * (2 + 8)));
-      for (const auto& [channel, offset] : c.message_index_offsets) {
-        put_u16(pending_, channel);
-        put_u64(pending_, offset);
-      }
-      put_u64(pending_, c.message_index_length);
-      put_string(pending_, compression_name(compressor_.compression()));
-      put_u64(pending_, c.compressed_size);
-      put_u64(pending_, c.uncompressed_size);
-      end_record(pending_, at);
-    }
-  });
+  group(kSchema, &Writer::write_summary_schemas);
+  group(kChannel, &Writer::write_summary_channels);
+  group(kStatistics, &Writer::write_statistics);
+  group(kChunkIndex, &Writer::write_chunk_indexes);
 
   const std::uint64_t summary_offset_start = bytes_produced();
   for (const auto& g : groups) {

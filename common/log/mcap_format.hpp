@@ -105,6 +105,10 @@ class Writer {
   ChannelRecord* find_channel(std::uint16_t id) noexcept;
   void write_message_indexes(ChunkIndexRecord& chunk);
   void write_summary_records();
+  void write_summary_schemas();
+  void write_summary_channels();
+  void write_statistics();
+  void write_chunk_indexes();
 
   std::vector<std::uint8_t> pending_;
   std::uint64_t consumed_ = 0;

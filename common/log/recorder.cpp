@@ -127,6 +127,36 @@ bool Recorder::write_pending() {
   return true;
 }
 
+// New channels (and their schemas) to the sink and, unless writing failed, to the file.
+void Recorder::write_channels(const std::vector<PendingChannel>& channels, bool ok) {
+  for (const auto& c : channels) {
+    if (options_.sink) {
+      options_.sink->on_channel({c.id, c.topic, c.schema_name, c.schema_text, "cdr", c.metadata});
+    }
+    if (!ok) continue;
+    if (c.new_schema) writer_.add_schema(c.schema_id, c.schema_name, "omgidl", c.schema_text);
+    writer_.add_channel(c.id, c.schema_id, c.topic, "cdr", c.metadata);
+  }
+}
+
+// The ring's samples up to `head` to the sink and, unless writing failed, to the writer.
+// Returns the new tail (= head).
+std::uint64_t Recorder::drain_ring(std::uint64_t head, bool ok) {
+  std::uint64_t tail = tail_.load(std::memory_order_relaxed);
+  for (; tail != head; ++tail) {
+    const Slot& slot = slots_[tail & mask_];
+    if (options_.sink) {
+      options_.sink->on_message(slot.channel, slot.log_time_ns, slot.data.data(), slot.size);
+    }
+    if (!ok) continue;  // after a failure the ring is only emptied (and the sink fed)
+    writer_.add_message(slot.channel, 0, static_cast<std::uint64_t>(slot.log_time_ns),
+                        static_cast<std::uint64_t>(slot.publish_time_ns), slot.data.data(),
+                        slot.size);
+  }
+  tail_.store(tail, std::memory_order_release);
+  return tail;
+}
+
 void Recorder::run() {
   using Clock = std::chrono::steady_clock;
   // Waking twice per flush interval keeps the flush deadline while costing few wake-ups;
@@ -146,27 +176,9 @@ void Recorder::run() {
       channels.swap(pending_channels_);
     }
     const bool ok = !failed_.load(std::memory_order_relaxed);
-    for (const auto& c : channels) {
-      if (options_.sink) {
-        options_.sink->on_channel({c.id, c.topic, c.schema_name, c.schema_text, "cdr", c.metadata});
-      }
-      if (!ok) continue;
-      if (c.new_schema) writer_.add_schema(c.schema_id, c.schema_name, "omgidl", c.schema_text);
-      writer_.add_channel(c.id, c.schema_id, c.topic, "cdr", c.metadata);
-    }
+    write_channels(channels, ok);
     channels.clear();
-    std::uint64_t tail = tail_.load(std::memory_order_relaxed);
-    for (; tail != head; ++tail) {
-      const Slot& slot = slots_[tail & mask_];
-      if (options_.sink) {
-        options_.sink->on_message(slot.channel, slot.log_time_ns, slot.data.data(), slot.size);
-      }
-      if (!ok) continue;  // after a failure the ring is only emptied (and the sink fed)
-      writer_.add_message(slot.channel, 0, static_cast<std::uint64_t>(slot.log_time_ns),
-                          static_cast<std::uint64_t>(slot.publish_time_ns), slot.data.data(),
-                          slot.size);
-    }
-    tail_.store(tail, std::memory_order_release);
+    const std::uint64_t tail = drain_ring(head, ok);
 
     const auto now = Clock::now();
     if (ok && (stopping || now - last_close >= options_.flush_interval)) {

@@ -150,6 +150,8 @@ class Recorder {
                                  std::string_view schema_text, const mcap::Metadata& metadata,
                                  std::size_t encoded_size);
   void run();
+  void write_channels(const std::vector<PendingChannel>& channels, bool ok);
+  std::uint64_t drain_ring(std::uint64_t head, bool ok);
   bool write_pending();
   void fail(const std::string& why);
 
