@@ -27,6 +27,18 @@ OperatorParams base_operator() {
   return p;
 }
 
+// Error from the handle to a target pose [m; rad], in M; rotation along the geodesic.
+Vec6 error_to(const HandleState& s, const Vec6& target_M) {
+  const math::Mat3& R_MH = s.X_MH.R;
+  Vec6 e_M;
+  e_M.head<3>() = target_M.head<3>() - s.X_MH.p;
+  const math::Mat3 R_target = math::exp_so3<double>(Vec3(target_M.tail<3>()));
+  e_M.tail<3>() = R_MH * math::log_so3<double>(math::Mat3(R_MH.transpose() * R_target));
+  return e_M;
+}
+
+Vec6 nonzero(const Vec6& v) { return Vec6((v.array() != 0.0).cast<double>().matrix()); }
+
 }  // namespace
 
 OperatorParams paper_like_operator() {
@@ -99,6 +111,37 @@ void SimulatedOperator::advance_noise(double /*t*/, double dt) {
   for (int i = 0; i < 6; ++i) noise_H_[i] = a * noise_H_[i] + b * sigma[i] * normal_(rng_);
 }
 
+// The effort of the intent on the axes it drives (set to 1 in `driven`), in M.
+Wrench SimulatedOperator::driven_effort_M(const Intent& in, double t, const HandleState& s,
+                                          const Twist& V_M, Vec6& driven) const {
+  Wrench driven_M = Wrench::Zero();
+  const double t_local = trial_time(scenario_, t).t_local;
+  const double env = intent_envelope(in, t_local);
+  switch (in.kind) {
+    case IntentKind::kHoldDisplacement:
+      driven = nonzero(in.direction);
+      driven_M = params_.kp.cwiseProduct(error_to(s, env * in.target())) -
+                 params_.kd.cwiseProduct(V_M);
+      break;
+    case IntentKind::kPush:
+      driven = nonzero(in.direction);
+      driven_M = env * in.target();
+      break;
+    case IntentKind::kMultisine:
+      driven = nonzero(in.amplitudes);
+      if (in.signal == MultisineSignal::kForce) {
+        driven_M = multisine_value(in, t_local);
+      } else {
+        driven_M = params_.kp.cwiseProduct(error_to(s, multisine_value(in, t_local))) -
+                   params_.kd.cwiseProduct(V_M);
+      }
+      break;
+    case IntentKind::kRelease:
+      break;
+  }
+  return driven_M;
+}
+
 Wrench SimulatedOperator::active_wrench_H(double t, const HandleState& s) {
   const double dt = started_ ? std::max(0.0, t - t_last_) : 0.0;
   started_ = true;
@@ -116,46 +159,11 @@ Wrench SimulatedOperator::active_wrench_H(double t, const HandleState& s) {
   const math::Mat3& R_MH = s.X_MH.R;
   Twist V_M;
   V_M << R_MH * s.V_H.head<3>(), R_MH * s.V_H.tail<3>();
-  // Error from the handle to a target pose [m; rad], in M; rotation along the geodesic.
-  auto error_to = [&](const Vec6& target_M) {
-    Vec6 e_M;
-    e_M.head<3>() = target_M.head<3>() - s.X_MH.p;
-    const math::Mat3 R_target = math::exp_so3<double>(Vec3(target_M.tail<3>()));
-    e_M.tail<3>() = R_MH * math::log_so3<double>(math::Mat3(R_MH.transpose() * R_target));
-    return e_M;
-  };
-  auto nonzero = [](const Vec6& v) { return Vec6((v.array() != 0.0).cast<double>().matrix()); };
-
   Wrench driven_M = Wrench::Zero();  // effort on the axes the intent drives
   Vec6 driven = Vec6::Zero();        // 1 on those axes
-  if (in != nullptr) {
-    const double t_local = trial_time(scenario_, t).t_local;
-    const double env = intent_envelope(*in, t_local);
-    switch (in->kind) {
-      case IntentKind::kHoldDisplacement:
-        driven = nonzero(in->direction);
-        driven_M = params_.kp.cwiseProduct(error_to(env * in->target())) -
-                   params_.kd.cwiseProduct(V_M);
-        break;
-      case IntentKind::kPush:
-        driven = nonzero(in->direction);
-        driven_M = env * in->target();
-        break;
-      case IntentKind::kMultisine:
-        driven = nonzero(in->amplitudes);
-        if (in->signal == MultisineSignal::kForce) {
-          driven_M = multisine_value(*in, t_local);
-        } else {
-          driven_M = params_.kp.cwiseProduct(error_to(multisine_value(*in, t_local))) -
-                     params_.kd.cwiseProduct(V_M);
-        }
-        break;
-      case IntentKind::kRelease:
-        break;
-    }
-  }
+  if (in != nullptr) driven_M = driven_effort_M(*in, t, s, V_M, driven);
   const Vec6 idle = Vec6::Ones() - driven;
-  const Vec6 e_idle_M = idle.cwiseProduct(error_to(Vec6::Zero()));
+  const Vec6 e_idle_M = idle.cwiseProduct(error_to(s, Vec6::Zero()));
   idle_integral_M_ += dt * e_idle_M;
   const Wrench integral_M = params_.ki_idle.cwiseProduct(idle_integral_M_)
                                 .cwiseMax(-params_.idle_integral_max)

@@ -76,6 +76,8 @@ class SimulatedOperator {
 
  private:
   void advance_noise(double t, double dt);
+  Wrench driven_effort_M(const Intent& in, double t, const HandleState& s, const Twist& V_M,
+                         Vec6& driven) const;
 
   OperatorParams params_;
   Scenario scenario_;
