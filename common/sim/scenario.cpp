@@ -153,25 +153,9 @@ IntentKind parse_kind(const Reader& r, const YAML::Node& n, const std::string& k
   r.fail(key, n, "must be one of: hold_displacement, push, release, multisine");
 }
 
-Intent parse_intent(const Reader& r, const YAML::Node& n, const std::string& p,
-                    double duration_s, double previous_end_s) {
-  r.mapping(n, p);
-  const IntentKind kind = parse_kind(r, r.require(n, p, "kind"), Reader::path(p, "kind"));
-  switch (kind) {
-    case IntentKind::kHoldDisplacement:
-    case IntentKind::kPush:
-      r.only_keys(n, p, {"start_s", "end_s", "kind", "axis", "direction", "value", "ramp_s"});
-      break;
-    case IntentKind::kRelease:
-      r.only_keys(n, p, {"start_s", "end_s", "kind", "ramp_s"});
-      break;
-    case IntentKind::kMultisine:
-      r.only_keys(n, p,
-                  {"start_s", "end_s", "kind", "signal", "amplitudes", "frequencies_hz", "ramp_s"});
-      break;
-  }
-  Intent in;
-  in.kind = kind;
+// start_s, end_s (within the scenario, after the previous intent) and ramp_s.
+void parse_interval(const Reader& r, const YAML::Node& n, const std::string& p, double duration_s,
+                    double previous_end_s, Intent& in) {
   const std::string k_start = Reader::path(p, "start_s");
   const std::string k_end = Reader::path(p, "end_s");
   const YAML::Node n_start = r.require(n, p, "start_s");
@@ -194,77 +178,103 @@ Intent parse_intent(const Reader& r, const YAML::Node& n, const std::string& p,
       r.fail(k, n["ramp_s"], "must be <= half the intent length (" + fmt(half) + " s)");
     }
   }
+}
 
-  if (kind == IntentKind::kHoldDisplacement || kind == IntentKind::kPush) {
-    const bool has_axis = static_cast<bool>(n["axis"]);
-    const bool has_dir = static_cast<bool>(n["direction"]);
-    if (!has_axis && !has_dir) {
-      throw std::runtime_error(r.file() + ": '" + Reader::path(p, "axis") +
-                               "' is missing (required: 'axis' or 'direction')");
-    }
-    if (has_axis && has_dir) {
-      r.fail(Reader::path(p, "direction"), n["direction"], "must not be given together with 'axis'");
-    }
-    if (has_axis) {
-      const std::string k = Reader::path(p, "axis");
-      const long long a = r.integer(n["axis"], k);
-      if (a < 0 || a > 5) r.fail(k, n["axis"], "must be in 0..5");
-      in.axis = static_cast<int>(a);
-      in.direction = Vec6::Unit(in.axis);
+// hold_displacement / push: the axis or direction, and the value.
+void parse_directed(const Reader& r, const YAML::Node& n, const std::string& p, Intent& in) {
+  const bool has_axis = static_cast<bool>(n["axis"]);
+  const bool has_dir = static_cast<bool>(n["direction"]);
+  if (!has_axis && !has_dir) {
+    throw std::runtime_error(r.file() + ": '" + Reader::path(p, "axis") +
+                             "' is missing (required: 'axis' or 'direction')");
+  }
+  if (has_axis && has_dir) {
+    r.fail(Reader::path(p, "direction"), n["direction"], "must not be given together with 'axis'");
+  }
+  if (has_axis) {
+    const std::string k = Reader::path(p, "axis");
+    const long long a = r.integer(n["axis"], k);
+    if (a < 0 || a > 5) r.fail(k, n["axis"], "must be in 0..5");
+    in.axis = static_cast<int>(a);
+    in.direction = Vec6::Unit(in.axis);
+  } else {
+    const std::string k = Reader::path(p, "direction");
+    in.direction = r.vector<6>(n["direction"], k);
+    if (in.direction.isZero(0.0)) r.fail(k, n["direction"], "must have a non-zero entry");
+  }
+  const std::string k_value = Reader::path(p, "value");
+  const YAML::Node n_value = r.require(n, p, "value");
+  in.value = r.number(n_value, k_value);
+  if (in.kind == IntentKind::kHoldDisplacement &&
+      in.target().cwiseAbs().maxCoeff() > kMaxHandleDisplacement) {
+    r.fail(k_value, n_value, "must keep every axis within 1 m / 1 rad of the idle pose");
+  }
+}
+
+// multisine: the signal, the amplitudes and the frequencies of each axis.
+void parse_multisine(const Reader& r, const YAML::Node& n, const std::string& p, Intent& in) {
+  if (n["signal"]) {
+    const std::string k = Reader::path(p, "signal");
+    const std::string s = r.string(n["signal"], k);
+    if (s == "force") {
+      in.signal = MultisineSignal::kForce;
+    } else if (s == "displacement") {
+      in.signal = MultisineSignal::kDisplacement;
     } else {
-      const std::string k = Reader::path(p, "direction");
-      in.direction = r.vector<6>(n["direction"], k);
-      if (in.direction.isZero(0.0)) r.fail(k, n["direction"], "must have a non-zero entry");
-    }
-    const std::string k_value = Reader::path(p, "value");
-    const YAML::Node n_value = r.require(n, p, "value");
-    in.value = r.number(n_value, k_value);
-    if (kind == IntentKind::kHoldDisplacement &&
-        in.target().cwiseAbs().maxCoeff() > kMaxHandleDisplacement) {
-      r.fail(k_value, n_value, "must keep every axis within 1 m / 1 rad of the idle pose");
+      r.fail(k, n["signal"], "must be one of: force, displacement");
     }
   }
+  const std::string k_amp = Reader::path(p, "amplitudes");
+  const YAML::Node n_amp = r.require(n, p, "amplitudes");
+  in.amplitudes = r.vector<6>(n_amp, k_amp);
+  if ((in.amplitudes.array() < 0).any()) r.fail(k_amp, n_amp, "must be >= 0 on every axis");
+  if (in.signal == MultisineSignal::kDisplacement &&
+      in.amplitudes.maxCoeff() > kMaxHandleDisplacement) {
+    r.fail(k_amp, n_amp, "must keep every axis within 1 m / 1 rad of the idle pose");
+  }
+  const std::string k_f = Reader::path(p, "frequencies_hz");
+  const YAML::Node n_f = r.require(n, p, "frequencies_hz");
+  if (!n_f.IsSequence() || n_f.size() != 6) {
+    r.fail(k_f, n_f, "must be a list of 6 lists of frequencies (one per axis)");
+  }
+  for (int axis = 0; axis < 6; ++axis) {
+    const std::string k_axis = k_f + "[" + std::to_string(axis) + "]";
+    const YAML::Node list = n_f[axis];
+    if (!list.IsSequence()) r.fail(k_axis, list, "must be a list of frequencies [Hz]");
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      const std::string k_j = k_axis + "[" + std::to_string(j) + "]";
+      const double f = r.number(list[j], k_j);
+      if (!(f > 0 && f <= kMaxMultisineHz)) r.fail(k_j, list[j], "must be in (0, 50] Hz");
+      in.frequencies_hz[axis].push_back(f);
+    }
+    if (in.amplitudes[axis] > 0 && in.frequencies_hz[axis].empty()) {
+      r.fail(k_axis, list, "must not be empty when amplitudes[" + std::to_string(axis) + "] > 0");
+    }
+  }
+}
 
-  if (kind == IntentKind::kMultisine) {
-    if (n["signal"]) {
-      const std::string k = Reader::path(p, "signal");
-      const std::string s = r.string(n["signal"], k);
-      if (s == "force") {
-        in.signal = MultisineSignal::kForce;
-      } else if (s == "displacement") {
-        in.signal = MultisineSignal::kDisplacement;
-      } else {
-        r.fail(k, n["signal"], "must be one of: force, displacement");
-      }
-    }
-    const std::string k_amp = Reader::path(p, "amplitudes");
-    const YAML::Node n_amp = r.require(n, p, "amplitudes");
-    in.amplitudes = r.vector<6>(n_amp, k_amp);
-    if ((in.amplitudes.array() < 0).any()) r.fail(k_amp, n_amp, "must be >= 0 on every axis");
-    if (in.signal == MultisineSignal::kDisplacement &&
-        in.amplitudes.maxCoeff() > kMaxHandleDisplacement) {
-      r.fail(k_amp, n_amp, "must keep every axis within 1 m / 1 rad of the idle pose");
-    }
-    const std::string k_f = Reader::path(p, "frequencies_hz");
-    const YAML::Node n_f = r.require(n, p, "frequencies_hz");
-    if (!n_f.IsSequence() || n_f.size() != 6) {
-      r.fail(k_f, n_f, "must be a list of 6 lists of frequencies (one per axis)");
-    }
-    for (int axis = 0; axis < 6; ++axis) {
-      const std::string k_axis = k_f + "[" + std::to_string(axis) + "]";
-      const YAML::Node list = n_f[axis];
-      if (!list.IsSequence()) r.fail(k_axis, list, "must be a list of frequencies [Hz]");
-      for (std::size_t j = 0; j < list.size(); ++j) {
-        const std::string k_j = k_axis + "[" + std::to_string(j) + "]";
-        const double f = r.number(list[j], k_j);
-        if (!(f > 0 && f <= kMaxMultisineHz)) r.fail(k_j, list[j], "must be in (0, 50] Hz");
-        in.frequencies_hz[axis].push_back(f);
-      }
-      if (in.amplitudes[axis] > 0 && in.frequencies_hz[axis].empty()) {
-        r.fail(k_axis, list, "must not be empty when amplitudes[" + std::to_string(axis) + "] > 0");
-      }
-    }
+Intent parse_intent(const Reader& r, const YAML::Node& n, const std::string& p,
+                    double duration_s, double previous_end_s) {
+  r.mapping(n, p);
+  const IntentKind kind = parse_kind(r, r.require(n, p, "kind"), Reader::path(p, "kind"));
+  switch (kind) {
+    case IntentKind::kHoldDisplacement:
+    case IntentKind::kPush:
+      r.only_keys(n, p, {"start_s", "end_s", "kind", "axis", "direction", "value", "ramp_s"});
+      break;
+    case IntentKind::kRelease:
+      r.only_keys(n, p, {"start_s", "end_s", "kind", "ramp_s"});
+      break;
+    case IntentKind::kMultisine:
+      r.only_keys(n, p,
+                  {"start_s", "end_s", "kind", "signal", "amplitudes", "frequencies_hz", "ramp_s"});
+      break;
   }
+  Intent in;
+  in.kind = kind;
+  parse_interval(r, n, p, duration_s, previous_end_s, in);
+  if (kind == IntentKind::kHoldDisplacement || kind == IntentKind::kPush) parse_directed(r, n, p, in);
+  if (kind == IntentKind::kMultisine) parse_multisine(r, n, p, in);
   return in;
 }
 
