@@ -392,23 +392,65 @@ double wait_in_flight(const Options& o, transport::Subscriber<msgs::Ping>& sub, 
   return (now_ns() - t0) * 1e-9;
 }
 
+// Waits (up to 30 s) until the pong side matches in both directions, then lets the reverse
+// path settle. False (said on stderr) when it never does.
+bool wait_for_pong_side(const Options& o, link::ImpairedPublisher<msgs::Ping>& pub,
+                        transport::Subscriber<msgs::Ping>& sub) {
+  const auto match_until = std::chrono::steady_clock::now() + 30s;
+  while ((pub.matched_count() < 1 || sub.matched_count() < 1) && !g_stop) {
+    if (std::chrono::steady_clock::now() > match_until) {
+      std::fprintf(stderr, "linkcheck ping: no pong side matched within 30 s on teleop/v%u (domain %u)\n",
+                   o.vehicle_id, o.dds.domain_id);
+      return false;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(300ms);  // let the reverse path settle
+  return true;
+}
+
+// Closed loop: the next ping once the last one is answered (or given up after 100 ms).
+void ping_closed_loop(const Options& o, transport::Subscriber<msgs::Ping>& sub, PingBook& book,
+                      const std::function<void()>& send, const std::function<void()>& drain,
+                      std::int64_t t_end) {
+  const bool spin = o.wait == "spin";
+  while (!g_stop && now_ns() < t_end) {
+    const std::uint64_t before = book.answered();
+    send();
+    const std::int64_t give_up = now_ns() + 100'000'000;  // a lost ping must not stall us
+    while (book.answered() == before && now_ns() < give_up && !g_stop) {
+      if (!spin) sub.wait(50ms);
+      drain();
+    }
+  }
+}
+
+// The result line, the RESULT line and the optional CSV of every round trip and summary file.
+void report_ping(const Options& o, const Result& r, const PingBook& book) {
+  const bool spin = o.wait == "spin";
+  const double lost = r.sent ? 100.0 * static_cast<double>(r.lost) / static_cast<double>(r.sent) : 0.0;
+  std::printf("%s%s %s%s rtt_us %s lost=%.2f%% sent=%llu skipped_slots=%llu in_flight_at_end=%llu waited=%.2fs\n",
+              o.label.empty() ? "" : (o.label + " ").c_str(),
+              transport::to_string(o.dds.vendor).c_str(), o.mode.c_str(), spin ? " spin" : "",
+              stats::to_string(r.rtt_us).c_str(), lost, static_cast<unsigned long long>(r.sent),
+              static_cast<unsigned long long>(r.skipped_slots), static_cast<unsigned long long>(r.in_flight_at_end),
+              r.waited_s);
+  std::printf("RESULT p50=%.1f p90=%.1f p99=%.1f p999=%.1f n=%zu\n", r.rtt_us.p50, r.rtt_us.p90, r.rtt_us.p99,
+              r.rtt_us.p999, r.rtt_us.count);
+  if (!o.csv.empty()) {
+    std::ofstream out(o.csv);
+    out << "rtt_us\n";
+    for (double v : book.rtt_us()) out << v << "\n";
+  }
+  if (!o.summary.empty()) write_summary(o.summary, r);
+}
+
 int run_ping(const Options& o) {
   auto participant = transport::make_participant(o.dds);
   auto pub = publisher<msgs::Ping>(*participant, o, "ping");
   auto sub = participant->create_subscriber<msgs::Ping>(
       transport::topic_name(o.vehicle_id, "pong"), ping_qos());
-
-  // Wait for the pong side in both directions.
-  const auto match_until = std::chrono::steady_clock::now() + 30s;
-  while ((pub->matched_count() < 1 || sub->matched_count() < 1) && !g_stop) {
-    if (std::chrono::steady_clock::now() > match_until) {
-      std::fprintf(stderr, "linkcheck ping: no pong side matched within 30 s on teleop/v%u (domain %u)\n",
-                   o.vehicle_id, o.dds.domain_id);
-      return 1;
-    }
-    std::this_thread::sleep_for(10ms);
-  }
-  std::this_thread::sleep_for(300ms);  // let the reverse path settle
+  if (!wait_for_pong_side(o, *pub, *sub)) return 1;
 
   const std::int64_t t_measure = now_ns() + static_cast<std::int64_t>(o.warmup_s * 1e9);
   const std::int64_t t_end = t_measure + static_cast<std::int64_t>(o.duration_s * 1e9);
@@ -425,19 +467,10 @@ int run_ping(const Options& o) {
 
   Result r;
   r.role = "ping";
-  const bool spin = o.wait == "spin";
   if (o.mode == "paced") {
     r.skipped_slots = ping_paced(o, *sub, book, send, drain, t_end);
   } else {
-    while (!g_stop && now_ns() < t_end) {
-      const std::uint64_t before = book.answered();
-      send();
-      const std::int64_t give_up = now_ns() + 100'000'000;  // a lost ping must not stall us
-      while (book.answered() == before && now_ns() < give_up && !g_stop) {
-        if (!spin) sub->wait(50ms);
-        drain();
-      }
-    }
+    ping_closed_loop(o, *sub, book, send, drain, t_end);
   }
   r.in_flight_at_end = book.outstanding();
   r.waited_s = wait_in_flight(o, *sub, book, drain);
@@ -446,21 +479,7 @@ int run_ping(const Options& o) {
   r.lost = r.sent - r.answered;
   r.rtt_us = stats::summarize(book.rtt_us());
   r.link = pub->counters();
-  const double lost = r.sent ? 100.0 * static_cast<double>(r.lost) / static_cast<double>(r.sent) : 0.0;
-  std::printf("%s%s %s%s rtt_us %s lost=%.2f%% sent=%llu skipped_slots=%llu in_flight_at_end=%llu waited=%.2fs\n",
-              o.label.empty() ? "" : (o.label + " ").c_str(),
-              transport::to_string(o.dds.vendor).c_str(), o.mode.c_str(), spin ? " spin" : "",
-              stats::to_string(r.rtt_us).c_str(), lost, static_cast<unsigned long long>(r.sent),
-              static_cast<unsigned long long>(r.skipped_slots), static_cast<unsigned long long>(r.in_flight_at_end),
-              r.waited_s);
-  std::printf("RESULT p50=%.1f p90=%.1f p99=%.1f p999=%.1f n=%zu\n", r.rtt_us.p50, r.rtt_us.p90, r.rtt_us.p99,
-              r.rtt_us.p999, r.rtt_us.count);
-  if (!o.csv.empty()) {
-    std::ofstream out(o.csv);
-    out << "rtt_us\n";
-    for (double v : book.rtt_us()) out << v << "\n";
-  }
-  if (!o.summary.empty()) write_summary(o.summary, r);
+  report_ping(o, r, book);
   return r.rtt_us.count > 0 ? 0 : 1;
 }
 
