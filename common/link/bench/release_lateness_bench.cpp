@@ -71,6 +71,66 @@ void model_cost() {
               s / n * 1e9, model.in_flight());
 }
 
+// Same 1 ns slack as the release thread, so the producer's own tick lateness is the
+// machine's clock_nanosleep floor to compare the release lateness with; SCHED_FIFO when asked.
+void prepare_producer_thread(int fifo) {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  if (fifo > 0) {
+    sched_param param{};
+    param.sched_priority = fifo;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0)
+      std::fprintf(stderr, "producer: SCHED_FIFO not permitted\n");
+  }
+}
+
+// n samples at the period, each stamped when its absolute-time sleep returned. Returns how
+// late each tick woke [us].
+std::vector<double> produce(link::ImpairedPublisher<msgs::Reference>& pub, std::size_t n, TimeNs period_ns) {
+  std::vector<double> tick_late_us;
+  timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  TimeNs next_ns = next.tv_sec * 1000000000LL + next.tv_nsec;
+  msgs::Reference r;
+  for (std::size_t k = 0; k < n; ++k) {
+    next_ns += period_ns;
+    next.tv_sec = next_ns / 1000000000LL;
+    next.tv_nsec = next_ns % 1000000000LL;
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0) {
+    }
+    const TimeNs now = link::monotonic_now_ns();
+    tick_late_us.push_back((now - next_ns) * 1e-3);
+    r.header.sequence_number = k;
+    r.header.stamp_ns = now;
+    pub.publish(r);
+  }
+  return tick_late_us;
+}
+
+void report(const std::vector<double>& tick_late_us, const std::vector<TimeNs>& release_ns,
+            const std::vector<TimeNs>& published_ns, const std::vector<TimeNs>& arrived_ns) {
+  std::vector<double> release_late_us, e2e_late_us;
+  for (std::size_t k = 0; k < release_ns.size(); ++k) {
+    if (published_ns[k] == 0) continue;
+    release_late_us.push_back((published_ns[k] - release_ns[k]) * 1e-3);
+    if (arrived_ns[k] != 0) e2e_late_us.push_back((arrived_ns[k] - release_ns[k]) * 1e-3);
+  }
+  print_percentiles("producer clock_nanosleep lateness", tick_late_us);
+  print_percentiles("release lateness (publish call)", release_late_us);
+  print_percentiles("end-to-end lateness (sub handler)", e2e_late_us);
+}
+
+// A constant delay, with uniform jitter when jitter_ms > 0.
+link::ImpairmentConfig delay_config(double delay_ms, double jitter_ms) {
+  link::ImpairmentConfig c;
+  c.enabled = true;
+  c.delay_s = delay_ms * 1e-3;
+  if (jitter_ms > 0) {
+    c.jitter.kind = link::JitterKind::kUniform;
+    c.jitter.a = jitter_ms * 1e-3;
+  }
+  return c;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -100,13 +160,7 @@ int main(int argc, char** argv) {
                                                               on_event);
   sub_ptr = sub.get();
 
-  link::ImpairmentConfig c;
-  c.enabled = true;
-  c.delay_s = delay_ms * 1e-3;
-  if (jitter_ms > 0) {
-    c.jitter.kind = link::JitterKind::kUniform;
-    c.jitter.a = jitter_ms * 1e-3;
-  }
+  const link::ImpairmentConfig c = delay_config(delay_ms, jitter_ms);
   auto observer = [&](const link::ReleaseInfo& info, TimeNs published) {
     if (info.offer_index < n) {
       release_ns[info.offer_index] = info.release_ns;
@@ -121,31 +175,8 @@ int main(int argc, char** argv) {
         link::ReleaseThreadOptions{fifo}, observer);
     std::printf("run: %zu samples at %.0f Hz, delay %.1f ms, uniform jitter %.1f ms, "
                 "SCHED_FIFO %d\n", n, rate_hz, delay_ms, jitter_ms, fifo);
-    // Same 1 ns slack as the release thread, so the producer's own tick lateness is the
-    // machine's clock_nanosleep floor to compare the release lateness with.
-    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-    if (fifo > 0) {
-      sched_param param{};
-      param.sched_priority = fifo;
-      if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0)
-        std::fprintf(stderr, "producer: SCHED_FIFO not permitted\n");
-    }
-    timespec next;
-    clock_gettime(CLOCK_MONOTONIC, &next);
-    TimeNs next_ns = next.tv_sec * 1000000000LL + next.tv_nsec;
-    msgs::Reference r;
-    for (std::size_t k = 0; k < n; ++k) {
-      next_ns += period_ns;
-      next.tv_sec = next_ns / 1000000000LL;
-      next.tv_nsec = next_ns % 1000000000LL;
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0) {
-      }
-      const TimeNs now = link::monotonic_now_ns();
-      tick_late_us.push_back((now - next_ns) * 1e-3);
-      r.header.sequence_number = k;
-      r.header.stamp_ns = now;
-      pub.publish(r);
-    }
+    prepare_producer_thread(fifo);
+    tick_late_us = produce(pub, n, period_ns);
     std::this_thread::sleep_for(std::chrono::duration<double>(c.delay_s + 3 * jitter_ms * 1e-3 + 0.1));
     const auto stats = pub.release_stats();
     std::printf("released %llu, publish failed %llu, still in flight %zu\n",
@@ -154,14 +185,6 @@ int main(int argc, char** argv) {
   }
   sub_ptr = nullptr;
 
-  std::vector<double> release_late_us, e2e_late_us;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (published_ns[k] == 0) continue;
-    release_late_us.push_back((published_ns[k] - release_ns[k]) * 1e-3);
-    if (arrived_ns[k] != 0) e2e_late_us.push_back((arrived_ns[k] - release_ns[k]) * 1e-3);
-  }
-  print_percentiles("producer clock_nanosleep lateness", tick_late_us);
-  print_percentiles("release lateness (publish call)", release_late_us);
-  print_percentiles("end-to-end lateness (sub handler)", e2e_late_us);
+  report(tick_late_us, release_ns, published_ns, arrived_ns);
   return 0;
 }

@@ -100,6 +100,79 @@ int rechunk(const std::string& input, std::size_t chunk_kib) {
   return 0;
 }
 
+// A realistic mix: a third each of Reference (140 B), Feedback (108 B), Wrench (60 B).
+struct BenchChannels {
+  std::vector<teleop::log::ChannelId<teleop::msgs::Reference>> refs;
+  std::vector<teleop::log::ChannelId<teleop::msgs::Feedback>> fbs;
+  std::vector<teleop::log::ChannelId<teleop::log::signals::Wrench>> wrenches;
+};
+
+BenchChannels add_channels(teleop::log::Recorder& rec, int channels) {
+  using namespace teleop;
+  BenchChannels b;
+  for (int c = 0; c < channels; ++c) {
+    const std::string topic = "bench/" + std::to_string(c);
+    if (c % 3 == 0) b.refs.push_back(rec.add_channel<msgs::Reference>(topic));
+    else if (c % 3 == 1) b.fbs.push_back(rec.add_channel<msgs::Feedback>(topic));
+    else b.wrenches.push_back(rec.add_channel<log::signals::Wrench>(topic));
+  }
+  return b;
+}
+
+// Baseline: the same 1 kHz loop (sleep, clock reads) without record(), so the figure
+// below can separate the recorder's cost from the loop's own wake-ups. CPU per second [s/s].
+double bare_loop_cpu(int channels) {
+  double baseline_cpu = 0;
+  const int baseline_seconds = 3;
+  std::thread([&] {
+    const double cpu0 = thread_cpu_s();
+    auto next = std::chrono::steady_clock::now();
+    std::int64_t sink = 0;
+    for (int k = 0; k < baseline_seconds * 1000; ++k) {
+      for (int c = 0; c < channels; ++c) sink += now_ns() - now_ns();
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+    baseline_cpu = (thread_cpu_s() - cpu0) / baseline_seconds;
+    if (sink == 1) std::puts("");  // keeps the clock reads from being optimised out
+  }).join();
+  return baseline_cpu;
+}
+
+// The 1 kHz producer: every channel recorded each tick, each record() timed. Returns the
+// producer thread's CPU time [s].
+double produce(teleop::log::Recorder& rec, const BenchChannels& ch, std::size_t ticks,
+               std::vector<std::uint32_t>& durations_ns) {
+  using namespace teleop;
+  double producer_cpu = 0;
+  std::thread producer([&] {
+    const double cpu0 = thread_cpu_s();
+    msgs::Reference r;
+    msgs::Feedback f;
+    log::signals::Wrench w;
+    auto next = std::chrono::steady_clock::now();
+    auto timed = [&](auto channel, const auto& sample, std::int64_t t) {
+      const std::int64_t a = now_ns();
+      rec.record(channel, sample, t, t);
+      durations_ns.push_back(static_cast<std::uint32_t>(now_ns() - a));
+    };
+    for (std::size_t k = 0; k < ticks; ++k) {
+      const std::int64_t t = now_ns();
+      r.header.sequence_number = f.header.sequence_number = k;
+      r.p_ref_W[0] = f.wrench_ext_S[0] = w.wrench[0] = static_cast<double>(k);
+      w.stamp_ns = t;
+      for (auto c : ch.refs) timed(c, r, t);
+      for (auto c : ch.fbs) timed(c, f, t);
+      for (auto c : ch.wrenches) timed(c, w, t);
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+    producer_cpu = thread_cpu_s() - cpu0;
+  });
+  producer.join();
+  return producer_cpu;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,66 +192,16 @@ int main(int argc, char** argv) {
   }
 
   auto rec = log::Recorder::open(path, options);
-  // A realistic mix: a third each of Reference (140 B), Feedback (108 B), Wrench (60 B).
-  std::vector<log::ChannelId<msgs::Reference>> refs;
-  std::vector<log::ChannelId<msgs::Feedback>> fbs;
-  std::vector<log::ChannelId<log::signals::Wrench>> wrenches;
-  for (int c = 0; c < channels; ++c) {
-    const std::string topic = "bench/" + std::to_string(c);
-    if (c % 3 == 0) refs.push_back(rec->add_channel<msgs::Reference>(topic));
-    else if (c % 3 == 1) fbs.push_back(rec->add_channel<msgs::Feedback>(topic));
-    else wrenches.push_back(rec->add_channel<log::signals::Wrench>(topic));
-  }
-
-  // Baseline: the same 1 kHz loop (sleep, clock reads) without record(), so the figure
-  // below can separate the recorder's cost from the loop's own wake-ups.
-  double baseline_cpu = 0;
-  const int baseline_seconds = 3;
-  std::thread([&] {
-    const double cpu0 = thread_cpu_s();
-    auto next = std::chrono::steady_clock::now();
-    std::int64_t sink = 0;
-    for (int k = 0; k < baseline_seconds * 1000; ++k) {
-      for (int c = 0; c < channels; ++c) sink += now_ns() - now_ns();
-      next += std::chrono::milliseconds(1);
-      std::this_thread::sleep_until(next);
-    }
-    baseline_cpu = (thread_cpu_s() - cpu0) / baseline_seconds;
-    if (sink == 1) std::puts("");  // keeps the clock reads from being optimised out
-  }).join();
+  const BenchChannels ch = add_channels(*rec, channels);
+  const double baseline_cpu = bare_loop_cpu(channels);
 
   const std::size_t ticks = static_cast<std::size_t>(seconds) * 1000;
   std::vector<std::uint32_t> durations_ns;
   durations_ns.reserve(ticks * static_cast<std::size_t>(channels));
-  double producer_cpu = 0;
   const double process_cpu0 = process_cpu_s();
   const auto wall0 = std::chrono::steady_clock::now();
 
-  std::thread producer([&] {
-    const double cpu0 = thread_cpu_s();
-    msgs::Reference r;
-    msgs::Feedback f;
-    log::signals::Wrench w;
-    auto next = std::chrono::steady_clock::now();
-    auto timed = [&](auto channel, const auto& sample, std::int64_t t) {
-      const std::int64_t a = now_ns();
-      rec->record(channel, sample, t, t);
-      durations_ns.push_back(static_cast<std::uint32_t>(now_ns() - a));
-    };
-    for (std::size_t k = 0; k < ticks; ++k) {
-      const std::int64_t t = now_ns();
-      r.header.sequence_number = f.header.sequence_number = k;
-      r.p_ref_W[0] = f.wrench_ext_S[0] = w.wrench[0] = static_cast<double>(k);
-      w.stamp_ns = t;
-      for (auto c : refs) timed(c, r, t);
-      for (auto c : fbs) timed(c, f, t);
-      for (auto c : wrenches) timed(c, w, t);
-      next += std::chrono::milliseconds(1);
-      std::this_thread::sleep_until(next);
-    }
-    producer_cpu = thread_cpu_s() - cpu0;
-  });
-  producer.join();
+  const double producer_cpu = produce(*rec, ch, ticks, durations_ns);
   rec->close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double total_cpu = process_cpu_s() - process_cpu0;
