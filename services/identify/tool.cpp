@@ -531,6 +531,18 @@ Fits run_fits(const Cli& cli, const std::vector<const LogContents*>& haptic_logs
   return f;
 }
 
+// The notes of both sides, then their errors; false when a side failed.
+bool report_notes(const Fits& fits, std::ostream& err) {
+  for (const auto* notes : {&fits.haptic.notes, &fits.vehicle.notes})
+    for (const auto& n : *notes) err << "teleop-identify: note: " << n << "\n";
+  for (const auto* e : {&fits.haptic.error, &fits.vehicle.error})
+    if (!e->empty()) {
+      err << "teleop-identify: " << *e << "\n";
+      return false;
+    }
+  return true;
+}
+
 // --csv / --figure: the series with the fitted models' simulated outputs, and the plot made
 // of them. Returns `code`, or kExitBadData when the plot fails.
 int write_figure(const Cli& cli, const Fits& fits, int code, std::ostream& out, std::ostream& err) {
@@ -606,13 +618,7 @@ int run_tool(const std::vector<std::string>& args, std::ostream& out, std::ostre
   }
 
   const Fits fits = run_fits(cli, haptic_logs, vehicle_logs, err);
-  for (const auto* notes : {&fits.haptic.notes, &fits.vehicle.notes})
-    for (const auto& n : *notes) err << "teleop-identify: note: " << n << "\n";
-  for (const auto* e : {&fits.haptic.error, &fits.vehicle.error})
-    if (!e->empty()) {
-      err << "teleop-identify: " << *e << "\n";
-      return kExitBadData;
-    }
+  if (!report_notes(fits, err)) return kExitBadData;
   const std::optional<IdentificationResult>& hr = fits.haptic.result;
   const std::optional<IdentificationResult>& vr = fits.vehicle.result;
   bool complete = true;
