@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml
-  iproute2 procps openssl
+  iproute2 procps openssl universal-ctags
   clang libclang-rt-14-dev
   libspnav-dev spacenavd dpkg-dev fakeroot
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev libzstd-dev liblz4-dev
