@@ -19,6 +19,7 @@ endif()
 option(TELEOP_BUILD_TESTS "Build unit and integration tests" ON)
 option(TELEOP_BUILD_BENCHMARKS "Build benchmark programs" ON)
 option(TELEOP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(TELEOP_WERROR "Treat compiler warnings as errors (deploy/test.sh turns it on in CI)" OFF)
 
 # ccache, where installed, makes rebuilds and parallel work trees cheap; nothing needs it.
 find_program(TELEOP_CCACHE ccache)
@@ -53,11 +54,7 @@ include(TeleopInstall)    # cmake --install: components station, vehicle, tools,
 include(TeleopPackaging)  # cpack: one Debian package per component
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(tests)
-  # Code shape (ctags, < 1 s): no function over 60 lines in common/ and services/ outside
-  # the commented allow-list deploy/function_length_allow.txt.
-  add_test(NAME function_length_check
-           COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/check_function_length.sh ${PROJECT_SOURCE_DIR})
-  set_tests_properties(function_length_check PROPERTIES LABELS unit TIMEOUT 60)
+  add_subdirectory(tests/style)  # function length (ctags) and include layering checks
 elseif(TELEOP_BUILD_FUZZERS)
   include(tests/fuzz/fuzzers.cmake)  # the clang fuzz build runs without the test suites
 endif()

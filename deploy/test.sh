@@ -10,7 +10,10 @@ jobs="$(nproc)"
 
 start=$(date +%s)
 bash "$here/deploy/setup.sh"
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# CI (the variable CI set, as .ci/run does) builds with warnings as errors.
+werror=OFF
+[ -n "${CI:-}" ] && werror=ON
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTELEOP_WERROR="$werror" >/dev/null
 cmake --build "$build" -j "$jobs"
 echo "test.sh: build done in $(( $(date +%s) - start )) s"
 

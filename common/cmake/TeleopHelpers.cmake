@@ -1,22 +1,43 @@
 # Small helpers shared by every module. One line registers a library, a test or a benchmark.
 
-set(TELEOP_WARNINGS -Wall -Wextra -Wpedantic)
+set(TELEOP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+if(TELEOP_WERROR)
+  list(APPEND TELEOP_WARNINGS -Werror)
+endif()
+
+# The include root of the library defined in the current common/<folder>: a directory of the
+# build tree holding one symlink, <root>/<folder> -> common/<folder>. Headers are included as
+# "<folder>/<header>.hpp" as before, but a library (and whatever links it) sees only its own
+# folder and those of the libraries it links: a header of a layer above is not found, so a
+# dependency that runs up the layers fails to compile. Libraries outside common/ (services)
+# export their own folder themselves. A folder nested in another module's (devices/mujoco in
+# devices) is seen by that module too: the nesting is the only way up left open.
+function(teleop_include_root target module scope)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR}/common ${CMAKE_CURRENT_SOURCE_DIR})
+  if(folder MATCHES "^\\.\\." OR folder STREQUAL "")
+    return()
+  endif()
+  set(root ${PROJECT_BINARY_DIR}/include/${module})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(REMOVE ${root}/${folder})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/${folder} SYMBOLIC)
+  target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${root}>)
+endfunction()
 
 # teleop_add_library(<module> [INTERFACE] SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # Builds teleop_<module> with alias teleop::<module>; headers are included as
-# "<module>/<header>.hpp" relative to common/.
+# "<folder>/<header>.hpp", <folder> relative to common/ (teleop_include_root).
 function(teleop_add_library module)
   cmake_parse_arguments(ARG "INTERFACE" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target teleop_${module})
   if(ARG_INTERFACE)
     add_library(${target} INTERFACE)
-    target_include_directories(${target} INTERFACE
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common>)
+    teleop_include_root(${target} ${module} INTERFACE)
     target_link_libraries(${target} INTERFACE ${ARG_PUBLIC_DEPS})
   else()
     add_library(${target} ${ARG_SOURCES})
-    target_include_directories(${target} PUBLIC
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common>)
+    teleop_include_root(${target} ${module} PUBLIC)
     target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     target_compile_options(${target} PRIVATE ${TELEOP_WARNINGS})
   endif()

@@ -89,7 +89,7 @@ TEST_P(SlotsExhausted, RefusedWithTheKeyToRaise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, SlotsExhausted, ::testing::Values(Vendor::kFastDds, Vendor::kCycloneDds),
-                         [](const auto& info) { return to_string(info.param); });
+                         [](const auto& p) { return to_string(p.param); });
 
 }  // namespace
 }  // namespace teleop::transport

@@ -100,8 +100,8 @@ TEST_P(FastDdsRogue, SubscriberSurvivesRejectsAndKeepsReceiving) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, FastDdsRogue,
                          ::testing::Values("bad-encapsulation", "truncated", "garbage"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& p) {
+                           std::string n = p.param;
                            for (auto& c : n)
                              if (c == '-') c = '_';
                            return n;
