@@ -9,7 +9,7 @@ target_compile_definitions(teleop_identify_tool PRIVATE
   TELEOP_IDENTIFY_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_fit.py")
 
 add_executable(teleop-identify main.cpp)
-target_link_libraries(teleop-identify PRIVATE teleop_identify_tool)
+target_link_libraries(teleop-identify PRIVATE teleop_identify_tool teleop::runtime)  # process_signals.hpp
 target_compile_options(teleop-identify PRIVATE ${TELEOP_WARNINGS})
 install(TARGETS teleop-identify RUNTIME DESTINATION bin COMPONENT tools)
 install(PROGRAMS plot_fit.py DESTINATION share/teleop COMPONENT tools)

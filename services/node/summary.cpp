@@ -313,8 +313,8 @@ void print(std::FILE* out, const StationSummary& s) {
                "%llu cycles waiting for the vehicle's echo\n",
                a.status.c_str(), a.first_request_s, a.first_arm_s, a.first_track_s, u(a.cycles_waiting_for_echo));
   std::fprintf(out, "station: off-axis coupling ratio per intended axis (mean over segments):");
-  for (int a = 0; a < 6; ++a)
-    if (s.coupling_ratio[a] >= 0) std::fprintf(out, " %s=%.3f", kAxes[a], s.coupling_ratio[a]);
+  for (int i = 0; i < 6; ++i)
+    if (s.coupling_ratio[i] >= 0) std::fprintf(out, " %s=%.3f", kAxes[i], s.coupling_ratio[i]);
   std::fprintf(out, " | mean=%.3f\n", s.coupling_mean);
   const DelayScalingSummary& d = s.delay_scaling;
   std::fprintf(out, "station: delay scaling %s rtt_estimate=%.3f s scale=%.3f min_scale_armed=%.3f rejected=%llu\n",
