@@ -1,6 +1,6 @@
 # teleop-log: info / export / recover for session recordings (see main.cpp).
 add_executable(teleop-log main.cpp)
-target_link_libraries(teleop-log PRIVATE teleop::log CLI11::CLI11)
+target_link_libraries(teleop-log PRIVATE teleop::log teleop::runtime CLI11::CLI11)  # runtime: process_signals.hpp
 target_compile_options(teleop-log PRIVATE ${TELEOP_WARNINGS})
 install(TARGETS teleop-log RUNTIME DESTINATION bin COMPONENT tools)
 

@@ -23,8 +23,8 @@ struct BadConfig {
   std::string from, to;    // edit of the deployed config ("" = none)
   std::string scenario;    // --scenario override ("" = none)
   std::string must_name;   // the message must contain this
-  std::string world;       // --world override ("" = the test scenario's)
-  std::string overlay;     // text of a --config overlay ("" = none)
+  std::string world = {};  // --world override ("" = the test scenario's)
+  std::string overlay = {};  // text of a --config overlay ("" = none)
 };
 
 std::string name_of(const ::testing::TestParamInfo<BadConfig>& info) { return info.param.name; }
