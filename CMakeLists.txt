@@ -19,6 +19,7 @@ endif()
 option(TELEOP_BUILD_TESTS "Build unit and integration tests" ON)
 option(TELEOP_BUILD_BENCHMARKS "Build benchmark programs" ON)
 option(TELEOP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(TELEOP_WERROR "Treat compiler warnings as errors (deploy/test.sh turns it on in CI)" OFF)
 
 # ccache, where installed, makes rebuilds and parallel work trees cheap; nothing needs it.
 find_program(TELEOP_CCACHE ccache)
@@ -53,6 +54,7 @@ include(TeleopInstall)    # cmake --install: components station, vehicle, tools,
 include(TeleopPackaging)  # cpack: one Debian package per component
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(tests/style)  # function length (ctags) and include layering checks
 elseif(TELEOP_BUILD_FUZZERS)
   include(tests/fuzz/fuzzers.cmake)  # the clang fuzz build runs without the test suites
 endif()
