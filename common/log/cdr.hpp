@@ -166,6 +166,7 @@ class Reader {
   void finish() noexcept;
 
   bool ok() const noexcept { return ok_; }
+  bool at_end() const noexcept { return offset_ >= size_; }
   // "<what> (field 'name') at payload byte N"; empty when ok().
   const std::string& error() const noexcept { return error_; }
 
@@ -218,11 +219,37 @@ std::size_t encoded_size() noexcept {
   return encode(largest, scratch.data(), scratch.size());
 }
 
+// Walks the top-level fields of T for a Reader, and stops at AppendedFields<T>::kFirst if the
+// payload ends right there: a record of T's older layout, whose newer fields keep defaults.
+template <class T>
+class LayoutReader {
+ public:
+  explicit LayoutReader(Reader& reader) noexcept : reader_(reader) {}
+  template <class F>
+  void operator()(const char* name, F& field) noexcept {
+    if (!older(name)) reader_(name, field);
+  }
+  template <class S>
+  void nested(const char* name, S& s) noexcept {
+    if (!older(name)) reader_.nested(name, s);
+  }
+
+ private:
+  bool older(const char* name) noexcept {
+    const char* first = AppendedFields<T>::kFirst;
+    if (!older_ && first != nullptr && reader_.ok() && reader_.at_end() && std::strcmp(name, first) == 0) older_ = true;
+    return older_;
+  }
+  Reader& reader_;
+  bool older_ = false;
+};
+
 // Decodes `data` into `out`; returns false and sets `error` on any problem.
 template <class T>
 bool decode(const std::uint8_t* data, std::size_t size, T& out, std::string& error) {
   Reader reader(data, size);
-  if (reader.ok()) visit_fields(out, reader);
+  LayoutReader<T> layout(reader);
+  if (reader.ok()) visit_fields(out, layout);
   if (reader.ok()) reader.finish();
   if (!reader.ok()) error = reader.error();
   return reader.ok();

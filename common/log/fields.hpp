@@ -1,7 +1,9 @@
 #pragma once
 // One field list per recordable type, in IDL declaration order. The CDR encoder, the CDR
 // decoder and the CSV export all walk these lists, so a type's wire layout, its decoding and
-// its export columns cannot drift apart. LogType<T> names the MCAP schema of each type.
+// its export columns cannot drift apart. The messages' lists are the ones msgs/messages.hpp
+// declares (the same lists build their equality and the vendor converters); the signal and
+// Foxglove types are listed here. LogType<T> names the MCAP schema of each type.
 //
 // A visitor V provides `v(name, field)` for primitives and std::array fields and
 // `v.nested(name, struct)` for nested structs. S may be const (encoding) or not (decoding).
@@ -18,60 +20,8 @@ namespace teleop::log {
 template <class S, class Plain>
 using IfStruct = std::enable_if_t<std::is_same_v<std::remove_const_t<S>, Plain>, int>;
 
-template <class S, class V, IfStruct<S, msgs::SampleHeader> = 0>
-void visit_fields(S& s, V& v) {
-  v("vehicle_id", s.vehicle_id);
-  v("sequence_number", s.sequence_number);
-  v("stamp_ns", s.stamp_ns);
-}
-
-template <class S, class V, IfStruct<S, msgs::Reference> = 0>
-void visit_fields(S& s, V& v) {
-  v.nested("header", s.header);
-  v("p_ref_W", s.p_ref_W);
-  v("q_W_Sref", s.q_W_Sref);
-  v("v_ref_S", s.v_ref_S);
-  v("w_ref_S", s.w_ref_S);
-  v("mode", s.mode);
-  v("anchor_id", s.anchor_id);
-  v("passivity_energy_J", s.passivity_energy_J);
-}
-
-template <class S, class V, IfStruct<S, msgs::Feedback> = 0>
-void visit_fields(S& s, V& v) {
-  v.nested("header", s.header);
-  v("wrench_ext_S", s.wrench_ext_S);
-  v("in_contact", s.in_contact);
-  v("echo_sequence", s.echo_sequence);
-  v("echo_stamp_ns", s.echo_stamp_ns);
-  v("echo_held_ns", s.echo_held_ns);
-  v("passivity_energy_J", s.passivity_energy_J);
-}
-
-template <class S, class V, IfStruct<S, msgs::VehicleState> = 0>
-void visit_fields(S& s, V& v) {
-  v.nested("header", s.header);
-  v("p_W_S", s.p_W_S);
-  v("q_W_S", s.q_W_S);
-  v("v_W", s.v_W);
-  v("w_S", s.w_S);
-  v("wrench_ext_S", s.wrench_ext_S);
-  v("mode", s.mode);
-  v("anchor_id", s.anchor_id);
-  v("references_valid", s.references_valid);
-  v("references_rejected", s.references_rejected);
-  v("reference_timeouts", s.reference_timeouts);
-  v("deadline_missed", s.deadline_missed);
-  v("p_ref_W", s.p_ref_W);
-  v("q_W_Sref", s.q_W_Sref);
-}
-
-template <class S, class V, IfStruct<S, msgs::Ping> = 0>
-void visit_fields(S& s, V& v) {
-  v.nested("header", s.header);
-  v("echo_sequence", s.echo_sequence);
-  v("echo_stamp_ns", s.echo_stamp_ns);
-}
+// The messages' lists are written once, in msgs/messages.hpp (msgs/field_list.hpp).
+using msgs::visit_fields;
 
 template <class S, class V, IfStruct<S, signals::Pose> = 0>
 void visit_fields(S& s, V& v) {
@@ -315,6 +265,20 @@ TELEOP_LOG_TYPE(foxglove::SceneUpdate, "foxglove::SceneUpdate", IdlSource::kFoxg
 TELEOP_LOG_TYPE(foxglove::PoseInFrame, "foxglove::PoseInFrame", IdlSource::kFoxglove);
 
 #undef TELEOP_LOG_TYPE
+
+// Fields appended to a recorded type after logs of it were written, named by the first of
+// them (they are the last in its list): a record that ends right before that field is one of
+// the older layout, and decodes with the appended fields at their defaults, so teleop-log and
+// teleop-identify keep reading older logs (each file's own schema text, which Foxglove reads,
+// describes the layout it holds). nullptr: the type has only ever had one layout.
+template <class T>
+struct AppendedFields {
+  static constexpr const char* kFirst = nullptr;
+};
+template <>
+struct AppendedFields<msgs::VehicleState> {
+  static constexpr const char* kFirst = "r_ST_S";  // the tool tip, added in 2026-12
+};
 
 // The fixed-size types (every field a number or a fixed array): the CSV export and the
 // fuzzers walk these. The Foxglove types above are recordable but not CSV-exported.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "log/csv.hpp"
 #include "log/reader.hpp"
 #include "runtime/process_signals.hpp"
 
@@ -20,53 +21,6 @@ using namespace teleop::log;
 
 struct BadArguments : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-// CSV column names: nested structs as "header.stamp_ns", arrays as "p_ref_W[0]".
-struct CsvHeader {
-  std::string prefix;
-  std::string line;
-  template <class T>
-  void operator()(const char* name, const T& value) {
-    if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
-      line += "," + prefix + name;
-    } else {
-      for (std::size_t i = 0; i < value.size(); ++i) {
-        line += "," + prefix + name + "[" + std::to_string(i) + "]";
-      }
-    }
-  }
-  template <class S>
-  void nested(const char* name, const S& s) {
-    const std::string saved = prefix;
-    prefix += std::string(name) + ".";
-    visit_fields(s, *this);
-    prefix = saved;
-  }
-};
-
-struct CsvRow {
-  std::FILE* out;
-  template <class T>
-  void operator()(const char*, const T& value) {
-    if constexpr (std::is_same_v<T, bool>) {
-      std::fputs(value ? ",1" : ",0", out);
-    } else if constexpr (std::is_enum_v<T>) {
-      std::fprintf(out, ",%u", static_cast<unsigned>(value));
-    } else if constexpr (std::is_floating_point_v<T>) {
-      std::fprintf(out, ",%.17g", value);
-    } else if constexpr (std::is_signed_v<T>) {
-      std::fprintf(out, ",%lld", static_cast<long long>(value));
-    } else if constexpr (std::is_arithmetic_v<T>) {
-      std::fprintf(out, ",%llu", static_cast<unsigned long long>(value));
-    } else {
-      for (const auto& element : value) (*this)(nullptr, element);
-    }
-  }
-  template <class S>
-  void nested(const char*, const S& s) {
-    visit_fields(s, *this);
-  }
 };
 
 std::string default_output(const std::string& input, const std::string& suffix) {
@@ -136,16 +90,14 @@ int export_csv(const std::string& file, const std::string& topic, const std::str
     using T = decltype(prototype);
     if (known || LogType<T>::kSchemaName != schema) return;
     known = true;
-    CsvHeader header;
-    visit_fields(prototype, header);
-    std::fprintf(out, "log_time_ns,publish_time_ns%s\n", header.line.c_str());
-    CsvRow row{out};
+    std::fprintf(out, "log_time_ns,publish_time_ns,%s\n", csv_columns<T>().c_str());
+    CsvValues row;
     std::uint64_t index = 0;
     reader.for_each<T>(topic, [&](const T& sample, const MessageView& m) {
       if (index++ % every != 0) return;
-      std::fprintf(out, "%" PRIu64 ",%" PRIu64, m.log_time_ns, m.publish_time_ns);
+      row.line.clear();
       visit_fields(sample, row);
-      std::fputc('\n', out);
+      std::fprintf(out, "%" PRIu64 ",%" PRIu64 "%s\n", m.log_time_ns, m.publish_time_ns, row.line.c_str());
     });
   });
   const bool write_error = std::ferror(out) != 0;

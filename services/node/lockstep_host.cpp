@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "log/csv.hpp"
+
 namespace teleop::service {
 namespace {
 
@@ -154,61 +156,9 @@ VehicleSummary LockstepHost::vehicle_summary() const {
   return vehicle_->summary(loop, time());
 }
 
-namespace {
-template <std::size_t N>
-void put(std::ostream& o, const std::array<double, N>& a) {
-  for (double v : a) o << ',' << v;
-}
-void header(std::ostream& o, const char* name, int n) {
-  for (int i = 0; i < n; ++i) o << ',' << name << '_' << i;
-}
-}  // namespace
-
 void LockstepHost::write_csv(std::ostream& o) const {
-  o << 't';
-  header(o, "p_MH", 3);
-  header(o, "q_MH", 4);
-  header(o, "V_H", 6);
-  header(o, "tau_H", 6);
-  header(o, "v_ref_S", 3);
-  header(o, "w_ref_S", 3);
-  header(o, "tau_fb_M", 6);
-  header(o, "tau_fb_ext_M", 6);
-  header(o, "p_W_S", 3);
-  header(o, "q_W_S", 4);
-  header(o, "v_W", 3);
-  header(o, "w_S", 3);
-  header(o, "tau_ext_S", 6);
-  header(o, "u_S", 6);
-  o << ",in_contact,station_mode,vehicle_mode,station_status,vehicle_status"
-    << ",pass_station_in_J,pass_station_out_J,pass_station_observed_J,pass_station_damping"
-    << ",pass_station_dissipated_J,pass_vehicle_in_J,pass_vehicle_out_J"
-    << ",pass_vehicle_observed_J,pass_vehicle_damping,pass_vehicle_dissipated_J,pass_drift_m\n";
-  const auto old_precision = o.precision(17);
-  for (const LockstepSample& r : trace_) {
-    o << r.t;
-    put(o, r.p_MH);
-    put(o, r.q_MH);
-    put(o, r.V_H);
-    put(o, r.tau_H);
-    put(o, r.v_ref_S);
-    put(o, r.w_ref_S);
-    put(o, r.tau_fb_M);
-    put(o, r.tau_fb_ext_M);
-    put(o, r.p_W_S);
-    put(o, r.q_W_S);
-    put(o, r.v_W);
-    put(o, r.w_S);
-    put(o, r.tau_ext_S);
-    put(o, r.u_S);
-    o << ',' << int(r.in_contact) << ',' << int(r.station_mode) << ',' << int(r.vehicle_mode) << ','
-      << int(r.station_status) << ',' << int(r.vehicle_status) << ',' << r.pass_station_in_J << ','
-      << r.pass_station_out_J << ',' << r.pass_station_observed_J << ',' << r.pass_station_damping << ','
-      << r.pass_station_dissipated_J << ',' << r.pass_vehicle_in_J << ',' << r.pass_vehicle_out_J << ','
-      << r.pass_vehicle_observed_J << ',' << r.pass_vehicle_damping << ',' << r.pass_vehicle_dissipated_J << ','
-      << r.pass_drift_m << '\n';
-  }
-  o.precision(old_precision);
+  o << log::csv_columns<LockstepSample>(log::ArrayColumns::kUnderscore) << '\n';
+  for (const LockstepSample& r : trace_) o << log::csv_values(r) << '\n';
 }
 
 void LockstepHost::write_csv(const std::string& path) const {

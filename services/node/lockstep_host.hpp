@@ -50,37 +50,44 @@ std::vector<std::string> overridden_keys(const std::string& side,
 // overridden: key=value ...").
 void print_overrides(std::FILE* out, const LockstepOverrides& o);
 
-// One row of the trace; plain arrays so a recorder can log it field by field.
-struct LockstepSample {
-  double t = 0.0;                        // virtual time [s]
-  std::array<double, 3> p_MH{};          // handle position in M [m]
-  std::array<double, 4> q_MH{};          // handle attitude H -> M [w,x,y,z]
-  std::array<double, 6> V_H{};           // handle twist in H [m/s; rad/s]
-  std::array<double, 6> tau_H{};         // human interaction wrench on the handle, in H [N; N m]
-  std::array<double, 3> v_ref_S{};       // reference linear velocity sent, in Sref [m/s]
-  std::array<double, 3> w_ref_S{};       // reference angular rate sent, in Sref [rad/s]
-  std::array<double, 6> tau_fb_M{};      // feedback wrench rendered, in M [N; N m]
-  std::array<double, 6> tau_fb_ext_M{};  // its interaction part, in M [N; N m]
-  std::array<double, 3> p_W_S{};         // vehicle CoM position in W [m]
-  std::array<double, 4> q_W_S{};         // vehicle attitude S -> W [w,x,y,z]
-  std::array<double, 3> v_W{};           // vehicle CoM velocity in W [m/s]
-  std::array<double, 3> w_S{};           // vehicle angular rate in S [rad/s]
-  std::array<double, 6> tau_ext_S{};     // true contact wrench at the CoM, in S [N; N m]
-  std::array<double, 6> u_S{};           // control wrench, in S [N; N m]
-  bool in_contact = false;               // true contact (the simulator's)
-  msgs::Mode station_mode = msgs::Mode::kHold;  // mode of the Reference sent
-  msgs::Mode vehicle_mode = msgs::Mode::kHold;
-  std::uint8_t station_status = 0;  // station::StationStatus
-  std::uint8_t vehicle_status = 0;  // vehicle::VehicleStatus
-  // Passivity telemetry (zero with the mode off). Station = feedback port, vehicle =
-  // reference port; in/out cumulative [J], observed = remote in - local out [J], damping:
-  // station alpha [N s/m], vehicle beta [m/(N s)], drift: |linear| reference drift [m].
-  double pass_station_in_J = 0.0, pass_station_out_J = 0.0, pass_station_observed_J = 0.0;
-  double pass_station_damping = 0.0, pass_station_dissipated_J = 0.0;
-  double pass_vehicle_in_J = 0.0, pass_vehicle_out_J = 0.0, pass_vehicle_observed_J = 0.0;
-  double pass_vehicle_damping = 0.0, pass_vehicle_dissipated_J = 0.0;
-  double pass_drift_m = 0.0;
-};
+// One row of the trace, listed once (msgs/field_list.hpp): the struct, write_csv()'s header
+// and rows come from this list; sample() fills it. Plain arrays, so a recorder can log it
+// field by field. Passivity telemetry is zero with the mode off: station = feedback port,
+// vehicle = reference port; in/out cumulative [J], observed = remote in - local out [J],
+// damping: station alpha [N s/m], vehicle beta [m/(N s)], drift: |linear| reference drift [m].
+#define TELEOP_LOCKSTEP_SAMPLE_FIELDS(X)                                                     \
+  X(double, t, 0.0)                        /* virtual time [s] */                            \
+  X(msgs::Double3, p_MH, {})               /* handle position in M [m] */                    \
+  X(msgs::Double4, q_MH, {})               /* handle attitude H -> M [w,x,y,z] */            \
+  X(msgs::Double6, V_H, {})                /* handle twist in H [m/s; rad/s] */              \
+  X(msgs::Double6, tau_H, {})              /* human wrench on the handle, in H [N; N m] */   \
+  X(msgs::Double3, v_ref_S, {})            /* reference linear velocity sent, in Sref [m/s] */ \
+  X(msgs::Double3, w_ref_S, {})            /* reference angular rate sent, in Sref [rad/s] */ \
+  X(msgs::Double6, tau_fb_M, {})           /* feedback wrench rendered, in M [N; N m] */     \
+  X(msgs::Double6, tau_fb_ext_M, {})       /* its interaction part, in M [N; N m] */         \
+  X(msgs::Double3, p_W_S, {})              /* vehicle CoM position in W [m] */               \
+  X(msgs::Double4, q_W_S, {})              /* vehicle attitude S -> W [w,x,y,z] */           \
+  X(msgs::Double3, v_W, {})                /* vehicle CoM velocity in W [m/s] */             \
+  X(msgs::Double3, w_S, {})                /* vehicle angular rate in S [rad/s] */           \
+  X(msgs::Double6, tau_ext_S, {})          /* true contact wrench at the CoM, in S [N; N m] */ \
+  X(msgs::Double6, u_S, {})                /* control wrench, in S [N; N m] */               \
+  X(bool, in_contact, false)               /* true contact (the simulator's) */              \
+  X(msgs::Mode, station_mode, msgs::Mode::kHold) /* mode of the Reference sent */            \
+  X(msgs::Mode, vehicle_mode, msgs::Mode::kHold)                                             \
+  X(std::uint8_t, station_status, 0)       /* station::StationStatus */                      \
+  X(std::uint8_t, vehicle_status, 0)       /* vehicle::VehicleStatus */                      \
+  X(double, pass_station_in_J, 0.0)                                                          \
+  X(double, pass_station_out_J, 0.0)                                                         \
+  X(double, pass_station_observed_J, 0.0)                                                    \
+  X(double, pass_station_damping, 0.0)                                                       \
+  X(double, pass_station_dissipated_J, 0.0)                                                  \
+  X(double, pass_vehicle_in_J, 0.0)                                                          \
+  X(double, pass_vehicle_out_J, 0.0)                                                         \
+  X(double, pass_vehicle_observed_J, 0.0)                                                    \
+  X(double, pass_vehicle_damping, 0.0)                                                       \
+  X(double, pass_vehicle_dissipated_J, 0.0)                                                  \
+  X(double, pass_drift_m, 0.0)
+TELEOP_FIELD_STRUCT(LockstepSample, TELEOP_LOCKSTEP_SAMPLE_FIELDS);
 
 // An OutPort into an impairment model on the host's virtual clock.
 template <class T>

@@ -1,4 +1,4 @@
-teleop_add_gtest(log_cdr_test SOURCES cdr_test.cpp foxglove_cdr_test.cpp LIBS teleop::log)
+teleop_add_gtest(log_cdr_test SOURCES cdr_test.cpp foxglove_cdr_test.cpp field_list_test.cpp LIBS teleop::log)
 teleop_add_gtest(log_recorder_test SOURCES recorder_test.cpp LIBS teleop::log TIMEOUT 60)
 teleop_add_gtest(log_reader_robustness_test SOURCES reader_robustness_test.cpp LIBS teleop::log
   TIMEOUT 60)

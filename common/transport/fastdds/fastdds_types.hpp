@@ -53,7 +53,8 @@ using SafeFeedbackType = SafePubSubType<teleop_msgs::FeedbackPubSubType>;
 using SafeVehicleStateType = SafePubSubType<teleop_msgs::VehicleStatePubSubType>;
 using SafePingType = SafePubSubType<teleop_msgs::PingPubSubType>;
 
-// Field-by-field conversion; no allocation.
+// Field-by-field conversion, built from each message's field list (fastdds_fields.hpp); no
+// allocation.
 void to_dds(const msgs::Reference& in, teleop_msgs::Reference& out);
 void to_dds(const msgs::Feedback& in, teleop_msgs::Feedback& out);
 void to_dds(const msgs::VehicleState& in, teleop_msgs::VehicleState& out);
