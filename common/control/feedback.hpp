@@ -15,7 +15,6 @@ using math::Wrench;
 struct FeedbackParams {
   // Eq. (11) stiffness diag(K_rec,t, K_rec,r), paper Table I [N/m x3; N m/rad x3].
   Vec6 K_rec = (Vec6() << 50, 50, 50, 2, 2, 2).finished();
-  Vec3 r_ST_S = Vec3(0.6, 0.0, 0.0);  // tool tip T relative to the CoM, in S [m] (paper: ~0.6 m)
   // Per-axis limits of the rendered total wrench (device and operator safety).
   Vec3 force_limit_M = Vec3::Constant(30.0);  // [N]
   Vec3 torque_limit_M = Vec3::Constant(3.0);  // [N m]
@@ -35,7 +34,8 @@ math::Vec6T<S> recentering_wrench(const math::Vec6T<S>& K_rec, const math::SE3T<
 // Eq. (12) transport: a wrench [f_c; tau_c] acting at the tool tip T, expressed in S, moved
 // to the CoM: [f_c; tau_c + r_ST x f_c] [N; N m]. The Feedback message already carries the
 // result (wrench_ext_S at the CoM, computed on the vehicle by the F/T pipeline), so the station
-// renders that directly; this function is what produces it from a tool-tip measurement.
+// renders that directly; this function is what produces it from a tool-tip measurement. The
+// tool r_ST is the vehicle's (its world or model); the station learns it from VehicleState.
 template <class S>
 math::Vec6T<S> tool_wrench_to_com(const math::Vec3T<S>& f_T_S, const math::Vec3T<S>& tau_T_S,
                                   const math::Vec3T<S>& r_ST_S) {

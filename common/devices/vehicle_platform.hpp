@@ -47,7 +47,7 @@ struct PlatformTruth {
 
 // What a viewer can draw of the platform: the tool and, if known, the surface it touches.
 struct PlatformScene {
-  Vec3 r_ST_S = Vec3(0.6, 0, 0);  // tool tip from the CoM, in S [m]
+  Vec3 r_ST_S = Vec3::Zero();  // tool tip from the CoM, in S [m]; a platform sets its own
   bool has_wall = false;
   Vec3 wall_normal_W = -Vec3::UnitX();  // unit, out of the wall, in W
   Vec3 wall_point_W = Vec3::Zero();     // a point of the wall surface, in W [m]

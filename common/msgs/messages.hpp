@@ -54,7 +54,8 @@ enum class Mode : std::uint8_t { kHold = 0, kTrack = 1 };
   X(std::uint64_t, reference_timeouts, 0)                          \
   X(std::uint64_t, deadline_missed, 0)                             \
   X(Double3, p_ref_W, {})              /* [m] in W */              \
-  X(Double4, q_W_Sref, kIdentityWxyz)  /* [w,x,y,z], Sref -> W */
+  X(Double4, q_W_Sref, kIdentityWxyz)  /* [w,x,y,z], Sref -> W */ \
+  X(Double3, r_ST_S, {})               /* tool tip from the CoM, in S [m] (appended: log/fields.hpp AppendedFields) */
 
 #define TELEOP_MSGS_PING_FIELDS(X)    \
   X(SampleHeader, header, {})         \

@@ -150,6 +150,7 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
   for (int i = 0; i < 3; ++i) vs.p_ref_W[i] = out.X_WSref.p[i];
   math::quat_to_wxyz(math::Quat(out.X_WSref.R).normalized(), vs.q_W_Sref);
   for (int i = 0; i < 6; ++i) vs.wrench_ext_S[i] = wrench_ext[i];
+  for (int i = 0; i < 3; ++i) vs.r_ST_S[i] = in.r_ST_S[i];
   vs.mode = state_.mode;
   vs.anchor_id = state_.anchor_id;
   vs.references_valid = state_.references_valid;

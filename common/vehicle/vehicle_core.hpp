@@ -65,6 +65,8 @@ struct VehicleInput {
   Wrench wrench_ext_S = Wrench::Zero();  // measured external wrench at the CoM in S [N; N m]
   bool in_contact = false;
   bool platform_ok = true;  // false: state estimate / sensor fault -> hold, refuse to arm
+  Vec3 r_ST_S = Vec3::Zero();  // tool tip from the CoM, in S [m], as the platform defines it
+                               // (zero: none known); sent in VehicleState for the station
 };
 
 struct VehicleOutput {

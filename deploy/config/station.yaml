@@ -47,9 +47,8 @@ rate_control:                   # eq. (8)-(9), paper Table I
     decay_s: 5.0                # [s] a shorter round trip is trusted with this time constant
     max_rtt_s: 30.0             # [s] a longer measured round trip is an outlier (rejected, counted)
 
-feedback:                       # eq. (10)-(12)
+feedback:                       # eq. (10)-(12); the tool (r_ST, eq. 12) is the vehicle's: its world, sent in VehicleState
   K_rec: [50, 50, 50, 2, 2, 2]  # [N/m x3, N m/rad x3], paper Table I
-  r_ST: [0.6, 0.0, 0.0]         # tool tip from the CoM, in S [m]
   force_limit: [30, 30, 30]     # rendered force per axis [N]
   torque_limit: [3, 3, 3]       # rendered torque per axis [N m]
   recentering: true

@@ -44,7 +44,6 @@ StationSetup load_station(const config::Map& root, const CommandLine& cli) {
     auto& f = c.core.feedback;
     f.K_rec = get_vec<6>(*fb, "K_rec", f.K_rec);
     for (int i = 0; i < 6; ++i) fb->check("K_rec", f.K_rec[i] >= 0, f.K_rec[i], "must be >= 0");
-    f.r_ST_S = get_vec<3>(*fb, "r_ST", f.r_ST_S);
     f.force_limit_M = get_positive_vec<3>(*fb, "force_limit", f.force_limit_M);
     f.torque_limit_M = get_positive_vec<3>(*fb, "torque_limit", f.torque_limit_M);
     f.recentering_enabled = fb->get<bool>("recentering", f.recentering_enabled);

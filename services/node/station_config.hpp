@@ -5,8 +5,8 @@
 //   dds:        see config/dds_config.hpp; dds.qos.{reference,feedback,state}
 //   rate_control: v_max, w_max, v_ref_limit[3], w_ref_limit[3], a_ref_limit[3], alpha_ref_limit[3],
 //               arm_ramp_s
-//   feedback:   K_rec[6], r_ST[3], force_limit[3], torque_limit[3], recentering, interaction,
-//               ramp_start_s, timeout_s
+//   feedback:   K_rec[6], force_limit[3], torque_limit[3], recentering, interaction,
+//               ramp_start_s, timeout_s (the tool is the vehicle's: VehicleState::r_ST_S)
 //   haptic:     backend (devices/registry.hpp), admittance.{M[6], D[6]}, <backend>.{...}
 //   decoupling: adaptive.{enabled, K_extra[6], D_extra[6]}, snap.{enabled, enter_ratio, exit_ratio},
 //               lock.{enabled, initial (free|translation_only|rotation_only|x|y|z|roll|pitch|yaw)}

@@ -171,6 +171,11 @@ void StationNode::record_counters(std::int64_t now, const station::StationOutput
   log_.record(ch_->counters, c, now, now);
 }
 
+std::optional<math::Vec3> StationNode::tool_r_ST_S() const {
+  if (!have_state_) return std::nullopt;
+  return math::Vec3(latest_state_.r_ST_S[0], latest_state_.r_ST_S[1], latest_state_.r_ST_S[2]);
+}
+
 bool StationNode::finished(std::int64_t now_ns) const {
   const double duration = config_.common.run.duration_s;
   if (duration > 0) return start_ns_ >= 0 && (now_ns - start_ns_) * 1e-9 >= duration;
@@ -216,6 +221,10 @@ StationSummary StationNode::summary(const LoopSummary& loop, double wall_s) cons
   s.arming.status = station::to_string(static_cast<station::StationStatus>(status_.load()));
   s.device_faults = health_.faults();
   s.max_contact_force_N = max_contact_force_;
+  if (const auto tool = tool_r_ST_S()) {
+    s.tool_known = true;
+    for (int i = 0; i < 3; ++i) s.tool_r_ST_S[i] = (*tool)[i];
+  }
   const auto& coupling = core_.coupling().summary();
   for (int a = 0; a < 6; ++a)
     if (coupling.axis(a).segments) s.coupling_ratio[a] = coupling.axis(a).ratio_all_mean;

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "device_health.hpp"
 #include "runtime/ports.hpp"
@@ -53,6 +54,10 @@ class StationNode {
   // What the last cycle read and produced (lockstep traces, tests).
   const devices::HandleReading& last_handle() const { return handle_; }
   const station::StationOutput& last_output() const { return *out_; }
+  // The tool tip from the CoM, in S [m], as the vehicle defines it (VehicleState::r_ST_S,
+  // zero if the vehicle knows none); nullopt before the first VehicleState, when the station
+  // cannot arm either. The station keeps no tool of its own.
+  std::optional<math::Vec3> tool_r_ST_S() const;
 
  private:
   void drain();

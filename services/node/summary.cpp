@@ -110,6 +110,8 @@ void visit(V& v, StationSummary& s) {
   v.section("arming", s.arming);
   v.field("device_faults", s.device_faults);
   v.field("max_contact_force_N", s.max_contact_force_N);
+  v.field("tool_known", s.tool_known);
+  v.array("tool_r_ST_S", s.tool_r_ST_S);
   v.array("coupling_ratio", s.coupling_ratio);
   v.field("coupling_mean", s.coupling_mean);
   v.section("delay_scaling", s.delay_scaling);

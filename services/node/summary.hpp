@@ -73,6 +73,10 @@ struct StationSummary {
   ArmingSummary arming;
   std::uint64_t device_faults = 0;  // cycles the device reading was not ok
   double max_contact_force_N = 0;
+  // The tool tip from the CoM the vehicle reports in VehicleState (its world or model), in S
+  // [m]; tool_known false: no VehicleState arrived, tool_r_ST_S is zero.
+  bool tool_known = false;
+  std::array<double, 3> tool_r_ST_S{};
   // Off-axis coupling ratio per intended axis (mean over segments; -1: no segment), mean.
   std::array<double, 6> coupling_ratio{{-1, -1, -1, -1, -1, -1}};
   double coupling_mean = -1;

@@ -94,6 +94,7 @@ vehicle::VehicleInput VehicleNode::input(double t) const {
   in.wrench_ext_S = reading_.wrench_ext_S;
   in.in_contact = reading_.in_contact;
   in.platform_ok = reading_.ok;
+  if (scene_) in.r_ST_S = scene_->r_ST_S;
   return in;
 }
 

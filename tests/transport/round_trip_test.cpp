@@ -60,6 +60,7 @@ msgs::VehicleState make_state() {
   s.references_rejected = 2;
   s.reference_timeouts = 1;
   s.deadline_missed = 4;
+  s.r_ST_S = {0.6, 0.0, -0.12};
   return s;
 }
 msgs::Ping make_ping() {

@@ -99,7 +99,31 @@ TEST(Cdr, ReferenceModeIsUint8ThenAlignedUint32) {
   EXPECT_EQ(b[4 + 128], 1);
   EXPECT_EQ(b[4 + 132], 0x0D);
   EXPECT_EQ(b[4 + 135], 0x0A);
-  EXPECT_EQ(cdr::encoded_size<msgs::VehicleState>(), 4u + 272u);
+  // 272 bytes up to q_W_Sref (the layout of the first logs), then the tool tip r_ST_S.
+  EXPECT_EQ(cdr::encoded_size<msgs::VehicleState>(), 4u + 272u + 24u);
+}
+
+// Logs written before VehicleState carried the tool hold 272-byte records: they decode, the
+// tool reads as unknown (zero), every other field as written.
+TEST(Cdr, VehicleStateOfTheOlderLayoutDecodesWithoutTheTool) {
+  msgs::VehicleState s;
+  s.header = msgs::SampleHeader{3, 9, 1234};
+  s.p_W_S = {1.0, -2.0, 1.5};
+  s.references_rejected = 5;
+  s.q_W_Sref = {0.0, 1.0, 0.0, 0.0};
+  s.r_ST_S = {0.6, 0.0, -0.12};
+  std::uint8_t b[512];
+  const std::size_t size = cdr::encode(s, b, sizeof(b));
+  ASSERT_EQ(size, 4u + 296u);
+  msgs::VehicleState out;
+  std::string error;
+  ASSERT_TRUE(cdr::decode(b, size - 24, out, error)) << error;
+  msgs::VehicleState expected = s;
+  expected.r_ST_S = {};
+  EXPECT_EQ(out, expected);
+  // A record cut inside the tool, or before it, is still truncated.
+  EXPECT_FALSE(cdr::decode(b, size - 16, out, error));
+  EXPECT_FALSE(cdr::decode(b, size - 32, out, error));
 }
 
 TEST(Cdr, EncodeRefusesATooSmallBuffer) {

@@ -59,6 +59,7 @@ class SampleMaker {
     v.references_rejected = u();
     v.reference_timeouts = u();
     v.deadline_missed = u();
+    v.r_ST_S = ds<3>();
     return v;
   }
   msgs::Ping ping(std::uint64_t seq) {

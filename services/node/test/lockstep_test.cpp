@@ -348,6 +348,27 @@ TEST(Lockstep, LinkDelayShowsInTheEchoedRoundTrip) {
   EXPECT_NEAR(r.station_summary().rtt_us.p50, 50000.0, stats::LogHistogram::kRelativeError * 50000.0);
 }
 
+// The tool is the vehicle's: the station has no value of its own and takes the one the
+// vehicle's world defines from VehicleState (a bent rod here, so no default could pass).
+TEST(Lockstep, StationLearnsTheToolFromTheVehicle) {
+  const Layer bent{"bent.yaml", R"(
+platform:
+  simulated:
+    world: {name: bent, tool: {r_ST_S: [0.55, 0.02, -0.12], r_SF_S: [0.15, 0, 0]}, start: {p_W: [0, 0, 1.5]}}
+)"};
+  LockstepHost r({{delays(0.02, 0.03, "station"), {"omni.yaml", kOmni}, {"run.yaml", "station: {duration_s: 0.2}\n"}},
+                  {delays(0.02, 0.03, "vehicle"), bent}});
+  r.step();
+  EXPECT_FALSE(r.station().tool_r_ST_S().has_value());  // no VehicleState yet (30 ms delay)
+  EXPECT_FALSE(r.station_summary().tool_known);
+  r.run();
+  ASSERT_TRUE(r.station().tool_r_ST_S().has_value());
+  EXPECT_EQ(*r.station().tool_r_ST_S(), Vec3(0.55, 0.02, -0.12));  // copied, not computed
+  const StationSummary s = r.station_summary();
+  EXPECT_TRUE(s.tool_known);
+  EXPECT_EQ(s.tool_r_ST_S, (std::array<double, 3>{0.55, 0.02, -0.12}));
+}
+
 TEST(Lockstep, WritesCsvAndNamesAnUnwritablePath) {
   LockstepHost r({{{"omni.yaml", kOmni}, {"run.yaml", "station: {duration_s: 0.01}\n"}}, {{"free.yaml", kFreeFlightWorld}}});
   r.run();

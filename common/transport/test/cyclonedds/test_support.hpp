@@ -102,6 +102,7 @@ inline msgs::VehicleState sample_state(std::uint64_t seq) {
   s.references_rejected = 17;
   s.reference_timeouts = 2;
   s.deadline_missed = 5;
+  s.r_ST_S = {0.6, 0.05, -0.12};
   return s;
 }
 inline msgs::Ping sample_ping(std::uint64_t seq) {

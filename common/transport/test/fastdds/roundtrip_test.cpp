@@ -60,6 +60,7 @@ msgs::VehicleState make_state() {
   m.references_rejected = 17;
   m.reference_timeouts = 2;
   m.deadline_missed = 5;
+  m.r_ST_S = {0.6, 0.0, -0.12};
   return m;
 }
 
