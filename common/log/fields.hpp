@@ -268,9 +268,9 @@ TELEOP_LOG_TYPE(foxglove::PoseInFrame, "foxglove::PoseInFrame", IdlSource::kFoxg
 
 // Fields appended to a recorded type after logs of it were written, named by the first of
 // them (they are the last in its list): a record that ends right before that field is one of
-// the older layout, and decodes with the appended fields at their defaults, so teleop-log and
-// teleop-identify keep reading older logs (each file's own schema text, which Foxglove reads,
-// describes the layout it holds). nullptr: the type has only ever had one layout.
+// the older layout, and decodes with the appended fields at their defaults, so the readers
+// (log::Reader, teleop-log) keep reading older logs (each file's own schema text, which
+// Foxglove reads, describes the layout it holds). nullptr: the type has only ever had one layout.
 template <class T>
 struct AppendedFields {
   static constexpr const char* kFirst = nullptr;
