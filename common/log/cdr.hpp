@@ -219,12 +219,18 @@ std::size_t encoded_size() noexcept {
   return encode(largest, scratch.data(), scratch.size());
 }
 
+// kAccept (recorded files only): a payload that ends right before AppendedFields<T>::kFirst
+// is a record of T's older layout and decodes, the newer fields at their defaults. kRefuse
+// (what a DDS peer's decoder does): every field must be there.
+enum class OlderLayouts { kRefuse, kAccept };
+
 // Walks the top-level fields of T for a Reader, and stops at AppendedFields<T>::kFirst if the
-// payload ends right there: a record of T's older layout, whose newer fields keep defaults.
+// payload ends right there and older layouts are accepted.
 template <class T>
 class LayoutReader {
  public:
-  explicit LayoutReader(Reader& reader) noexcept : reader_(reader) {}
+  LayoutReader(Reader& reader, OlderLayouts older) noexcept
+      : reader_(reader), accept_(older == OlderLayouts::kAccept) {}
   template <class F>
   void operator()(const char* name, F& field) noexcept {
     if (!older(name)) reader_(name, field);
@@ -237,18 +243,21 @@ class LayoutReader {
  private:
   bool older(const char* name) noexcept {
     const char* first = AppendedFields<T>::kFirst;
-    if (!older_ && first != nullptr && reader_.ok() && reader_.at_end() && std::strcmp(name, first) == 0) older_ = true;
+    if (accept_ && !older_ && first != nullptr && reader_.ok() && reader_.at_end() && std::strcmp(name, first) == 0)
+      older_ = true;
     return older_;
   }
   Reader& reader_;
+  bool accept_;
   bool older_ = false;
 };
 
 // Decodes `data` into `out`; returns false and sets `error` on any problem.
 template <class T>
-bool decode(const std::uint8_t* data, std::size_t size, T& out, std::string& error) {
+bool decode(const std::uint8_t* data, std::size_t size, T& out, std::string& error,
+            OlderLayouts older = OlderLayouts::kRefuse) {
   Reader reader(data, size);
-  LayoutReader<T> layout(reader);
+  LayoutReader<T> layout(reader, older);
   if (reader.ok()) visit_fields(out, layout);
   if (reader.ok()) reader.finish();
   if (!reader.ok()) error = reader.error();

@@ -71,8 +71,9 @@ struct MessageView {
   std::uint64_t offset;  // file offset of the Message record, or of the Chunk holding it
   const std::string& file;
 
-  // Decodes the payload as T; throws std::runtime_error "<file>: ..." if the channel's
-  // schema is not T's or the payload is malformed.
+  // Decodes the payload as T, also a record of T's older layout (log::AppendedFields); throws
+  // std::runtime_error "<file>: ..." if the channel's schema is not T's or the payload is
+  // malformed.
   template <class T>
   T decode() const {
     if (channel.schema_name != LogType<T>::kSchemaName || channel.message_encoding != "cdr") {
@@ -83,7 +84,7 @@ struct MessageView {
     }
     T out{};
     std::string error;
-    if (!cdr::decode(data, size, out, error)) {
+    if (!cdr::decode(data, size, out, error, cdr::OlderLayouts::kAccept)) {
       throw std::runtime_error(file + ": bad CDR payload in message on '" + channel.topic +
                                "': " + error + ", record at byte offset " +
                                std::to_string(offset));

@@ -117,13 +117,16 @@ TEST(Cdr, VehicleStateOfTheOlderLayoutDecodesWithoutTheTool) {
   ASSERT_EQ(size, 4u + 296u);
   msgs::VehicleState out;
   std::string error;
-  ASSERT_TRUE(cdr::decode(b, size - 24, out, error)) << error;
+  const auto accept = cdr::OlderLayouts::kAccept;
+  ASSERT_TRUE(cdr::decode(b, size - 24, out, error, accept)) << error;
   msgs::VehicleState expected = s;
   expected.r_ST_S = {};
   EXPECT_EQ(out, expected);
   // A record cut inside the tool, or before it, is still truncated.
-  EXPECT_FALSE(cdr::decode(b, size - 16, out, error));
-  EXPECT_FALSE(cdr::decode(b, size - 32, out, error));
+  EXPECT_FALSE(cdr::decode(b, size - 16, out, error, accept));
+  EXPECT_FALSE(cdr::decode(b, size - 32, out, error, accept));
+  // And a DDS peer's decoder would refuse the older layout: so does the default.
+  EXPECT_FALSE(cdr::decode(b, size - 24, out, error));
 }
 
 TEST(Cdr, EncodeRefusesATooSmallBuffer) {

@@ -150,12 +150,13 @@ TEST(FieldList, RecordOfTheOlderLayoutDecodesWithTheDefault) {
   const std::size_t n = cdr::encode(older, ping.data(), ping.size());
   std::string error;
   PingPlus fresh;  // decoding leaves a field the record does not hold as it was
-  ASSERT_TRUE(cdr::decode(ping.data(), n, fresh, error)) << error;
+  ASSERT_TRUE(cdr::decode(ping.data(), n, fresh, error, cdr::OlderLayouts::kAccept)) << error;
   EXPECT_EQ(fresh.battery_V, 0.0);
   EXPECT_EQ(fresh.echo_stamp_ns, older.echo_stamp_ns);
   EXPECT_EQ(fresh.header, older.header);
-  // Ending anywhere else is still an error.
-  EXPECT_FALSE(cdr::decode(ping.data(), n - 4, fresh, error));
+  // Ending anywhere else is still an error, and so is the older layout by default.
+  EXPECT_FALSE(cdr::decode(ping.data(), n - 4, fresh, error, cdr::OlderLayouts::kAccept));
+  EXPECT_FALSE(cdr::decode(ping.data(), n, fresh, error));
 }
 
 TEST(FieldList, CsvHasTheAddedColumn) {

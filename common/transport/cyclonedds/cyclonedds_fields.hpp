@@ -65,10 +65,14 @@ void from_dds(const typename Converter<Plain>::Generated& in, Plain& out) {
 #define TELEOP_CYCLONEDDS_FIELD_FROM(type, name, init) field_from_dds(in.name, out.name);
 
 // Converter<Plain> for the generated C struct Gen, from Plain's field list LIST. Use inside
-// namespace teleop::transport::cyclonedds.
+// namespace teleop::transport::cyclonedds. The C struct lays out the same members as the
+// plain one (std::array is a C array, the mode enum a byte), so equal sizes is the check
+// that the IDL and the list hold the same fields: one missing from the list fails the build,
+// unless it fits in alignment padding.
 #define TELEOP_CYCLONEDDS_CONVERTER(Plain, Gen, LIST)                                      \
   template <>                                                                              \
   struct Converter<Plain> {                                                                \
+    static_assert(sizeof(Plain) == sizeof(Gen), "the IDL and the field list of " #Plain " differ"); \
     using Generated = Gen;                                                                 \
     static void to_dds(const Plain& in, Gen& out) { LIST(TELEOP_CYCLONEDDS_FIELD_TO) }     \
     static void from_dds(const Gen& in, Plain& out) { LIST(TELEOP_CYCLONEDDS_FIELD_FROM) } \
