@@ -50,7 +50,7 @@ struct PlatformTruth {
 // What a viewer can draw of the platform: the tool and the structure's shapes (the analytic
 // world's wall is one plane; a MuJoCo structure lists its geoms).
 struct PlatformScene {
-  Vec3 r_ST_S = Vec3(0.6, 0, 0);  // tool tip from the CoM, in S [m]
+  Vec3 r_ST_S = Vec3::Zero();  // tool tip from the CoM, in S [m]; a platform sets its own
   std::vector<WorldShape> structure;
 };
 

@@ -166,6 +166,7 @@ class Reader {
   void finish() noexcept;
 
   bool ok() const noexcept { return ok_; }
+  bool at_end() const noexcept { return offset_ >= size_; }
   // "<what> (field 'name') at payload byte N"; empty when ok().
   const std::string& error() const noexcept { return error_; }
 
@@ -218,11 +219,46 @@ std::size_t encoded_size() noexcept {
   return encode(largest, scratch.data(), scratch.size());
 }
 
+// kAccept (recorded files only): a payload that ends right before AppendedFields<T>::kFirst
+// is a record of T's older layout and decodes, the newer fields at their defaults. kRefuse
+// (what a DDS peer's decoder does): every field must be there.
+enum class OlderLayouts { kRefuse, kAccept };
+
+// Walks the top-level fields of T for a Reader, and stops at AppendedFields<T>::kFirst if the
+// payload ends right there and older layouts are accepted.
+template <class T>
+class LayoutReader {
+ public:
+  LayoutReader(Reader& reader, OlderLayouts older) noexcept
+      : reader_(reader), accept_(older == OlderLayouts::kAccept) {}
+  template <class F>
+  void operator()(const char* name, F& field) noexcept {
+    if (!older(name)) reader_(name, field);
+  }
+  template <class S>
+  void nested(const char* name, S& s) noexcept {
+    if (!older(name)) reader_.nested(name, s);
+  }
+
+ private:
+  bool older(const char* name) noexcept {
+    const char* first = AppendedFields<T>::kFirst;
+    if (accept_ && !older_ && first != nullptr && reader_.ok() && reader_.at_end() && std::strcmp(name, first) == 0)
+      older_ = true;
+    return older_;
+  }
+  Reader& reader_;
+  bool accept_;
+  bool older_ = false;
+};
+
 // Decodes `data` into `out`; returns false and sets `error` on any problem.
 template <class T>
-bool decode(const std::uint8_t* data, std::size_t size, T& out, std::string& error) {
+bool decode(const std::uint8_t* data, std::size_t size, T& out, std::string& error,
+            OlderLayouts older = OlderLayouts::kRefuse) {
   Reader reader(data, size);
-  if (reader.ok()) visit_fields(out, reader);
+  LayoutReader<T> layout(reader, older);
+  if (reader.ok()) visit_fields(out, layout);
   if (reader.ok()) reader.finish();
   if (!reader.ok()) error = reader.error();
   return reader.ok();

@@ -35,7 +35,6 @@ template <class V>
 void feedback_fields(V& v, station::StationParams& p) {
   auto& f = p.feedback;
   v("K_rec", f.K_rec, "N/m; N m/rad", rule::non_negative(), "recentering stiffness per axis of M");
-  v("r_ST", f.r_ST_S, "m", rule::any(), "tool tip in S: the moment arm of eq. (12)");
   v("force_limit", f.force_limit_M, "N", rule::positive(), "feedback force saturation per axis of M");
   v("torque_limit", f.torque_limit_M, "N m", rule::positive(), "feedback torque saturation per axis of M");
   v("recentering", f.recentering_enabled, "", rule::any(), "render the recentering spring");

@@ -121,6 +121,7 @@ inline msgs::VehicleState sample_state(std::uint64_t seq) {
   s.deadline_missed = 5;
   s.p_ref_W = {-3.5, 4.25, 0.875};
   s.q_W_Sref = {0.0, 0.0, 0.0, 1.0};
+  s.r_ST_S = {0.6, 0.05, -0.12};
   return s;
 }
 inline msgs::Ping sample_ping(std::uint64_t seq) {
