@@ -159,7 +159,7 @@ void VehicleCore::write_feedback(const VehicleInput& in, const msgs::Reference* 
 }
 
 // Stage 4b: the VehicleState sample (measured and reference pose, counters).
-void VehicleCore::write_vehicle_state(const MeasuredState& x, const Wrench& wrench_ext,
+void VehicleCore::write_vehicle_state(const MeasuredState& x, const Wrench& wrench_ext, const Vec3& r_ST_S,
                                       std::int64_t stamp) {
   const VehicleOutput& out = state_.out;
   msgs::VehicleState& vs = state_.out.vehicle_state;
@@ -175,7 +175,7 @@ void VehicleCore::write_vehicle_state(const MeasuredState& x, const Wrench& wren
   for (int i = 0; i < 3; ++i) vs.p_ref_W[i] = out.X_WSref.p[i];
   math::quat_to_wxyz(math::Quat(out.X_WSref.R).normalized(), vs.q_W_Sref);
   for (int i = 0; i < 6; ++i) vs.wrench_ext_S[i] = wrench_ext[i];
-  for (int i = 0; i < 3; ++i) vs.r_ST_S[i] = in.r_ST_S[i];
+  for (int i = 0; i < 3; ++i) vs.r_ST_S[i] = r_ST_S[i];
   vs.mode = state_.mode;
   vs.anchor_id = state_.anchor_id;
   vs.references_valid = state_.references_valid;
@@ -201,7 +201,7 @@ const VehicleOutput& VehicleCore::step(const VehicleInput& in) {
   run_impedance(in, x, wrench_ext, measurement_ok);
   const std::int64_t stamp = to_ns(in.t);
   write_feedback(in, ref, wrench_ext, stamp);
-  write_vehicle_state(x, wrench_ext, stamp);
+  write_vehicle_state(x, wrench_ext, in.r_ST_S, stamp);
   return out;
 }
 

@@ -133,7 +133,7 @@ class VehicleCore {
                      bool measurement_ok);
   void write_feedback(const VehicleInput& in, const msgs::Reference* ref,
                       const Wrench& wrench_ext, std::int64_t stamp);
-  void write_vehicle_state(const MeasuredState& x, const Wrench& wrench_ext,
+  void write_vehicle_state(const MeasuredState& x, const Wrench& wrench_ext, const Vec3& r_ST_S,
                            std::int64_t stamp);
 
   VehicleParams params_;

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   const auto ch_contact = slog.channel<log::signals::Wrench>("vehicle/contact_wrench_S", {{"frame", "S at CoM"}});
   const auto ch_tf = slog.channel<log::foxglove::FrameTransforms>("vehicle/tf");
   const auto ch_arrow = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
-  const auto ch_wall = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/wall");
+  const auto ch_wall = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");
   const auto ch_tool = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
   std::printf("port %u\n", static_cast<unsigned>(slog.live_server()->port()));
   std::fflush(stdout);

@@ -94,7 +94,7 @@ const char* kFeedback = "teleop/v1/feedback/sent";
 const char* kPose = "vehicle/pose_W";
 const char* kTf = "vehicle/tf";
 const char* kArrow = "vehicle/scene/contact_force";
-const char* kWall = "vehicle/scene/wall";
+const char* kWall = "vehicle/scene/structure";
 constexpr double kArrow_m_per_N = 0.05;  // scene::wrench_arrow's default scale
 
 // Rate of a decoded stream from its first and last stamp; decimation runs on log time, so

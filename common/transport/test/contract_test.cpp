@@ -387,7 +387,7 @@ TEST_P(Contract, VolatileLateJoinerGetsOnlyNewSamples) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Contract, ::testing::ValuesIn(kBackends),
-                         [](const ::testing::TestParamInfo<Backend>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Backend>& p) { return std::string(p.param.name); });
 
 }  // namespace
 }  // namespace teleop::transport
