@@ -44,8 +44,6 @@
 
 namespace teleop::config {
 
-namespace rule = config::rule;
-
 // `domain` (a command line's --domain, 0..232) replaces `domain_id` before the rules that
 // depend on the domain (the participant slots of `max_pairs`) are checked.
 // A security document must exist when the service starts, not when discovery first needs it

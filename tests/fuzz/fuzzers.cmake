@@ -46,6 +46,8 @@ if(EXISTS ${_fastdds_types} AND TARGET teleop_idl_fastdds)
   teleop_add_fuzzer(fastdds_deserialize
     SOURCES fuzz_fastdds_deserialize.cpp ${_fastdds_types}
     LIBS teleop::log teleop::safety teleop_idl_fastdds)
+  # The backend's own headers (transport/fastdds/...), without linking the transport library.
+  target_include_directories(fuzz_fastdds_deserialize PRIVATE ${PROJECT_BINARY_DIR}/include/transport)
 else()
   message(STATUS "fuzz: no common/transport/fastdds/fastdds_types.cpp: fastdds_deserialize skipped")
 endif()
