@@ -44,10 +44,13 @@ ImpairmentCore::ImpairmentCore(const ImpairmentConfig& config, std::optional<Tim
   }
   if (config_.enabled && config_.jitter.kind == JitterKind::kTrace)
     trace_s_ = load_delay_trace(config_.jitter.trace_file);
+  if (schedule_start_ns_) counters_.schedule_start_ns = *schedule_start_ns_;
 }
 
 void ImpairmentCore::start_schedule(TimeNs t_ns) {
-  if (!schedule_start_ns_) schedule_start_ns_ = t_ns;
+  if (schedule_start_ns_) return;
+  schedule_start_ns_ = t_ns;
+  counters_.schedule_start_ns = t_ns;
 }
 
 double ImpairmentCore::uniform(std::mt19937_64& rng) {

@@ -41,6 +41,8 @@ struct ImpairmentCounters {
   std::uint64_t duplicated = 0;        // extra copies scheduled
   std::uint64_t reordered = 0;         // samples given reorder_extra_delay_s
   std::uint64_t out_of_order = 0;      // releases after a later-offered sample's release
+  // When the outage schedule started [ns, driving clock]; -1 until it starts.
+  TimeNs schedule_start_ns = -1;
   // Applied delay (release time - offer time) over every scheduled copy [s].
   std::uint64_t scheduled = 0;
   double delay_sum_s = 0.0;

@@ -53,6 +53,7 @@ void visit(V& v, link::ImpairmentCounters& c) {
   v.field("duplicated", c.duplicated);
   v.field("reordered", c.reordered);
   v.field("out_of_order", c.out_of_order);
+  v.field("schedule_start_ns", c.schedule_start_ns);
   v.field("scheduled", c.scheduled);
   v.field("delay_sum_s", c.delay_sum_s);
   v.field("delay_max_s", c.delay_max_s);

@@ -22,8 +22,8 @@ using namespace std::chrono_literals;
 struct OutageCase {
   const char* name;
   double duration_s;      // of both outages
-  double reference_at_s;  // outage start, from the first reference sent to the matched vehicle
-  double feedback_at_s;   // from the first feedback sent to the matched station
+  double reference_at_s;  // outage start, from the first reference offered to the matched vehicle
+  double feedback_at_s;   // from the first feedback offered to the matched station
   double run_s;           // about the run's length; the services' caps are 5-6 s longer
   std::uint32_t domain;
   const char* station_vendor;
@@ -83,13 +83,16 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto& received = vlog.channel<msgs::Reference>("teleop/v1/reference/received");
   vlog.read();
   ASSERT_EQ(mode.size(), ref_pose.size());
-  // Searched from shortly before the configured start, counted from the first reference
-  // received (the link layer's schedule starts at the first reference sent once the writer
-  // matched, at most the loopback latency before), so an earlier stall cannot be taken for it.
-  ASSERT_FALSE(received.empty());
+  // Searched from shortly before the configured start, counted from the origin of the station
+  // link layer's schedule (its summary: the first reference offered once the writer matched; the
+  // vehicle's reader may take the first ones later, while its discovery completes), so an
+  // earlier stall cannot be taken for it.
+  ASSERT_GE(ref_link.schedule_start_ns, 0) << "the station's outage schedule never started";
   const auto gap_at = find_gap(received, static_cast<std::int64_t>(c.duration_s * 0.9e9),
-                               received.front().log_ns + static_cast<std::int64_t>((c.reference_at_s - 0.2) * 1e9));
+                               ref_link.schedule_start_ns + static_cast<std::int64_t>((c.reference_at_s - 0.2) * 1e9));
   ASSERT_GT(gap_at, 0u) << "no gap of the outage's length in the received references";
+  std::printf("[figures] %s: first reference received %.1f ms after the station's schedule start\n", c.name,
+              (received.front().log_ns - ref_link.schedule_start_ns) * 1e-6);
   const std::int64_t t_last_ref = received[gap_at - 1].log_ns;
   const double gap_ms = (received[gap_at].log_ns - t_last_ref) * 1e-6;
   std::printf("[figures] %s: reference gap at the vehicle %.1f ms, from %.3f s after the start\n", c.name, gap_ms,
@@ -131,9 +134,9 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   const auto& feedback = slog.channel<msgs::Feedback>("teleop/v1/feedback/received");
   const auto& interaction = slog.channel<Wrench>("station/feedback_interaction_M");
   slog.read();
-  ASSERT_FALSE(feedback.empty());
+  ASSERT_GE(fb_link.schedule_start_ns, 0) << "the vehicle's outage schedule never started";
   const auto fb_gap = find_gap(feedback, static_cast<std::int64_t>(c.duration_s * 0.9e9),
-                               feedback.front().log_ns + static_cast<std::int64_t>((c.feedback_at_s - 0.2) * 1e9));
+                               fb_link.schedule_start_ns + static_cast<std::int64_t>((c.feedback_at_s - 0.2) * 1e9));
   ASSERT_GT(fb_gap, 0u) << "no gap of the outage's length in the received feedback";
   const std::int64_t t_last_fb = feedback[fb_gap - 1].log_ns;
   ASSERT_TRUE(feedback[fb_gap - 1].value.in_contact) << "not in contact when the feedback stopped: proves nothing";

@@ -85,6 +85,7 @@ TEST(OutageSchedule, PublisherStartsAtTheFirstSampleOnceMatched) {
   auto sub = p->create_subscriber<msgs::Reference>("t", transport::high_rate_qos());
   ASSERT_EQ(pub.matched_count(), 1);
   EXPECT_FALSE(pub.schedule_start_ns()) << "matching alone is no sample";
+  EXPECT_EQ(pub.counters().schedule_start_ns, -1) << "the summary's figure before the start";
   const TimeNs before = monotonic_now_ns();
   ASSERT_TRUE(pub.publish(reference(6)));
   const TimeNs after = monotonic_now_ns();
@@ -93,6 +94,7 @@ TEST(OutageSchedule, PublisherStartsAtTheFirstSampleOnceMatched) {
   EXPECT_LE(*pub.schedule_start_ns(), after);
   ASSERT_TRUE(pub.publish(reference(7)));
   EXPECT_LE(*pub.schedule_start_ns(), after) << "a later sample moved the start";
+  EXPECT_EQ(pub.counters().schedule_start_ns, *pub.schedule_start_ns()) << "the summary's figure";
 }
 
 TEST(OutageSchedule, SubscriberStartsAtTheFirstSampleReceived) {
