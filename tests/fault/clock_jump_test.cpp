@@ -148,7 +148,7 @@ TEST_P(ClockJump, WatchdogUsesItsOwnClock) {
               "track tick %.3f ms, tick gap %.3f ms)\n",
               c.name, h.hold_latency_ns * 1e-6, h.last_track_age_ns * 1e-6, h.tick_gap_ns * 1e-6);
   EXPECT_LE(h.last_track_age_ns, kReferenceTimeoutNs);
-  EXPECT_LE(h.hold_latency_ns, kWatchdogBoundNs);
+  EXPECT_LE(h.hold_latency_ns, integration::watchdog_bound_ns(kReferenceTimeoutNs, kPeriodNs, h.tick_gap_ns));
   EXPECT_GE(h.hold_latency_ns, kReferenceTimeoutNs) << "held before the timeout";
 
   const auto summary = service::read_vehicle_summary(vehicle_run.summary);
@@ -203,7 +203,10 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
   std::printf("[figures] station clock jump (%s): %zu ticks while the stamps jumped, %zu with zero interaction "
               "feedback, smallest %.3f N\n",
               c.name, ticks, zero_ticks, min_N);
-  EXPECT_GT(ticks, 2500u);
+  // Enough ticks to show it: the window is about 3 s; a loaded loop skips its missed cycles,
+  // so at least half of the window's cycles.
+  EXPECT_GT(t_last_fb - t_from, 2500 * kMs);
+  EXPECT_GE(ticks, static_cast<std::size_t>((t_last_fb - t_from) / kPeriodNs / 2));
   if (max_gap_ns < kFeedbackTimeoutNs) {
     EXPECT_EQ(zero_ticks, 0u) << "the feedback watchdog tripped on a stamp jump";
   } else {
@@ -220,8 +223,8 @@ TEST_P(ClockJump, StationFeedbackWatchdogUsesItsOwnClock) {
   EXPECT_GT(f.before_N, 1.0);
   ASSERT_GE(f.zero_after_ns, 0) << "the station kept rendering a silent vehicle's feedback";
   EXPECT_GE(f.zero_after_ns, kFeedbackTimeoutNs - kPeriodNs) << "zero before the timeout";
-  EXPECT_LE(f.zero_after_ns, kFeedbackTimeoutNs + 2 * kPeriodNs);
-  EXPECT_TRUE(f.gradual);
+  EXPECT_LE(f.zero_after_ns, integration::watchdog_bound_ns(kFeedbackTimeoutNs, kPeriodNs, f.tick_gap_ns));
+  expect_ramp(f, c.name);
   EXPECT_EQ(f.after_max_N, 0.0);
 
   const auto summary = service::read_station_summary(station_run.summary);

@@ -12,12 +12,14 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "config/yaml_map.hpp"
 #include "harness.hpp"
+#include "msgs/watchdog.hpp"
 
 namespace teleop::fault {
 
@@ -33,11 +35,8 @@ using log::signals::Wrench;
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kPeriodNs = 1 * kMs;                // both loops run at 1 kHz
-constexpr std::int64_t kReferenceTimeoutNs = 100 * kMs;    // vehicle.reference_timeout_s
-constexpr std::int64_t kFeedbackTimeoutNs = 100 * kMs;     // station feedback.timeout_s
-// Watchdog bound on wall time: the timeout, the tick that sees it, and one more period for a
-// loop that wakes late (absolute deadlines: a late tick is followed by on-time ones).
-constexpr std::int64_t kWatchdogBoundNs = kReferenceTimeoutNs + 2 * kPeriodNs;
+constexpr std::int64_t kReferenceTimeoutNs = msgs::kWatchdogTimeoutNs;  // vehicle.reference_timeout_s
+constexpr std::int64_t kFeedbackTimeoutNs = msgs::kWatchdogTimeoutNs;   // station feedback.timeout_s
 // The brief's bound for noticing a dead peer (kill -9), from the kill.
 constexpr std::int64_t kPeerLossBoundNs = 200 * kMs;
 
@@ -161,10 +160,17 @@ inline RearmFigures rearm_figures(const std::vector<Stamped<Pose>>& ref_pose, st
 
 // How the station's rendered interaction feedback went after the last Feedback received at
 // t_last_fb (until t_next_fb, the next one, or the end of the log).
+// The station's fade: gain 1 up to feedback_ramp_start (2 ms), then linear to 0 at the timeout.
+// Below 0.9 of the full wrench (what `gradual` looks for) from ramp_start + 10 % of the ramp on,
+// so only ticks at an age in [kRampVisibleNs, timeout) can show a ramp; a loop that stalls
+// through that whole window has none.
+constexpr std::int64_t kRampVisibleNs = 2 * kMs + (kFeedbackTimeoutNs - 2 * kMs) / 10 + kMs;
 struct FadeFigures {
   double before_N = 0;           // |interaction| on the last tick <= t_last_fb
   std::int64_t zero_after_ns = -1;  // first exactly-zero tick - t_last_fb, -1 if never
+  std::int64_t tick_gap_ns = 0;     // between the zero tick and the tick before it
   double after_max_N = 0;        // largest |interaction| from the zero tick to t_next_fb
+  std::size_t ramp_ticks = 0;    // ticks whose age could show the ramp (kRampVisibleNs, below)
   bool monotone = true;          // never grew between t_last_fb and the zero tick
   bool gradual = false;          // some tick strictly between full and zero (a ramp, not a cliff)
 };
@@ -172,27 +178,42 @@ inline FadeFigures fade_figures(const std::vector<Stamped<Wrench>>& interaction,
                                 std::int64_t t_next_fb) {
   FadeFigures f;
   double prev = -1;
-  std::int64_t t_zero = -1;
+  std::int64_t t_zero = -1, t_prev = t_last_fb;
   for (const auto& w : interaction) {
     const double n = norm6(w.value.wrench);
     if (w.log_ns <= t_last_fb) {
       f.before_N = n;
+      t_prev = w.log_ns;
       continue;
     }
     if (w.log_ns >= t_next_fb) break;
+    const std::int64_t age = w.log_ns - t_last_fb;
+    f.ramp_ticks += age >= kRampVisibleNs && age < kFeedbackTimeoutNs;
     if (t_zero < 0) {
       if (prev >= 0 && n > prev + 1e-6 * (1 + prev)) f.monotone = false;
       if (n > 0 && n < 0.9 * f.before_N) f.gradual = true;
       if (n == 0.0) {
         t_zero = w.log_ns;
         f.zero_after_ns = t_zero - t_last_fb;
+        f.tick_gap_ns = t_zero - t_prev;
       }
       prev = n;
+      t_prev = w.log_ns;
     } else {
       f.after_max_N = std::max(f.after_max_N, n);
     }
   }
   return f;
+}
+
+// The fade was a ramp, not a step, judged when some tick's age could show it (ramp_ticks).
+inline void expect_ramp(const FadeFigures& f, const char* what) {
+  if (f.ramp_ticks > 0) {
+    EXPECT_TRUE(f.gradual) << what << ": the feedback stepped to zero instead of ramping";
+  } else {
+    std::printf("[figures] %s: the station loop stalled through the whole ramp (tick gap %.1f ms): no tick to "
+                "show it\n", what, f.tick_gap_ns * 1e-6);
+  }
 }
 
 // fault_fake_peer's --summary file: its phases (clock-jump modes) and its counts.

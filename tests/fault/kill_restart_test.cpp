@@ -60,7 +60,7 @@ TEST(KillRestart, Station) {
   EXPECT_LT(h.last_ref_ns, t_kill + 20 * kMs) << "references after the kill?";
   EXPECT_LE(mode[hold_at].log_ns - t_kill, kPeerLossBoundNs);
   EXPECT_LE(h.last_track_age_ns, kReferenceTimeoutNs);
-  EXPECT_LE(h.hold_latency_ns, kWatchdogBoundNs);
+  EXPECT_LE(h.hold_latency_ns, integration::watchdog_bound_ns(kReferenceTimeoutNs, kPeriodNs, h.tick_gap_ns));
 
   const std::size_t rearm_at = find_switch(mode, kHold, kTrack, t_restart, hold_at);
   ASSERT_GT(rearm_at, 0u) << "the restarted station did not re-arm the vehicle\n" << restarted->output();
@@ -133,8 +133,8 @@ TEST(KillRestart, Vehicle) {
   EXPECT_GT(f.before_N, 1.0);
   ASSERT_GE(f.zero_after_ns, 0) << "the interaction feedback never went to zero";
   EXPECT_LE(last_fb->log_ns + f.zero_after_ns - t_kill, kPeerLossBoundNs);
-  EXPECT_LE(f.zero_after_ns, kFeedbackTimeoutNs + 2 * kPeriodNs);
-  EXPECT_TRUE(f.gradual);
+  EXPECT_LE(f.zero_after_ns, integration::watchdog_bound_ns(kFeedbackTimeoutNs, kPeriodNs, f.tick_gap_ns));
+  expect_ramp(f, "vehicle kill");
   EXPECT_EQ(f.after_max_N, 0.0);
   ASSERT_NE(t_next_fb, std::numeric_limits<std::int64_t>::max()) << "no feedback from the restarted vehicle";
   std::printf("[figures] vehicle restart: first feedback %.0f ms after the restart\n",

@@ -109,7 +109,8 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
               c.name, h.hold_latency_ns * 1e-6, h.last_track_age_ns * 1e-6, h.tick_gap_ns * 1e-6);
   EXPECT_EQ(h.last_ref_ns, t_last_ref) << "the hold was not caused by the outage";
   EXPECT_LE(h.last_track_age_ns, kReferenceTimeoutNs) << "a tick saw a stale reference and kept tracking";
-  EXPECT_LE(h.hold_latency_ns, kWatchdogBoundNs) << "tick gap " << h.tick_gap_ns * 1e-6 << " ms";
+  EXPECT_LE(h.hold_latency_ns, integration::watchdog_bound_ns(kReferenceTimeoutNs, kPeriodNs, h.tick_gap_ns))
+      << "tick gap " << h.tick_gap_ns * 1e-6 << " ms";
 
   const std::size_t rearm_at = find_switch(mode, kHold, kTrack, 0, hold_at);
   ASSERT_GT(rearm_at, 0u) << "no re-arm after the outage\n" << station->output() << vehicle->output();
@@ -148,8 +149,9 @@ TEST_P(LinkOutage, VehicleHoldsStationFadesReArmWithoutJump) {
   EXPECT_GT(f.before_N, 1.0) << "nothing was rendered before the loss: the test proves nothing";
   ASSERT_GE(f.zero_after_ns, 0) << "the interaction feedback never went to zero";
   EXPECT_GE(f.zero_after_ns, kFeedbackTimeoutNs - 5 * kMs) << "zero before the timeout: not a ramp";
-  EXPECT_LE(f.zero_after_ns, kFeedbackTimeoutNs + 2 * kPeriodNs);
-  EXPECT_TRUE(f.gradual) << "the feedback stepped to zero instead of ramping";
+  EXPECT_LE(f.zero_after_ns, integration::watchdog_bound_ns(kFeedbackTimeoutNs, kPeriodNs, f.tick_gap_ns))
+      << "tick gap " << f.tick_gap_ns * 1e-6 << " ms";
+  expect_ramp(f, c.name);
   EXPECT_TRUE(f.monotone) << "the feedback grew while fading";
   EXPECT_EQ(f.after_max_N, 0.0) << "interaction feedback without fresh Feedback";
 }

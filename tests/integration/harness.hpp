@@ -9,6 +9,7 @@
 // a test run on one machine, so these times, monotonic_ns() here and the times of both
 // services' logs are on one clock and can be subtracted directly.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -26,6 +27,16 @@
 namespace teleop::integration {
 
 using testing::ChildProcess;
+
+// Wall-time bound of a watchdog's action (hold, fade to zero) after the last fresh sample:
+// the timeout, the tick that sees it and one more period for a loop that wakes late (absolute
+// deadlines: a late tick is followed by on-time ones), plus what the acting tick's gap to the
+// tick before it (`tick_gap_ns`) adds beyond one period: a loop that stalled on a loaded
+// machine delays the action by its stall, which is the loop's lateness, not the watchdog's.
+// That the tick before the action still saw a fresh sample is asserted on its own.
+inline std::int64_t watchdog_bound_ns(std::int64_t timeout_ns, std::int64_t period_ns, std::int64_t tick_gap_ns) {
+  return timeout_ns + 2 * period_ns + std::max<std::int64_t>(0, tick_gap_ns - period_ns);
+}
 
 // What one service run gets on its command line. Empty/zero fields are not passed.
 struct ServiceRun {

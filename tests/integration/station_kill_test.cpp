@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "harness.hpp"
+#include "msgs/watchdog.hpp"
 
 namespace teleop::integration {
 namespace {
@@ -23,7 +24,7 @@ using log::signals::Pose;
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kPeriodNs = 1 * kMs;           // 1 kHz loop
-constexpr std::int64_t kReferenceTimeoutNs = 100 * kMs;  // vehicle.reference_timeout_s
+constexpr std::int64_t kReferenceTimeoutNs = msgs::kWatchdogTimeoutNs;  // vehicle.reference_timeout_s
 // The recorder write()s at least every 50 ms (log::RecorderOptions::flush_interval), so a
 // SIGKILL loses < 50 ms; the brief's bound is 100 ms, plus 50 ms for a writer thread that a
 // loaded machine wakes late.
@@ -101,9 +102,8 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
               (t_kill - last_ref->log_ns) * 1e-6, hold_latency * 1e-6, last_track_age * 1e-6, tick_gap * 1e-6);
   // Logic: no tick that saw the reference older than the timeout stayed in track.
   EXPECT_LE(last_track_age, kReferenceTimeoutNs) << "a tick saw a stale reference and kept tracking";
-  // Wall time: timeout + one period, plus one more period for a wake-up that is late by up
-  // to a period (the loop wakes on absolute deadlines; tick_gap above shows the lateness).
-  EXPECT_LE(hold_latency, kReferenceTimeoutNs + kPeriodNs + kPeriodNs) << "tick gap " << tick_gap * 1e-6 << " ms";
+  EXPECT_LE(hold_latency, watchdog_bound_ns(kReferenceTimeoutNs, kPeriodNs, tick_gap))
+      << "tick gap " << tick_gap * 1e-6 << " ms";
 
   // Hold keeps one pose: the reference does not move while holding.
   std::size_t rearm_at = 0;

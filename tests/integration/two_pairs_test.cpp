@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "harness.hpp"
+#include "msgs/watchdog.hpp"
 #include "summary.hpp"
 
 namespace teleop::integration {
@@ -104,11 +105,11 @@ TEST(TwoPairsOneDomain, NoCrossTalkAndBothPairsMove) {
     EXPECT_GE(received.size(), kMinSamples) << ss.references_sent << " sent";
     EXPECT_GE(feedback.size(), kMinSamples) << vs.feedback_sent << " sent";
     // Late references are a stall's backlog (safety::LateFilter): only after a gap between
-    // received references longer than the 100 ms limit.
+    // received references longer than the watchdog's limit.
     std::int64_t max_gap_ns = 0;
     for (std::size_t i = 1; i < received.size(); ++i)
       max_gap_ns = std::max(max_gap_ns, received[i].log_ns - received[i - 1].log_ns);
-    if (max_gap_ns <= 100'000'000) {
+    if (max_gap_ns <= msgs::kWatchdogTimeoutNs) {
       EXPECT_EQ(vs.reference.rejected(Verdict::kLate), 0u) << vehicle_out;
     }
 

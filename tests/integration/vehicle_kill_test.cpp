@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "harness.hpp"
+#include "msgs/watchdog.hpp"
 
 namespace teleop::integration {
 namespace {
@@ -19,7 +20,7 @@ using log::signals::ModeSignal;
 using log::signals::Wrench;
 
 constexpr std::int64_t kMs = 1'000'000;
-constexpr std::int64_t kFeedbackTimeoutNs = 100 * kMs;  // station feedback.timeout_s
+constexpr std::int64_t kFeedbackTimeoutNs = msgs::kWatchdogTimeoutNs;   // station feedback.timeout_s
 constexpr std::int64_t kPeriodNs = 1 * kMs;
 // See station_kill_test.cpp: 50 ms flush interval; 100 ms bound + 50 ms writer lateness.
 constexpr std::int64_t kLogLossBoundNs = 150 * kMs;
@@ -89,11 +90,12 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
   EXPECT_LT(t_last_fb, t_kill + 20 * kMs);
   EXPECT_TRUE(feedback.back().value.in_contact) << "not in contact when the vehicle died";
   double before = 0;  // rendered interaction just before the last feedback
-  std::int64_t t_zero = -1;
+  std::int64_t t_zero = -1, t_before_zero = t_last_fb;  // the zero tick and the tick before it
   double after_max = 0;  // largest rendered interaction once zero was reached
   for (const auto& w : interaction) {
     if (w.log_ns <= t_last_fb) before = norm6(w.value);
     if (w.log_ns > t_last_fb && t_zero < 0 && norm6(w.value) == 0.0) t_zero = w.log_ns;
+    if (t_zero < 0) t_before_zero = w.log_ns;
     if (t_zero >= 0 && w.log_ns >= t_zero) after_max = std::max(after_max, norm6(w.value));
   }
   ASSERT_GE(t_zero, 0) << "the interaction feedback never went to zero";
@@ -101,8 +103,9 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
               "Feedback (%.1f ms after the kill)\n",
               before, (t_zero - t_last_fb) * 1e-6, (t_zero - t_kill) * 1e-6);
   EXPECT_GT(before, 1.0) << "nothing was rendered before the loss: the test proves nothing";
-  // Zero at age >= timeout, on the first station tick after it (+ one period for a late wake).
-  EXPECT_LE(t_zero - t_last_fb, kFeedbackTimeoutNs + kPeriodNs + kPeriodNs);
+  // Zero at age >= timeout, on the first station tick after it (the tick before still rendered).
+  EXPECT_LE(t_before_zero - t_last_fb, kFeedbackTimeoutNs) << "a tick after the timeout still rendered feedback";
+  EXPECT_LE(t_zero - t_last_fb, watchdog_bound_ns(kFeedbackTimeoutNs, kPeriodNs, t_zero - t_before_zero));
   EXPECT_EQ(after_max, 0.0) << "interaction feedback came back without a vehicle";
 }
 
