@@ -1,4 +1,8 @@
 # Bottom-up: each module may only use the ones added before it.
+# The tests' allocation guard first: it uses nothing, and tests of every module link it.
+if(TELEOP_BUILD_TESTS)
+  add_subdirectory(testing)
+endif()
 add_subdirectory(msgs)
 add_subdirectory(stats)
 add_subdirectory(math)

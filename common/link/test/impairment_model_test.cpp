@@ -12,9 +12,7 @@
 
 #include "link/impairment_model.hpp"
 #include "msgs/messages.hpp"
-
-// Heap allocations so far in this process (alloc_counter.cpp replaces operator new).
-std::size_t link_test_allocations();
+#include "testing/alloc_guard.hpp"
 
 namespace teleop::link {
 namespace {
@@ -412,9 +410,9 @@ TEST(ImpairmentModel, SteadyStateDoesNotAllocate) {
     }
   };
   for (int k = 0; k < 100; ++k) step(k);
-  const std::size_t before = link_test_allocations();
+  testing::AllocationGuard guard;
   for (int k = 100; k < 20000; ++k) step(k);
-  EXPECT_EQ(link_test_allocations() - before, 0u);
+  EXPECT_EQ(guard.count(), 0u);
   EXPECT_GT(model.counters().delivered, 15000u);
 }
 

@@ -7,23 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <deque>
-#include <new>
 #include <random>
 
-namespace {
-thread_local bool g_counting = false;
-thread_local std::size_t g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "testing/alloc_guard.hpp"
 
 namespace teleop::passivity {
 namespace {
@@ -250,14 +237,12 @@ TEST(Tdpa, StepsDoNotAllocate) {
   PortState st, veh;
   DriftState d;
   PortStep s;
-  g_allocations = 0;
-  g_counting = true;
+  teleop::testing::AllocationGuard guard;
   for (int k = 0; k < 1000; ++k) {
     force_port_step(p, st, vec(-3, 1), vec(0.1, 0.2), 0.0, kDt, &s);
     flow_port_step_with_drift(p, veh, d, vec(0.1, 0.2), vec(-3, 1), 0.0, kDt, &s);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations, 0u);
+  EXPECT_EQ(guard.count(), 0u);
 }
 
 }  // namespace

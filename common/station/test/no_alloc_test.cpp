@@ -2,8 +2,8 @@
 // heap (the 1 kHz thread): arming on the echo and its ramp, locks switched, segments opened
 // and closed, under the guard.
 
-#include "alloc_guard.hpp"
 #include "station/station_core.hpp"
+#include "testing/alloc_guard.hpp"
 
 #include <gtest/gtest.h>
 

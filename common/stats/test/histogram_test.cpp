@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "vehicle/test/alloc_guard.hpp"
+#include "testing/alloc_guard.hpp"
 
 namespace teleop::stats {
 namespace {

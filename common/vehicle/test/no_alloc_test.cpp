@@ -1,14 +1,17 @@
 // StationCore::step and VehicleCore::step must not touch the heap (STYLE #6): they run in
-// the 1 kHz thread. Each is exercised through its branches under the allocation guard.
+// the 1 kHz thread. Each is exercised through its branches under the allocation guard, and
+// both together over a delayed two-way link with passivity, decoupling and delay scaling on.
 
-#include "alloc_guard.hpp"
 #include "station/station_core.hpp"
+#include "testing/alloc_guard.hpp"
 #include "vehicle/pose_estimator.hpp"
 #include "vehicle/tiltrotor_allocation.hpp"
 #include "vehicle/vehicle_core.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
 namespace teleop {
@@ -66,6 +69,66 @@ TEST(NoAllocation, VehicleCoreStep) {
   }
   EXPECT_EQ(guard.count(), 0u);
   EXPECT_EQ(core.reference_timeouts(), 1u);
+}
+
+// Both cores closed over a 40 ms + 40 ms link (fixed rings, no heap), every aid on: both
+// passivity controllers, the three decoupling aids, delay scaling with a reference round
+// trip below the link's so the command is really scaled. Armed, pushing against a 5 N
+// contact along x_S, under the guard from the first step.
+TEST(NoAllocation, BothCoresWithPassivityDecouplingAndDelayScaling) {
+  station::StationParams sp;
+  sp.passivity.mode = passivity::Mode::kControl;
+  sp.decoupling.adaptive.enabled = true;
+  sp.decoupling.snap.enabled = true;
+  sp.decoupling.lock.enabled = true;
+  sp.delay_scaling.enabled = true;
+  sp.delay_scaling.reference_rtt_s = 0.02;  // below the link's 0.08 s: the scale is < 1
+  vehicle::VehicleParams vp;
+  vp.passivity.mode = passivity::Mode::kControl;
+  station::StationCore station(sp);
+  vehicle::VehicleCore vehicle(vp);
+  constexpr std::size_t kDelaySteps = 40;  // each way, at 1 ms per step
+  std::array<msgs::Reference, kDelaySteps> to_vehicle{};
+  std::array<msgs::Feedback, kDelaySteps> to_station{};
+  std::array<msgs::VehicleState, kDelaySteps> state_to_station{};
+  station::StationInput sin;
+  vehicle::VehicleInput vin;
+  vin.wrench_ext_S << -5, 0, 0, 0, 0.3, 0;
+  vin.in_contact = true;
+  double min_scale = 1.0;
+  const vehicle::VehicleOutput* vo = nullptr;
+  testing::AllocationGuard guard;
+  for (std::size_t i = 0; i < 6000; ++i) {
+    const std::size_t slot = i % kDelaySteps;  // what was sent kDelaySteps steps ago arrives now
+    const bool arrived = i >= kDelaySteps;
+    sin.t = vin.t = 0.001 * static_cast<double>(i);
+    sin.feedback = arrived ? &to_station[slot] : nullptr;
+    sin.vehicle_state = arrived ? &state_to_station[slot] : nullptr;
+    sin.feedback_received_t = sin.t;
+    sin.command = i == 100 ? station::OperatorCommand::kArm : station::OperatorCommand::kNone;
+    sin.set_axis_lock = i == 3000;
+    sin.axis_lock = station::AxisLock::kTranslationOnly;
+    sin.X_MH.p = math::Vec3(0.04, 0.01 * ((i / 1000) % 2), 0.0);  // one axis dominant, then two
+    const station::StationOutput& so = station.step(sin);
+    min_scale = std::min(min_scale, so.delay.scale);
+    vin.reference = arrived ? &to_vehicle[slot] : nullptr;
+    vin.reference_received_t = vin.t;
+    if (arrived) vehicle.note_reference_valid();
+    vo = &vehicle.step(vin);
+    vin.state.X_WS = vo->X_WSref;  // a vehicle that tracks perfectly, one step late
+    vin.state.v_W = vo->v_ref_W;
+    to_vehicle[slot] = so.reference;
+    to_station[slot] = vo->feedback;
+    state_to_station[slot] = vo->vehicle_state;
+  }
+  EXPECT_EQ(guard.count(), 0u);
+  // The branches really ran: armed and tracking, scaled, both dampers on the energy books.
+  EXPECT_TRUE(station.armed());
+  EXPECT_EQ(vo->mode, msgs::Mode::kTrack);
+  EXPECT_LT(min_scale, 0.5);
+  const passivity::PortState& station_port = station.last_output().passivity_port;
+  EXPECT_GT(station_port.energy_in_J + station_port.energy_out_J, 0.0);
+  EXPECT_GT(vo->passivity_port.energy_in_J + vo->passivity_port.energy_out_J, 0.0);
 }
 
 // The MuJoCo backend's flight-controller parts, saturated and not, with pose corrections.

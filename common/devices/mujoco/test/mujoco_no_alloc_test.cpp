@@ -7,8 +7,8 @@
 #include <fstream>
 #include <filesystem>
 
-#include "alloc_guard.hpp"
 #include "devices/mujoco/mujoco_vehicle.hpp"
+#include "testing/alloc_guard.hpp"
 
 namespace teleop::devices {
 namespace {

@@ -36,6 +36,6 @@ teleop_add_benchmark(fastdds_raw_pingpong
 
 teleop_add_gtest(transport_fastdds_alloc_test
   SOURCES alloc_test.cpp
-  LIBS teleop_transport_test_support
+  LIBS teleop_transport_test_support teleop::alloc_guard
   LABELS dds fastdds TIMEOUT 60)
 target_compile_definitions(transport_fastdds_alloc_test PRIVATE TEST_DOMAIN_ID=104)

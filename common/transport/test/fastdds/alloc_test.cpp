@@ -6,29 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 
+#include "testing/alloc_guard.hpp"
 #include "transport_test_support.hpp"
-
-namespace {
-thread_local long t_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++t_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++t_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace teleop::transport {
 namespace {
@@ -38,35 +18,40 @@ ParticipantConfig loopback_config(const std::string& name) {
 }
 
 TEST(FastDdsAllocations, PublishAndTakeDoNotAllocateAfterWarmUp) {
-  const long at_start = t_allocations;
-  auto tx = make_participant(loopback_config("alloc_tx"));
-  auto rx = make_participant(loopback_config("alloc_rx"));
+  std::unique_ptr<Participant> tx, rx;
+  {
+    const testing::AllocationGuard setup;
+    tx = make_participant(loopback_config("alloc_tx"));
+    rx = make_participant(loopback_config("alloc_rx"));
+    ASSERT_GT(setup.count(), 0u) << "the counting operator new is not in use";
+  }
   Qos q = high_rate_qos();
   q.deadline.reset();
   auto sub = rx->create_subscriber<msgs::Reference>("test/alloc/reference", q);
   auto pub = tx->create_publisher<msgs::Reference>("test/alloc/reference", q);
   ASSERT_EQ(test::wait_matched(*pub, *sub), "");
-  ASSERT_GT(t_allocations, at_start) << "the counting operator new is not in use";
 
   msgs::Reference out, in;
   SampleInfo info;
-  long take_allocations = 0, publish_allocations = 0;
+  std::size_t take_allocations = 0, publish_allocations = 0;
   int taken = 0;
   for (int i = 0; i < 400; ++i) {
     out.header.sequence_number = static_cast<std::uint64_t>(i + 1);
     const bool measuring = i >= 100;
-    long before = t_allocations;
-    pub->publish(out);
-    if (measuring) publish_allocations += t_allocations - before;
+    {
+      const testing::AllocationGuard guard;
+      pub->publish(out);
+      if (measuring) publish_allocations += guard.count();
+    }
     if (!sub->wait(std::chrono::milliseconds(50))) continue;
-    before = t_allocations;
+    const testing::AllocationGuard guard;
     while (sub->take(in, &info)) taken += measuring;
-    if (measuring) take_allocations += t_allocations - before;
+    if (measuring) take_allocations += guard.count();
   }
   ASSERT_GT(taken, 200) << "too few samples to say anything";
-  EXPECT_EQ(take_allocations, 0) << "take() allocated over " << taken << " samples";
-  EXPECT_EQ(publish_allocations, 0) << "publish() allocated over 300 samples";
-  std::printf("publish(): %ld allocations over 300 samples; take(): %ld over %d\n",
+  EXPECT_EQ(take_allocations, 0u) << "take() allocated over " << taken << " samples";
+  EXPECT_EQ(publish_allocations, 0u) << "publish() allocated over 300 samples";
+  std::printf("publish(): %zu allocations over 300 samples; take(): %zu over %d\n",
               publish_allocations, take_allocations, taken);
 }
 

@@ -1,4 +1,4 @@
-#include "alloc_guard.hpp"
+#include "testing/alloc_guard.hpp"
 
 #include <cstdlib>
 #include <new>

@@ -1,7 +1,10 @@
 #pragma once
-// Test-only heap guard (STYLE #6): linking alloc_guard.cpp replaces the global operator
-// new/delete of the test binary; while an AllocationGuard is alive on a thread, every
-// allocation made by that thread is counted.
+// The project's one heap guard for tests (STYLE #6: nothing on the 1 kHz path allocates).
+// Linking teleop::alloc_guard replaces the global operator new/delete of the test binary
+// (alloc_guard.cpp, an object library so the replacement is always linked in); while an
+// AllocationGuard is alive on a thread, every operator new that thread makes is counted.
+// Counting is per thread: a library's own threads (a vendor's, a recorder's writer) are
+// not the caller's, and a guard measures only the thread it was made on.
 
 #include <cstddef>
 
