@@ -55,8 +55,7 @@ std::vector<double> despike(const std::vector<double>& x, const std::vector<Segm
   for (const auto& s : segs)
     for (std::size_t k = s.begin + 2; k + 2 < s.begin + s.len; ++k) {
       double w[5] = {x[k - 2], x[k - 1], x[k], x[k + 1], x[k + 2]};
-      std::nth_element(w, w + 2, w + 5);
-      out[k] = w[2];
+      out[k] = stats::quantile_in_place(w, w + 5, 0.5);  // the 3rd of 5
     }
   return out;
 }

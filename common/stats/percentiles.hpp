@@ -32,12 +32,16 @@ inline double nearest_rank(const std::vector<double>& sorted, double q) {
   return sorted[static_cast<std::size_t>(nearest_rank_index(sorted.size(), q))];
 }
 
-// Exact nearest-rank q-quantile of unsorted `values`, reordering them (O(n)).
+// Exact nearest-rank q-quantile of the unsorted values [first, last), reordering them (O(n));
+// no allocation (a running median over a stack window, too).
+inline double quantile_in_place(double* first, double* last, double q) {
+  if (first == last) return 0.0;
+  const auto k = static_cast<std::ptrdiff_t>(nearest_rank_index(static_cast<std::uint64_t>(last - first), q));
+  std::nth_element(first, first + k, last);
+  return first[k];
+}
 inline double quantile_in_place(std::vector<double>& values, double q) {
-  if (values.empty()) return 0.0;
-  const auto k = static_cast<std::ptrdiff_t>(nearest_rank_index(values.size(), q));
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[static_cast<std::size_t>(k)];
+  return quantile_in_place(values.data(), values.data() + values.size(), q);
 }
 
 inline Summary summarize(std::vector<double> values) {

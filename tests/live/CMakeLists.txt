@@ -2,7 +2,7 @@
 # Foxglove WebSocket server on) and Foxglove's own client and decoder from npm
 # (tests/tools/live_client.mjs) in separate processes over a real loopback socket.
 add_executable(live_feed live_feed.cpp)
-target_link_libraries(live_feed PRIVATE teleop::service)
+target_link_libraries(live_feed PRIVATE teleop::service teleop::stats)
 target_compile_options(live_feed PRIVATE ${TELEOP_WARNINGS})
 
 find_package(nlohmann_json 3 REQUIRED)

@@ -25,6 +25,7 @@
 
 #include "foxglove_scene.hpp"
 #include "session_log.hpp"
+#include "stats/percentiles.hpp"
 #include "transport/transport.hpp"
 
 namespace {
@@ -140,10 +141,10 @@ int main(int argc, char** argv) {
   auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
   const double cpu_s = seconds(usage_end.ru_utime) + seconds(usage_end.ru_stime) - seconds(usage_start.ru_utime) -
                        seconds(usage_start.ru_stime);
-  std::sort(late_ns.begin(), late_ns.end());
-  const auto quantile = [&](std::size_t per_mille) {
-    return late_ns.empty() ? 0 : late_ns[late_ns.size() * per_mille / 1000];
-  };
+  std::vector<double> late_us(late_ns.size());
+  std::transform(late_ns.begin(), late_ns.end(), late_us.begin(),
+                 [](std::int64_t ns) { return 1e-3 * static_cast<double>(ns); });
+  const stats::Summary late = stats::summarize(std::move(late_us));  // nearest-rank, exact
   const auto r = slog.recorder()->stats();
   const auto s = slog.live_server()->stats();
   std::printf(
@@ -151,8 +152,7 @@ int main(int argc, char** argv) {
       "\"recorded\":%llu,\"dropped\":%llu,\"live\":{"
       "\"accepted\":%llu,\"refused\":%llu,\"dropped_slow\":%llu,\"dropped_misbehaving\":%llu,"
       "\"protocol_errors\":%llu,\"messages_sent\":%llu,\"queue_drops\":%llu}}\n",
-      static_cast<long long>(cycles), 1e-3 * static_cast<double>(quantile(990)),
-      1e-3 * static_cast<double>(quantile(999)), cpu_s, wall_s,
+      static_cast<long long>(cycles), late.p99, late.p999, cpu_s, wall_s,
       static_cast<unsigned long long>(r.recorded), static_cast<unsigned long long>(r.dropped),
       static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.refused),
       static_cast<unsigned long long>(s.dropped_slow), static_cast<unsigned long long>(s.dropped_misbehaving),

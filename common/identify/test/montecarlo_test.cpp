@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "identify/test/synthetic.hpp"
+#include "stats/percentiles.hpp"
 
 using namespace teleop::identify;
 namespace syn = teleop::identify::synthetic;
@@ -62,7 +63,7 @@ TEST(IdentifyMonteCarlo, MonteCarloAt30dBExactInput) {
   std::sort(errors.begin(), errors.end());
   double mean = 0.0;
   for (double e : errors) mean += e / errors.size();
-  const double p95 = errors[static_cast<std::size_t>(0.95 * (errors.size() - 1))];
+  const double p95 = teleop::stats::nearest_rank(errors, 0.95);  // errors sorted above
   std::printf("30 dB, %zu estimates: mean |error| %.4f %%, p95 %.4f %%, max %.4f %%\n",
               errors.size(), 100 * mean, 100 * p95, 100 * errors.back());
   EXPECT_LT(mean, 0.01);

@@ -13,6 +13,7 @@
 
 #include "link/impaired_publisher.hpp"
 #include "link/impaired_subscriber.hpp"
+#include "stats/percentiles.hpp"
 #include "wait.hpp"
 
 namespace teleop::link {
@@ -108,14 +109,14 @@ TEST(ImpairedPublisher, DeliversWithTheConfiguredDelayAt1kHz) {
     EXPECT_GE(delay_s, 0.020) << "sample " << k << " early";
     late_s.push_back(delay_s - 0.020);
   }
-  std::sort(late_s.begin(), late_s.end());
+  const stats::Summary late = stats::summarize(late_s);  // [s]
   const ReleaseStats stats = pub.release_stats();
   std::printf("end-to-end lateness over inproc: p50 %.1f us p99 %.1f us max %.1f us; "
               "release thread mean %.1f us max %.1f us\n",
-              late_s[n / 2] * 1e6, late_s[n * 99 / 100] * 1e6, late_s.back() * 1e6,
-              stats.mean_lateness_s() * 1e6, stats.lateness_max_s * 1e6);
+              late.p50 * 1e6, late.p99 * 1e6, late.max * 1e6, stats.mean_lateness_s() * 1e6,
+              stats.lateness_max_s * 1e6);
   // Generous: the target is 100 us; a loaded 2-core VM can stall a thread for tens of ms.
-  EXPECT_LT(late_s[n / 2], 0.005);
+  EXPECT_LT(late.p50, 0.005);
   EXPECT_LT(stats.lateness_max_s, 0.500);
   EXPECT_EQ(stats.released, static_cast<std::uint64_t>(n));
   EXPECT_EQ(stats.publish_failed, 0u);

@@ -128,5 +128,13 @@ TEST(QuantileInPlace, IsTheNearestRankOfASort) {
   }
 }
 
+// The median of an odd window is its middle sample, on a stack array, without the heap.
+TEST(QuantileInPlace, MedianOfAStackWindow) {
+  double w[5] = {4.0, -1.0, 9.0, 2.5, 3.0};
+  testing::AllocationGuard guard;
+  EXPECT_EQ(quantile_in_place(w, w + 5, 0.5), 3.0);
+  EXPECT_EQ(guard.count(), 0u);
+}
+
 }  // namespace
 }  // namespace teleop::stats
