@@ -16,6 +16,9 @@ teleop_add_benchmark(lockstep_bench GOOGLE SOURCES bench/lockstep_bench.cpp LIBS
 if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(node_equivalence_test SOURCES test/node_test.cpp LIBS teleop::node TIMEOUT 120)
   target_compile_definitions(node_equivalence_test PRIVATE TELEOP_NODE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Both nodes' cycle() under the allocation guard, every aid on (lockstep, ~1 s).
+  teleop_add_gtest(node_no_alloc_test SOURCES test/node_no_alloc_test.cpp LIBS teleop::node teleop::alloc_guard
+                   LABELS unit TIMEOUT 60)
 endif()
 if(TELEOP_BUILD_TESTS)
   # Two processes over DDS (domain 172), ~10 s: the summary's round-trip percentiles at 2 s.
