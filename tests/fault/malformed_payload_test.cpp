@@ -10,7 +10,7 @@
 // least that (or none, as the deployed config) matches it, else the vendors would refuse the
 // match as incompatible QoS and the payloads would never arrive.
 #include <cstdio>
-#include <thread>
+#include <fstream>
 
 #include "fault_support.hpp"
 #include "summary.hpp"
@@ -47,14 +47,29 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
   const char* modes[] = {"bad-encapsulation", "truncated"};
   for (int k = 0; k < 2; ++k) {
     t_attack[k] = monotonic_ns();
+    // Both sides of the rogue's stream: the rogue waits for its writer's match, then for the
+    // go file, which we write once the vehicle's reader has matched it too (the station's
+    // writer and the rogue's: 2). Its match bound is ours.
+    const std::string go_file = dir + "/go-" + modes[k];
     testing::ChildProcess rogue(rogue_writer_binary(),
                                 {"--domain", std::to_string(c.domain), "--topic", "teleop/v1/reference", "--mode",
                                  modes[k], "--count", std::to_string(kMalformed), "--valid-after",
                                  std::to_string(kFollowers), "--best-effort", "--deadline-ms", "5",
-                                 "--type-name", "teleop_msgs::Reference"},
+                                 "--type-name", "teleop_msgs::Reference", "--go-file", go_file,
+                                 "--match-timeout-ms", std::to_string(testing::kDiscoveryBound.count())},
                                 dir + "/rogue-" + modes[k] + ".out");
+    ASSERT_EQ(testing::wait_stream(vehicle_run.ready, "the vehicle", "reference", 2, testing::kDiscoveryBound,
+                                   vehicle.get()),
+              "")
+        << "rogue: " << rogue.output();
+    std::ofstream(go_file).flush();
     ASSERT_EQ(rogue.wait(30s), 0) << rogue.output();
     ASSERT_TRUE(vehicle->running()) << "the vehicle died of " << modes[k] << " payloads\n" << vehicle->output();
+    // The rogue has left: the vehicle's reader is back to the station's writer alone, so the
+    // next rogue's match is its own and not this one's lingering.
+    ASSERT_EQ(testing::wait_stream_at_most(vehicle_run.ready, "the vehicle", "reference", 1, testing::kDiscoveryBound,
+                                           vehicle.get()),
+              "");
   }
   const std::int64_t t_attack_end = monotonic_ns();
   ASSERT_EQ(station->wait(20s), 0) << station->output();

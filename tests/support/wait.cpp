@@ -95,14 +95,28 @@ std::string wait_up(const std::string& ready_path, const std::string& who, std::
                    [](const service::ReadyStatus* s) { return s != nullptr; });
 }
 
+namespace {
+// The matched count of `stream` in a ready file's status, -1 when it has none (or no file).
+int matched_of(const service::ReadyStatus* s, const std::string& stream) {
+  if (!s) return -1;
+  for (const auto& e : s->streams)
+    if (e.stream == stream) return e.matched;
+  return -1;
+}
+}  // namespace
+
 std::string wait_stream(const std::string& ready_path, const std::string& who, const std::string& stream,
                         int at_least, std::chrono::milliseconds bound, ChildProcess* child) {
   return wait_file(ready_path, who, stream + " matched with " + std::to_string(at_least) + " peers", bound, child,
-                   [&](const service::ReadyStatus* s) {
-                     if (!s) return false;
-                     for (const auto& e : s->streams)
-                       if (e.stream == stream) return e.matched >= at_least;
-                     return false;
+                   [&](const service::ReadyStatus* s) { return matched_of(s, stream) >= at_least; });
+}
+
+std::string wait_stream_at_most(const std::string& ready_path, const std::string& who, const std::string& stream,
+                                int at_most, std::chrono::milliseconds bound, ChildProcess* child) {
+  return wait_file(ready_path, who, stream + " back to at most " + std::to_string(at_most) + " matched peers", bound,
+                   child, [&](const service::ReadyStatus* s) {
+                     const int n = matched_of(s, stream);
+                     return n >= 0 && n <= at_most;
                    });
 }
 

@@ -54,12 +54,16 @@ std::string wait_matched_and_signal(const std::vector<LocalEnd>& ends, std::chro
 // the streams its side lists as unmatched, or that `child` exited first.
 //   wait_ready:  every stream has matched >= 1 peer on that side;
 //   wait_up:     the file exists (its participant and endpoints exist: start the peer now);
-//   wait_stream: `stream` has matched >= `at_least` peers on that side.
+//   wait_stream: `stream` has matched >= `at_least` peers on that side;
+//   wait_stream_at_most: `stream` has matched <= `at_most` peers on that side (a peer that
+//                left is gone from its view, e.g. before the next peer's match is awaited).
 std::string wait_ready(const std::string& ready_path, const std::string& who, std::chrono::milliseconds bound,
                        ChildProcess* child = nullptr);
 std::string wait_up(const std::string& ready_path, const std::string& who, std::chrono::milliseconds bound,
                     ChildProcess* child = nullptr);
 std::string wait_stream(const std::string& ready_path, const std::string& who, const std::string& stream,
                         int at_least, std::chrono::milliseconds bound, ChildProcess* child = nullptr);
+std::string wait_stream_at_most(const std::string& ready_path, const std::string& who, const std::string& stream,
+                                int at_most, std::chrono::milliseconds bound, ChildProcess* child = nullptr);
 
 }  // namespace teleop::testing

@@ -91,8 +91,11 @@ INSTANTIATE_TEST_SUITE_P(Modes, FastDdsRogue,
                          });
 
 TEST(FastDdsRogueCli, BadUsageIsRefusedWithStatus2) {
-  testing::ChildProcess rogue(ROGUE_WRITER_PATH, {"--domain", "1", "--topic", "t", "--mode", "nonsense"});
+  testing::ChildProcess rogue(ROGUE_WRITER_PATH, {"--domain", "1", "--topic", "t", "--mode", "nonsense", "--go-file", "g"});
   EXPECT_EQ(rogue.wait(std::chrono::seconds(10)), 2);
+  // No go file, no wait standing in for the caller's match: refused too.
+  testing::ChildProcess no_go(ROGUE_WRITER_PATH, {"--domain", "1", "--topic", "t", "--mode", "garbage"});
+  EXPECT_EQ(no_go.wait(std::chrono::seconds(10)), 2);
 }
 
 }  // namespace

@@ -3,9 +3,9 @@
 // them, takes none and counts them as rejected.
 //
 //   dds_rogue_writer --domain N --topic T --mode bad-encapsulation|truncated|garbage
-//                    --count K [--valid-after V] [--type-name teleop_msgs::Reference]
+//                    --count K --go-file PATH [--valid-after V] [--type-name teleop_msgs::Reference]
 //                    [--best-effort] [--deadline-ms D] [--match-timeout-ms 10000] [--seed S]
-//                    [--go-file PATH] [--ack-timeout-ms 10000]
+//                    [--ack-timeout-ms 10000]
 //
 // Modes (the type is always written as raw bytes; the payload starts with the 4-byte CDR
 // encapsulation header):
@@ -14,9 +14,9 @@
 //   garbage            random bytes of random length (1 .. full size), first byte forced
 //                      non-zero so no sample can happen to be a decodable CDR stream (random
 //                      bytes that decode are valid samples, the application's validation's job)
-// --go-file PATH: once its writer has matched, waits (within --match-timeout-ms) until PATH
-// exists before writing: the caller creates it when its reader has matched this writer (its
-// own view), so no sample meets a reader that does not know the writer yet.
+// --go-file PATH (required): once its writer has matched, waits (within --match-timeout-ms)
+// until PATH exists before writing: the caller creates it when its reader has matched this
+// writer (its own view), so no sample meets a reader that does not know the writer yet.
 // --ack-timeout-ms: how long a reliable writer waits for every sample to be acknowledged.
 // --valid-after V then publishes V well-formed Reference samples, sequence numbers 1001..,
 // vehicle_id 77, so the test can check that the subscriber still accepts data afterwards.
@@ -101,22 +101,17 @@ std::vector<std::uint8_t> valid_reference(std::uint64_t sequence) {
 void usage() {
   std::fprintf(stderr,
                "usage: dds_rogue_writer --domain N --topic T "
-               "--mode bad-encapsulation|truncated|garbage --count K [--valid-after V]\n"
+               "--mode bad-encapsulation|truncated|garbage --count K --go-file PATH [--valid-after V]\n"
                "       [--type-name NAME] [--best-effort] [--deadline-ms D] [--match-timeout-ms MS] [--seed S]\n"
-               "       [--go-file PATH] [--ack-timeout-ms MS]\n");
+               "       [--ack-timeout-ms MS]\n");
 }
 
 class MatchListener final : public fdds::DataWriterListener {};
 
 // The writer has matched the reader; the reader must have matched this writer too, or it
-// would discard the first samples as coming from an unknown writer. With a go file the caller
-// says so (0, or 3 when it never does within `timeout_ms`). Without one (callers that do not
-// report their side) the 500 ms sleep stands for that event: the old behaviour, kept for them.
+// would discard the first samples as coming from an unknown writer. The caller says so by
+// creating the go file (0, or 3 when it never does within `timeout_ms`).
 int await_go(const std::string& go_file, long timeout_ms) {
-  if (go_file.empty()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // stands for the peer's match (no go file)
-    return 0;
-  }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   struct stat st {};
   while (::stat(go_file.c_str(), &st) != 0) {
@@ -178,9 +173,9 @@ int main(int argc, char** argv) {
     }
   }
   if (domain < 0 || domain > 232 || topic_name.empty() || count < 0 || valid_after < 0 || deadline_ms < 0 ||
-      ack_timeout_ms < 0 ||
+      ack_timeout_ms < 0 || go_file.empty() ||
       (mode != "bad-encapsulation" && mode != "truncated" && mode != "garbage")) {
-    std::fprintf(stderr, "dds_rogue_writer: need --domain 0..232, --topic, a valid --mode\n");
+    std::fprintf(stderr, "dds_rogue_writer: need --domain 0..232, --topic, a valid --mode and --go-file\n");
     usage();
     return 2;
   }
