@@ -67,9 +67,12 @@ TEST_P(MalformedPayload, VehicleSurvivesKeepsTrackingAndCounts) {
     ASSERT_TRUE(vehicle->running()) << "the vehicle died of " << modes[k] << " payloads\n" << vehicle->output();
     // The rogue has left: the vehicle's reader is back to the station's writer alone, so the
     // next rogue's match is its own and not this one's lingering.
+    const std::int64_t t_exit = monotonic_ns();
     ASSERT_EQ(testing::wait_stream_at_most(vehicle_run.ready, "the vehicle", "reference", 1, testing::kDiscoveryBound,
                                            vehicle.get()),
               "");
+    std::printf("[figures] malformed (%s): %s rogue gone from the vehicle's view %.0f ms after it exited\n", c.name,
+                modes[k], (monotonic_ns() - t_exit) * 1e-6);
   }
   const std::int64_t t_attack_end = monotonic_ns();
   ASSERT_EQ(station->wait(20s), 0) << station->output();
