@@ -25,7 +25,6 @@ namespace teleop::testing {
 AllocationGuard::AllocationGuard() : start_(g_count), was_active_(g_active) { g_active = true; }
 AllocationGuard::~AllocationGuard() { g_active = was_active_; }
 std::size_t AllocationGuard::count() const { return g_count - start_; }
-std::size_t guarded_allocation_total() { return g_count; }
 }  // namespace teleop::testing
 
 void* operator new(std::size_t size) {

@@ -24,7 +24,4 @@ class AllocationGuard {
   bool was_active_;
 };
 
-// Total allocations ever made by guarded sections on this thread.
-std::size_t guarded_allocation_total();
-
 }  // namespace teleop::testing
