@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "vehicle/test/alloc_guard.hpp"
+#include "testing/alloc_guard.hpp"
 
 namespace teleop::stats {
 namespace {
@@ -126,6 +126,14 @@ TEST(QuantileInPlace, IsTheNearestRankOfASort) {
     std::vector<double> copy = v;
     EXPECT_EQ(quantile_in_place(copy, q), nearest_rank(sorted, q)) << q;
   }
+}
+
+// The median of an odd window is its middle sample, on a stack array, without the heap.
+TEST(QuantileInPlace, MedianOfAStackWindow) {
+  double w[5] = {4.0, -1.0, 9.0, 2.5, 3.0};
+  testing::AllocationGuard guard;
+  EXPECT_EQ(quantile_in_place(w, w + 5, 0.5), 3.0);
+  EXPECT_EQ(guard.count(), 0u);
 }
 
 }  // namespace
