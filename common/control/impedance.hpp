@@ -8,7 +8,9 @@
 //
 // Plant assumed (all at the CoM):
 //   m dv_W = R_WS u_f_S + m g_W + f_ext_W          (v_W in W [m/s])
-//   J dw_S + w_S x J w_S = u_tau_S + tau_ext_S     (w_S in S [rad/s])
+//   J dw_S + w_S x J w_S = u_tau_S + n_ext_S       (w_S in S [rad/s])
+// where f_ext_W = R_WS f_ext_S and [f_ext_S; n_ext_S] = wrench_ext_S, the external wrench at
+// the CoM in S [N; N m].
 // The reference is taken as moving with constant twist between samples (rate control sends
 // no acceleration), so [a; alpha] = [R^T dv_W; dw_S] is the commanded acceleration.
 

@@ -12,9 +12,9 @@ using math::Vec3T;
 using math::Vec6T;
 
 // Eq. (4)-(7): tracking errors, all expressed in S.
-//   R_WS, p_W: vehicle attitude and CoM position in W [m]
+//   R_WS, p_WS: vehicle attitude and CoM position in W [m]
 //   v_W: CoM velocity in W [m/s]; w_S: angular rate in S [rad/s]
-//   R_WSref, p_ref_W, v_ref_W [m/s] in W, w_ref_Sref [rad/s] in Sref.
+//   R_WSref, p_WSref, v_ref_W [m/s] in W, w_ref_Sref [rad/s] in Sref.
 template <class S>
 struct TrackingErrorT {
   Vec3T<S> e_p;  // [m]
@@ -27,13 +27,13 @@ struct TrackingErrorT {
 using TrackingError = TrackingErrorT<double>;
 
 template <class S>
-TrackingErrorT<S> tracking_error(const Mat3T<S>& R_WS, const Vec3T<S>& p_W, const Vec3T<S>& v_W,
+TrackingErrorT<S> tracking_error(const Mat3T<S>& R_WS, const Vec3T<S>& p_WS, const Vec3T<S>& v_W,
                                  const Vec3T<S>& w_S, const Mat3T<S>& R_WSref,
-                                 const Vec3T<S>& p_ref_W, const Vec3T<S>& v_ref_W,
+                                 const Vec3T<S>& p_WSref, const Vec3T<S>& v_ref_W,
                                  const Vec3T<S>& w_ref_Sref) {
   TrackingErrorT<S> e;
   const Mat3T<S> Rt = R_WS.transpose();
-  e.e_p = Rt * (p_W - p_ref_W);
+  e.e_p = Rt * (p_WS - p_WSref);
   e.e_R = math::attitude_error<S>(R_WS, R_WSref);
   e.e_v = Rt * (v_W - v_ref_W);
   e.e_w = w_S - Rt * R_WSref * w_ref_Sref;

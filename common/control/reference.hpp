@@ -15,19 +15,19 @@ using math::Vec3;
 struct RateControlParams {
   double v_max = 1.0;  // eq. (8) gain: handle offset [m] -> velocity [m/s] [1/s]
   double w_max = 1.0;  // eq. (9) gain: handle skew part [-] -> angular rate [rad/s] [1/s]
-  Vec3 v_ref_limit_S = Vec3::Constant(1.0);      // |v_ref| per axis of Sref [m/s]
-  Vec3 w_ref_limit_S = Vec3::Constant(1.0);      // |w_ref| per axis of Sref [rad/s]
+  Vec3 v_ref_limit_Sref = Vec3::Constant(1.0);      // |v_ref| per axis of Sref [m/s]
+  Vec3 w_ref_limit_Sref = Vec3::Constant(1.0);      // |w_ref| per axis of Sref [rad/s]
   // Max rate of change of the reference twist, so a sudden grab of the handle does not
   // step the vehicle's reference velocity. A non-positive entry disables that axis' limit.
-  Vec3 a_ref_limit_S = Vec3::Constant(2.0);      // [m/s^2] per axis
-  Vec3 alpha_ref_limit_S = Vec3::Constant(4.0);  // [rad/s^2] per axis
+  Vec3 a_ref_limit_Sref = Vec3::Constant(2.0);      // [m/s^2] per axis
+  Vec3 alpha_ref_limit_Sref = Vec3::Constant(4.0);  // [rad/s^2] per axis
 };
 
 // The reference the station sends: pose of Sref in W and the body twist it moves with.
 struct ReferenceState {
   SE3 X_WSref;                   // pose of Sref in W [m]
-  Vec3 v_ref_S = Vec3::Zero();   // linear velocity in Sref [m/s]
-  Vec3 w_ref_S = Vec3::Zero();   // angular rate in Sref [rad/s]
+  Vec3 v_ref_Sref = Vec3::Zero();   // linear velocity in Sref [m/s]
+  Vec3 w_ref_Sref = Vec3::Zero();   // angular rate in Sref [rad/s]
 };
 
 // Eq. (8)-(9), before limits: [v_max p_H; w_max/2 (R_H - R_H^T)^vee], a twist in Sref
@@ -65,12 +65,12 @@ inline Vec3 slew_and_clamp(const Vec3& current, const Vec3& target, const Vec3& 
 inline ReferenceState step_reference(const RateControlParams& params, const ReferenceState& prev,
                                      const Twist& command_S, double dt) {
   ReferenceState next;
-  next.v_ref_S = detail::slew_and_clamp(prev.v_ref_S, command_S.head<3>(), params.a_ref_limit_S,
-                                        params.v_ref_limit_S, dt);
-  next.w_ref_S = detail::slew_and_clamp(prev.w_ref_S, command_S.tail<3>(),
-                                        params.alpha_ref_limit_S, params.w_ref_limit_S, dt);
+  next.v_ref_Sref = detail::slew_and_clamp(prev.v_ref_Sref, command_S.head<3>(), params.a_ref_limit_Sref,
+                                        params.v_ref_limit_Sref, dt);
+  next.w_ref_Sref = detail::slew_and_clamp(prev.w_ref_Sref, command_S.tail<3>(),
+                                        params.alpha_ref_limit_Sref, params.w_ref_limit_Sref, dt);
   Twist xi;
-  xi << next.v_ref_S, next.w_ref_S;
+  xi << next.v_ref_Sref, next.w_ref_Sref;
   next.X_WSref = math::integrate_body(prev.X_WSref, xi, dt);
   return next;
 }

@@ -33,8 +33,8 @@ void SimulatedVehicle::write(double t, const PlatformCommand& command) {
     if (!first && config_.world.wall) contact_ = sim::contact(*config_.world.wall, config_.world.tool, omav_.state());
     const control::TrackingError e =
         first ? command.error
-              : sim::tracking_error(omav_.state(), command.X_WSref, command.v_ref_W, command.w_ref_S);
-    omav_.step(h, command.u_S, contact_.tau_ext_S, e);
+              : sim::tracking_error(omav_.state(), command.X_WSref, command.v_ref_W, command.w_ref_Sref);
+    omav_.step(h, command.u_S, contact_.wrench_ext_S, e);
     left -= h;
     first = false;
   }

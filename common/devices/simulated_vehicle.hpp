@@ -39,7 +39,7 @@ class SimulatedVehicle final : public VehiclePlatform {
   PlatformReading read(double t) override;
   void write(double t, const PlatformCommand& command) override;
   std::optional<PlatformTruth> truth() const override {
-    return PlatformTruth{contact_.in_contact, contact_.tau_ext_S, contact_.f_tip_W};
+    return PlatformTruth{contact_.in_contact, contact_.wrench_ext_S, contact_.f_tip_W};
   }
   std::optional<PlatformScene> scene() const override;
   DeviceReport report() const override { return {"simulated", true, {}, 0}; }

@@ -37,13 +37,13 @@ struct PlatformCommand {
   control::TrackingError error;  // eq. (4)-(7) errors, in S
   SE3 X_WSref;                  // reference pose [m]
   Vec3 v_ref_W = Vec3::Zero();  // [m/s] in W
-  Vec3 w_ref_S = Vec3::Zero();  // [rad/s] in Sref
+  Vec3 w_ref_Sref = Vec3::Zero();  // [rad/s] in Sref
 };
 
 // Ground truth a simulator knows and hardware does not (telemetry and test suites only).
 struct PlatformTruth {
   bool in_contact = false;
-  Wrench contact_wrench_S = Wrench::Zero();  // true contact wrench at the CoM, in S [N; N m]
+  Wrench wrench_ext_S = Wrench::Zero();  // true contact wrench at the CoM, in S [N; N m]
   Vec3 tip_force_W = Vec3::Zero();           // true force of the wall on the tip, in W [N]
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // CSV columns and values of any type with a field list (log/fields.hpp, msgs/field_list.hpp),
 // one line per sample: what `teleop-log export --csv` and the lockstep trace write. Nested
-// structs are columns "header.stamp_ns"; array elements "p_ref_W[0]" (kBracket) or
+// structs are columns "header.stamp_ns"; array elements "p_WSref[0]" (kBracket) or
 // "p_MH_0" (kUnderscore); every column, including the first, is preceded by a comma.
 // Values: booleans and enums as integers, integers exactly, doubles with 17 significant
 // digits (round-trip exact).

@@ -36,6 +36,13 @@ void visit_fields(S& s, V& v) {
   v("twist", s.twist);
 }
 
+template <class S, class V, IfStruct<S, signals::PoseError> = 0>
+void visit_fields(S& s, V& v) {
+  v("stamp_ns", s.stamp_ns);
+  v("e_p", s.e_p);
+  v("e_R", s.e_R);
+}
+
 template <class S, class V, IfStruct<S, signals::Wrench> = 0>
 void visit_fields(S& s, V& v) {
   v("stamp_ns", s.stamp_ns);
@@ -259,6 +266,7 @@ TELEOP_LOG_TYPE(msgs::VehicleState, msgs::MessageTraits<msgs::VehicleState>::kTy
 TELEOP_LOG_TYPE(msgs::Ping, msgs::MessageTraits<msgs::Ping>::kTypeName, IdlSource::kMessages);
 TELEOP_LOG_TYPE(signals::Pose, "teleop_signals::Pose", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::Twist, "teleop_signals::Twist", IdlSource::kSignals);
+TELEOP_LOG_TYPE(signals::PoseError, "teleop_signals::PoseError", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::Wrench, "teleop_signals::Wrench", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::ModeSignal, "teleop_signals::ModeSignal", IdlSource::kSignals);
 TELEOP_LOG_TYPE(signals::Counters, "teleop_signals::Counters", IdlSource::kSignals);
@@ -299,6 +307,7 @@ void for_each_log_type(F&& f) {
   f(msgs::Ping{});
   f(signals::Pose{});
   f(signals::Twist{});
+  f(signals::PoseError{});
   f(signals::Wrench{});
   f(signals::ModeSignal{});
   f(signals::Counters{});

@@ -99,6 +99,15 @@ void Writer::start(std::string_view profile, std::string_view library) {
   end_record(pending_, at);
 }
 
+void Writer::add_metadata(std::string_view name, const Metadata& metadata) {
+  const std::uint64_t offset = bytes_produced();
+  const auto at = begin_record(pending_, kMetadata);
+  put_string(pending_, name);
+  put_metadata(pending_, metadata);
+  end_record(pending_, at);
+  metadata_indexes_.push_back({offset, bytes_produced() - offset, std::string(name)});
+}
+
 void Writer::add_schema(std::uint16_t id, std::string_view name, std::string_view encoding,
                         std::string_view data) {
   if (id == 0) throw std::invalid_argument("mcap: schema id 0 is reserved");
@@ -254,7 +263,7 @@ void Writer::write_statistics() {
   put_u16(pending_, static_cast<std::uint16_t>(schemas_.size()));
   put_u32(pending_, static_cast<std::uint32_t>(channels_.size()));
   put_u32(pending_, 0);  // attachments
-  put_u32(pending_, 0);  // metadata
+  put_u32(pending_, static_cast<std::uint32_t>(metadata_indexes_.size()));
   put_u32(pending_, static_cast<std::uint32_t>(chunk_indexes_.size()));
   put_u64(pending_, start_time_);
   put_u64(pending_, end_time_);
@@ -286,7 +295,17 @@ void Writer::write_chunk_indexes() {
   }
 }
 
-// The summary section (schemas, channels, statistics, chunk indexes), its offsets and the
+void Writer::write_metadata_indexes() {
+  for (const auto& m : metadata_indexes_) {
+    const auto at = begin_record(pending_, kMetadataIndex);
+    put_u64(pending_, m.offset);
+    put_u64(pending_, m.length);
+    put_string(pending_, m.name);
+    end_record(pending_, at);
+  }
+}
+
+// The summary section (schemas, channels, statistics, chunk and metadata indexes), its offsets and the
 // footer, with the trailing magic.
 void Writer::write_summary_records() {
   const std::uint64_t summary_start = bytes_produced();
@@ -306,6 +325,7 @@ void Writer::write_summary_records() {
   group(kChannel, &Writer::write_summary_channels);
   group(kStatistics, &Writer::write_statistics);
   group(kChunkIndex, &Writer::write_chunk_indexes);
+  group(kMetadataIndex, &Writer::write_metadata_indexes);
 
   const std::uint64_t summary_offset_start = bytes_produced();
   for (const auto& g : groups) {

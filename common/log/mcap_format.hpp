@@ -60,6 +60,9 @@ class Writer {
                   std::size_t chunk_size = kDefaultChunkSize);
 
   void start(std::string_view profile, std::string_view library);
+  // A Metadata record (name + key/value map) in the data section, listed in the summary by a
+  // MetadataIndex.
+  void add_metadata(std::string_view name, const Metadata& metadata);
   void add_schema(std::uint16_t id, std::string_view name, std::string_view encoding,
                   std::string_view data);
   void add_channel(std::uint16_t id, std::uint16_t schema_id, std::string_view topic,
@@ -95,6 +98,10 @@ class Writer {
     // The open chunk's message index: (log time, offset in the uncompressed records).
     std::vector<std::pair<std::uint64_t, std::uint64_t>> index;
   };
+  struct MetadataIndexRecord {
+    std::uint64_t offset, length;
+    std::string name;
+  };
   struct ChunkIndexRecord {
     std::uint64_t start_time, end_time, offset, length;
     std::vector<std::pair<std::uint16_t, std::uint64_t>> message_index_offsets;
@@ -109,6 +116,7 @@ class Writer {
   void write_summary_channels();
   void write_statistics();
   void write_chunk_indexes();
+  void write_metadata_indexes();
 
   std::vector<std::uint8_t> pending_;
   std::uint64_t consumed_ = 0;
@@ -126,6 +134,7 @@ class Writer {
   std::uint64_t chunk_messages_ = 0;
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::vector<ChunkIndexRecord> chunk_indexes_;
+  std::vector<MetadataIndexRecord> metadata_indexes_;
 };
 
 // Little-endian appenders used by the writer (and tests that forge records).

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 #include "log/compression.hpp"
+#include "log/format.hpp"
 
 namespace teleop::log {
 
@@ -241,6 +243,8 @@ void Reader::on_channel(Pass& pass, Cursor& c, std::uint64_t offset) {
     }
     channel.schema_name = summary_.schemas[sit->second].name;
   }
+  channel.recorded_topic = channel.topic;
+  format::to_current(summary_.format_version, channel.topic, channel.schema_name);
   auto it = pass.channel_index.find(channel.id);
   if (it == pass.channel_index.end()) {
     pass.channel_index[channel.id] = summary_.channels.size();
@@ -249,6 +253,28 @@ void Reader::on_channel(Pass& pass, Cursor& c, std::uint64_t offset) {
              summary_.channels[it->second].schema_id != channel.schema_id) {
     throw FormatError{"channel " + std::to_string(channel.id) + " redefined", offset};
   }
+}
+
+// A Metadata record; "teleop_log" carries the format version (log/format.hpp).
+void Reader::on_metadata(Cursor& c, std::uint64_t offset) {
+  std::string name = c.string("metadata name");
+  mcap::Metadata metadata = c.metadata("metadata map");
+  if (name == format::kMetadataName) {
+    const auto it = metadata.find(std::string(format::kVersionKey));
+    const std::string value = it == metadata.end() ? "" : it->second;
+    char* end = nullptr;
+    const long version = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || version < 1 || version > 1000000) {
+      throw FormatError{"metadata '" + name + "': '" + std::string(format::kVersionKey) + "' = '" +
+                            value + "' is not a format version (an integer >= 1)",
+                        offset};
+    }
+    if (!summary_.channels.empty()) {
+      throw FormatError{"metadata '" + name + "' after the first channel", offset};
+    }
+    summary_.format_version = static_cast<int>(version);
+  }
+  summary_.metadata[std::move(name)] = std::move(metadata);
 }
 
 // `offset` names the record in errors; `view_offset` is the file offset the view reports
@@ -366,8 +392,11 @@ void Reader::on_data_record(Pass& pass, std::uint8_t opcode, Cursor& c, std::uin
     case mcap::kChunk:
       on_chunk(pass, c, offset);
       break;
+    case mcap::kMetadata:
+      on_metadata(c, offset);
+      break;
     default:
-      break;  // MessageIndex, Attachment, Metadata, unknown: skipped, as the spec asks
+      break;  // MessageIndex, Attachment, unknown: skipped, as the spec asks
   }
 }
 
@@ -387,6 +416,8 @@ void Reader::reset_summary() {
   FileSummary& s = summary_;
   s.schemas.clear();
   s.channels.clear();
+  s.format_version = 1;
+  s.metadata.clear();
   s.message_count = 0;
   s.start_time_ns = s.end_time_ns = 0;
   s.complete = s.has_summary = s.torn_tail = false;
@@ -587,11 +618,12 @@ RecoverResult recover(const std::string& input, const std::string& output) {
   mcap::parse_compression(summary.compression, compression);  // "" or "none": none
   mcap::Writer writer(compression);
   writer.start(summary.profile, summary.library);
+  for (const auto& [name, metadata] : summary.metadata) writer.add_metadata(name, metadata);
   for (const auto& schema : summary.schemas) {
     writer.add_schema(schema.id, schema.name, schema.encoding, schema.data);
   }
   for (const auto& channel : summary.channels) {
-    writer.add_channel(channel.id, channel.schema_id, channel.topic, channel.message_encoding,
+    writer.add_channel(channel.id, channel.schema_id, channel.recorded_topic, channel.message_encoding,
                        channel.metadata);
   }
   RecoverResult result;

@@ -9,6 +9,8 @@
 //   * garbage: std::runtime_error "<file>: <what> at byte offset N".
 // Records are streamed in file order, a chunk's records when the pass reaches the chunk; the
 // message indexes and the summary's chunk indexes are for seeking readers and not used here.
+// Channels are presented with today's names (log/format.hpp): a log of an older format
+// version reads as if it had been recorded now.
 
 #include <cstddef>
 #include <cstdint>
@@ -39,14 +41,17 @@ struct SchemaInfo {
 struct ChannelInfo {
   std::uint16_t id = 0;
   std::uint16_t schema_id = 0;  // 0 = no schema
-  std::string topic, message_encoding;
+  std::string topic, message_encoding;  // topic: today's name (log/format.hpp)
+  std::string recorded_topic;           // the name the file holds
   mcap::Metadata metadata;
-  std::string schema_name;  // "" when schema_id is 0
+  std::string schema_name;  // today's name of the schema the channel holds; "" when schema_id is 0
   std::uint64_t message_count = 0;
 };
 
 struct FileSummary {
   std::string profile, library;  // from the Header record
+  int format_version = 1;        // log/format.hpp; 1 when the file does not say
+  std::map<std::string, mcap::Metadata> metadata;  // the Metadata records, by name
   std::vector<SchemaInfo> schemas;    // in file order
   std::vector<ChannelInfo> channels;  // in file order, with message counts
   std::uint64_t message_count = 0;
@@ -144,6 +149,7 @@ class Reader {
   void on_data_record(Pass& pass, std::uint8_t opcode, detail::Cursor& c, std::uint64_t offset);
   void on_schema(Pass& pass, detail::Cursor& c, std::uint64_t offset);
   void on_channel(Pass& pass, detail::Cursor& c, std::uint64_t offset);
+  void on_metadata(detail::Cursor& c, std::uint64_t offset);
   void on_message(Pass& pass, detail::Cursor& c, std::uint64_t offset, std::uint64_t view_offset);
   void on_chunk(Pass& pass, detail::Cursor& c, std::uint64_t offset);
   void chunk_records(Pass& pass, std::uint64_t start_time, std::uint64_t end_time,

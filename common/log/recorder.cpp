@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "log/format.hpp"
+
 namespace teleop::log {
 
 namespace {
@@ -63,6 +65,8 @@ Recorder::Recorder(std::string path, int fd, RecorderOptions options)
   slots_.resize(round_up_pow2(options_.ring_capacity));
   mask_ = slots_.size() - 1;
   writer_.start("", kLibrary);
+  writer_.add_metadata(format::kMetadataName,
+                       {{std::string(format::kVersionKey), std::to_string(format::kVersion)}});
   thread_ = std::thread([this] { run(); });
 }
 

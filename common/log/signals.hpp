@@ -1,9 +1,9 @@
 #pragma once
 // Plain C++ mirrors of idl/teleop_signals.idl: internal signals the services record next to
 // the DDS messages (handle pose, human wrench, rendered feedback, vehicle pose/twist, contact
-// wrench, mode, counters, link impairment counters). Field meaning, unit and frame are
-// documented once, in the IDL; names here are identical. Frames of the generic Pose, Twist
-// and Wrench are carried by the channel (topic and metadata), not by the type.
+// wrench, tracking errors, mode, counters, link impairment counters). Field meaning, unit and
+// frame are documented once, in the IDL; names here are identical. Frames of the generic Pose,
+// Twist, PoseError and Wrench are carried by the channel (topic and metadata), not by the type.
 
 #include <array>
 #include <cstdint>
@@ -19,6 +19,13 @@ struct Pose {
 struct Twist {
   std::int64_t stamp_ns = 0;
   std::array<double, 6> twist{};  // [m/s; rad/s]
+};
+
+// A pose error [e_p; e_R] (control/models.hpp, eq. 4-5), not a twist.
+struct PoseError {
+  std::int64_t stamp_ns = 0;
+  std::array<double, 3> e_p{};  // [m]
+  std::array<double, 3> e_R{};  // [rad]
 };
 
 struct Wrench {

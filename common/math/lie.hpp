@@ -5,6 +5,15 @@
 //   * Twists and wrenches are 6-vectors stacked [linear; angular] (the paper's order).
 //   * Quaternions are stored [w, x, y, z] in messages; Eigen::Quaternion is used in code.
 //   * A pose X_AB (rotation R_AB, translation p_AB_A) maps B coordinates to A.
+//   * Names (monogram notation): X_AB is the pose of frame B in frame A, R_AB and q_AB its
+//     rotation (matrix, quaternion), p_AB its translation (B's origin from A's, in A; the
+//     expressed-in frame is dropped when it is A). Frames: W world, S vehicle body, Sref the
+//     reference body frame, M and H the haptic device's base and handle. So the vehicle pose
+//     is X_WS = (q_WS, p_WS) and its reference X_WSref = (q_WSref, p_WSref).
+//   * Any other vector ends with the frame it is expressed in: v_W, w_S, u_S; a reference rate
+//     given in Sref ends with _Sref (v_ref_Sref, w_ref_Sref), one given in S or W with _S, _W.
+//   * The external (contact) wrench at the vehicle's CoM, in S, is wrench_ext_S everywhere:
+//     message field, platform reading, simulator truth, recorded channel.
 //   * Body-frame twists xi = [v_B; w_B] integrate on the right: X <- X exp(xi dt).
 // Every function is templated on the scalar so the same code runs in the 1 kHz loop (double)
 // and inside Ceres cost functors (ceres::Jet). Small-angle branches use Taylor series so

@@ -74,14 +74,14 @@ std::string RejectCounters::summary() const {
 
 Verdict check(const msgs::Reference& r, std::uint32_t vehicle_id, const ReferenceLimits& l) {
   if (r.header.vehicle_id != vehicle_id) return Verdict::kWrongVehicle;
-  if (!finite(r.p_ref_W) || !finite(r.q_W_Sref) || !finite(r.v_ref_S) || !finite(r.w_ref_S) ||
+  if (!finite(r.p_WSref) || !finite(r.q_WSref) || !finite(r.v_ref_Sref) || !finite(r.w_ref_Sref) ||
       !std::isfinite(r.passivity_energy_J))
     return Verdict::kNonFinite;
   if (!valid_mode(r.mode)) return Verdict::kBadMode;
-  if (!unit(r.q_W_Sref, l.quaternion_norm_tolerance)) return Verdict::kBadQuaternion;
-  if (!within(r.p_ref_W, 0, 3, l.position_abs_max_m) ||
-      !within(r.v_ref_S, 0, 3, l.linear_speed_max_mps) ||
-      !within(r.w_ref_S, 0, 3, l.angular_speed_max_radps))
+  if (!unit(r.q_WSref, l.quaternion_norm_tolerance)) return Verdict::kBadQuaternion;
+  if (!within(r.p_WSref, 0, 3, l.position_abs_max_m) ||
+      !within(r.v_ref_Sref, 0, 3, l.linear_speed_max_mps) ||
+      !within(r.w_ref_Sref, 0, 3, l.angular_speed_max_radps))
     return Verdict::kOutOfRange;
   return Verdict::kAccepted;
 }
@@ -97,13 +97,13 @@ Verdict check(const msgs::Feedback& f, std::uint32_t vehicle_id, const FeedbackL
 
 Verdict check(const msgs::VehicleState& s, std::uint32_t vehicle_id, const StateLimits& l) {
   if (s.header.vehicle_id != vehicle_id) return Verdict::kWrongVehicle;
-  if (!finite(s.p_W_S) || !finite(s.q_W_S) || !finite(s.v_W) || !finite(s.w_S) ||
-      !finite(s.wrench_ext_S) || !finite(s.p_ref_W) || !finite(s.q_W_Sref))
+  if (!finite(s.p_WS) || !finite(s.q_WS) || !finite(s.v_W) || !finite(s.w_S) ||
+      !finite(s.wrench_ext_S) || !finite(s.p_WSref) || !finite(s.q_WSref))
     return Verdict::kNonFinite;
   if (!valid_mode(s.mode)) return Verdict::kBadMode;
-  if (!unit(s.q_W_S, l.quaternion_norm_tolerance) || !unit(s.q_W_Sref, l.quaternion_norm_tolerance))
+  if (!unit(s.q_WS, l.quaternion_norm_tolerance) || !unit(s.q_WSref, l.quaternion_norm_tolerance))
     return Verdict::kBadQuaternion;
-  if (!within(s.p_W_S, 0, 3, l.position_abs_max_m) || !within(s.p_ref_W, 0, 3, l.position_abs_max_m) || !within(s.v_W, 0, 3, l.linear_speed_max_mps) ||
+  if (!within(s.p_WS, 0, 3, l.position_abs_max_m) || !within(s.p_WSref, 0, 3, l.position_abs_max_m) || !within(s.v_W, 0, 3, l.linear_speed_max_mps) ||
       !within(s.w_S, 0, 3, l.angular_speed_max_radps))
     return Verdict::kOutOfRange;
   return Verdict::kAccepted;

@@ -37,9 +37,9 @@ enum class Verdict : std::uint8_t {
 const char* to_string(Verdict);
 
 struct ReferenceLimits {
-  double position_abs_max_m = 1000.0;     // |p_ref_W| per axis
-  double linear_speed_max_mps = 2.0;      // |v_ref_S| per axis
-  double angular_speed_max_radps = 2.0;   // |w_ref_S| per axis
+  double position_abs_max_m = 1000.0;     // |p_WSref| per axis
+  double linear_speed_max_mps = 2.0;      // |v_ref_Sref| per axis
+  double angular_speed_max_radps = 2.0;   // |w_ref_Sref| per axis
   double quaternion_norm_tolerance = 1e-3;
 };
 

@@ -32,7 +32,7 @@ ContactResult contact(const WallParams& wall, const ToolParams& tool, const Omav
   }
   out.in_contact = true;
   out.f_tip_W = f_n * wall.normal_W + f_t;
-  out.tau_ext_S = wrench_at_com(R_WS.transpose() * out.f_tip_W, tool.r_ST_S);
+  out.wrench_ext_S = wrench_at_com(R_WS.transpose() * out.f_tip_W, tool.r_ST_S);
   return out;
 }
 

@@ -34,7 +34,7 @@ struct ToolParams {
 struct ContactResult {
   bool in_contact = false;
   Vec3 f_tip_W = Vec3::Zero();            // force of the wall on the tip, in W [N]
-  Wrench tau_ext_S = Wrench::Zero();      // the same force at the CoM, in S [N; N m] (eq. 12)
+  Wrench wrench_ext_S = Wrench::Zero();      // the same force at the CoM, in S [N; N m] (eq. 12)
   double penetration_m = 0.0;             // depth of the tip behind the surface, >= 0 [m]
   Vec3 p_tip_W = Vec3::Zero();            // tip position in W [m]
   Vec3 v_tip_W = Vec3::Zero();            // tip velocity in W [m/s]

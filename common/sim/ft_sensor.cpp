@@ -13,7 +13,7 @@ FtSensor::FtSensor(FtSensorParams params, ToolParams tool)
 
 Wrench FtSensor::measure_at_sensor_F(const ContactResult& c) {
   // The contact force in S equals the CoM force (the rod is massless); only the lever changes.
-  const Vec3 f_S = c.tau_ext_S.head<3>();
+  const Vec3 f_S = c.wrench_ext_S.head<3>();
   Wrench reading = wrench_at_com(f_S, tool_.r_ST_S - tool_.r_SF_S) + params_.bias;
   for (int i = 0; i < 6; ++i) {
     const double sigma = i < 3 ? params_.noise_force_N : params_.noise_torque_Nm;

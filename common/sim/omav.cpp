@@ -21,13 +21,13 @@ void Omav::reset(const OmavState& s) {
   saturated_ = false;
 }
 
-void Omav::step(double dt, const Wrench& u_S, const Wrench& tau_ext_S,
+void Omav::step(double dt, const Wrench& u_S, const Wrench& wrench_ext_S,
                 const control::TrackingError& e) {
   const Mat3& R = state_.X_WS.R;
   if (params_.model == OmavParams::kIdealImpedance) {
     const Vec6 acc_rel_S =
         control::impedance_acceleration<double>(params_.M_v, params_.D_v, params_.K_v, e,
-                                                tau_ext_S);
+                                                wrench_ext_S);
     // v = v_ref + R e_v: advancing e_v by the relative acceleration advances v by R a_rel.
     state_.v_W += dt * (R * acc_rel_S.head<3>());
     state_.w_S += dt * acc_rel_S.tail<3>();
@@ -37,8 +37,8 @@ void Omav::step(double dt, const Wrench& u_S, const Wrench& tau_ext_S,
     const Wrench u = u_S.cwiseMax(-params_.wrench_max).cwiseMin(params_.wrench_max);
     saturated_ = (u.array() != u_S.array()).any();
     applied_u_S_ = u;
-    const Vec3 f_S = u.head<3>() + tau_ext_S.head<3>();
-    const Vec3 tau_S = u.tail<3>() + tau_ext_S.tail<3>();
+    const Vec3 f_S = u.head<3>() + wrench_ext_S.head<3>();
+    const Vec3 tau_S = u.tail<3>() + wrench_ext_S.tail<3>();
     const Vec3& J = params_.inertia_diag_kgm2;
     const Vec3& w = state_.w_S;
     state_.v_W += dt * (R * f_S) / params_.mass_kg;

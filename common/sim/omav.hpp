@@ -58,11 +58,11 @@ class Omav {
   // exponential map).
   //   u_S: control wrench at the CoM in S [N; N m], beyond gravity compensation; used by
   //        kRigidBody, clamped per axis to wrench_max.
-  //   tau_ext_S: true external wrench at the CoM in S [N; N m]; used by both models.
+  //   wrench_ext_S: true external wrench at the CoM in S [N; N m]; used by both models.
   //   e: tracking error of the current state to the current reference, eq. (4)-(7), in S;
   //      used by kIdealImpedance. The reference acceleration is not fed forward (a rate-
   //      control reference does not transmit it): eq. (3) gives the relative acceleration.
-  void step(double dt, const Wrench& u_S, const Wrench& tau_ext_S,
+  void step(double dt, const Wrench& u_S, const Wrench& wrench_ext_S,
             const control::TrackingError& e);
 
   // The control wrench actually applied in the last kRigidBody step (after saturation).

@@ -13,8 +13,8 @@ bool finite_pose(const SE3& X) { return X.R.allFinite() && X.p.allFinite(); }
 // be settling onto its hold pose).
 SE3 reference_pose_of(const msgs::VehicleState& vs) {
   SE3 X;
-  X.p = math::Vec3(vs.p_ref_W[0], vs.p_ref_W[1], vs.p_ref_W[2]);
-  X.R = math::quat_from_wxyz(vs.q_W_Sref).normalized().toRotationMatrix();
+  X.p = math::Vec3(vs.p_WSref[0], vs.p_WSref[1], vs.p_WSref[2]);
+  X.R = math::quat_from_wxyz(vs.q_WSref).normalized().toRotationMatrix();
   return X;
 }
 
@@ -57,7 +57,7 @@ void StationCore::meter_coupling(const StationInput& in) {
     return;
   }
   math::Vec6 u;
-  u << state_.ref.v_ref_S, state_.ref.w_ref_S;
+  u << state_.ref.v_ref_Sref, state_.ref.w_ref_Sref;
   meter_.update(in.t, u, in.intended_axis);
 }
 
@@ -187,8 +187,8 @@ void StationCore::integrate_reference(const StationInput& in, StationOutput& out
     if (state_.armed) state_.ref = control::step_reference(params_.rate, state_.ref, command, dt);
   }
   if (!state_.armed) {
-    state_.ref.v_ref_S.setZero();
-    state_.ref.w_ref_S.setZero();
+    state_.ref.v_ref_Sref.setZero();
+    state_.ref.w_ref_Sref.setZero();
   }
   if (input_ok) {
     state_.last_t = in.t;
@@ -204,11 +204,11 @@ void StationCore::write_reference(const StationInput& in, StationOutput& out) {
   r.header.stamp_ns = to_ns(in.t);
   if (state_.first_stamp_ns < 0) state_.first_stamp_ns = r.header.stamp_ns;
   for (int i = 0; i < 3; ++i) {
-    r.p_ref_W[i] = state_.ref.X_WSref.p[i];
-    r.v_ref_S[i] = state_.ref.v_ref_S[i];
-    r.w_ref_S[i] = state_.ref.w_ref_S[i];
+    r.p_WSref[i] = state_.ref.X_WSref.p[i];
+    r.v_ref_Sref[i] = state_.ref.v_ref_Sref[i];
+    r.w_ref_Sref[i] = state_.ref.w_ref_Sref[i];
   }
-  math::quat_to_wxyz(math::Quat(state_.ref.X_WSref.R).normalized(), r.q_W_Sref);
+  math::quat_to_wxyz(math::Quat(state_.ref.X_WSref.R).normalized(), r.q_WSref);
   r.mode = state_.armed ? msgs::Mode::kTrack : msgs::Mode::kHold;
   r.anchor_id = state_.anchor_id;
   out.mode = r.mode;
@@ -253,7 +253,7 @@ void StationCore::render_feedback(const StationInput& in, StationOutput& out, bo
 void StationCore::apply_passivity(const StationInput& in, StationOutput& out, double dt) {
   const double remote_in_J = in.feedback != nullptr ? in.feedback->passivity_energy_J : 0.0;
   Twist xi_cmd_S;
-  xi_cmd_S << state_.ref.v_ref_S, state_.ref.w_ref_S;
+  xi_cmd_S << state_.ref.v_ref_Sref, state_.ref.w_ref_Sref;
   const Wrench F_M = passivity::force_port_step(params_.passivity, out.passivity_port,
                                                 out.fb.interaction_M, xi_cmd_S,
                                                 remote_in_J, dt,

@@ -54,8 +54,8 @@ const msgs::Reference* VehicleCore::update_mode(const VehicleInput& in, const SE
 // An arming reference while holding: a new anchor near the hold pose starts tracking.
 void VehicleCore::try_arm(const msgs::Reference& ref) {
   VehicleOutput& out = state_.out;
-  const math::Vec3 p_ref(ref.p_ref_W[0], ref.p_ref_W[1], ref.p_ref_W[2]);
-  const math::Mat3 R_ref = math::quat_from_wxyz(ref.q_W_Sref).normalized().toRotationMatrix();
+  const math::Vec3 p_ref(ref.p_WSref[0], ref.p_WSref[1], ref.p_WSref[2]);
+  const math::Mat3 R_ref = math::quat_from_wxyz(ref.q_WSref).normalized().toRotationMatrix();
   const bool near_hold =
       (p_ref - state_.X_WS_hold.p).norm() <= params_.arm_max_offset_m &&
       math::log_so3<double>(state_.X_WS_hold.R.transpose() * R_ref).norm() <= params_.arm_max_offset_rad;
@@ -69,7 +69,7 @@ void VehicleCore::try_arm(const msgs::Reference& ref) {
   }
 }
 
-// Stage 2: the reference for this step (out.X_WSref, v_ref_W, w_ref_S): the received one,
+// Stage 2: the reference for this step (out.X_WSref, v_ref_W, w_ref_Sref): the received one,
 // extrapolated over its age and shaped by the passivity hook while tracking; the hold pose
 // otherwise.
 void VehicleCore::set_reference(const VehicleInput& in, const msgs::Reference* ref,
@@ -78,25 +78,25 @@ void VehicleCore::set_reference(const VehicleInput& in, const msgs::Reference* r
   if (state_.mode != msgs::Mode::kTrack) {
     out.X_WSref = state_.X_WS_hold;
     out.v_ref_W.setZero();
-    out.w_ref_S.setZero();
+    out.w_ref_Sref.setZero();
     return;
   }
   SE3 X_ref;
-  X_ref.p = Vec3(ref->p_ref_W[0], ref->p_ref_W[1], ref->p_ref_W[2]);
-  X_ref.R = math::quat_from_wxyz(ref->q_W_Sref).normalized().toRotationMatrix();
-  Vec3 v_ref_S(ref->v_ref_S[0], ref->v_ref_S[1], ref->v_ref_S[2]);
-  Vec3 w_ref_S(ref->w_ref_S[0], ref->w_ref_S[1], ref->w_ref_S[2]);
+  X_ref.p = Vec3(ref->p_WSref[0], ref->p_WSref[1], ref->p_WSref[2]);
+  X_ref.R = math::quat_from_wxyz(ref->q_WSref).normalized().toRotationMatrix();
+  Vec3 v_ref_Sref(ref->v_ref_Sref[0], ref->v_ref_Sref[1], ref->v_ref_Sref[2]);
+  Vec3 w_ref_Sref(ref->w_ref_Sref[0], ref->w_ref_Sref[1], ref->w_ref_Sref[2]);
   if (params_.extrapolate_reference && ref_age > 0.0) {
     math::Twist xi;
-    xi << v_ref_S, w_ref_S;
+    xi << v_ref_Sref, w_ref_Sref;
     X_ref = math::integrate_body(X_ref, xi, ref_age);
   }
   if (params_.passivity.mode != passivity::Mode::kOff) {
-    apply_passivity(in, *ref, wrench_ext, &X_ref, &v_ref_S, &w_ref_S);
+    apply_passivity(in, *ref, wrench_ext, &X_ref, &v_ref_Sref, &w_ref_Sref);
   }
   out.X_WSref = X_ref;
-  out.v_ref_W = X_ref.R * v_ref_S;
-  out.w_ref_S = w_ref_S;
+  out.v_ref_W = X_ref.R * v_ref_Sref;
+  out.w_ref_Sref = w_ref_Sref;
 }
 
 // Passivity hook (optional, default off). The PC may slow the reference along the contact
@@ -104,18 +104,18 @@ void VehicleCore::set_reference(const VehicleInput& in, const msgs::Reference* r
 // when the energy budget allows. The station's energy comes in Reference::passivity_energy_J,
 // ours goes out in Feedback::passivity_energy_J.
 void VehicleCore::apply_passivity(const VehicleInput& in, const msgs::Reference& ref,
-                                  const Wrench& wrench_ext, SE3* X_ref, Vec3* v_ref_S,
-                                  Vec3* w_ref_S) {
+                                  const Wrench& wrench_ext, SE3* X_ref, Vec3* v_ref_Sref,
+                                  Vec3* w_ref_Sref) {
   VehicleOutput& out = state_.out;
   const double dt = state_.has_last_t ? in.t - state_.last_t : 0.0;
   math::Twist xi;
-  xi << *v_ref_S, *w_ref_S;
+  xi << *v_ref_Sref, *w_ref_Sref;
   xi = passivity::flow_port_step_with_drift(params_.passivity, out.passivity_port,
                                             out.passivity_drift, xi, wrench_ext,
                                             ref.passivity_energy_J, dt, &out.passivity);
   *X_ref = math::integrate_body(*X_ref, out.passivity_drift.drift_S, 1.0);
-  *v_ref_S = xi.head<3>();
-  *w_ref_S = xi.tail<3>();
+  *v_ref_Sref = xi.head<3>();
+  *w_ref_Sref = xi.tail<3>();
 }
 
 // Stage 3: the impedance law of eq. (4)-(7) on the tracking error, and the step's status.
@@ -123,7 +123,7 @@ void VehicleCore::run_impedance(const VehicleInput& in, const MeasuredState& x,
                                 const Wrench& wrench_ext, bool measurement_ok) {
   VehicleOutput& out = state_.out;
   out.error = control::tracking_error<double>(x.X_WS.R, x.X_WS.p, x.v_W, x.w_S, out.X_WSref.R,
-                                              out.X_WSref.p, out.v_ref_W, out.w_ref_S);
+                                              out.X_WSref.p, out.v_ref_W, out.w_ref_Sref);
   const control::ImpedanceOutput u =
       control::impedance_control(params_.impedance, out.error, x.X_WS.R, x.w_S, wrench_ext);
   out.u_S = u.u_S;
@@ -167,13 +167,13 @@ void VehicleCore::write_vehicle_state(const MeasuredState& x, const Wrench& wren
   vs.header.sequence_number = ++state_.state_sequence;
   vs.header.stamp_ns = stamp;
   for (int i = 0; i < 3; ++i) {
-    vs.p_W_S[i] = x.X_WS.p[i];
+    vs.p_WS[i] = x.X_WS.p[i];
     vs.v_W[i] = x.v_W[i];
     vs.w_S[i] = x.w_S[i];
   }
-  math::quat_to_wxyz(math::Quat(x.X_WS.R).normalized(), vs.q_W_S);
-  for (int i = 0; i < 3; ++i) vs.p_ref_W[i] = out.X_WSref.p[i];
-  math::quat_to_wxyz(math::Quat(out.X_WSref.R).normalized(), vs.q_W_Sref);
+  math::quat_to_wxyz(math::Quat(x.X_WS.R).normalized(), vs.q_WS);
+  for (int i = 0; i < 3; ++i) vs.p_WSref[i] = out.X_WSref.p[i];
+  math::quat_to_wxyz(math::Quat(out.X_WSref.R).normalized(), vs.q_WSref);
   for (int i = 0; i < 6; ++i) vs.wrench_ext_S[i] = wrench_ext[i];
   for (int i = 0; i < 3; ++i) vs.r_ST_S[i] = r_ST_S[i];
   vs.mode = state_.mode;

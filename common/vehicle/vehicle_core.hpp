@@ -79,7 +79,7 @@ struct VehicleOutput {
   VehicleStatus status = VehicleStatus::kOk;
   SE3 X_WSref;                           // reference pose used this step [m]
   Vec3 v_ref_W = Vec3::Zero();           // reference velocity used, in W [m/s]
-  Vec3 w_ref_S = Vec3::Zero();           // reference rate used, in Sref [rad/s]
+  Vec3 w_ref_Sref = Vec3::Zero();           // reference rate used, in Sref [rad/s]
   // Passivity (all zero while params.passivity.mode is kOff).
   double passivity_energy_J = 0.0;  // cumulative energy into the link here (= in Feedback) [J]
   passivity::PortStep passivity;    // this step's power, observed energy W, damping
@@ -128,7 +128,7 @@ class VehicleCore {
   void set_reference(const VehicleInput& in, const msgs::Reference* ref, double ref_age,
                      const Wrench& wrench_ext);
   void apply_passivity(const VehicleInput& in, const msgs::Reference& ref,
-                       const Wrench& wrench_ext, SE3* X_ref, Vec3* v_ref_S, Vec3* w_ref_S);
+                       const Wrench& wrench_ext, SE3* X_ref, Vec3* v_ref_Sref, Vec3* w_ref_Sref);
   void run_impedance(const VehicleInput& in, const MeasuredState& x, const Wrench& wrench_ext,
                      bool measurement_ok);
   void write_feedback(const VehicleInput& in, const msgs::Reference* ref,

@@ -60,7 +60,7 @@ def omni(args):
     fb = load(args.station_dir, "station/feedback_total_M")
     t_ref = ref["log_time_ns"] * 1e-9 - t0
     t_fb = fb["log_time_ns"] * 1e-9 - t0
-    u = np.hstack([columns(ref, "v_ref_S", 3), columns(ref, "w_ref_S", 3)])
+    u = np.hstack([columns(ref, "v_ref_Sref", 3), columns(ref, "w_ref_Sref", 3)])
     w = columns(fb, "wrench", 6)
     grid = np.arange(0.0, duration, 0.01)
     per_trial_u, per_trial_w = [], []

@@ -57,6 +57,14 @@ class SessionLog {
     for (int i = 0; i < 6; ++i) s.twist[i] = v[i];
     recorder_->record(ch, s, t_ns, t_ns);
   }
+  // e = [e_p [m]; e_R [rad]].
+  void pose_error(log::ChannelId<log::signals::PoseError> ch, std::int64_t t_ns, const math::Vec6& e) {
+    if (!recorder_) return;
+    log::signals::PoseError s;
+    s.stamp_ns = t_ns;
+    for (int i = 0; i < 3; ++i) s.e_p[i] = e[i], s.e_R[i] = e[3 + i];
+    recorder_->record(ch, s, t_ns, t_ns);
+  }
   void wrench(log::ChannelId<log::signals::Wrench> ch, std::int64_t t_ns, const math::Vec6& w) {
     if (!recorder_) return;
     log::signals::Wrench s;

@@ -25,7 +25,7 @@ constexpr const char* kFeedbackTotal = "station/feedback_total_M";
 constexpr const char* kHandlePose = "station/handle_pose_M";
 constexpr const char* kErrorPose = "vehicle/tracking_error_pose_S";
 constexpr const char* kErrorTwist = "vehicle/tracking_error_twist_S";
-constexpr const char* kContact = "vehicle/contact_wrench_S";
+constexpr const char* kContact = "vehicle/wrench_ext_S";
 constexpr const char* kVehicleTwist = "vehicle/twist";
 constexpr const char* kVehiclePose = "vehicle/pose_W";
 constexpr const char* kVehicleMode = "vehicle/mode";
@@ -37,6 +37,9 @@ std::string fmt(double v, int precision = 3) {
 }
 
 Vec6 vec6(const std::array<double, 6>& a) { return Eigen::Map<const Vec6>(a.data()); }
+Vec6 pose_error(const sig::PoseError& e) {
+  return (Vec6() << Eigen::Map<const math::Vec3>(e.e_p.data()), Eigen::Map<const math::Vec3>(e.e_R.data())).finished();
+}
 
 Mat3 rotation(const sig::Pose& p) {
   const Eigen::Quaterniond q(p.q[0], p.q[1], p.q[2], p.q[3]);
@@ -241,7 +244,8 @@ void take(const log::MessageView& m, Stream<T>& s) {
 }
 
 struct LogContents::Streams {
-  Stream<sig::Twist> handle_twist, error_pose, error_twist, vehicle_twist;
+  Stream<sig::Twist> handle_twist, error_twist, vehicle_twist;
+  Stream<sig::PoseError> error_pose;
   Stream<sig::Wrench> human, feedback, contact;
   Stream<sig::Pose> handle_pose, vehicle_pose;
   Stream<sig::ModeSignal> mode;
@@ -271,7 +275,8 @@ LogContents read_log(const std::string& path) {
     // Growing 60 000-sample vectors by doubling costs page faults; a tick of the services'
     // logs takes a few hundred bytes, so this bounds the count from above.
     const std::size_t n = bytes / 300;
-    for (auto* s : {&st.handle_twist, &st.error_pose, &st.error_twist, &st.vehicle_twist}) s->reserve(n);
+    for (auto* s : {&st.handle_twist, &st.error_twist, &st.vehicle_twist}) s->reserve(n);
+    st.error_pose.reserve(n);
     for (auto* s : {&st.human, &st.feedback, &st.contact}) s->reserve(n);
     for (auto* s : {&st.handle_pose, &st.vehicle_pose}) s->reserve(n);
     st.mode.reserve(n);
@@ -461,7 +466,7 @@ std::vector<VehicleTick> vehicle_ticks(const LogContents& raw, const LoadOptions
     const auto *p = pose.find(k, s);
     const auto *md = mode.find(k, s);
     if (!a || !b || !c || !p || !md) return std::nullopt;
-    return VehicleTick{s * 1e-9, vec6(ep.value[k].twist), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
+    return VehicleTick{s * 1e-9, pose_error(ep.value[k]), vec6(a->twist), vec6(c->wrench), vec6(b->twist),
                        rotation(*p), md->mode == 1};
   };
   return join_ticks<VehicleTick>(raw, ep.stamp, join, "vehicle ticks", opt, out.notes, out.timing, stamps);

@@ -14,10 +14,10 @@ void rate_control_fields(V& v, station::StationParams& p) {
   control::RateControlParams& r = p.rate;
   v("v_max", r.v_max, "1/s", rule::positive(), "eq. (8) gain: handle offset [m] -> velocity [m/s]");
   v("w_max", r.w_max, "1/s", rule::non_negative(), "eq. (9) gain: handle skew part -> angular rate [rad/s]");
-  v("v_ref_limit", r.v_ref_limit_S, "m/s", rule::positive(), "|v_ref| per axis of Sref");
-  v("w_ref_limit", r.w_ref_limit_S, "rad/s", rule::positive(), "|w_ref| per axis of Sref");
-  v("a_ref_limit", r.a_ref_limit_S, "m/s^2", rule::any(), "reference velocity slew per axis");
-  v("alpha_ref_limit", r.alpha_ref_limit_S, "rad/s^2", rule::any(), "reference angular rate slew per axis");
+  v("v_ref_limit", r.v_ref_limit_Sref, "m/s", rule::positive(), "|v_ref| per axis of Sref");
+  v("w_ref_limit", r.w_ref_limit_Sref, "rad/s", rule::positive(), "|w_ref| per axis of Sref");
+  v("a_ref_limit", r.a_ref_limit_Sref, "m/s^2", rule::any(), "reference velocity slew per axis");
+  v("alpha_ref_limit", r.alpha_ref_limit_Sref, "rad/s^2", rule::any(), "reference angular rate slew per axis");
   v("arm_ramp_s", p.arm_ramp_s, "s", rule::non_negative(), "after arming, the command rises from zero over this time");
   v.section("delay_scaling", "slow the command at a long round trip (docs/control.md)", [&](auto& d) {
     station::DelayScalingParams& s = p.delay_scaling;

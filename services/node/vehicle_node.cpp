@@ -17,7 +17,8 @@ struct VehicleNode::Channels {
   log::ChannelId<msgs::Feedback> feedback;
   log::ChannelId<msgs::VehicleState> state;
   log::ChannelId<log::signals::Pose> pose, reference_pose;
-  log::ChannelId<log::signals::Twist> twist, error, error_twist;
+  log::ChannelId<log::signals::Twist> twist, error_twist;
+  log::ChannelId<log::signals::PoseError> error;
   log::ChannelId<log::signals::VehiclePassivity> passivity;
   log::ChannelId<log::signals::Wrench> contact, control;
   log::ChannelId<log::signals::ModeSignal> mode;
@@ -36,10 +37,9 @@ struct VehicleNode::Channels {
     pose = log.channel<log::signals::Pose>("vehicle/pose_W", {{"frame", "W"}});
     twist = log.channel<log::signals::Twist>("vehicle/twist", {{"frame", "v in W, w in S"}});
     reference_pose = log.channel<log::signals::Pose>("vehicle/reference_pose_W", {{"frame", "W"}});
-    contact = log.channel<log::signals::Wrench>("vehicle/contact_wrench_S", {{"frame", "S at CoM"}});
+    contact = log.channel<log::signals::Wrench>("vehicle/wrench_ext_S", {{"frame", "S at CoM"}});
     control = log.channel<log::signals::Wrench>("vehicle/control_wrench_S", {{"frame", "S at CoM"}});
-    error = log.channel<log::signals::Twist>("vehicle/tracking_error_pose_S",
-                                             {{"frame", "S"}, {"fields", "e_p[3] m, e_R[3] rad"}});
+    error = log.channel<log::signals::PoseError>("vehicle/tracking_error_pose_S", {{"frame", "S"}});
     error_twist = log.channel<log::signals::Twist>("vehicle/tracking_error_twist_S",
                                                    {{"frame", "S"}, {"fields", "e_v[3] m/s, e_w[3] rad/s"}});
     mode = log.channel<log::signals::ModeSignal>("vehicle/mode");
@@ -117,7 +117,7 @@ void VehicleNode::cycle(std::int64_t now_ns) {
   cmd.error = out.error;
   cmd.X_WSref = out.X_WSref;
   cmd.v_ref_W = out.v_ref_W;
-  cmd.w_ref_S = out.w_ref_S;
+  cmd.w_ref_Sref = out.w_ref_Sref;
   platform_->write(t, cmd);
   ports_.feedback->offer(out.feedback);
   const bool send_state = cycles_ % state_every_ == 0;
@@ -149,7 +149,7 @@ void VehicleNode::record(std::int64_t now, const vehicle::VehicleOutput& out, bo
   log_.pose(ch_->reference_pose, now, out.X_WSref);
   log_.wrench(ch_->contact, now, reading_.wrench_ext_S);
   log_.wrench(ch_->control, now, out.u_S);
-  log_.twist(ch_->error, now, out.error.pose());
+  log_.pose_error(ch_->error, now, out.error.pose());
   log_.twist(ch_->error_twist, now, out.error.twist());
   const log::signals::ModeSignal mode{now, static_cast<std::uint8_t>(out.mode), core_.anchor_id()};
   log_.record(ch_->mode, mode, now, now);

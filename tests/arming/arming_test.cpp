@@ -111,7 +111,7 @@ RampCheck check_ramp(const std::vector<Stamped<msgs::Reference>>& sent, const st
     for (; h < handle.size() && handle[h].log_ns <= r.log_ns; ++h)
       p_max = std::max(p_max, std::hypot(handle[h].value.p[0], handle[h].value.p[1], handle[h].value.p[2]));
     if (r.value.mode != msgs::Mode::kTrack) continue;
-    const double v = std::hypot(r.value.v_ref_S[0], r.value.v_ref_S[1], r.value.v_ref_S[2]);
+    const double v = std::hypot(r.value.v_ref_Sref[0], r.value.v_ref_Sref[1], r.value.v_ref_Sref[2]);
     if (c.v_first_track < 0) c.v_first_track = v;
     const double gain = std::clamp((r.log_ns - t_ramp0) * 1e-9 / kArmRampS, 0.0, 1.0);
     c.worst_excess = std::max(c.worst_excess, v - kVMax * p_max * gain);

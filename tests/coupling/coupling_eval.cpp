@@ -108,8 +108,8 @@ RunResult run(const sim::Scenario& scenario_in, Method method, const RunOptions&
     station::CouplingSample s;
     s.t = r.t;
     for (int i = 0; i < 3; ++i) {
-      s.u_S[i] = r.v_ref_S[static_cast<std::size_t>(i)];
-      s.u_S[3 + i] = r.w_ref_S[static_cast<std::size_t>(i)];
+      s.u_S[i] = r.v_ref_Sref[static_cast<std::size_t>(i)];
+      s.u_S[3 + i] = r.w_ref_Sref[static_cast<std::size_t>(i)];
     }
     s.intended_axis = station::kNoIntent;
     const sim::Intent* in = sim::active_intent(scenario, r.t);

@@ -253,8 +253,8 @@ int station_clock_jump(const Options& o, transport::Participant& participant) {
   // Anchored where the vehicle is, like a real station's arm: a valid, harmless reference.
   msgs::Reference r;
   r.header.vehicle_id = o.vehicle_id;
-  r.p_ref_W = vs.p_W_S;
-  r.q_W_Sref = vs.q_W_S;
+  r.p_WSref = vs.p_WS;
+  r.q_WSref = vs.q_WS;
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = vs.anchor_id + 1;
   std::uint64_t sequence = 0, rearms = 0;
@@ -266,8 +266,8 @@ int station_clock_jump(const Options& o, transport::Participant& participant) {
     while (state_sub->take(st)) {
       if (st.mode == msgs::Mode::kTrack && st.anchor_id == r.anchor_id) confirmed = true;
       if (confirmed && st.mode == msgs::Mode::kHold) {
-        r.p_ref_W = st.p_W_S;
-        r.q_W_Sref = st.q_W_S;
+        r.p_WSref = st.p_WS;
+        r.q_WSref = st.q_WS;
         r.anchor_id = std::max(r.anchor_id, st.anchor_id) + 1;
         confirmed = false;
         ++rearms;
@@ -301,8 +301,8 @@ int vehicle_clock_jump(const Options& o, transport::Participant& participant) {
   // Hold at a fixed pose until a station is there (its References flow before it arms).
   msgs::VehicleState st;
   st.header.vehicle_id = o.vehicle_id;
-  st.p_W_S = {0.0, 0.0, 1.0};
-  st.p_ref_W = st.p_W_S;
+  st.p_WS = {0.0, 0.0, 1.0};
+  st.p_WSref = st.p_WS;
   if (!both_sides_matched(o, {{"reference", "reader", [&] { return ref_sub->matched_count(); }},
                               {"feedback", "writer", [&] { return fb_pub->matched_count(); }},
                               {"vehicle_state", "writer", [&] { return state_pub->matched_count(); }}}))
@@ -335,10 +335,10 @@ int vehicle_clock_jump(const Options& o, transport::Participant& participant) {
       }
     }
     if (st.mode == msgs::Mode::kTrack && r.anchor_id == st.anchor_id) {  // a perfect tracker
-      st.p_W_S = r.p_ref_W;
-      st.q_W_S = r.q_W_Sref;
-      st.p_ref_W = r.p_ref_W;
-      st.q_W_Sref = r.q_W_Sref;
+      st.p_WS = r.p_WSref;
+      st.q_WS = r.q_WSref;
+      st.p_WSref = r.p_WSref;
+      st.q_WSref = r.q_WSref;
     }
     fb.header.sequence_number = ++fb_sequence;
     fb.header.stamp_ns = now + offset_ns;
@@ -371,7 +371,7 @@ int vehicle_clock_jump(const Options& o, transport::Participant& participant) {
 constexpr std::uint64_t kRogueSequence = 1000000000000ULL;
 
 bool legit(const msgs::Reference& r) {
-  return r.header.sequence_number < kRogueSequence / 2 && std::isfinite(r.p_ref_W[0]) &&
+  return r.header.sequence_number < kRogueSequence / 2 && std::isfinite(r.p_WSref[0]) &&
          r.mode == msgs::Mode::kTrack;
 }
 
@@ -409,8 +409,8 @@ int rogue_station(const Options& o, transport::Participant& participant) {
     // What the rogue wants applied: the legit reference 0.5 m off, moving at 1.5 m/s (in range),
     // under the session's anchor (no re-arm needed).
     msgs::Reference evil = legit_ref;
-    evil.p_ref_W[0] += 0.5;
-    evil.v_ref_S = {1.5, 0.0, 0.0};
+    evil.p_WSref[0] += 0.5;
+    evil.v_ref_Sref = {1.5, 0.0, 0.0};
     for (int kind = 0; kind < 7; ++kind) {
       sleep_until_ns(next);
       next += period_ns;
@@ -424,14 +424,14 @@ int rogue_station(const Options& o, transport::Participant& participant) {
           break;
         case 1:
           x.header.sequence_number = ++up;
-          x.p_ref_W[round % 3] = (round % 2) ? std::numeric_limits<double>::quiet_NaN()
+          x.p_WSref[round % 3] = (round % 2) ? std::numeric_limits<double>::quiet_NaN()
                                              : std::numeric_limits<double>::infinity();
           counter = &non_finite;
           break;
         case 2:
           x.header.sequence_number = ++up;
-          if (round % 2) x.p_ref_W[0] = 1e6;
-          else x.v_ref_S[1] = 50.0;
+          if (round % 2) x.p_WSref[0] = 1e6;
+          else x.v_ref_Sref[1] = 50.0;
           counter = &out_of_range;
           break;
         case 3:
@@ -441,7 +441,7 @@ int rogue_station(const Options& o, transport::Participant& participant) {
           break;
         case 4:
           x.header.sequence_number = ++up;
-          x.q_W_Sref = {2.0, 0.0, 0.0, 0.0};
+          x.q_WSref = {2.0, 0.0, 0.0, 0.0};
           counter = &bad_quaternion;
           break;
         case 5:

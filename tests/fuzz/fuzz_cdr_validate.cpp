@@ -60,14 +60,14 @@ constexpr double kNormSlack = 1e-9;
 
 // 1 = the rules surely hold, 0 = surely violated, -1 = too close to a norm boundary to say.
 int rules(const msgs::Reference& r, const safety::ReferenceLimits& l) {
-  if (r.header.vehicle_id != kVehicleId || !all_finite(r.p_ref_W) || !all_finite(r.q_W_Sref) ||
-      !all_finite(r.v_ref_S) || !all_finite(r.w_ref_S) || !std::isfinite(r.passivity_energy_J) ||
+  if (r.header.vehicle_id != kVehicleId || !all_finite(r.p_WSref) || !all_finite(r.q_WSref) ||
+      !all_finite(r.v_ref_Sref) || !all_finite(r.w_ref_Sref) || !std::isfinite(r.passivity_energy_J) ||
       !mode_ok(r.mode) ||
-      !all_within(r.p_ref_W, 0, 3, l.position_abs_max_m) ||
-      !all_within(r.v_ref_S, 0, 3, l.linear_speed_max_mps) ||
-      !all_within(r.w_ref_S, 0, 3, l.angular_speed_max_radps))
+      !all_within(r.p_WSref, 0, 3, l.position_abs_max_m) ||
+      !all_within(r.v_ref_Sref, 0, 3, l.linear_speed_max_mps) ||
+      !all_within(r.w_ref_Sref, 0, 3, l.angular_speed_max_radps))
     return 0;
-  const double e = std::fabs(norm4(r.q_W_Sref) - 1.0);
+  const double e = std::fabs(norm4(r.q_WSref) - 1.0);
   if (std::fabs(e - l.quaternion_norm_tolerance) < kNormSlack) return -1;
   return e <= l.quaternion_norm_tolerance;
 }
@@ -78,17 +78,17 @@ int rules(const msgs::Feedback& f, const safety::FeedbackLimits& l) {
          all_within(f.wrench_ext_S, 3, 6, l.torque_abs_max_Nm);
 }
 int rules(const msgs::VehicleState& s, const safety::StateLimits& l) {
-  if (s.header.vehicle_id != kVehicleId || !all_finite(s.p_W_S) || !all_finite(s.q_W_S) ||
+  if (s.header.vehicle_id != kVehicleId || !all_finite(s.p_WS) || !all_finite(s.q_WS) ||
       !all_finite(s.v_W) || !all_finite(s.w_S) || !all_finite(s.wrench_ext_S) ||
-      !all_finite(s.p_ref_W) || !all_finite(s.q_W_Sref) ||
-      !mode_ok(s.mode) || !all_within(s.p_W_S, 0, 3, l.position_abs_max_m) ||
-      !all_within(s.p_ref_W, 0, 3, l.position_abs_max_m) ||
+      !all_finite(s.p_WSref) || !all_finite(s.q_WSref) ||
+      !mode_ok(s.mode) || !all_within(s.p_WS, 0, 3, l.position_abs_max_m) ||
+      !all_within(s.p_WSref, 0, 3, l.position_abs_max_m) ||
       !all_within(s.v_W, 0, 3, l.linear_speed_max_mps) ||
       !all_within(s.w_S, 0, 3, l.angular_speed_max_radps))
     return 0;
   // Both quaternions (measured attitude and held reference attitude) must be unit.
-  const double e = std::fabs(norm4(s.q_W_S) - 1.0);
-  const double e_ref = std::fabs(norm4(s.q_W_Sref) - 1.0);
+  const double e = std::fabs(norm4(s.q_WS) - 1.0);
+  const double e_ref = std::fabs(norm4(s.q_WSref) - 1.0);
   if (std::fabs(e - l.quaternion_norm_tolerance) < kNormSlack ||
       std::fabs(e_ref - l.quaternion_norm_tolerance) < kNormSlack)
     return -1;

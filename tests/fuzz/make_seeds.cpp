@@ -49,10 +49,10 @@ msgs::SampleHeader header(std::uint64_t seq) { return {1, seq, static_cast<std::
 msgs::Reference reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = header(seq);
-  r.p_ref_W = {0.5, -0.2, 1.5};
-  r.q_W_Sref = {0.9238795325112867, 0.0, 0.0, 0.3826834323650898};
-  r.v_ref_S = {0.1, 0.0, -0.05};
-  r.w_ref_S = {0.0, 0.02, 0.1};
+  r.p_WSref = {0.5, -0.2, 1.5};
+  r.q_WSref = {0.9238795325112867, 0.0, 0.0, 0.3826834323650898};
+  r.v_ref_Sref = {0.1, 0.0, -0.05};
+  r.w_ref_Sref = {0.0, 0.02, 0.1};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 3;
   return r;
@@ -70,7 +70,7 @@ msgs::Feedback feedback(std::uint64_t seq) {
 msgs::VehicleState vehicle_state(std::uint64_t seq) {
   msgs::VehicleState s;
   s.header = header(seq);
-  s.p_W_S = {0.5, -0.2, 1.5};
+  s.p_WS = {0.5, -0.2, 1.5};
   s.v_W = {0.1, 0.0, 0.0};
   s.w_S = {0.0, 0.0, 0.1};
   s.wrench_ext_S = {-5.0, 0.0, 0.0, 0.0, 0.0, -3.0};
@@ -178,9 +178,9 @@ int main(int argc, char** argv) {
     for (const auto& d : {cdr, dds, mcap}) fs::create_directories(d);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     sample_seeds<msgs::Reference>(cdr, dds, 0, "reference", reference, [&](msgs::Reference& r, int v) {
-      if (v == 0) r.p_ref_W[1] = nan;
-      if (v == 1) r.v_ref_S[0] = 50.0;
-      if (v == 2) r.q_W_Sref = {0.5, 0.5, 0.5, 0.0};
+      if (v == 0) r.p_WSref[1] = nan;
+      if (v == 1) r.v_ref_Sref[0] = 50.0;
+      if (v == 2) r.q_WSref = {0.5, 0.5, 0.5, 0.0};
       if (v == 3) r.header.vehicle_id = 2;
       if (v == 4) r.passivity_energy_J = nan;
     });
@@ -194,8 +194,8 @@ int main(int argc, char** argv) {
     sample_seeds<msgs::VehicleState>(cdr, dds, 2, "vehicle_state", vehicle_state,
                                      [&](msgs::VehicleState& s, int v) {
                                        if (v == 0) s.w_S[2] = std::numeric_limits<double>::infinity();
-                                       if (v == 1) s.p_W_S[0] = 2e3;
-                                       if (v == 2) s.q_W_S = {1.01, 0, 0, 0};
+                                       if (v == 1) s.p_WS[0] = 2e3;
+                                       if (v == 2) s.q_WS = {1.01, 0, 0, 0};
                                        if (v == 3) s.mode = static_cast<msgs::Mode>(7);
                                        if (v == 4) s.mode = msgs::Mode::kHold;
                                      });

@@ -34,7 +34,7 @@ class ReaderMemory : public ::testing::Test {
     for (std::uint64_t i = 1; i <= 5; ++i) {
       msgs::Reference r;
       r.header.sequence_number = i;
-      r.p_ref_W = {0.1 * static_cast<double>(i), 0, 1};
+      r.p_WSref = {0.1 * static_cast<double>(i), 0, 1};
       msgs::Feedback f;
       f.header.sequence_number = i;
       f.in_contact = i % 2 == 0;
@@ -109,7 +109,7 @@ TEST_F(ReaderMemory, CompleteRecordingReadsLikeTheFile) {
   reader.for_each<msgs::Reference>("teleop/v1/reference", [&](const msgs::Reference& r, const MessageView&) {
     ++n;
     EXPECT_EQ(r.header.sequence_number, n);
-    EXPECT_DOUBLE_EQ(r.p_ref_W[0], 0.1 * static_cast<double>(n));
+    EXPECT_DOUBLE_EQ(r.p_WSref[0], 0.1 * static_cast<double>(n));
   });
   EXPECT_EQ(n, 5u);
 }

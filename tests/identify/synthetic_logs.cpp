@@ -59,6 +59,12 @@ sig::Twist twist(std::int64_t t, const Vec6& v) {
   for (int i = 0; i < 6; ++i) s.twist[i] = v(i);
   return s;
 }
+sig::PoseError pose_error(std::int64_t t, const Vec6& e) {
+  sig::PoseError s;
+  s.stamp_ns = t;
+  for (int i = 0; i < 3; ++i) s.e_p[i] = e(i), s.e_R[i] = e(3 + i);
+  return s;
+}
 sig::Wrench wrench(std::int64_t t, const Vec6& v) {
   sig::Wrench s;
   s.stamp_ns = t;
@@ -140,8 +146,8 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
   auto rec = log::Recorder::open(path, ro);
   const auto ch_pose = rec->add_channel<sig::Pose>("vehicle/pose_W");
   const auto ch_twist = rec->add_channel<sig::Twist>("vehicle/twist");
-  const auto ch_contact = rec->add_channel<sig::Wrench>("vehicle/contact_wrench_S");
-  const auto ch_ep = rec->add_channel<sig::Twist>("vehicle/tracking_error_pose_S");
+  const auto ch_contact = rec->add_channel<sig::Wrench>("vehicle/wrench_ext_S");
+  const auto ch_ep = rec->add_channel<sig::PoseError>("vehicle/tracking_error_pose_S");
   const auto ch_et = rec->add_channel<sig::Twist>("vehicle/tracking_error_twist_S");
   const auto ch_mode = rec->add_channel<sig::ModeSignal>("vehicle/mode");
 
@@ -184,7 +190,7 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
     const Vec3 w_ref = xi.tail<3>();
     sim::ContactResult touch;
     if (spec.wall_contact) touch = sim::contact(wall, tool, omav.state());
-    const Vec6 tau_true = spec.wall_contact ? touch.tau_ext_S : wrench_ext(ts);
+    const Vec6 tau_true = spec.wall_contact ? touch.wrench_ext_S : wrench_ext(ts);
     Vec6 tau_meas = tau_true;
     if (spec.wall_contact)
       tau_meas = ft.measure_at_com_S(touch);
@@ -197,7 +203,7 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
     record(*rec, ch_pose, pose(t, s.X_WS.p, s.X_WS.R), t);
     record(*rec, ch_twist, twist(t, tw), t);
     record(*rec, ch_contact, wrench(t, tau_meas), t);
-    record(*rec, ch_ep, twist(t, e.pose()), t);
+    record(*rec, ch_ep, pose_error(t, e.pose()), t);
     record(*rec, ch_et, twist(t, e.twist()), t);
     record(*rec, ch_mode, sig::ModeSignal{t, static_cast<std::uint8_t>(hold ? 0 : 1), 1}, t);
     if (k > 0) {
@@ -209,7 +215,7 @@ void write_vehicle_log(const std::string& path, const VehicleLogSpec& spec) {
         const double h = std::min(left, 0.001);
         const control::TrackingError eh =
             first ? e : sim::tracking_error(omav.state(), X_ref, X_ref.R * xi.head<3>(), w_ref);
-        const Vec6 tau_h = first || !spec.wall_contact ? tau_true : Vec6(sim::contact(wall, tool, omav.state()).tau_ext_S);
+        const Vec6 tau_h = first || !spec.wall_contact ? tau_true : Vec6(sim::contact(wall, tool, omav.state()).wrench_ext_S);
         omav.step(h, Vec6::Zero(), tau_h, eh);
         X_ref = math::integrate_body<double>(X_ref, xi, h);
         left -= h;

@@ -87,7 +87,7 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
     const auto& station_mode = station_log.channel<ModeSignal>("station/mode");
     const auto& feedback = station_log.channel<msgs::Feedback>("teleop/v1/feedback/received");
     const auto& vehicle_mode = vehicle_log.channel<ModeSignal>("vehicle/mode");
-    const auto& contact = vehicle_log.channel<Wrench>("vehicle/contact_wrench_S");
+    const auto& contact = vehicle_log.channel<Wrench>("vehicle/wrench_ext_S");
     const auto& received = vehicle_log.channel<msgs::Reference>("teleop/v1/reference/received");
     station_log.read();
     vehicle_log.read();
@@ -159,7 +159,7 @@ TEST_P(PushAndSlide, ArmsReachesContactAndPushesWithTheOperatorsForce) {
                 name_of({p, 0}).c_str(), attempt, run.run_s, fx_vehicle, 100 * err_vehicle, fx_feedback,
                 100 * err_feedback, (t_vehicle_track - t_arm) * 1e-6, 100 * track.track_fraction(),
                 track.watchdog_holds, track.max_reference_gap_ms);
-    EXPECT_NEAR(fx_vehicle, kPushN, 0.1 * kPushN) << "contact force (vehicle/contact_wrench_S)";
+    EXPECT_NEAR(fx_vehicle, kPushN, 0.1 * kPushN) << "contact force (vehicle/wrench_ext_S)";
     EXPECT_NEAR(fx_feedback, kPushN, 0.1 * kPushN) << "contact force in the Feedback the station received";
     break;
   }

@@ -47,7 +47,7 @@ TEST(StationKill, VehicleHoldsWithinTimeoutAndReArmsWithoutJump) {
   ASSERT_GE(wait_logged<msgs::Reference>(vehicle_run.log, "teleop/v1/reference/received",
                                          [](const msgs::Reference& r) {
                                            return r.mode == msgs::Mode::kTrack &&
-                                                  std::hypot(r.v_ref_S[0], r.v_ref_S[1], r.v_ref_S[2]) > 0.05;
+                                                  std::hypot(r.v_ref_Sref[0], r.v_ref_Sref[1], r.v_ref_Sref[2]) > 0.05;
                                          },
                                          kArmBound + std::chrono::milliseconds(3000)),  // + the ramp to speed
             0)

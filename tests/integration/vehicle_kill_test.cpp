@@ -62,7 +62,7 @@ TEST(VehicleKill, LogSurvivesAndStationFadesInteractionFeedback) {
   // The vehicle's log.
   Recording vlog(vehicle_run.log);
   const auto& vmode = vlog.channel<ModeSignal>("vehicle/mode");
-  const auto& contact = vlog.channel<Wrench>("vehicle/contact_wrench_S");
+  const auto& contact = vlog.channel<Wrench>("vehicle/wrench_ext_S");
   ASSERT_NO_THROW(vlog.read());
   EXPECT_FALSE(vlog.summary().complete);
   EXPECT_TRUE(vlog.summary().torn_tail);

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   if (!slog.live_server()) return 1;
   const auto ch_fb = slog.channel<msgs::Feedback>(transport::topic_name(1, "feedback") + "/sent");
   const auto ch_pose = slog.channel<log::signals::Pose>("vehicle/pose_W", {{"frame", "W"}});
-  const auto ch_contact = slog.channel<log::signals::Wrench>("vehicle/contact_wrench_S", {{"frame", "S at CoM"}});
+  const auto ch_contact = slog.channel<log::signals::Wrench>("vehicle/wrench_ext_S", {{"frame", "S at CoM"}});
   const auto ch_tf = slog.channel<log::foxglove::FrameTransforms>("vehicle/tf");
   const auto ch_arrow = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
   const auto ch_wall = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");

@@ -134,10 +134,10 @@ TEST_F(LiveView, RealClientDecodesFeedbackPoseAnd3DChannels) {
     EXPECT_EQ(c["encoding"], "cdr");
     EXPECT_EQ(c["schemaEncoding"], "omgidl");
   }
-  EXPECT_EQ(topics, (std::vector<std::string>{kFeedback, kPose, "vehicle/contact_wrench_S", kTf, kArrow, kWall,
+  EXPECT_EQ(topics, (std::vector<std::string>{kFeedback, kPose, "vehicle/wrench_ext_S", kTf, kArrow, kWall,
                                               "vehicle/scene/tool"}));
   const json& rx = out["received"];
-  EXPECT_FALSE(rx.contains("vehicle/contact_wrench_S"));  // not subscribed: nothing sent
+  EXPECT_FALSE(rx.contains("vehicle/wrench_ext_S"));  // not subscribed: nothing sent
   EXPECT_EQ(rx[kFeedback]["schemaName"], "teleop_msgs::Feedback");
   expect_rate(rx, kFeedback, "/header/stamp_ns");
   expect_rate(rx, kPose, "/stamp_ns");

@@ -94,7 +94,7 @@ void push_and_slide(bool on_mujoco) {
 
   Recording log(vehicle_run.log);
   const auto& mode = log.channel<ModeSignal>("vehicle/mode");
-  const auto& contact = log.channel<Wrench>("vehicle/contact_wrench_S");
+  const auto& contact = log.channel<Wrench>("vehicle/wrench_ext_S");
   const auto& pose = log.channel<Pose>("vehicle/pose_W");
   const auto* rotor = on_mujoco ? &log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor3") : nullptr;
   const auto& structure = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");

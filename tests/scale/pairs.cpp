@@ -387,7 +387,7 @@ OverloadReport overload_report(const PairResult& pair, const PairsRun& run) {
     o.max_age_ms = std::max(o.max_age_ms, static_cast<double>(received[i].log_ns - b.header.stamp_ns) * 1e-6);
     if (a.mode != msgs::Mode::kTrack || b.mode != msgs::Mode::kTrack || a.anchor_id != b.anchor_id) continue;
     const double dt = static_cast<double>(b.header.stamp_ns - a.header.stamp_ns) * 1e-9;
-    for (int k = 0; k < 3; ++k) o.max_reference_speed_mps = std::max(o.max_reference_speed_mps, std::abs(b.p_ref_W[k] - a.p_ref_W[k]) / dt);
+    for (int k = 0; k < 3; ++k) o.max_reference_speed_mps = std::max(o.max_reference_speed_mps, std::abs(b.p_WSref[k] - a.p_WSref[k]) / dt);
   }
   for (const auto& m : mode)
     if (m.log_ns >= run.hog_to_ns && m.value.mode == 1) {

@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   ref.header.vehicle_id = vehicle_id;
   ref.mode = msgs::Mode::kHold;
   ref.anchor_id = marker;
-  ref.p_ref_W = {0.0, 0.0, 1.5};
+  ref.p_WSref = {0.0, 0.0, 1.5};
   std::int32_t ref_matched_max = 0, state_matched_max = 0;
   std::uint64_t published = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);

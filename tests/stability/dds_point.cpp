@@ -45,7 +45,7 @@ Trace trace_of(const std::string& station_log, const std::string& vehicle_log, d
   const auto& mode = st.channel<log::signals::ModeSignal>("station/mode");
   const auto& rendered = st.channel<log::signals::Wrench>("station/feedback_interaction_M");
   const auto& st_pass = st.channel<log::signals::StationPassivity>("station/passivity");
-  const auto& contact = ve.channel<log::signals::Wrench>("vehicle/contact_wrench_S");
+  const auto& contact = ve.channel<log::signals::Wrench>("vehicle/wrench_ext_S");
   const auto& sent = ve.channel<msgs::Feedback>("teleop/v1/feedback/sent");
   const auto& ve_pass = ve.channel<log::signals::VehiclePassivity>("vehicle/passivity");
   st.read();

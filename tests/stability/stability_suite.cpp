@@ -206,7 +206,7 @@ PointResult run_point(const sim::Scenario& scenario, const Point& p, const Suite
     if (t_arm < 0.0 && x.station_mode == msgs::Mode::kTrack) t_arm = x.t;
     if (t_arm < 0.0) continue;
     x.t -= t_arm;
-    const double f = -x.tau_ext_S[0];  // the wall pushes along -x_S: push force > 0
+    const double f = -x.wrench_ext_S[0];  // the wall pushes along -x_S: push force > 0
     tr.add(x.t, f, -x.tau_fb_ext_M[0], x.in_contact,
            x.pass_station_in_J + x.pass_station_out_J + x.pass_vehicle_in_J + x.pass_vehicle_out_J);
     tr.observed_min_J = std::min({tr.observed_min_J, x.pass_station_observed_J, x.pass_vehicle_observed_J});

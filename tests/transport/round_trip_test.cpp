@@ -26,10 +26,10 @@ std::string name_of(const ::testing::TestParamInfo<Pair>& info) {
 msgs::Reference make_reference() {
   msgs::Reference r;
   r.header = {7, 123456789012ull, -987654321};
-  r.p_ref_W = {1.25, -2.5, 1e-9};
-  r.q_W_Sref = {0.5, -0.5, 0.5, -0.5};
-  r.v_ref_S = {0.1, -0.2, 0.3};
-  r.w_ref_S = {-1e3, 2e-3, 3.0};
+  r.p_WSref = {1.25, -2.5, 1e-9};
+  r.q_WSref = {0.5, -0.5, 0.5, -0.5};
+  r.v_ref_Sref = {0.1, -0.2, 0.3};
+  r.w_ref_Sref = {-1e3, 2e-3, 3.0};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 0xdeadbeef;
   r.passivity_energy_J = -0.125;
@@ -49,8 +49,8 @@ msgs::Feedback make_feedback() {
 msgs::VehicleState make_state() {
   msgs::VehicleState s;
   s.header = {7, 8, 9};
-  s.p_W_S = {10, 20, 30};
-  s.q_W_S = {0.0, 1.0, 0.0, 0.0};
+  s.p_WS = {10, 20, 30};
+  s.q_WS = {0.0, 1.0, 0.0, 0.0};
   s.v_W = {-1, -2, -3};
   s.w_S = {0.5, 0.25, 0.125};
   s.wrench_ext_S = {1, 2, 3, 4, 5, 6};
@@ -109,10 +109,10 @@ TEST_P(RoundTrip, EveryMessageTypeFieldByField) {
   EXPECT_EQ(got_ref.header.vehicle_id, ref.header.vehicle_id);
   EXPECT_EQ(got_ref.header.sequence_number, ref.header.sequence_number);
   EXPECT_EQ(got_ref.header.stamp_ns, ref.header.stamp_ns);
-  EXPECT_EQ(got_ref.p_ref_W, ref.p_ref_W);
-  EXPECT_EQ(got_ref.q_W_Sref, ref.q_W_Sref);
-  EXPECT_EQ(got_ref.v_ref_S, ref.v_ref_S);
-  EXPECT_EQ(got_ref.w_ref_S, ref.w_ref_S);
+  EXPECT_EQ(got_ref.p_WSref, ref.p_WSref);
+  EXPECT_EQ(got_ref.q_WSref, ref.q_WSref);
+  EXPECT_EQ(got_ref.v_ref_Sref, ref.v_ref_Sref);
+  EXPECT_EQ(got_ref.w_ref_Sref, ref.w_ref_Sref);
   EXPECT_EQ(got_ref.mode, ref.mode);
   EXPECT_EQ(got_ref.anchor_id, ref.anchor_id);
   EXPECT_EQ(got_ref.passivity_energy_J, ref.passivity_energy_J);
@@ -130,8 +130,8 @@ TEST_P(RoundTrip, EveryMessageTypeFieldByField) {
 
   const auto st = make_state();
   const auto got_st = echo(*participant, st);
-  EXPECT_EQ(got_st.p_W_S, st.p_W_S);
-  EXPECT_EQ(got_st.q_W_S, st.q_W_S);
+  EXPECT_EQ(got_st.p_WS, st.p_WS);
+  EXPECT_EQ(got_st.q_WS, st.q_WS);
   EXPECT_EQ(got_st.v_W, st.v_W);
   EXPECT_EQ(got_st.w_S, st.w_S);
   EXPECT_EQ(got_st.wrench_ext_S, st.wrench_ext_S);

@@ -28,11 +28,11 @@ struct PlantModel {
 };
 
 // Returns [R^T dv_W; dw_S], the body acceleration the plant experienced.
-Vec6 step_plant(const PlantModel& m, Body& b, const Vec6& u_S, const Vec6& tau_ext_S, double dt) {
-  const Vec3 f_W = b.X_WS.R * (u_S.head<3>() + tau_ext_S.head<3>());
+Vec6 step_plant(const PlantModel& m, Body& b, const Vec6& u_S, const Vec6& wrench_ext_S, double dt) {
+  const Vec3 f_W = b.X_WS.R * (u_S.head<3>() + wrench_ext_S.head<3>());
   const Vec3 dv_W = f_W / m.mass + m.g_W;
   const Vec3 dw_S =
-      m.J.inverse() * (u_S.tail<3>() + tau_ext_S.tail<3>() - b.w_S.cross(Vec3(m.J * b.w_S)));
+      m.J.inverse() * (u_S.tail<3>() + wrench_ext_S.tail<3>() - b.w_S.cross(Vec3(m.J * b.w_S)));
   Vec6 acc;
   acc << b.X_WS.R.transpose() * dv_W, dw_S;
   b.v_W += dt * dv_W;
@@ -80,16 +80,16 @@ TEST(ImpedanceControl, SteadyStateUnderConstantExternalWrenchIsWrenchOverStiffne
   const double dt = 1e-3;
   for (int i = 0; i < 15000; ++i) {
     // The external force is fixed in W here (a push from a wall); express it in S each step.
-    Vec6 tau_ext_S;
-    tau_ext_S << b.X_WS.R.transpose() * tau_ext.head<3>(), tau_ext.tail<3>();
+    Vec6 wrench_ext_S;
+    wrench_ext_S << b.X_WS.R.transpose() * tau_ext.head<3>(), tau_ext.tail<3>();
     const ImpedanceOutput out =
-        impedance_control(p, error_to(b, X_ref), b.X_WS.R, b.w_S, tau_ext_S);
-    step_plant(plant, b, out.u_S, tau_ext_S, dt);
+        impedance_control(p, error_to(b, X_ref), b.X_WS.R, b.w_S, wrench_ext_S);
+    step_plant(plant, b, out.u_S, wrench_ext_S, dt);
   }
   const TrackingError e = error_to(b, X_ref);
-  Vec6 tau_ext_S;
-  tau_ext_S << b.X_WS.R.transpose() * tau_ext.head<3>(), tau_ext.tail<3>();
-  const Vec6 expected = tau_ext_S.cwiseQuotient(p.K_v);
+  Vec6 wrench_ext_S;
+  wrench_ext_S << b.X_WS.R.transpose() * tau_ext.head<3>(), tau_ext.tail<3>();
+  const Vec6 expected = wrench_ext_S.cwiseQuotient(p.K_v);
   EXPECT_TRUE(e.pose().isApprox(expected, 1e-6)) << e.pose().transpose() << "\n" << expected.transpose();
   EXPECT_LT(e.twist().norm(), 1e-6);
   // Sanity: -0.2 m along x for 8 N on 40 N/m, in world coordinates too (small attitude).

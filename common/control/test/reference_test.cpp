@@ -12,10 +12,10 @@ using math::Mat3;
 
 RateControlParams unlimited() {
   RateControlParams p;
-  p.v_ref_limit_S = Vec3::Constant(100.0);
-  p.w_ref_limit_S = Vec3::Constant(100.0);
-  p.a_ref_limit_S = Vec3::Zero();  // disabled
-  p.alpha_ref_limit_S = Vec3::Zero();
+  p.v_ref_limit_Sref = Vec3::Constant(100.0);
+  p.w_ref_limit_Sref = Vec3::Constant(100.0);
+  p.a_ref_limit_Sref = Vec3::Zero();  // disabled
+  p.alpha_ref_limit_Sref = Vec3::Zero();
   return p;
 }
 
@@ -52,7 +52,7 @@ TEST(StepReference, ConstantHandleRotationGivesExponentialAttitude) {
   const Vec3 w = xi.tail<3>();
   EXPECT_TRUE(ref.X_WSref.R.isApprox(R_0 * exp_so3(Vec3(w * (steps * dt))), 1e-11));
   EXPECT_TRUE(ref.X_WSref.p.isApprox(Vec3(1, 2, 3), 1e-15));  // no translation commanded
-  EXPECT_TRUE(ref.w_ref_S.isApprox(w, 1e-15));
+  EXPECT_TRUE(ref.w_ref_Sref.isApprox(w, 1e-15));
 }
 
 TEST(StepReference, BodyFrameVelocityFollowsTheRotatingReference) {
@@ -73,19 +73,19 @@ TEST(StepReference, BodyFrameVelocityFollowsTheRotatingReference) {
 
 TEST(StepReference, ClampsEachAxisIndependently) {
   RateControlParams p = unlimited();
-  p.v_ref_limit_S = Vec3(0.3, 0.4, 0.5);
-  p.w_ref_limit_S = Vec3(0.1, 0.2, 0.3);
+  p.v_ref_limit_Sref = Vec3(0.3, 0.4, 0.5);
+  p.w_ref_limit_Sref = Vec3(0.1, 0.2, 0.3);
   Twist xi;
   xi << 10, -10, 0.2, -5, 0.05, 5;
   const ReferenceState ref = step_reference(p, ReferenceState{}, xi, 1e-3);
-  EXPECT_TRUE(ref.v_ref_S.isApprox(Vec3(0.3, -0.4, 0.2)));
-  EXPECT_TRUE(ref.w_ref_S.isApprox(Vec3(-0.1, 0.05, 0.3)));
+  EXPECT_TRUE(ref.v_ref_Sref.isApprox(Vec3(0.3, -0.4, 0.2)));
+  EXPECT_TRUE(ref.w_ref_Sref.isApprox(Vec3(-0.1, 0.05, 0.3)));
 }
 
 TEST(StepReference, RateLimitRampsAStepCommand) {
   RateControlParams p = unlimited();
-  p.a_ref_limit_S = Vec3(2.0, 2.0, 2.0);
-  p.alpha_ref_limit_S = Vec3(1.0, 1.0, 1.0);
+  p.a_ref_limit_Sref = Vec3(2.0, 2.0, 2.0);
+  p.alpha_ref_limit_Sref = Vec3(1.0, 1.0, 1.0);
   Twist xi;
   xi << 0.5, 0, -0.1, 0, 0.4, 0;
   ReferenceState ref;
@@ -94,30 +94,30 @@ TEST(StepReference, RateLimitRampsAStepCommand) {
   double max_dw = 0.0;
   for (int i = 0; i < 1000; ++i) {
     const ReferenceState next = step_reference(p, ref, xi, dt);
-    max_dv = std::max(max_dv, (next.v_ref_S - ref.v_ref_S).cwiseAbs().maxCoeff() / dt);
-    max_dw = std::max(max_dw, (next.w_ref_S - ref.w_ref_S).cwiseAbs().maxCoeff() / dt);
+    max_dv = std::max(max_dv, (next.v_ref_Sref - ref.v_ref_Sref).cwiseAbs().maxCoeff() / dt);
+    max_dw = std::max(max_dw, (next.w_ref_Sref - ref.w_ref_Sref).cwiseAbs().maxCoeff() / dt);
     if (i == 99) {  // t = 0.1 s: x still ramping (0.2 of 0.5), z already there (0.1)
-      EXPECT_NEAR(next.v_ref_S.x(), 0.2, 1e-9);
-      EXPECT_NEAR(next.v_ref_S.z(), -0.1, 1e-12);
-      EXPECT_NEAR(next.w_ref_S.y(), 0.1, 1e-9);
+      EXPECT_NEAR(next.v_ref_Sref.x(), 0.2, 1e-9);
+      EXPECT_NEAR(next.v_ref_Sref.z(), -0.1, 1e-12);
+      EXPECT_NEAR(next.w_ref_Sref.y(), 0.1, 1e-9);
     }
     ref = next;
   }
   EXPECT_LE(max_dv, 2.0 + 1e-9);
   EXPECT_LE(max_dw, 1.0 + 1e-9);
   // After 1 s both reached their targets (0.25 s and 0.4 s of ramp).
-  EXPECT_TRUE(ref.v_ref_S.isApprox(Vec3(0.5, 0, -0.1), 1e-12));
-  EXPECT_NEAR(ref.w_ref_S.y(), 0.4, 1e-12);
+  EXPECT_TRUE(ref.v_ref_Sref.isApprox(Vec3(0.5, 0, -0.1), 1e-12));
+  EXPECT_NEAR(ref.w_ref_Sref.y(), 0.4, 1e-12);
 }
 
 TEST(StepReference, ReleasedHandleStopsTheReference) {
   const RateControlParams p;  // defaults, with rate limits
   ReferenceState ref;
-  ref.v_ref_S = Vec3(0.5, 0, 0);
-  ref.w_ref_S = Vec3(0, 0, 0.5);
+  ref.v_ref_Sref = Vec3(0.5, 0, 0);
+  ref.w_ref_Sref = Vec3(0, 0, 0.5);
   for (int i = 0; i < 1000; ++i) ref = step_reference(p, ref, Twist::Zero(), 1e-3);
-  EXPECT_TRUE(ref.v_ref_S.isZero(0.0));
-  EXPECT_TRUE(ref.w_ref_S.isZero(0.0));
+  EXPECT_TRUE(ref.v_ref_Sref.isZero(0.0));
+  EXPECT_TRUE(ref.w_ref_Sref.isZero(0.0));
   const SE3 X = ref.X_WSref;
   ref = step_reference(p, ref, Twist::Zero(), 1e-3);
   EXPECT_TRUE(ref.X_WSref.p.isApprox(X.p, 1e-15));

@@ -485,7 +485,7 @@ std::optional<PlatformTruth> MujocoVehicle::truth() const {
     if (!t.in_contact) f_W += vec3(d->xfrc_applied + 6 * sim_->tip_body);  // the backend's friction, this step
     const math::Vec3 f_S = X.R.transpose() * f_W;
     t.tip_force_W += f_W;
-    t.contact_wrench_S += sim::wrench_at_com(f_S, X.R.transpose() * (vec3(c.pos) - X.p));
+    t.wrench_ext_S += sim::wrench_at_com(f_S, X.R.transpose() * (vec3(c.pos) - X.p));
     t.in_contact = true;
   }
   return t;

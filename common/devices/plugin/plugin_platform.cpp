@@ -39,7 +39,7 @@ void PluginPlatform::write(double t, const PlatformCommand& command) {
   std::copy(command.u_S.data(), command.u_S.data() + 6, out.u_S);
   from_pose(command.X_WSref, out.p_WSref, out.q_WSref);
   std::copy(command.v_ref_W.data(), command.v_ref_W.data() + 3, out.v_ref_W);
-  std::copy(command.w_ref_S.data(), command.w_ref_S.data() + 3, out.w_ref_S);
+  std::copy(command.w_ref_Sref.data(), command.w_ref_Sref.data() + 3, out.w_ref_Sref);
   driver_.write(t, &out);
 }
 

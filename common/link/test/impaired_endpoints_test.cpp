@@ -23,7 +23,7 @@ using namespace std::chrono_literals;
 msgs::Reference reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = {3, seq, monotonic_now_ns()};
-  r.p_ref_W = {0.1 * seq, 0.0, 1.0};
+  r.p_WSref = {0.1 * seq, 0.0, 1.0};
   r.mode = msgs::Mode::kTrack;
   return r;
 }

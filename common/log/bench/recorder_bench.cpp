@@ -159,7 +159,7 @@ double produce(teleop::log::Recorder& rec, const BenchChannels& ch, std::size_t 
     for (std::size_t k = 0; k < ticks; ++k) {
       const std::int64_t t = now_ns();
       r.header.sequence_number = f.header.sequence_number = k;
-      r.p_ref_W[0] = f.wrench_ext_S[0] = w.wrench[0] = static_cast<double>(k);
+      r.p_WSref[0] = f.wrench_ext_S[0] = w.wrench[0] = static_cast<double>(k);
       w.stamp_ns = t;
       for (auto c : ch.refs) timed(c, r, t);
       for (auto c : ch.fbs) timed(c, f, t);

@@ -1,6 +1,6 @@
 # field_list_test also builds the vendor converters' field helpers (transport/<vendor>/*_fields.hpp).
 teleop_add_gtest(log_cdr_test SOURCES cdr_test.cpp foxglove_cdr_test.cpp field_list_test.cpp LIBS teleop::log teleop::transport)
-teleop_add_gtest(log_recorder_test SOURCES recorder_test.cpp LIBS teleop::log teleop::test_support TIMEOUT 60)
+teleop_add_gtest(log_recorder_test SOURCES recorder_test.cpp format_version_test.cpp LIBS teleop::log teleop::test_support TIMEOUT 60)
 teleop_add_gtest(log_reader_robustness_test SOURCES reader_robustness_test.cpp LIBS teleop::log
   TIMEOUT 60)
 

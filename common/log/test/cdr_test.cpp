@@ -99,7 +99,7 @@ TEST(Cdr, ReferenceModeIsUint8ThenAlignedUint32) {
   EXPECT_EQ(b[4 + 128], 1);
   EXPECT_EQ(b[4 + 132], 0x0D);
   EXPECT_EQ(b[4 + 135], 0x0A);
-  // 272 bytes up to q_W_Sref (the layout of the first logs), then the tool tip r_ST_S.
+  // 272 bytes up to q_WSref (the layout of the first logs), then the tool tip r_ST_S.
   EXPECT_EQ(cdr::encoded_size<msgs::VehicleState>(), 4u + 272u + 24u);
 }
 
@@ -108,9 +108,9 @@ TEST(Cdr, ReferenceModeIsUint8ThenAlignedUint32) {
 TEST(Cdr, VehicleStateOfTheOlderLayoutDecodesWithoutTheTool) {
   msgs::VehicleState s;
   s.header = msgs::SampleHeader{3, 9, 1234};
-  s.p_W_S = {1.0, -2.0, 1.5};
+  s.p_WS = {1.0, -2.0, 1.5};
   s.references_rejected = 5;
-  s.q_W_Sref = {0.0, 1.0, 0.0, 0.0};
+  s.q_WSref = {0.0, 1.0, 0.0, 0.0};
   s.r_ST_S = {0.6, 0.0, -0.12};
   std::uint8_t b[512];
   const std::size_t size = cdr::encode(s, b, sizeof(b));

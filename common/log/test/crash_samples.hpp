@@ -11,8 +11,8 @@ inline msgs::Reference crash_reference(std::uint64_t i) {
   msgs::Reference r;
   r.header = {7, i, static_cast<std::int64_t>(i) * 1000};
   const double x = static_cast<double>(i);
-  r.p_ref_W = {x, 0.5 * x, -x};
-  r.v_ref_S = {1e-3 * x, 0, 0};
+  r.p_WSref = {x, 0.5 * x, -x};
+  r.v_ref_Sref = {1e-3 * x, 0, 0};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 3;
   return r;

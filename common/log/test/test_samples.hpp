@@ -27,10 +27,10 @@ class SampleMaker {
   msgs::Reference reference(std::uint64_t seq) {
     msgs::Reference r;
     r.header = header(seq);
-    r.p_ref_W = ds<3>();
-    r.q_W_Sref = ds<4>();
-    r.v_ref_S = ds<3>();
-    r.w_ref_S = ds<3>();
+    r.p_WSref = ds<3>();
+    r.q_WSref = ds<4>();
+    r.v_ref_Sref = ds<3>();
+    r.w_ref_Sref = ds<3>();
     r.mode = (seq % 2) ? msgs::Mode::kTrack : msgs::Mode::kHold;
     r.anchor_id = static_cast<std::uint32_t>(u());
     return r;
@@ -48,8 +48,8 @@ class SampleMaker {
   msgs::VehicleState vehicle_state(std::uint64_t seq) {
     msgs::VehicleState v;
     v.header = header(seq);
-    v.p_W_S = ds<3>();
-    v.q_W_S = ds<4>();
+    v.p_WS = ds<3>();
+    v.q_WS = ds<4>();
     v.v_W = ds<3>();
     v.w_S = ds<3>();
     v.wrench_ext_S = ds<6>();

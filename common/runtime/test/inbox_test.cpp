@@ -17,7 +17,7 @@ using namespace std::chrono_literals;
 msgs::Reference reference(std::uint64_t seq, std::uint32_t anchor) {
   msgs::Reference r;
   r.header = {1, seq, monotonic_ns()};
-  r.q_W_Sref = {1, 0, 0, 0};
+  r.q_WSref = {1, 0, 0, 0};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = anchor;
   return r;

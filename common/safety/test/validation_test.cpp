@@ -10,8 +10,8 @@ namespace {
 msgs::Reference good_reference(std::uint64_t seq, std::int64_t stamp_ns = 1000) {
   msgs::Reference r;
   r.header = {3, seq, stamp_ns};
-  r.p_ref_W = {1, 2, 3};
-  r.v_ref_S = {0.5, 0, 0};
+  r.p_WSref = {1, 2, 3};
+  r.v_ref_Sref = {0.5, 0, 0};
   r.mode = msgs::Mode::kTrack;
   return r;
 }
@@ -24,22 +24,22 @@ TEST(Validation, RejectsEachKindOfBadReference) {
   const ReferenceLimits lim;
   auto r = good_reference(1);
   EXPECT_EQ(check(r, 4, lim), Verdict::kWrongVehicle);
-  r.v_ref_S[1] = std::numeric_limits<double>::quiet_NaN();
+  r.v_ref_Sref[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(check(r, 3, lim), Verdict::kNonFinite);
   r = good_reference(1);
-  r.w_ref_S[2] = std::numeric_limits<double>::infinity();
+  r.w_ref_Sref[2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(check(r, 3, lim), Verdict::kNonFinite);
   r = good_reference(1);
   r.passivity_energy_J = std::numeric_limits<double>::quiet_NaN();  // found by fuzzing
   EXPECT_EQ(check(r, 3, lim), Verdict::kNonFinite);
   r = good_reference(1);
-  r.v_ref_S[0] = 1e6;
+  r.v_ref_Sref[0] = 1e6;
   EXPECT_EQ(check(r, 3, lim), Verdict::kOutOfRange);
   r = good_reference(1);
-  r.p_ref_W[2] = -2000;
+  r.p_WSref[2] = -2000;
   EXPECT_EQ(check(r, 3, lim), Verdict::kOutOfRange);
   r = good_reference(1);
-  r.q_W_Sref = {2, 0, 0, 0};
+  r.q_WSref = {2, 0, 0, 0};
   EXPECT_EQ(check(r, 3, lim), Verdict::kBadQuaternion);
   r = good_reference(1);
   r.mode = static_cast<msgs::Mode>(9);
@@ -82,7 +82,7 @@ TEST(Validation, SequenceMustIncreasePerWriter) {
 TEST(Validation, RejectedContentDoesNotAdvanceTheSequence) {
   ReferenceValidator v(3, ReferenceLimits{});
   auto bad = good_reference(100);
-  bad.v_ref_S[0] = std::numeric_limits<double>::quiet_NaN();
+  bad.v_ref_Sref[0] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(v.validate(bad, 1, 0), Verdict::kNonFinite);
   // Had the bad sample's sequence been remembered, this would be refused as stale.
   EXPECT_EQ(v.validate(good_reference(2), 1, kMs), Verdict::kAccepted);
@@ -100,7 +100,7 @@ TEST(Validation, ASecondWriterIsRefusedWhileTheSessionWriterIsAlive) {
   EXPECT_EQ(v.validate(good_reference(1400), 2, 401 * kMs), Verdict::kStaleSequence);
   // Content is checked before the writer: a foreign writer's bad sample is counted by content.
   auto nan = good_reference(5000);
-  nan.p_ref_W[1] = std::numeric_limits<double>::infinity();
+  nan.p_WSref[1] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(v.validate(nan, 2, 402 * kMs), Verdict::kNonFinite);
   // Rejected samples of the session writer do not keep the session alive; only accepted ones.
   EXPECT_EQ(v.validate(good_reference(410), 1, 500 * kMs), Verdict::kStaleSequence);

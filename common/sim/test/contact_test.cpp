@@ -24,8 +24,8 @@ TEST(Contact, PushingIntoTheWallGivesAForceAgainstXS) {
   EXPECT_NEAR(c.penetration_m, 0.01, 1e-12);
   EXPECT_NEAR(c.f_tip_W.x(), -wall.stiffness_N_per_m * 0.01, 1e-9);
   EXPECT_NEAR(c.f_tip_W.tail<2>().norm(), 0.0, 1e-12);
-  EXPECT_LT(c.tau_ext_S[0], 0.0);
-  EXPECT_NEAR(c.tau_ext_S.tail<3>().norm(), 0.0, 1e-12);  // r_ST parallel to f
+  EXPECT_LT(c.wrench_ext_S[0], 0.0);
+  EXPECT_NEAR(c.wrench_ext_S.tail<3>().norm(), 0.0, 1e-12);  // r_ST parallel to f
 
   // Approaching adds damping force; out of contact nothing.
   OmavState approaching;
@@ -35,7 +35,7 @@ TEST(Contact, PushingIntoTheWallGivesAForceAgainstXS) {
   away.X_WS.p = Vec3(-0.02, 0, 0);
   const ContactResult free = contact(wall, ToolParams{}, away);
   EXPECT_FALSE(free.in_contact);
-  EXPECT_EQ(free.tau_ext_S, Wrench::Zero());
+  EXPECT_EQ(free.wrench_ext_S, Wrench::Zero());
 }
 
 TEST(Contact, NeverPulls) {
@@ -44,7 +44,7 @@ TEST(Contact, NeverPulls) {
   leaving.v_W = Vec3(-1.0, 0.0, 0.3);  // k d = 20 N < c v_n = 30 N
   const ContactResult c = contact(wall, ToolParams{}, leaving);
   EXPECT_EQ(c.f_tip_W, Vec3::Zero());
-  EXPECT_EQ(c.tau_ext_S, Wrench::Zero());
+  EXPECT_EQ(c.wrench_ext_S, Wrench::Zero());
   // Over a sweep of states the normal component never points into the wall.
   for (double vx = -2.0; vx <= 2.0; vx += 0.05) {
     for (double d = -0.01; d <= 0.05; d += 0.005) {
@@ -66,9 +66,9 @@ TEST(Contact, FrictionTorqueAboutYSFlipsWithSlidingDirection) {
   EXPECT_LT(cu.f_tip_W.z(), 0.0);  // friction opposes the slip
   EXPECT_GT(cd.f_tip_W.z(), 0.0);
   // Sliding up: the tip lags, the vehicle feels a positive torque about y_S (paper Fig. 6).
-  EXPECT_GT(cu.tau_ext_S[4], 0.0);
-  EXPECT_LT(cd.tau_ext_S[4], 0.0);
-  EXPECT_NEAR(cu.tau_ext_S[4], -cd.tau_ext_S[4], 1e-12);
+  EXPECT_GT(cu.wrench_ext_S[4], 0.0);
+  EXPECT_LT(cd.wrench_ext_S[4], 0.0);
+  EXPECT_NEAR(cu.wrench_ext_S[4], -cd.wrench_ext_S[4], 1e-12);
   // Coulomb (regularised) plus viscous, never more.
   const double f_n = wall.stiffness_N_per_m * 0.01;
   EXPECT_LE(std::abs(cu.f_tip_W.z()), wall.mu_coulomb * f_n + wall.viscous_Ns_per_m * 0.1 + 1e-9);
@@ -90,8 +90,8 @@ TEST(Contact, WrenchIsTheTipForceMovedToTheCoM) {
   ASSERT_TRUE(c.in_contact);
   ASSERT_GT(c.f_tip_W.norm(), 1.0);
   const Vec3 f_S = s.X_WS.R.transpose() * c.f_tip_W;
-  EXPECT_NEAR((c.tau_ext_S.head<3>() - f_S).norm(), 0.0, 1e-12);
-  EXPECT_NEAR((c.tau_ext_S.tail<3>() - tool.r_ST_S.cross(f_S)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((c.wrench_ext_S.head<3>() - f_S).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((c.wrench_ext_S.tail<3>() - tool.r_ST_S.cross(f_S)).norm(), 0.0, 1e-12);
   // The tip kinematics include the rotation of the rod.
   EXPECT_NEAR((c.v_tip_W - (s.v_W + s.X_WS.R * s.w_S.cross(tool.r_ST_S))).norm(), 0.0, 1e-12);
 }
@@ -106,17 +106,17 @@ TEST(FtSensor, NoiselessReadingAtCoMEqualsContactWrench) {
   p.noise_force_N = 0.0;
   p.noise_torque_Nm = 0.0;
   FtSensor sensor(p, tool);
-  EXPECT_NEAR((sensor.measure_at_com_S(c) - c.tau_ext_S).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((sensor.measure_at_com_S(c) - c.wrench_ext_S).norm(), 0.0, 1e-12);
   // At the sensor the lever is the rod beyond it only.
   const Wrench at_F = sensor.measure_at_sensor_F(c);
-  EXPECT_NEAR((at_F.tail<3>() - (tool.r_ST_S - tool.r_SF_S).cross(c.tau_ext_S.head<3>())).norm(),
+  EXPECT_NEAR((at_F.tail<3>() - (tool.r_ST_S - tool.r_SF_S).cross(c.wrench_ext_S.head<3>())).norm(),
               0.0, 1e-12);
 
   // A force bias in the sensor shows up at the CoM with its lever r_SF.
   p.bias << 1.0, 0.0, 0.0, 0.0, 0.0, 0.0;
   p.bias[1] = 0.5;
   FtSensor biased(p, tool);
-  const Wrench diff = biased.measure_at_com_S(c) - c.tau_ext_S;
+  const Wrench diff = biased.measure_at_com_S(c) - c.wrench_ext_S;
   EXPECT_NEAR((diff.head<3>() - p.bias.head<3>()).norm(), 0.0, 1e-12);
   EXPECT_NEAR((diff.tail<3>() - tool.r_SF_S.cross(Vec3(p.bias.head<3>()))).norm(), 0.0, 1e-12);
 }

@@ -29,13 +29,13 @@ TEST(Omav, IdealImpedanceSettlesAtForceOverStiffness) {
 TEST(Omav, IdealImpedanceTracksAConstantRateReference) {
   Omav omav(OmavParams{}, OmavState{});
   const Vec3 v_ref_W(0.3, 0.0, -0.1);
-  const Vec3 w_ref_S(0.0, 0.0, 0.2);
+  const Vec3 w_ref_Sref(0.0, 0.0, 0.2);
   math::SE3 X_ref;
   for (int k = 0; k < 15000; ++k) {
-    const control::TrackingError e = tracking_error(omav.state(), X_ref, v_ref_W, w_ref_S);
+    const control::TrackingError e = tracking_error(omav.state(), X_ref, v_ref_W, w_ref_Sref);
     omav.step(kDt, Wrench::Zero(), Wrench::Zero(), e);
     X_ref.p += kDt * v_ref_W;
-    X_ref.R = math::integrate_body<double>(X_ref.R, w_ref_S, kDt);
+    X_ref.R = math::integrate_body<double>(X_ref.R, w_ref_Sref, kDt);
   }
   EXPECT_LT((omav.state().X_WS.p - X_ref.p).norm(), 1e-3);
   EXPECT_LT(math::log_so3<double>(math::Mat3(X_ref.R.transpose() * omav.state().X_WS.R)).norm(),

@@ -43,7 +43,7 @@ void BM_OmavRigidBodyWithContactAndSensor(benchmark::State& state) {
   for (auto _ : state) {
     const ContactResult c = contact(wall, tool, omav.state());
     benchmark::DoNotOptimize(sensor.measure_at_com_S(c));
-    omav.step(1e-3, u, c.tau_ext_S, control::TrackingError{});
+    omav.step(1e-3, u, c.wrench_ext_S, control::TrackingError{});
   }
 }
 BENCHMARK(BM_OmavRigidBodyWithContactAndSensor);

@@ -167,8 +167,8 @@ msgs::VehicleState hold_state() {
 
 TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
   StationParams params;
-  params.rate.a_ref_limit_S = Vec3::Zero();
-  params.rate.alpha_ref_limit_S = Vec3::Zero();
+  params.rate.a_ref_limit_Sref = Vec3::Zero();
+  params.rate.alpha_ref_limit_Sref = Vec3::Zero();
   params.decoupling.lock.enabled = true;
   params.decoupling.adaptive.enabled = true;
   params.arm_ramp_s = 0.0;  // the command from the first tracking step
@@ -183,7 +183,7 @@ TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
   vs.anchor_id = core.anchor_id();
   StationOutput out;
   for (int k = 2; k <= 1500; ++k) out = testing::step_two_way(core, in, fb, kDt * k);  // past adaptive.engage_after_s
-  EXPECT_NEAR(out.reference.v_ref_S[1], 0.005, 1e-12);  // adaptive does not touch the command
+  EXPECT_NEAR(out.reference.v_ref_Sref[1], 0.005, 1e-12);  // adaptive does not touch the command
   EXPECT_NEAR(out.tau_fb_M[1], -50 * 0.005 - params.decoupling.adaptive.K_extra[1] * 0.005, 1e-9);
   EXPECT_NEAR(out.tau_fb_M[0], -50 * 0.05, 1e-9);
   in.set_axis_lock = true;
@@ -194,8 +194,8 @@ TEST(StationCoreDecoupling, AidWrenchIsRenderedAndLocksComeFromTheInput) {
   }
   EXPECT_EQ(core.axis_lock(), AxisLock::kX);
   EXPECT_EQ(out.decoupling.lock, AxisLock::kX);
-  EXPECT_NEAR(out.reference.v_ref_S[0], 0.05, 1e-12);
-  EXPECT_DOUBLE_EQ(out.reference.v_ref_S[1], 0.0);
+  EXPECT_NEAR(out.reference.v_ref_Sref[0], 0.05, 1e-12);
+  EXPECT_DOUBLE_EQ(out.reference.v_ref_Sref[1], 0.0);
 }
 
 TEST(StationCoreDecoupling, MeterCountsArmedSegmentsOnly) {

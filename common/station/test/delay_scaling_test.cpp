@@ -88,12 +88,12 @@ TEST(DelayScaling, StationCoreScalesTheCommand) {
   auto reference_speed = [](double rtt_s) {
     StationParams params;
     params.delay_scaling = on();
-    params.rate.a_ref_limit_S.setZero();  // no slew limit: the command is reached in one step
+    params.rate.a_ref_limit_Sref.setZero();  // no slew limit: the command is reached in one step
     params.arm_ramp_s = 0.0;               // nor an arming ramp
     StationCore core(params);
     msgs::VehicleState vs;
-    vs.q_W_S = {1, 0, 0, 0};
-    vs.q_W_Sref = {1, 0, 0, 0};
+    vs.q_WS = {1, 0, 0, 0};
+    vs.q_WSref = {1, 0, 0, 0};
     msgs::Feedback fb;
     StationInput in;
     in.vehicle_state = &vs;
@@ -110,7 +110,7 @@ TEST(DelayScaling, StationCoreScalesTheCommand) {
       fb.echo_sequence = 1;
       fb.echo_stamp_ns = static_cast<std::int64_t>(std::llround((in.t - rtt_s) * 1e9));
       in.feedback_received_t = in.t;
-      v = core.step(in).reference.v_ref_S[0];
+      v = core.step(in).reference.v_ref_Sref[0];
       vs.mode = msgs::Mode::kTrack;  // from the second step on the vehicle tracks our anchor
       vs.anchor_id = core.anchor_id();
     }

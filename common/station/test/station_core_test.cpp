@@ -19,16 +19,16 @@ using testing::echo_of;
 msgs::VehicleState vehicle_at(const Vec3& p, const Vec3& rotvec, msgs::Mode mode,
                               std::uint32_t anchor) {
   msgs::VehicleState vs;
-  for (int i = 0; i < 3; ++i) vs.p_W_S[i] = p[i];
-  math::quat_to_wxyz(math::Quat(exp_so3(rotvec)), vs.q_W_S);
-  vs.p_ref_W = vs.p_W_S;  // settled: holding exactly where it is
-  vs.q_W_Sref = vs.q_W_S;
+  for (int i = 0; i < 3; ++i) vs.p_WS[i] = p[i];
+  math::quat_to_wxyz(math::Quat(exp_so3(rotvec)), vs.q_WS);
+  vs.p_WSref = vs.p_WS;  // settled: holding exactly where it is
+  vs.q_WSref = vs.q_WS;
   vs.mode = mode;
   vs.anchor_id = anchor;
   return vs;
 }
 
-Vec3 p_of(const msgs::Reference& r) { return Vec3(r.p_ref_W[0], r.p_ref_W[1], r.p_ref_W[2]); }
+Vec3 p_of(const msgs::Reference& r) { return Vec3(r.p_WSref[0], r.p_WSref[1], r.p_WSref[2]); }
 
 TEST(StationCore, DisarmedPublishesHoldWithFilledHeader) {
   StationParams params;
@@ -74,12 +74,12 @@ TEST(StationCore, ArmsOnlyWithAVehicleStateAndAnchorsAtItsPose) {
   EXPECT_EQ(out.reference.mode, msgs::Mode::kTrack);
   EXPECT_EQ(out.reference.anchor_id, 1u);
   EXPECT_TRUE(p_of(out.reference).isApprox(Vec3(1, -2, 3), 1e-12));
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.reference.q_W_Sref[i], vs.q_W_S[i], 1e-12);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.reference.q_WSref[i], vs.q_WS[i], 1e-12);
 }
 
 TEST(StationCore, ArmedHandleOffsetMovesTheReferenceInBodyFrame) {
   StationParams params;
-  params.rate.a_ref_limit_S = Vec3::Zero();  // no slew: exact v_max p_H from the first step
+  params.rate.a_ref_limit_Sref = Vec3::Zero();  // no slew: exact v_max p_H from the first step
   // Vehicle yawed by 90 deg: body x is world y.
   params.arm_ramp_s = 0.0;                   // and no arming ramp
   StationCore core(params);
@@ -99,7 +99,7 @@ TEST(StationCore, ArmedHandleOffsetMovesTheReferenceInBodyFrame) {
     in.feedback_received_t = in.t;
     out = core.step(in);
   }
-  EXPECT_NEAR(out.reference.v_ref_S[0], 0.1, 1e-12);
+  EXPECT_NEAR(out.reference.v_ref_Sref[0], 0.1, 1e-12);
   EXPECT_TRUE(p_of(out.reference).isApprox(Vec3(0, 0.1, 0), 1e-9)) << p_of(out.reference).transpose();
 }
 
@@ -252,8 +252,8 @@ namespace {
 TEST(StationCore, ArmingAnchorsAtTheHeldReferenceNotTheMeasuredPose) {
   StationCore core;
   msgs::VehicleState vs = vehicle_at(Vec3(1.0, 2.0, 3.0), Vec3::Zero(), msgs::Mode::kHold, 0);
-  vs.p_ref_W = {1.01, 2.0, 3.0};  // 1 cm ahead of where the vehicle is
-  math::quat_to_wxyz(math::Quat(exp_so3(Vec3(0, 0, 0.02))), vs.q_W_Sref);
+  vs.p_WSref = {1.01, 2.0, 3.0};  // 1 cm ahead of where the vehicle is
+  math::quat_to_wxyz(math::Quat(exp_so3(Vec3(0, 0, 0.02))), vs.q_WSref);
   StationInput in;
   in.t = 1.0;
   in.vehicle_state = &vs;
@@ -261,7 +261,7 @@ TEST(StationCore, ArmingAnchorsAtTheHeldReferenceNotTheMeasuredPose) {
   const StationOutput out = arm_two_way(core, in, fb);
   ASSERT_TRUE(core.armed());
   EXPECT_NEAR((p_of(out.reference) - Vec3(1.01, 2.0, 3.0)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR(out.reference.q_W_Sref[3], std::sin(0.01), 1e-9);
+  EXPECT_NEAR(out.reference.q_WSref[3], std::sin(0.01), 1e-9);
 }
 
 }  // namespace
@@ -326,7 +326,7 @@ TEST(StationCore, ArmsOnlyOnAFreshEchoOfOurOwnReference) {
 // No slew limit, so v_ref is exactly gain * v_max * p_H.
 TEST(StationCore, CommandStartsFromRestAndRampsOnceTheVehicleTracks) {
   StationParams params;
-  params.rate.a_ref_limit_S = Vec3::Zero();
+  params.rate.a_ref_limit_Sref = Vec3::Zero();
   params.arm_ramp_s = 0.2;
   StationCore core(params);
   msgs::VehicleState vs = vehicle_at(Vec3::Zero(), Vec3::Zero(), msgs::Mode::kHold, 0);
@@ -345,7 +345,7 @@ TEST(StationCore, CommandStartsFromRestAndRampsOnceTheVehicleTracks) {
   for (int i = 1; i <= 50; ++i) {  // 50 ms armed, the vehicle not tracking yet
     const StationOutput out = step_heard(1.001 + 0.001 * i);
     ASSERT_EQ(out.status, StationStatus::kWaitingForTrack);
-    ASSERT_EQ(out.reference.v_ref_S[0], 0.0) << "command before the vehicle tracks";
+    ASSERT_EQ(out.reference.v_ref_Sref[0], 0.0) << "command before the vehicle tracks";
   }
   vs.mode = msgs::Mode::kTrack;
   vs.anchor_id = core.anchor_id();
@@ -355,7 +355,7 @@ TEST(StationCore, CommandStartsFromRestAndRampsOnceTheVehicleTracks) {
     StationOutput out;
     for (; ms < r.ms_after_track; ++ms) out = step_heard(1.052 + 0.001 * ms);
     EXPECT_NEAR(out.command_gain, r.gain, 1e-9) << r.ms_after_track << " ms";
-    EXPECT_NEAR(out.reference.v_ref_S[0], 0.1 * r.gain, 1e-9) << r.ms_after_track << " ms";
+    EXPECT_NEAR(out.reference.v_ref_Sref[0], 0.1 * r.gain, 1e-9) << r.ms_after_track << " ms";
   }
 }
 
@@ -364,7 +364,7 @@ TEST(StationCore, CommandStartsFromRestAndRampsOnceTheVehicleTracks) {
 struct ArmedAndTracking {
   StationParams params = [] {
     StationParams p;
-    p.rate.a_ref_limit_S = Vec3::Zero();
+    p.rate.a_ref_limit_Sref = Vec3::Zero();
     p.arm_ramp_s = 0.1;
     return p;
   }();
@@ -406,17 +406,17 @@ TEST(StationCore, LostEchoStopsTheCommandWhichRampsAgainFromRest) {
   for (int i = 0; i < 101; ++i) out = step(false);  // age 101 ms > 100 ms
   EXPECT_TRUE(core.armed());
   EXPECT_EQ(out.command_gain, 0.0);
-  EXPECT_EQ(out.reference.v_ref_S[0], 0.0);
+  EXPECT_EQ(out.reference.v_ref_Sref[0], 0.0);
   EXPECT_EQ(out.status, StationStatus::kFeedbackLost);
   // The vehicle still sends fresh Feedback but echoes a reference held past the timeout.
   fb.echo_held_ns = 150'000'000;
   in.feedback_received_t = t;
   out = step(false);
   EXPECT_EQ(out.status, StationStatus::kWaitingForEcho);
-  EXPECT_EQ(out.reference.v_ref_S[0], 0.0);
+  EXPECT_EQ(out.reference.v_ref_Sref[0], 0.0);
   out = step(true);  // heard again: from rest
   EXPECT_NEAR(out.command_gain, 0.01, 1e-9);
-  EXPECT_NEAR(out.reference.v_ref_S[0], 0.001, 1e-9);
+  EXPECT_NEAR(out.reference.v_ref_Sref[0], 0.001, 1e-9);
 }
 
 // A single Feedback whose echo fails the check (here: a reference the vehicle held past the

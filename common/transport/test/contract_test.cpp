@@ -56,10 +56,10 @@ void expect_fields(const msgs::SampleHeader& got, const msgs::SampleHeader& sent
 }
 void expect_fields(const msgs::Reference& got, const msgs::Reference& sent) {
   expect_fields(got.header, sent.header);
-  EXPECT_FIELD(p_ref_W);
-  EXPECT_FIELD(q_W_Sref);
-  EXPECT_FIELD(v_ref_S);
-  EXPECT_FIELD(w_ref_S);
+  EXPECT_FIELD(p_WSref);
+  EXPECT_FIELD(q_WSref);
+  EXPECT_FIELD(v_ref_Sref);
+  EXPECT_FIELD(w_ref_Sref);
   EXPECT_FIELD(mode);
   EXPECT_FIELD(anchor_id);
   EXPECT_FIELD(passivity_energy_J);
@@ -75,8 +75,8 @@ void expect_fields(const msgs::Feedback& got, const msgs::Feedback& sent) {
 }
 void expect_fields(const msgs::VehicleState& got, const msgs::VehicleState& sent) {
   expect_fields(got.header, sent.header);
-  EXPECT_FIELD(p_W_S);
-  EXPECT_FIELD(q_W_S);
+  EXPECT_FIELD(p_WS);
+  EXPECT_FIELD(q_WS);
   EXPECT_FIELD(v_W);
   EXPECT_FIELD(w_S);
   EXPECT_FIELD(wrench_ext_S);
@@ -86,8 +86,8 @@ void expect_fields(const msgs::VehicleState& got, const msgs::VehicleState& sent
   EXPECT_FIELD(references_rejected);
   EXPECT_FIELD(reference_timeouts);
   EXPECT_FIELD(deadline_missed);
-  EXPECT_FIELD(p_ref_W);
-  EXPECT_FIELD(q_W_Sref);
+  EXPECT_FIELD(p_WSref);
+  EXPECT_FIELD(q_WSref);
 }
 void expect_fields(const msgs::Ping& got, const msgs::Ping& sent) {
   expect_fields(got.header, sent.header);

@@ -10,10 +10,10 @@ namespace {
 msgs::Reference sample_reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = {7, seq, 123456789};
-  r.p_ref_W = {1.0, -2.0, 3.5};
-  r.q_W_Sref = {0.5, 0.5, 0.5, 0.5};
-  r.v_ref_S = {0.1, 0.2, 0.3};
-  r.w_ref_S = {-0.1, -0.2, -0.3};
+  r.p_WSref = {1.0, -2.0, 3.5};
+  r.q_WSref = {0.5, 0.5, 0.5, 0.5};
+  r.v_ref_Sref = {0.1, 0.2, 0.3};
+  r.w_ref_Sref = {-0.1, -0.2, -0.3};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 42;
   return r;

@@ -85,10 +85,10 @@ inline void touch(const std::string& path) { std::ofstream(path).flush(); }
 inline msgs::Reference sample_reference(std::uint64_t seq) {
   msgs::Reference r;
   r.header = {7, seq, 1'000'000'007LL + static_cast<std::int64_t>(seq)};
-  r.p_ref_W = {0.25, -1.5, 3.125};
-  r.q_W_Sref = {0.5, -0.5, 0.5, -0.5};
-  r.v_ref_S = {0.01, 0.02, -0.03};
-  r.w_ref_S = {-0.4, 0.5, 0.6};
+  r.p_WSref = {0.25, -1.5, 3.125};
+  r.q_WSref = {0.5, -0.5, 0.5, -0.5};
+  r.v_ref_Sref = {0.01, 0.02, -0.03};
+  r.w_ref_Sref = {-0.4, 0.5, 0.6};
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = 42;
   r.passivity_energy_J = -0.0625;
@@ -108,8 +108,8 @@ inline msgs::Feedback sample_feedback(std::uint64_t seq) {
 inline msgs::VehicleState sample_state(std::uint64_t seq) {
   msgs::VehicleState s;
   s.header = {9, seq, 31415926535LL};
-  s.p_W_S = {10.5, -20.25, 1.75};
-  s.q_W_S = {0.7071067811865476, 0.0, 0.7071067811865476, 0.0};
+  s.p_WS = {10.5, -20.25, 1.75};
+  s.q_WS = {0.7071067811865476, 0.0, 0.7071067811865476, 0.0};
   s.v_W = {0.1, -0.2, 0.3};
   s.w_S = {-0.01, 0.02, -0.03};
   s.wrench_ext_S = {6.0, 5.0, 4.0, 3.0, 2.0, 1.0};
@@ -119,8 +119,8 @@ inline msgs::VehicleState sample_state(std::uint64_t seq) {
   s.references_rejected = 17;
   s.reference_timeouts = 2;
   s.deadline_missed = 5;
-  s.p_ref_W = {-3.5, 4.25, 0.875};
-  s.q_W_Sref = {0.0, 0.0, 0.0, 1.0};
+  s.p_WSref = {-3.5, 4.25, 0.875};
+  s.q_WSref = {0.0, 0.0, 0.0, 1.0};
   s.r_ST_S = {0.6, 0.05, -0.12};
   return s;
 }

@@ -51,7 +51,7 @@ TEST(NoAllocation, VehicleCoreStep) {
   msgs::Reference ref;
   ref.mode = msgs::Mode::kTrack;
   ref.anchor_id = 1;
-  ref.v_ref_S = {0.1, 0, 0};
+  ref.v_ref_Sref = {0.1, 0, 0};
   vehicle::VehicleInput in;
   in.wrench_ext_S << -3, 0, 0, 0, 0.2, 0;
   testing::AllocationGuard guard;

@@ -14,7 +14,7 @@ msgs::Reference track_ref(std::uint32_t anchor, const Vec3& p, std::uint64_t seq
   msgs::Reference r;
   r.header.sequence_number = seq;
   r.header.stamp_ns = static_cast<std::int64_t>(seq) * 1000000;
-  for (int i = 0; i < 3; ++i) r.p_ref_W[i] = p[i];
+  for (int i = 0; i < 3; ++i) r.p_WSref[i] = p[i];
   r.mode = msgs::Mode::kTrack;
   r.anchor_id = anchor;
   return r;
@@ -73,7 +73,7 @@ TEST(VehicleCore, TracksANewAnchorAndExtrapolatesAHeldReference) {
   VehicleCore core(wide_arming());  // about anchors, not the arming distance
   core.step(at(0.0, Vec3::Zero()));
   msgs::Reference r = track_ref(1, Vec3(0.5, 0, 0), 1);
-  r.v_ref_S = {0.2, 0, 0};
+  r.v_ref_Sref = {0.2, 0, 0};
   VehicleInput in = at(0.01, Vec3::Zero());
   in.reference = &r;
   in.reference_received_t = 0.0;  // 10 ms old
@@ -196,11 +196,11 @@ TEST(VehicleCore, StateReportsPoseTwistModeAndCounters) {
   EXPECT_EQ(vs.references_rejected, 1u);
   EXPECT_EQ(vs.deadline_missed, 1u);
   EXPECT_EQ(vs.mode, msgs::Mode::kHold);
-  EXPECT_DOUBLE_EQ(vs.p_W_S[2], 3.0);
+  EXPECT_DOUBLE_EQ(vs.p_WS[2], 3.0);
   EXPECT_DOUBLE_EQ(vs.v_W[1], 0.2);
   EXPECT_DOUBLE_EQ(vs.w_S[2], 0.1);
-  EXPECT_NEAR(vs.q_W_S[0], std::cos(0.15), 1e-12);
-  EXPECT_NEAR(vs.q_W_S[3], std::sin(0.15), 1e-12);
+  EXPECT_NEAR(vs.q_WS[0], std::cos(0.15), 1e-12);
+  EXPECT_NEAR(vs.q_WS[3], std::sin(0.15), 1e-12);
 }
 
 TEST(VehicleCore, NonFiniteMeasurementUsesTheLastGoodOne) {
@@ -211,7 +211,7 @@ TEST(VehicleCore, NonFiniteMeasurementUsesTheLastGoodOne) {
   const VehicleOutput& out = core.step(in);
   EXPECT_EQ(out.status, VehicleStatus::kInvalidInput);
   EXPECT_TRUE(out.u_S.allFinite());
-  EXPECT_DOUBLE_EQ(out.vehicle_state.p_W_S[0], 1.0);
+  EXPECT_DOUBLE_EQ(out.vehicle_state.p_WS[0], 1.0);
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ TEST(SessionLogLive, PortInUseDisablesOnlyTheLiveView) {
   SessionLog slog(path, c, "vehicle");
   EXPECT_TRUE(slog.active());
   EXPECT_EQ(slog.live_server(), nullptr);
-  const auto ch = slog.channel<log::signals::Wrench>("vehicle/contact_wrench_S");
+  const auto ch = slog.channel<log::signals::Wrench>("vehicle/wrench_ext_S");
   slog.wrench(ch, 1, math::Vec6::Ones());
   slog.close();
   EXPECT_EQ(slog.status(), "recording to " + path + ": 1 samples, 0 dropped; live view off (live view: cannot listen on 127.0.0.1:" +

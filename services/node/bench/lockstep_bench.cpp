@@ -36,8 +36,8 @@ void BM_VehicleCoreStep(benchmark::State& state) {
   msgs::Reference ref;
   ref.mode = msgs::Mode::kTrack;
   ref.anchor_id = 1;
-  ref.v_ref_S = {0.1, 0, 0.05};
-  ref.w_ref_S = {0, 0.1, 0};
+  ref.v_ref_Sref = {0.1, 0, 0.05};
+  ref.w_ref_Sref = {0, 0.1, 0};
   vehicle::VehicleInput in;
   in.reference = &ref;
   in.state.X_WS.R = math::exp_so3(math::Vec3(0.01, 0.05, 0.3));

@@ -50,11 +50,11 @@ Row measure(const LockstepHost& h) {
     return n ? s / n : NAN;
   };
   Row row{};
-  row.f_push = mean(17.0, 19.5, [](const LockstepSample& s) { return s.tau_ext_S[0]; });
+  row.f_push = mean(17.0, 19.5, [](const LockstepSample& s) { return s.wrench_ext_S[0]; });
   row.tau_up = mean(21.0, 25.0, [](const LockstepSample& s) { return s.tau_fb_ext_M[4]; });
   row.tau_down = mean(26.0, 30.0, [](const LockstepSample& s) { return s.tau_fb_ext_M[4]; });
   row.contact = mean(3.0, 30.0, [](const LockstepSample& s) { return s.in_contact ? 1.0 : 0.0; });
-  for (const auto& r : tr) row.f_max = std::max(row.f_max, std::abs(r.tau_ext_S[0]));
+  for (const auto& r : tr) row.f_max = std::max(row.f_max, std::abs(r.wrench_ext_S[0]));
   return row;
 }
 

@@ -111,7 +111,7 @@ double arm_time(const std::vector<LockstepSample>& trace) {
 
 Vec6 xi_ref(const LockstepSample& r) {
   Vec6 xi;
-  xi << r.v_ref_S[0], r.v_ref_S[1], r.v_ref_S[2], r.w_ref_S[0], r.w_ref_S[1], r.w_ref_S[2];
+  xi << r.v_ref_Sref[0], r.v_ref_Sref[1], r.v_ref_Sref[2], r.w_ref_Sref[0], r.w_ref_Sref[1], r.w_ref_Sref[2];
   return xi;
 }
 
@@ -169,10 +169,10 @@ TEST(Lockstep, CoupledOperatorLeaksIntoOtherAxesPerfectOneDoesNot) {
   EXPECT_GE(perfect_yaw, 0.0);
   EXPECT_LT(perfect_yaw, 1e-3);  // from rest: a pure rotation never translates the handle
   // The intended axis really moved: ~0.085 m/s and ~0.3 rad/s * sin -> well above zero.
-  const double v_y = mean_over(perfect->trace(), 17.0, 19.0, [](auto& r) { return r.v_ref_S[1]; });
+  const double v_y = mean_over(perfect->trace(), 17.0, 19.0, [](auto& r) { return r.v_ref_Sref[1]; });
   EXPECT_GT(v_y, 0.05);
   // The vehicle followed: it moved along y_W by roughly the integral of v_y.
-  const double y_20 = mean_over(perfect->trace(), 20.0, 20.01, [](auto& r) { return r.p_W_S[1]; });
+  const double y_20 = mean_over(perfect->trace(), 20.0, 20.01, [](auto& r) { return r.p_WS[1]; });
   EXPECT_GT(y_20, 0.2);
 }
 
@@ -195,7 +195,7 @@ TEST(Lockstep, PushAndSlide) {
   // Steady contact at the end of the push phase (before its 0.5 s ramp-down): the handle is
   // back at idle and the human's push equals the contact force (rate control: only p_H = 0
   // stops the reference).
-  const double f_c = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.tau_ext_S[0]; });
+  const double f_c = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.wrench_ext_S[0]; });
   const double f_h = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.tau_H[0]; });
   const double p_x = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.p_MH[0]; });
   const double contact_fraction = mean_over(tr, 17.0, 19.5, [](auto& s) { return s.in_contact ? 1.0 : 0.0; });
@@ -244,8 +244,8 @@ TEST(Lockstep, DelayScalingLeavesAShortLinkUnchanged) {
   ASSERT_TRUE(scaled->station().last_output().delay.has_estimate);
   EXPECT_EQ(scaled->station().last_output().delay.scale, 1.0);
   for (const auto& [t0, t1] : {std::pair{17.0, 19.5}, std::pair{21.0, 25.0}, std::pair{26.0, 30.0}}) {
-    const double f_scaled = mean_over(scaled->trace(), t0, t1, [](auto& s) { return s.tau_ext_S[0]; });
-    const double f_plain = mean_over(plain->trace(), t0, t1, [](auto& s) { return s.tau_ext_S[0]; });
+    const double f_scaled = mean_over(scaled->trace(), t0, t1, [](auto& s) { return s.wrench_ext_S[0]; });
+    const double f_plain = mean_over(plain->trace(), t0, t1, [](auto& s) { return s.wrench_ext_S[0]; });
     std::cout << "contact force " << t0 << "-" << t1 << " s: scaled " << f_scaled << " N, paper " << f_plain << " N\n";
     EXPECT_LT(f_plain, -5.0);
     EXPECT_NEAR(f_scaled, f_plain, 0.005 * std::abs(f_plain));

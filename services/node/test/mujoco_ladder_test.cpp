@@ -125,10 +125,10 @@ TEST(MujocoLadder, FreeFlightPoseWithin1mmOfTheRigidBody) {
   ASSERT_EQ(a.size(), b.size());
   double max_dp = 0.0, max_dR = 0.0, travel = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const Eigen::Vector3d pa(a[i].p_W_S.data()), pb(b[i].p_W_S.data());
+    const Eigen::Vector3d pa(a[i].p_WS.data()), pb(b[i].p_WS.data());
     max_dp = std::max(max_dp, (pa - pb).norm());
     travel = std::max(travel, (pb - Eigen::Vector3d(0, 0, 1.5)).norm());
-    const math::Quat qa = math::quat_from_wxyz(a[i].q_W_S), qb = math::quat_from_wxyz(b[i].q_W_S);
+    const math::Quat qa = math::quat_from_wxyz(a[i].q_WS), qb = math::quat_from_wxyz(b[i].q_WS);
     max_dR = std::max(max_dR, qa.angularDistance(qb));
   }
   std::printf("[figures] free flight %.1f s, travel %.3f m: max |p_mujoco - p_rigid| = %.3f mm, attitude %.4f deg; "
@@ -149,8 +149,8 @@ TEST(MujocoLadder, ContactForceAndFrictionWithin2PercentOfTheAnalyticWall) {
   const auto mj = run(station, with(mujoco_on(wall), {kRealismOff}));
   const auto rb = run(station, {rigid_body("wall: {normal_W: [-1, 0, 0], point_W: [0.7, 0, 0], stiffness_N_per_m: 2000,"
                                            " damping_Ns_per_m: 30, mu_coulomb: 0.4, viscous_Ns_per_m: 0}, ")});
-  const auto fx = [](const LockstepSample& s) { return s.tau_ext_S[0]; };
-  const auto fz = [](const LockstepSample& s) { return std::abs(s.tau_ext_S[2]); };
+  const auto fx = [](const LockstepSample& s) { return s.wrench_ext_S[0]; };
+  const auto fz = [](const LockstepSample& s) { return std::abs(s.wrench_ext_S[2]); };
   const auto in_contact = [](const LockstepSample& s) { return s.in_contact ? 1.0 : 0.0; };
   const double f_mj = mean_over(mj->trace(), 17.0, 19.5, fx), f_rb = mean_over(rb->trace(), 17.0, 19.5, fx);
   std::printf("[figures] steady push: mujoco %.4f N, rigid body %.4f N\n", f_mj, f_rb);
@@ -158,7 +158,7 @@ TEST(MujocoLadder, ContactForceAndFrictionWithin2PercentOfTheAnalyticWall) {
   EXPECT_NEAR(f_mj, f_rb, 0.02 * std::abs(f_rb));
   // Under rate control the steady force is the operator's push on either plant; the wall's
   // stiffness shows in how deep the tip goes: the CoM's x within 2 % of f / k (5 mm at 10 N).
-  const auto px = [](const LockstepSample& s) { return s.p_W_S[0]; };
+  const auto px = [](const LockstepSample& s) { return s.p_WS[0]; };
   const double x_mj = mean_over(mj->trace(), 17.0, 19.5, px), x_rb = mean_over(rb->trace(), 17.0, 19.5, px);
   std::printf("[figures] steady push depth: mujoco x %.5f m, rigid body x %.5f m (f / k = %.2f mm)\n", x_mj, x_rb,
               std::abs(f_rb) / 2000 * 1e3);
@@ -222,8 +222,8 @@ haptic:
   const auto r = run({push, kPerfectOperator, kTranslationOnly}, mujoco_on(pipe));
   const auto& tr = r->trace();
   const auto in_contact = [](const LockstepSample& s) { return s.in_contact ? 1.0 : 0.0; };
-  const auto fn = [](const LockstepSample& s) { return Eigen::Vector3d(s.tau_ext_S.data()).norm(); };
-  const auto z = [](const LockstepSample& s) { return s.p_W_S[2]; };
+  const auto fn = [](const LockstepSample& s) { return Eigen::Vector3d(s.wrench_ext_S.data()).norm(); };
+  const auto z = [](const LockstepSample& s) { return s.p_WS[2]; };
   const double contact = mean_over(tr, 9.0, 13.0, in_contact), f = mean_over(tr, 9.0, 13.0, fn);
   const double drift = mean_over(tr, 12.0, 13.0, z) - mean_over(tr, 9.0, 10.0, z);
   const VehicleSummary v = r->vehicle_summary();

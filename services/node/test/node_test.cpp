@@ -33,7 +33,7 @@ std::string temp_dir() {
 
 // The vehicle's position and contact force over the scenario clock (from the first track).
 struct Track {
-  std::vector<std::pair<double, math::Vec3>> p_W;  // (scenario time [s], CoM position in W [m])
+  std::vector<std::pair<double, math::Vec3>> p_WS;  // (scenario time [s], CoM position in W [m])
   std::vector<std::pair<double, double>> f_x;      // (scenario time [s], measured contact force along x_S [N])
 };
 
@@ -47,8 +47,8 @@ Track trace_track(const std::vector<LockstepSample>& trace) {
     }
   Track t;
   for (const auto& r : trace) {
-    t.p_W.emplace_back(r.t - t_arm, math::Vec3(r.p_W_S[0], r.p_W_S[1], r.p_W_S[2]));
-    t.f_x.emplace_back(r.t - t_arm, -r.tau_ext_S[0]);
+    t.p_WS.emplace_back(r.t - t_arm, math::Vec3(r.p_WS[0], r.p_WS[1], r.p_WS[2]));
+    t.f_x.emplace_back(r.t - t_arm, -r.wrench_ext_S[0]);
   }
   return t;
 }
@@ -68,18 +68,18 @@ Track read_track(const std::string& vehicle_log) {
       const auto s = m.decode<log::signals::Pose>();
       p.emplace_back(m.log_time_ns, math::Vec3(s.p[0], s.p[1], s.p[2]));
     }
-    if (m.channel.topic == "vehicle/contact_wrench_S")
+    if (m.channel.topic == "vehicle/wrench_ext_S")
       f.emplace_back(m.log_time_ns, -m.decode<log::signals::Wrench>().wrench[0]);
   });
-  for (const auto& [ns, v] : p) t.p_W.emplace_back(ns * 1e-9 - t_arm, v);
+  for (const auto& [ns, v] : p) t.p_WS.emplace_back(ns * 1e-9 - t_arm, v);
   for (const auto& [ns, v] : f) t.f_x.emplace_back(ns * 1e-9 - t_arm, v);
   return t;
 }
 
 math::Vec3 position_at(const Track& t, double ts) {
-  for (const auto& [time, p] : t.p_W)
+  for (const auto& [time, p] : t.p_WS)
     if (time >= ts) return p;
-  return t.p_W.back().second;
+  return t.p_WS.back().second;
 }
 
 double mean_force(const Track& t, double t0, double t1) {

@@ -115,7 +115,7 @@ TEST_P(CycloneRogue, SubscriberSurvivesAndTakesNoBadSample) {
     EXPECT_EQ(taken[i].header.vehicle_id, 77u) << "a bad sample was taken";
     EXPECT_GE(taken[i].header.sequence_number, 1001u);
     EXPECT_EQ(taken[i].mode, msgs::Mode::kTrack);
-    EXPECT_EQ(taken[i].p_ref_W, (std::array<double, 3>{1.0, 2.0, 3.0}));
+    EXPECT_EQ(taken[i].p_WSref, (std::array<double, 3>{1.0, 2.0, 3.0}));
     EXPECT_EQ(taken[i].anchor_id, 5u);
   }
 

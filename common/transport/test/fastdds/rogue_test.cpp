@@ -64,7 +64,7 @@ TEST_P(FastDdsRogue, SubscriberSurvivesRejectsAndKeepsReceiving) {
   for (int k = 0; k < kValidAfter; ++k) {
     EXPECT_EQ(taken[k].header.vehicle_id, 77u);
     EXPECT_EQ(taken[k].header.sequence_number, 1001u + static_cast<unsigned>(k));
-    EXPECT_EQ(taken[k].p_ref_W, (std::array<double, 3>{1.0, 2.0, 3.0}));
+    EXPECT_EQ(taken[k].p_WSref, (std::array<double, 3>{1.0, 2.0, 3.0}));
     EXPECT_EQ(taken[k].anchor_id, 5u);
   }
   EXPECT_EQ(rejected_changes.load(), kBadCount);

@@ -88,8 +88,8 @@ std::vector<std::uint8_t> valid_reference(std::uint64_t sequence) {
   ref.header().vehicle_id(77);
   ref.header().sequence_number(sequence);
   ref.header().stamp_ns(static_cast<std::int64_t>(sequence) * 1000);
-  ref.p_ref_W({1.0, 2.0, 3.0});
-  ref.q_W_Sref({1.0, 0.0, 0.0, 0.0});
+  ref.p_WSref({1.0, 2.0, 3.0});
+  ref.q_WSref({1.0, 0.0, 0.0, 0.0});
   ref.mode(1);
   ref.anchor_id(5);
   teleop_msgs::ReferencePubSubType type;

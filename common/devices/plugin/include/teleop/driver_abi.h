@@ -92,7 +92,7 @@ typedef struct teleop_platform_command {
   double p_WSref[3];       /* reference position in W [m] (for an onboard impedance controller) */
   double q_WSref[4];       /* reference orientation W -> Sref, w, x, y, z */
   double v_ref_W[3];       /* reference velocity in W [m/s] */
-  double w_ref_S[3];       /* reference angular rate in Sref [rad/s] */
+  double w_ref_Sref[3];       /* reference angular rate in Sref [rad/s] */
 } teleop_platform_command;
 
 /* The host fills *out with the identity pose, zeros, ok = 1 before each read(). */
