@@ -84,7 +84,9 @@ TEST(FormatVersion, Version1LogReadsWithTodaysNames) {
   EXPECT_EQ(find(s, "vehicle/contact_wrench_S"), nullptr);
   EXPECT_EQ(error->schema_name, "teleop_signals::PoseError");
   for (const auto& schema : s.schemas)
-    if (schema.id == error->schema_id) EXPECT_EQ(schema.name, "teleop_signals::Twist");
+    if (schema.id == error->schema_id) {
+      EXPECT_EQ(schema.name, "teleop_signals::Twist");
+    }
   EXPECT_EQ(find(s, "vehicle/twist")->schema_name, "teleop_signals::Twist");
 
   std::vector<double> fx, ex, eyaw;
