@@ -24,9 +24,9 @@ enum class Mode : std::uint8_t { kHold = 0, kTrack = 1 };
 #define TELEOP_MSGS_REFERENCE_FIELDS(X)                      \
   X(SampleHeader, header, {})                                \
   X(Double3, p_WSref, {})             /* [m] in W */         \
-  X(Double4, q_WSref, kIdentityWxyz) /* [w,x,y,z], Sref -> W */ \
-  X(Double3, v_ref_Sref, {})             /* [m/s] in Sref */    \
-  X(Double3, w_ref_Sref, {})             /* [rad/s] in Sref */  \
+  X(Double4, q_WSref, kIdentityWxyz)  /* [w,x,y,z], Sref -> W */ \
+  X(Double3, v_ref_Sref, {})          /* [m/s] in Sref */    \
+  X(Double3, w_ref_Sref, {})          /* [rad/s] in Sref */  \
   X(Mode, mode, Mode::kHold)                                 \
   X(std::uint32_t, anchor_id, 0)                             \
   X(double, passivity_energy_J, 0.0) /* [J] */
@@ -42,8 +42,8 @@ enum class Mode : std::uint8_t { kHold = 0, kTrack = 1 };
 
 #define TELEOP_MSGS_VEHICLE_STATE_FIELDS(X)                        \
   X(SampleHeader, header, {})                                      \
-  X(Double3, p_WS, {})              /* [m] in W */                \
-  X(Double4, q_WS, kIdentityWxyz)   /* [w,x,y,z], S -> W */       \
+  X(Double3, p_WS, {})               /* [m] in W */                \
+  X(Double4, q_WS, kIdentityWxyz)    /* [w,x,y,z], S -> W */       \
   X(Double3, v_W, {})                /* [m/s] in W */              \
   X(Double3, w_S, {})                /* [rad/s] in S */            \
   X(Double6, wrench_ext_S, {})       /* [N; N m] at CoM in S */    \
@@ -54,7 +54,7 @@ enum class Mode : std::uint8_t { kHold = 0, kTrack = 1 };
   X(std::uint64_t, reference_timeouts, 0)                          \
   X(std::uint64_t, deadline_missed, 0)                             \
   X(Double3, p_WSref, {})              /* [m] in W */              \
-  X(Double4, q_WSref, kIdentityWxyz)  /* [w,x,y,z], Sref -> W */ \
+  X(Double4, q_WSref, kIdentityWxyz)   /* [w,x,y,z], Sref -> W */  \
   X(Double3, r_ST_S, {})               /* tool tip from the CoM, in S [m] (appended: log/fields.hpp AppendedFields) */
 
 #define TELEOP_MSGS_PING_FIELDS(X)    \

@@ -65,15 +65,15 @@ void print_overrides(std::FILE* out, const LockstepOverrides& o);
   X(msgs::Double4, q_MH, {})               /* handle attitude H -> M [w,x,y,z] */            \
   X(msgs::Double6, V_H, {})                /* handle twist in H [m/s; rad/s] */              \
   X(msgs::Double6, tau_H, {})              /* human wrench on the handle, in H [N; N m] */   \
-  X(msgs::Double3, v_ref_Sref, {})            /* reference linear velocity sent, in Sref [m/s] */ \
-  X(msgs::Double3, w_ref_Sref, {})            /* reference angular rate sent, in Sref [rad/s] */ \
+  X(msgs::Double3, v_ref_Sref, {})         /* reference linear velocity sent, in Sref [m/s] */ \
+  X(msgs::Double3, w_ref_Sref, {})         /* reference angular rate sent, in Sref [rad/s] */ \
   X(msgs::Double6, tau_fb_M, {})           /* feedback wrench rendered, in M [N; N m] */     \
   X(msgs::Double6, tau_fb_ext_M, {})       /* its interaction part, in M [N; N m] */         \
-  X(msgs::Double3, p_WS, {})              /* vehicle CoM position in W [m] */               \
-  X(msgs::Double4, q_WS, {})              /* vehicle attitude S -> W [w,x,y,z] */           \
+  X(msgs::Double3, p_WS, {})               /* vehicle CoM position in W [m] */               \
+  X(msgs::Double4, q_WS, {})               /* vehicle attitude S -> W [w,x,y,z] */           \
   X(msgs::Double3, v_W, {})                /* vehicle CoM velocity in W [m/s] */             \
   X(msgs::Double3, w_S, {})                /* vehicle angular rate in S [rad/s] */           \
-  X(msgs::Double6, wrench_ext_S, {})          /* true contact wrench at the CoM, in S [N; N m] */ \
+  X(msgs::Double6, wrench_ext_S, {})       /* true contact wrench at the CoM, in S [N; N m] */ \
   X(msgs::Double6, u_S, {})                /* control wrench, in S [N; N m] */               \
   X(bool, in_contact, false)               /* true contact (the simulator's) */              \
   X(msgs::Mode, station_mode, msgs::Mode::kHold) /* mode of the Reference sent */            \
