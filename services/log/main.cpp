@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "log/csv.hpp"
+#include "log/format.hpp"
 #include "log/reader.hpp"
 #include "runtime/process_signals.hpp"
 
@@ -38,6 +39,8 @@ int info(const std::string& file) {
   std::printf("file        %s\n", file.c_str());
   std::printf("size        %" PRIu64 " bytes\n", s.file_size);
   std::printf("library     %s\n", s.library.c_str());
+  std::printf("format      %d%s\n", s.format_version,
+              s.format_version < format::kVersion ? " (older: channels listed under today's names)" : "");
   std::printf("complete    %s\n", s.complete ? "yes" : "no");
   std::printf("summary     %s\n", s.has_summary ? (s.statistics_match ? "yes (statistics match)"
                                                                        : "yes (statistics DIFFER)")
@@ -62,6 +65,7 @@ int info(const std::string& file) {
   for (const auto& c : s.channels) {
     std::printf("  %4u  %-32s %-32s %-8s %10" PRIu64 "\n", c.id, c.topic.c_str(),
                 c.schema_name.c_str(), c.message_encoding.c_str(), c.message_count);
+    if (c.recorded_topic != c.topic) std::printf("        (recorded as %s)\n", c.recorded_topic.c_str());
   }
   return 0;
 }

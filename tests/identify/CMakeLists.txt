@@ -7,6 +7,8 @@ target_compile_options(teleop_identify_synthetic_logs PRIVATE ${TELEOP_WARNINGS}
 teleop_add_gtest(identify_tool_test SOURCES identify_tool_test.cpp
   LIBS teleop_identify_tool teleop_identify_synthetic_logs teleop::test_support yaml-cpp
   LABELS identify TIMEOUT 120)
+# The old-format writer (log test helpers) for the backward-compatibility case.
+target_include_directories(identify_tool_test PRIVATE ${PROJECT_SOURCE_DIR}/common/log/test)
 
 # ~40 s: a 34 s two-process run, then the tool. RUN_SERIAL: a 1 kHz loop descheduled by a
 # parallel build makes stalls (the tool cuts the series there, but the run gets shorter).

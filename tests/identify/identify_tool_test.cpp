@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <sstream>
 
 #include "log_series.hpp"
+#include "old_format.hpp"
 #include "process.hpp"
 #include "synthetic_logs.hpp"
 #include "tool.hpp"
@@ -73,6 +75,23 @@ TEST_F(IdentifyTool, RecoversBothSidesAndWritesConfigKeys) {
     EXPECT_LT(rel_error(root["vehicle"]["impedance"]["D"][i].as<double>(), vs.D_v(i)), 0.01);
     EXPECT_LT(rel_error(root["vehicle"]["impedance"]["K"][i].as<double>(), vs.K_v(i)), 0.01);
   }
+}
+
+// A vehicle log of format version 1 (before the channel renames, log/format.hpp: the contact
+// wrench on vehicle/contact_wrench_S, the pose error as a Twist) gives the same fit, to the
+// digit: the payloads are the same bytes.
+TEST_F(IdentifyTool, OlderLogFormatGivesTheSameFit) {
+  const std::string v1 = dir_ + "/vehicle_v1.mcap";
+  log::test::write_as_version_1(vehicle(), v1);
+  auto fit = [&](const std::string& log, const std::string& yaml) {
+    const ToolRun r = run({log, "--bootstrap", "0", "--quiet", "--out", yaml});
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    std::ifstream in(yaml);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string now = fit(vehicle(), dir_ + "/now.yaml"), old = fit(v1, dir_ + "/v1.yaml");
+  EXPECT_NE(now.find("impedance"), std::string::npos) << now;
+  EXPECT_EQ(old, now);
 }
 
 // Without the reference's acceleration in the model, the rate-control reference acts as an

@@ -10,6 +10,7 @@
 
 #include "log/reader.hpp"
 #include "log/recorder.hpp"
+#include "old_format.hpp"
 
 namespace teleop::log {
 namespace {
@@ -89,6 +90,36 @@ TEST_F(Cli, ExportCsvHasOneColumnPerField) {
   const CliRun m = run("export " + file_ + " --channel vehicle/mode --csv");
   ASSERT_EQ(m.code, 0) << m.out;
   EXPECT_EQ(m.out, "log_time_ns,publish_time_ns,stamp_ns,mode,anchor_id\n1500000000,8,5,1,9\n");
+}
+
+// A log of format version 1 (before the channel renames, log/format.hpp) lists and exports
+// under today's names, with today's columns.
+TEST_F(Cli, OlderFormatReadsUnderTodaysNames) {
+  const std::string now = (dir_ / "now.mcap").string(), old = (dir_ / "v1.mcap").string();
+  {
+    auto rec = Recorder::open(now);
+    auto contact = rec->add_channel<signals::Wrench>("vehicle/wrench_ext_S");
+    auto error = rec->add_channel<signals::PoseError>("vehicle/tracking_error_pose_S");
+    rec->record(contact, signals::Wrench{3, {-4.5, 0, 0, 0, 0, 0}}, 1000, 1000);
+    rec->record(error, signals::PoseError{3, {0.25, 0, 0}, {0, 0, -0.5}}, 1000, 1000);
+    ASSERT_TRUE(rec->close());
+  }
+  test::write_as_version_1(now, old);
+  CliRun r = run("info " + old);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("format      1 (older: channels listed under today's names)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vehicle/wrench_ext_S"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(recorded as vehicle/contact_wrench_S)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("teleop_signals::PoseError"), std::string::npos) << r.out;
+  r = run("export " + old + " --channel vehicle/wrench_ext_S --csv");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "log_time_ns,publish_time_ns,stamp_ns,wrench[0],wrench[1],wrench[2],wrench[3],wrench[4],"
+                   "wrench[5]\n1000,1000,3,-4.5,0,0,0,0,0\n");
+  r = run("export " + old + " --channel vehicle/tracking_error_pose_S --csv");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "log_time_ns,publish_time_ns,stamp_ns,e_p[0],e_p[1],e_p[2],e_R[0],e_R[1],e_R[2]\n"
+                   "1000,1000,3,0.25,0,0,0,0,-0.5\n");
+  EXPECT_NE(run("info " + now).out.find("format      2\n"), std::string::npos);
 }
 
 TEST_F(Cli, RecoverRepairsATornFile) {
