@@ -61,13 +61,13 @@ inline Vec3 slew_and_clamp(const Vec3& current, const Vec3& target, const Vec3& 
 
 // One step of the reference: limit the commanded twist (magnitude, then slew), then move
 // Sref with the limited twist over dt [s]: X_WSref <- X_WSref exp([v; w] dt).
-//   command_S: twist command in Sref [m/s; rad/s], usually rate_control_command().
+//   command_Sref: twist command in Sref [m/s; rad/s], usually rate_control_command().
 inline ReferenceState step_reference(const RateControlParams& params, const ReferenceState& prev,
-                                     const Twist& command_S, double dt) {
+                                     const Twist& command_Sref, double dt) {
   ReferenceState next;
-  next.v_ref_Sref = detail::slew_and_clamp(prev.v_ref_Sref, command_S.head<3>(), params.a_ref_limit_Sref,
+  next.v_ref_Sref = detail::slew_and_clamp(prev.v_ref_Sref, command_Sref.head<3>(), params.a_ref_limit_Sref,
                                         params.v_ref_limit_Sref, dt);
-  next.w_ref_Sref = detail::slew_and_clamp(prev.w_ref_Sref, command_S.tail<3>(),
+  next.w_ref_Sref = detail::slew_and_clamp(prev.w_ref_Sref, command_Sref.tail<3>(),
                                         params.alpha_ref_limit_Sref, params.w_ref_limit_Sref, dt);
   Twist xi;
   xi << next.v_ref_Sref, next.w_ref_Sref;

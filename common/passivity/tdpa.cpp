@@ -63,26 +63,26 @@ void validate(const PassivityParams& p, const std::string& prefix) {
 }
 
 Wrench force_port_step(const PassivityParams& params, PortState& state, const Wrench& F_link_M,
-                       const Twist& xi_cmd_S, double remote_in_J, double dt, PortStep* step) {
+                       const Twist& xi_cmd_Sref, double remote_in_J, double dt, PortStep* step) {
   PortStep s;
   Wrench F = F_link_M;
   if (params.mode == Mode::kOff || !(dt > 0.0)) {
     if (step) *step = s;
     return F;
   }
-  const double out_J = F.dot(xi_cmd_S) * dt;  // > 0: the link gives energy to the handle side
+  const double out_J = F.dot(xi_cmd_Sref) * dt;  // > 0: the link gives energy to the handle side
   if (params.mode == Mode::kControl && out_J > 0.0) {
     const double allowed_J = budget(params, state, remote_in_J);
-    const double xi_sq = xi_cmd_S.squaredNorm();
+    const double xi_sq = xi_cmd_Sref.squaredNorm();
     if (out_J > allowed_J && xi_sq > params.min_norm * params.min_norm) {
       s.damping = (out_J - allowed_J) / (xi_sq * dt);
-      F -= s.damping * xi_cmd_S;
+      F -= s.damping * xi_cmd_Sref;
       s.dissipated_J = out_J - allowed_J;
       state.dissipated_J += s.dissipated_J;
       ++state.active_steps;
     }
   }
-  s.power_W = -F.dot(xi_cmd_S);
+  s.power_W = -F.dot(xi_cmd_Sref);
   s.observed_J = book(state, s.power_W, remote_in_J, dt);
   if (step) *step = s;
   return F;

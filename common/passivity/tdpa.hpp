@@ -5,8 +5,8 @@
 // is one two-port; each side observes only its own port:
 //
 //   station  (feedback port):  the link outputs the interaction wrench F_M rendered on the
-//                              handle, and takes the commanded rate twist xi_cmd_S the station
-//                              sends; power INTO the link  P_st = -F_M . xi_cmd_S
+//                              handle, and takes the commanded rate twist xi_cmd_Sref the station
+//                              sends; power INTO the link  P_st = -F_M . xi_cmd_Sref
 //   vehicle  (reference port): the link outputs the reference twist xi_ref_S the vehicle
 //                              tracks, and takes the contact wrench f_S it measures;
 //                              power INTO the link  P_veh = f_S . xi_ref_S
@@ -106,13 +106,13 @@ struct PortStep {
   double dissipated_J = 0.0;  // removed this step [J]
 };
 
-// Station side: the link outputs the wrench F_M (in M = S) and takes the twist xi_S.
+// Station side: the link outputs the wrench F_M (in M = S) and takes the twist xi_cmd_Sref.
 //   F_link_M:   interaction wrench the link would render [N; N m]
-//   xi_cmd_S:   rate twist the station commands this step (what it sends) [m/s; rad/s]
+//   xi_cmd_Sref: rate twist the station commands this step (what it sends), in Sref [m/s; rad/s]
 //   remote_in_J: latest energy-in reported by the vehicle [J]
 // Returns the wrench to render and fills *step. Never allocates; kOff returns F unchanged.
 Wrench force_port_step(const PassivityParams& params, PortState& state, const Wrench& F_link_M,
-                       const Twist& xi_cmd_S, double remote_in_J, double dt, PortStep* step);
+                       const Twist& xi_cmd_Sref, double remote_in_J, double dt, PortStep* step);
 
 // Vehicle side: the link outputs the twist xi_S (in Sref) and takes the wrench f_S.
 //   xi_link_S:   reference twist received (possibly plus a drift return) [m/s; rad/s]

@@ -71,12 +71,12 @@ void Decoupler::reset_intent() {
 }
 
 // Intent: filtered normalised levels, the dominant axis and how long it has dominated.
-Decoupler::Intent Decoupler::update_intent(const Twist& command_S, double dt, bool engaged) {
+Decoupler::Intent Decoupler::update_intent(const Twist& command_Sref, double dt, bool engaged) {
   DecouplingStatus& st = status_;
   Intent in;
   const double alpha = dt / (params_.filter_time_s + dt);
   for (int i = 0; i < 6; ++i) {
-    const double m = params_.scale[i] > 0.0 ? std::abs(command_S[i]) / params_.scale[i] : 0.0;
+    const double m = params_.scale[i] > 0.0 ? std::abs(command_Sref[i]) / params_.scale[i] : 0.0;
     st.level[i] += alpha * (m - st.level[i]);
     if (st.level[i] > in.level_max) {
       in.level_max = st.level[i];
@@ -144,11 +144,11 @@ void Decoupler::aid_axis(int i, const Intent& in, double r, double locked, doubl
                     (st.stiffening[i] * ad.D_extra[i] + st.lock_weight[i] * lk.D[i]) * v_M;
 }
 
-Twist Decoupler::step(const Twist& command_S, const SE3& X_MH, const Twist& V_H, double dt,
+Twist Decoupler::step(const Twist& command_Sref, const SE3& X_MH, const Twist& V_H, double dt,
                       bool engaged) {
   DecouplingStatus& st = status_;
-  if (!(dt > 0.0) || !command_S.allFinite()) return command_S.cwiseProduct(st.command_weight);
-  const Intent in = update_intent(command_S, dt, engaged);
+  if (!(dt > 0.0) || !command_Sref.allFinite()) return command_Sref.cwiseProduct(st.command_weight);
+  const Intent in = update_intent(command_Sref, dt, engaged);
   const Vec6 locked = engaged && params_.lock.enabled ? locked_axes(st.lock) : Vec6::Zero();
   // Handle offset and velocity in M, as the recentering spring of eq. (11) sees them.
   Vec6 e_M;
@@ -161,7 +161,7 @@ Twist Decoupler::step(const Twist& command_S, const SE3& X_MH, const Twist& V_H,
     snap_axis(i, in, r, locked[i] > 0.0, weight_step);
     aid_axis(i, in, r, locked[i], e_M[i], v_M[i], dt);
   }
-  return command_S.cwiseProduct(st.command_weight);
+  return command_Sref.cwiseProduct(st.command_weight);
 }
 
 }  // namespace teleop::station

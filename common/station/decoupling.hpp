@@ -107,11 +107,11 @@ class Decoupler {
   // Operator command; ignored (returns false) unless locks are enabled.
   bool set_lock(AxisLock lock);
   // One step: shapes the command and computes the aid wrench.
-  //   command_S: eq. (8)-(9) twist [m/s; rad/s]; X_MH: handle pose in M [m];
+  //   command_Sref: eq. (8)-(9) twist in Sref [m/s; rad/s]; X_MH: handle pose in M [m];
   //   V_H: handle twist in H [m/s; rad/s]; dt > 0 [s]; engaged: false while the station is
   //   disarmed, which eases every aid back to neutral at the same bounded rates.
   // Returns the shaped command; the aid wrench is status().tau_aid_M.
-  Twist step(const Twist& command_S, const SE3& X_MH, const Twist& V_H, double dt,
+  Twist step(const Twist& command_Sref, const SE3& X_MH, const Twist& V_H, double dt,
              bool engaged = true);
   // Forgets the filtered intent (e.g. on arm), keeps the lock.
   void reset_intent();
@@ -129,7 +129,7 @@ class Decoupler {
     int dominant = -1;
     bool active = false, at_rest = false, stiffen = false, fresh = false;
   };
-  Intent update_intent(const Twist& command_S, double dt, bool engaged);
+  Intent update_intent(const Twist& command_Sref, double dt, bool engaged);
   void snap_axis(int i, const Intent& in, double r, bool locked, double weight_step);
   void aid_axis(int i, const Intent& in, double r, double locked, double e_M, double v_M,
                 double dt);

@@ -252,10 +252,10 @@ void StationCore::render_feedback(const StationInput& in, StationOutput& out, bo
 // Reference::passivity_energy_J.
 void StationCore::apply_passivity(const StationInput& in, StationOutput& out, double dt) {
   const double remote_in_J = in.feedback != nullptr ? in.feedback->passivity_energy_J : 0.0;
-  Twist xi_cmd_S;
-  xi_cmd_S << state_.ref.v_ref_Sref, state_.ref.w_ref_Sref;
+  Twist xi_cmd_Sref;
+  xi_cmd_Sref << state_.ref.v_ref_Sref, state_.ref.w_ref_Sref;
   const Wrench F_M = passivity::force_port_step(params_.passivity, out.passivity_port,
-                                                out.fb.interaction_M, xi_cmd_S,
+                                                out.fb.interaction_M, xi_cmd_Sref,
                                                 remote_in_J, dt,
                                                 &out.passivity);
   if (out.passivity.damping > 0.0) {
