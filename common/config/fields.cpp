@@ -11,7 +11,7 @@ std::string Bound::text(const FieldPaths& paths) const {
   switch (op) {
     case kGt: t = "> " + (ref ? other() : format_number(lo)); break;
     case kGe: t = ">= " + (ref ? other() : format_number(lo)); break;
-    case kLe: t = "<= " + format_number(hi); break;
+    case kLe: t = "<= " + (ref ? other() : format_number(hi)); break;
     case kClosed: t = "in [" + format_number(lo) + ", " + format_number(hi) + "]"; break;
     case kLeftOpen: t = "in (" + format_number(lo) + ", " + format_number(hi) + "]"; break;
     case kDiffers: t = "differ from '" + other() + "'"; break;
@@ -25,7 +25,7 @@ bool Bound::ok(double v) const {
   switch (op) {
     case kGt: return v > l;
     case kGe: return v >= l;
-    case kLe: return v <= hi;
+    case kLe: return v <= (ref ? *ref : hi);
     case kClosed: return v >= lo && v <= hi;
     case kLeftOpen: return v > lo && v <= hi;
     case kDiffers: return v != static_cast<double>(*int_ref);

@@ -14,6 +14,8 @@
 // rule and description (docs/config.md); config::Collector lists the numbers a section
 // holds (teleop-identify writes its overlay with it). A rule may name another field of the
 // same list by reference (rule::above(p.reference_rtt_s)): the visitors print its key.
+// config::paths_of() lists where each member of a list sits, so a check written beside the
+// list (a struct's validate()) names its keys without spelling them again.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -40,7 +42,7 @@ using FieldPaths = std::map<const void*, std::string>;
 struct Bound {
   enum Op { kGt, kGe, kLe, kClosed, kLeftOpen, kDiffers, kPredicate } op = kGe;
   double lo = 0.0, hi = 0.0;
-  const double* ref = nullptr;  // kGt/kGe against another member of the list
+  const double* ref = nullptr;  // kGt/kGe/kLe against another member of the list
   const int* int_ref = nullptr;  // kDiffers: another integer member
   bool (*predicate)(double) = nullptr;  // kPredicate, stated by `note`
   std::string note;             // appended to the rule text: "(1000 h)"
@@ -124,6 +126,17 @@ inline Rule above(const double& other) {
   r.bounds[0].ref = &other;
   return r;
 }
+// At least / at most another member of the same list, visited before this one.
+inline Rule not_below(const double& other) {
+  Rule r = bound(Bound::kGe, 0.0);
+  r.bounds[0].ref = &other;
+  return r;
+}
+inline Rule not_above(const double& other) {
+  Rule r = bound(Bound::kLe, 0.0);
+  r.bounds[0].ref = &other;
+  return r;
+}
 }  // namespace rule
 
 // A member shown in the file as a diagonal [N numbers] (an inertia matrix).
@@ -144,6 +157,13 @@ struct DurationMs {
 };
 struct OptionalDurationMs {
   std::optional<std::chrono::nanoseconds>& d;
+};
+
+// A member that may be absent (no default): set only when the file gives the key, and then
+// checked by the rule.
+template <class T>
+struct Optional {
+  std::optional<T>& value;
 };
 
 namespace detail {
@@ -167,6 +187,11 @@ template <int N>
 struct VecSize<Eigen::Matrix<double, N, 1>> : std::integral_constant<int, N> {};
 template <class T>
 constexpr bool is_narrow_int = std::is_integral_v<T> && !std::is_same_v<T, bool> && sizeof(T) < sizeof(int);
+template <class T>
+T zero() {
+  if constexpr (VecSize<T>::value > 0) return T::Zero();
+  else return T{};
+}
 template <class E>
 const char* name_of(const E& value, Choices<E> choices) {
   for (const auto& c : choices)
@@ -180,6 +205,8 @@ class Loader {
  public:
   Loader(Map m, FieldPaths& paths) : m_(std::move(m)), paths_(paths) {}
   const Map& map() const { return m_; }
+  // Where the members visited so far sit ("intents[0].start_s"), for validate() steps.
+  const FieldPaths& paths() const { return paths_; }
 
   template <class T>
   void operator()(const char* key, T& value, const char* /*unit*/, const Rule& rule, const char* /*doc*/) {
@@ -232,6 +259,16 @@ class Loader {
     (*this)(key, ms, unit, detail::duration_rule() & rule, doc);
     n.d = ms == 0.0 ? std::nullopt : std::optional<std::chrono::nanoseconds>(detail::from_ms(ms));
   }
+  template <class T>
+  void operator()(const char* key, Optional<T> o, const char* unit, const Rule& rule, const char* doc) {
+    if (m_.has(key)) {
+      T v = detail::zero<T>();
+      (*this)(key, v, unit, rule & rule::required(), doc);
+      paths_.erase(&v);
+      o.value = v;
+    }
+    paths_[&o.value] = m_.path(key);
+  }
   template <class E>
   void required_choice(const char* key, E& value, Choices<E> choices, const char* doc) {
     pick(key, value, choices, m_.required<std::string>(key), doc);
@@ -249,6 +286,7 @@ class Loader {
     const std::string name = one_of(m_, key, given, names);
     for (const auto& c : choices)
       if (name == c.first) value = c.second;
+    paths_[&value] = m_.path(key);
   }
 
  public:
@@ -288,18 +326,35 @@ class Loader {
       throw ConfigError(m_.display_name() + ": " + e.what());
     }
   }
-  // An optional list of mappings, each element filled by fields(visitor, element).
+  // Keys read only when `condition` holds (those of one kind of entry); the others are left
+  // for Map::finish() to reject.
+  template <class F>
+  void when(bool condition, const char* /*which*/, F&& fields) {
+    if (condition) fields(*this);
+  }
+  // An optional list of mappings, each element filled by fields(visitor, element) in place:
+  // a rule may refer to a member of an element before it.
   template <class T, class F>
   void list(const char* key, std::vector<T>& out, const char* /*doc*/, F&& fields) {
-    for (const Map& item : m_.optional_list(key)) {
-      T element{};
-      Loader sub(item, paths_);
-      fields(sub, element);
-      out.push_back(element);
-    }
+    fill(m_.optional_list(key), key, out, fields);
+  }
+  template <class T, class F>
+  void required_list(const char* key, std::vector<T>& out, const char* /*doc*/, F&& fields) {
+    fill(m_.list(key), key, out, fields);
   }
 
  private:
+  template <class T, class F>
+  void fill(const std::vector<Map>& items, const char* key, std::vector<T>& out, F& fields) {
+    paths_[&out] = m_.path(key);
+    out.reserve(out.size() + items.size());
+    for (const Map& item : items) {
+      T& element = out.emplace_back();
+      Loader sub(item, paths_);
+      fields(sub, element);
+    }
+  }
+
   Map m_;  // a handle: copies share the mapping and what was read
   FieldPaths& paths_;
 };
@@ -314,6 +369,7 @@ class Documenter {
  public:
   Documenter(std::string prefix, std::vector<FieldDoc>& rows, FieldPaths& paths)
       : prefix_(std::move(prefix)), rows_(rows), paths_(paths) {}
+  const FieldPaths& paths() const { return paths_; }
 
   template <class T>
   void operator()(const char* key, T& value, const char* unit, const Rule& rule, const char* doc) {
@@ -336,6 +392,15 @@ class Documenter {
     rows_.push_back({prefix_ + key, "number", n.d ? format_number(detail::to_ms(*n.d)) : "0", unit,
                      rule_text(detail::duration_rule() & rule) + " (0: none)", doc});
   }
+  template <class T>
+  void operator()(const char* key, Optional<T> o, const char* unit, const Rule& rule, const char* doc) {
+    T v = detail::zero<T>();
+    (*this)(key, v, unit, rule, doc);
+    paths_.erase(&v);
+    paths_[&o.value] = prefix_ + key;
+    rows_.back().default_value = "";
+    rows_.back().rule = rows_.back().rule.empty() ? "optional" : "optional, " + rows_.back().rule;
+  }
   template <class E>
   void required_choice(const char* key, E& value, Choices<E> choices, const char* doc) {
     choice(key, value, choices, doc);
@@ -347,6 +412,7 @@ class Documenter {
     std::string names;
     for (const auto& c : choices) names += (names.empty() ? "" : " \\| ") + std::string(c.first);
     rows_.push_back({prefix_ + key, "choice", detail::name_of(value, choices), "", "one of " + names, doc});
+    paths_[&value] = prefix_ + key;
   }
   template <class F>
   void section(const char* key, const char* doc, F&& fields) {
@@ -368,15 +434,31 @@ class Documenter {
   void validate(F&&) {}
   template <class F>
   void apply(F&&) {}
+  // Every key, each marked with the entries it belongs to.
+  template <class F>
+  void when(bool /*condition*/, const char* which, F&& fields) {
+    const std::size_t first = rows_.size();
+    fields(*this);
+    for (std::size_t i = first; i < rows_.size(); ++i) rows_[i].doc += std::string(" (") + which + ")";
+  }
   template <class T, class F>
-  void list(const char* key, std::vector<T>& /*out*/, const char* doc, F&& fields) {
-    rows_.push_back({prefix_ + key, "list", "[]", "", "", doc});
+  void list(const char* key, std::vector<T>& out, const char* doc, F&& fields) {
+    list_rows(key, out, "", doc, fields);
+  }
+  template <class T, class F>
+  void required_list(const char* key, std::vector<T>& out, const char* doc, F&& fields) {
+    list_rows(key, out, "required", doc, fields);
+  }
+
+ private:
+  template <class T, class F>
+  void list_rows(const char* key, std::vector<T>& out, const char* rule, const char* doc, F& fields) {
+    paths_[&out] = prefix_ + key;
+    rows_.push_back({prefix_ + key, "list", "[]", "", rule, doc});
     T element{};
     Documenter sub(prefix_ + key + "[i].", rows_, paths_);
     fields(sub, element);
   }
-
- private:
   std::string rule_text(const Rule& r) const {
     const std::string t = r.text(paths_);
     return r.required ? (t.empty() ? "required" : "required, " + t) : t;
@@ -387,6 +469,7 @@ class Documenter {
     else if constexpr (std::is_same_v<T, bool>) return "bool";
     else if constexpr (std::is_same_v<T, std::string>) return "string";
     else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "list of strings";
+    else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) return "lists of numbers";
     else if constexpr (std::is_same_v<T, std::chrono::milliseconds>) return "integer";
     else if constexpr (std::is_floating_point_v<T>) return "number";
     else return "integer";
@@ -401,6 +484,8 @@ class Documenter {
       return v ? "true" : "false";
     } else if constexpr (std::is_same_v<T, std::string>) {
       return v.empty() ? "\"\"" : v;
+    } else if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) {
+      return v.empty() ? "[]" : "[...]";
     } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
       std::string s = "[";
       for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
@@ -434,6 +519,9 @@ class Collector {
   void operator()(const char*, NanosAsSeconds, const char*, const Rule&, const char*) {}
   void operator()(const char*, DurationMs, const char*, const Rule&, const char*) {}
   void operator()(const char*, OptionalDurationMs, const char*, const Rule&, const char*) {}
+  template <class T>
+  void operator()(const char*, Optional<T>, const char*, const Rule&, const char*) {}
+  const FieldPaths& paths() const { return paths_; }
   template <class E>
   void choice(const char*, E&, Choices<E>, const char*) {}
   template <class E>
@@ -448,11 +536,18 @@ class Collector {
   void validate(F&&) {}
   template <class F>
   void apply(F&&) {}
+  template <class F>
+  void when(bool condition, const char*, F&& fields) {
+    if (condition) fields(*this);
+  }
   template <class T, class F>
   void list(const char*, std::vector<T>&, const char*, F&&) {}
+  template <class T, class F>
+  void required_list(const char*, std::vector<T>&, const char*, F&&) {}
 
  private:
   std::vector<std::pair<std::string, std::vector<double>>>& out_;
+  FieldPaths paths_;  // none: the collector runs no checks
 };
 
 // Reads `s` from `m` through `fields(Loader&, S&)` (found by argument-dependent lookup, or
@@ -475,6 +570,18 @@ std::vector<FieldDoc> document(const std::string& prefix, F&& fields) {
   Documenter v(prefix, rows, paths);
   fields(v);
   return rows;
+}
+
+// Where each member `fields(documenter)` visits sits, keys under `prefix` ("link.impair."):
+// the names a check written beside the list gives in its messages. The members of a list's
+// elements are not among them (ask for each element with its own prefix).
+template <class F>
+FieldPaths paths_of(const std::string& prefix, F&& fields) {
+  std::vector<FieldDoc> rows;
+  FieldPaths paths;
+  Documenter v(prefix, rows, paths);
+  fields(v);
+  return paths;
 }
 
 // Markdown: one table of every row, for docs/config.md.

@@ -276,6 +276,7 @@ template <class T>
 const char* rule_of() {
   if constexpr (std::is_same_v<T, std::vector<double>>) return "must be a list of numbers";
   if constexpr (std::is_same_v<T, std::vector<std::string>>) return "must be a list of strings";
+  if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>) return "must be a list of lists of numbers";
   return Decoder<T>::kRule;
 }
 
@@ -316,6 +317,7 @@ TELEOP_CONFIG_INSTANTIATE(double)
 TELEOP_CONFIG_INSTANTIATE(std::string)
 TELEOP_CONFIG_INSTANTIATE(std::vector<double>)
 TELEOP_CONFIG_INSTANTIATE(std::vector<std::string>)
+TELEOP_CONFIG_INSTANTIATE(std::vector<std::vector<double>>)
 #undef TELEOP_CONFIG_INSTANTIATE
 
 std::vector<double> Map::required_vector(const std::string& key, std::size_t size) const {

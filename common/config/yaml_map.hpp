@@ -41,7 +41,7 @@ class Map {
   static Map from_string(const std::string& yaml, const std::string& display_name);
 
   // Supported T: bool, int, std::int64_t, std::uint32_t, std::uint64_t, double, std::string,
-  // std::vector<double>, std::vector<std::string>.
+  // std::vector<double>, std::vector<std::string>, std::vector<std::vector<double>>.
   template <class T>
   T required(const std::string& key) const;
   template <class T>

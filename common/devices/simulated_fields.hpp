@@ -1,7 +1,8 @@
 #pragma once
 // The parameter lists of the simulated devices (config/fields.hpp): `haptic.simulated.*`,
 // `haptic.admittance` and `platform.simulated.*`. The scenario and world keys, which take a
-// file name or an inline mapping, are read beside these by the factories.
+// file name or an inline mapping, are read beside these by the factories (their own lists:
+// sim/scenario_fields.hpp, sim/world.hpp).
 
 #include "config/fields.hpp"
 #include "devices/simulated_haptic_device.hpp"
@@ -17,7 +18,7 @@ struct FileOrInline {
   const char* name;  // "world"
   std::string key;   // "platform.simulated.world", for messages
   std::string file;
-  bool is_inline = false;  // read it from own->child(name) or own->yaml_text(name)
+  bool is_inline = false;  // read it from own->child(name)
 };
 
 inline FileOrInline file_or_inline(const config::Map& device, const std::optional<config::Map>& own, const char* backend,

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "devices/simulated_fields.hpp"
+#include "sim/scenario_fields.hpp"
 
 namespace teleop::devices {
 
@@ -83,16 +84,14 @@ sim::Scenario read_scenario(const config::Map& device, const std::optional<confi
                             const BackendContext& ctx) {
   const FileOrInline scenario = file_or_inline(device, own, "simulated", kScenarioKey, ctx.scenario);
   try {
-    if (scenario.is_inline)
-      return sim::parse_scenario(own->yaml_text(scenario.name),
-                                 own->display_name() + ": " + scenario.key);
+    if (scenario.is_inline) return sim::read_scenario(own->child(scenario.name));
     if (scenario.file.empty())
       throw config::ConfigError(device.display_name() + ": the simulated haptic device needs a scenario ('" +
                                 scenario.key + "' or --scenario)");
     return sim::load_scenario(scenario.file);
   } catch (const config::ConfigError&) {
     throw;
-  } catch (const std::runtime_error& e) {  // the scenario loader's own messages
+  } catch (const std::runtime_error& e) {  // a scenario file that cannot be opened
     throw config::ConfigError(e.what());
   }
 }
@@ -119,7 +118,10 @@ std::vector<config::FieldDoc> simulated_haptic_keys(const std::string& prefix) {
   int trials = 1;
   auto rows = config::document(prefix, [&](auto& v) { simulated_haptic_fields(v, c, model, trials); });
   rows.insert(rows.begin(), {prefix + kScenarioKey, "file or section", "", "", "required (or --scenario)",
-                             "the operator's script: deploy/scenarios/*.yaml, or the mapping inline"});
+                             "the operator's script: deploy/scenarios/*.yaml (keys below under scenario.), or the mapping inline"});
+  sim::Scenario scenario;
+  for (auto& r : config::document(prefix + kScenarioKey + ".", [&](auto& v) { sim::fields(v, scenario); }))
+    rows.push_back(r);
   return rows;
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "link/impairment_fields.hpp"
+
 namespace teleop::link {
 namespace {
 
@@ -43,38 +45,40 @@ void positive(const std::string& key, double v) {
 
 }  // namespace
 
-void validate(const ImpairmentConfig& c, const std::string& prefix) {
+void validate(const ImpairmentConfig& given, const std::string& prefix) {
   const std::string k = prefix.empty() ? "" : prefix + ".";
-  non_negative(k + "delay_s", c.delay_s);
+  ImpairmentConfig c = given;  // the keys of its members, from the parameter list
+  const config::FieldPaths key = config::paths_of(k, [&](auto& v) { fields(v, c); });
+  const auto local = [&](const void* member) { return key.at(member).substr(k.size()); };
+  non_negative(key.at(&c.delay_s), c.delay_s);
 
-  non_negative(k + "jitter.a", c.jitter.a);
+  non_negative(key.at(&c.jitter.a), c.jitter.a);
   if (c.jitter.kind == JitterKind::kTrace && c.jitter.trace_file.empty())
-    throw std::invalid_argument(k + "jitter.trace_file must be set when " + k +
-                                "jitter.kind = trace");
+    throw std::invalid_argument(key.at(&c.jitter.trace_file) + " must be set when " + key.at(&c.jitter.kind) + " = " +
+                                to_string(JitterKind::kTrace));
 
-  probability(k + "loss.p", c.loss.p);
-  probability(k + "loss.p_good_to_bad", c.loss.p_good_to_bad);
-  probability(k + "loss.p_bad_to_good", c.loss.p_bad_to_good);
-  probability(k + "loss.loss_in_good", c.loss.loss_in_good);
-  probability(k + "loss.loss_in_bad", c.loss.loss_in_bad);
-  if (c.loss.kind == LossKind::kGilbertElliott && c.loss.p_good_to_bad > 0.0 &&
-      c.loss.p_bad_to_good == 0.0)
-    fail(k + "loss.p_bad_to_good", 0.0,
-         "must be > 0 when loss.p_good_to_bad > 0 (the link would never recover)");
+  for (const double* p : {&c.loss.p, &c.loss.p_good_to_bad, &c.loss.p_bad_to_good, &c.loss.loss_in_good,
+                          &c.loss.loss_in_bad})
+    probability(key.at(p), *p);
+  if (c.loss.kind == LossKind::kGilbertElliott && c.loss.p_good_to_bad > 0.0 && c.loss.p_bad_to_good == 0.0)
+    fail(key.at(&c.loss.p_bad_to_good), 0.0,
+         "must be > 0 when " + local(&c.loss.p_good_to_bad) + " > 0 (the link would never recover)");
 
-  probability(k + "duplicate_p", c.duplicate_p);
-  probability(k + "reorder_p", c.reorder_p);
-  non_negative(k + "reorder_extra_delay_s", c.reorder_extra_delay_s);
+  probability(key.at(&c.duplicate_p), c.duplicate_p);
+  probability(key.at(&c.reorder_p), c.reorder_p);
+
+  non_negative(key.at(&c.reorder_extra_delay_s), c.reorder_extra_delay_s);
   if (c.reorder_p > 0.0 && c.reorder_extra_delay_s == 0.0)
-    fail(k + "reorder_extra_delay_s", 0.0, "must be > 0 when reorder_p > 0");
+    fail(key.at(&c.reorder_extra_delay_s), 0.0, "must be > 0 when " + local(&c.reorder_p) + " > 0");
 
   for (std::size_t i = 0; i < c.outages.size(); ++i) {
-    const std::string o = k + "outages[" + std::to_string(i) + "].";
-    non_negative(o + "start_s", c.outages[i].start_s);
-    positive(o + "duration_s", c.outages[i].duration_s);
+    Outage& o = c.outages[i];
+    const config::FieldPaths at =
+        config::paths_of(key.at(&c.outages) + "[" + std::to_string(i) + "].", [&](auto& v) { fields(v, o); });
+    non_negative(at.at(&o.start_s), o.start_s);
+    positive(at.at(&o.duration_s), o.duration_s);
   }
-  if (c.max_in_flight == 0)
-    throw std::invalid_argument(k + "max_in_flight = 0 must be >= 1");
+  if (c.max_in_flight == 0) throw std::invalid_argument(key.at(&c.max_in_flight) + " = 0 must be >= 1");
 }
 
 std::vector<double> load_delay_trace(const std::string& path) {

@@ -75,7 +75,8 @@ struct ImpairmentConfig {
   std::uint64_t seed = 1;
 };
 
-// Throws std::invalid_argument naming the key (under `prefix`), the value and the rule,
+// Throws std::invalid_argument naming the key (under `prefix`; keys from the parameter list,
+// link/impairment_fields.hpp), the value and the rule,
 // e.g. "link.impair.loss.p = 1.5 must be in [0, 1]". Checks every field, even when
 // enabled = false, so a config that is wrong is never silently accepted.
 void validate(const ImpairmentConfig& config, const std::string& prefix = "link.impair");

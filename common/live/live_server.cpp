@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <stdexcept>
 #include <thread>
@@ -54,9 +55,15 @@ struct LiveServer::Impl {
   // Network thread only.
   std::map<Handle, Client, std::owner_less<Handle>> clients;
   std::vector<log::SinkChannel> channels;
+  struct Sample {
+    std::int64_t t_ns;
+    std::vector<std::uint8_t> data;
+  };
+  std::map<std::uint16_t, std::deque<Sample>> latched_samples;  // the last kMaxLatched of each
 
   // Writer thread only.
   Decimator decimator{50.0};
+  std::array<bool, kMaxChannels> latched{};
 
   // Shared: written by the network thread, read by the writer thread.
   std::array<std::atomic<std::uint32_t>, kMaxChannels> subscribers{};
@@ -77,6 +84,8 @@ struct LiveServer::Impl {
   void forget(Client& c);
   void on_text(Handle h, const std::string& text);
   void deliver(std::uint16_t channel, std::int64_t t_ns, const std::vector<std::uint8_t>& data);
+  bool send_to(Handle h, Client& c, std::uint32_t subscription, std::int64_t t_ns, const std::vector<std::uint8_t>& data);
+  void latch(std::uint16_t channel, std::int64_t t_ns, const std::vector<std::uint8_t>& data);
   bool known_channel(std::uint32_t id) const {
     for (const auto& c : channels) if (c.id == id) return true;
     return false;
@@ -185,6 +194,9 @@ void LiveServer::Impl::subscribe(Handle h, Client& c, const protocol::ClientMess
     } else {
       c.subscriptions.emplace(id, static_cast<std::uint16_t>(channel));
       subscribers[channel].fetch_add(1, std::memory_order_relaxed);
+      if (const auto it = latched_samples.find(static_cast<std::uint16_t>(channel)); it != latched_samples.end())
+        for (const Sample& s : it->second)
+          if (!send_to(h, c, id, s.t_ns, s.data)) break;
     }
     if (c.closing) return;
   }
@@ -228,25 +240,36 @@ void LiveServer::Impl::on_text(Handle h, const std::string& text) {
   }
 }
 
+// One sample to one subscription of a client; false if the client is gone or was dropped.
+bool LiveServer::Impl::send_to(Handle h, Client& c, std::uint32_t subscription, std::int64_t t_ns,
+                               const std::vector<std::uint8_t>& data) {
+  websocketpp::lib::error_code ec;
+  auto con = server.get_con_from_hdl(h, ec);
+  if (ec || c.closing) return false;
+  if (con->get_buffered_amount() > config.max_client_backlog_bytes) {
+    drop(h, c, websocketpp::close::status::try_again_later, "client too slow", counters.dropped_slow);
+    return false;
+  }
+  const auto frame = protocol::message_data(subscription, static_cast<std::uint64_t>(t_ns), data.data(), data.size());
+  con->send(frame.data(), frame.size(), websocketpp::frame::opcode::binary);
+  bump(counters.messages_sent);
+  return true;
+}
+
 void LiveServer::Impl::deliver(std::uint16_t channel, std::int64_t t_ns,
                                const std::vector<std::uint8_t>& data) {
   for (auto& [h, c] : clients) {
     for (const auto& [id, ch] : c.subscriptions) {
       if (ch != channel || c.closing) continue;
-      websocketpp::lib::error_code ec;
-      auto con = server.get_con_from_hdl(h, ec);
-      if (ec) break;
-      if (con->get_buffered_amount() > config.max_client_backlog_bytes) {
-        drop(h, c, websocketpp::close::status::try_again_later, "client too slow",
-             counters.dropped_slow);
-        break;
-      }
-      const auto frame =
-          protocol::message_data(id, static_cast<std::uint64_t>(t_ns), data.data(), data.size());
-      con->send(frame.data(), frame.size(), websocketpp::frame::opcode::binary);
-      bump(counters.messages_sent);
+      if (!send_to(h, c, id, t_ns, data)) break;
     }
   }
+}
+
+void LiveServer::Impl::latch(std::uint16_t channel, std::int64_t t_ns, const std::vector<std::uint8_t>& data) {
+  std::deque<Sample>& kept = latched_samples[channel];
+  kept.push_back({t_ns, data});
+  if (kept.size() > kMaxLatched) kept.pop_front();
 }
 
 LiveServer::LiveServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -293,6 +316,7 @@ LiveStats LiveServer::stats() const {
 void LiveServer::on_channel(const log::SinkChannel& channel) {
   if (channel.id >= kMaxChannels) return;
   Impl* impl = impl_.get();
+  impl->latched[channel.id] = channel.latched();
   asio::post(impl->io, [impl, channel] {
     impl->channels.push_back(channel);
     const std::string text = protocol::advertise({channel});
@@ -303,8 +327,15 @@ void LiveServer::on_channel(const log::SinkChannel& channel) {
 void LiveServer::on_message(std::uint16_t channel_id, std::int64_t log_time_ns,
                             const std::uint8_t* data, std::size_t size) {
   Impl* impl = impl_.get();
-  if (channel_id >= kMaxChannels ||
-      impl->subscribers[channel_id].load(std::memory_order_relaxed) == 0 ||
+  if (channel_id >= kMaxChannels) return;
+  if (impl->latched[channel_id]) {  // rare: kept for later subscribers, never decimated or dropped
+    asio::post(impl->io, [impl, channel_id, log_time_ns, bytes = std::vector<std::uint8_t>(data, data + size)] {
+      impl->latch(channel_id, log_time_ns, bytes);
+      impl->deliver(channel_id, log_time_ns, bytes);
+    });
+    return;
+  }
+  if (impl->subscribers[channel_id].load(std::memory_order_relaxed) == 0 ||
       !impl->decimator.admit(channel_id, log_time_ns)) {
     return;
   }

@@ -11,6 +11,9 @@
 // Bounded everywhere: a client whose unsent bytes exceed max_client_backlog_bytes is
 // disconnected (slow or stalled), as is one that floods or keeps sending bad messages;
 // messages over 64 KiB close the connection. Other clients and the service are unaffected.
+// Latched channels (SinkChannel::latched(), e.g. the structure a vehicle can touch, recorded
+// once per session) are neither decimated nor dropped, and a client that subscribes later
+// gets their last kMaxLatched samples first.
 
 #include <atomic>
 #include <cstdint>
@@ -37,6 +40,7 @@ class LiveServer final : public log::MessageSink {
  public:
   static constexpr std::size_t kMaxQueued = 4096;
   static constexpr std::size_t kMaxChannels = 1024;  // = the Recorder's channel limit
+  static constexpr std::size_t kMaxLatched = 64;      // samples kept per latched channel
 
   // Listens on config.bind:config.port and starts the network thread. Throws
   // std::runtime_error naming the address and the reason ("... 127.0.0.1:8765: Address

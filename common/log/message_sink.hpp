@@ -13,6 +13,12 @@
 
 namespace teleop::log {
 
+// Channel metadata of a latched channel: its samples are recorded once (and again when they
+// change), so a sink hands what it has seen to whoever subscribes later (a ROS 1 bag's
+// "latching" connection header, the name Foxglove knows).
+inline constexpr const char* kLatchingKey = "latching";
+inline constexpr const char* kLatchingOn = "1";
+
 struct SinkChannel {
   std::uint16_t id = 0;      // the recorder's channel id (= the MCAP channel id)
   std::string topic;
@@ -20,6 +26,10 @@ struct SinkChannel {
   std::string_view schema;   // omgidl text; static storage (the embedded IDL)
   std::string message_encoding = "cdr";
   mcap::Metadata metadata;
+  bool latched() const {
+    const auto it = metadata.find(kLatchingKey);
+    return it != metadata.end() && it->second == kLatchingOn;
+  }
 };
 
 class MessageSink {

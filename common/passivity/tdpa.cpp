@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "passivity/passivity_fields.hpp"
+
 namespace teleop::passivity {
 namespace {
 
@@ -25,10 +27,10 @@ double budget(const PassivityParams& params, const PortState& state, double remo
   return std::max(0.0, remote_in_J + params.energy_reserve_J - state.energy_out_J);
 }
 
-void require(bool ok, const std::string& prefix, const char* key, double value, const char* rule) {
+void require(bool ok, const std::string& key, double value, const char* rule) {
   if (ok) return;
   std::ostringstream m;
-  m << prefix << '.' << key << " = " << value << ' ' << rule;
+  m << key << " = " << value << ' ' << rule;
   throw std::invalid_argument(m.str());
 }
 
@@ -51,15 +53,12 @@ Mode mode_from_string(const std::string& text, const std::string& key) {
 }
 
 void validate(const PassivityParams& p, const std::string& prefix) {
-  require(std::isfinite(p.min_norm) && p.min_norm > 0.0, prefix, "min_norm", p.min_norm, "must be > 0");
-  require(std::isfinite(p.energy_reserve_J) && p.energy_reserve_J >= 0.0, prefix,
-          "energy_reserve_J", p.energy_reserve_J, "must be >= 0");
-  require(std::isfinite(p.drift_return_rate) && p.drift_return_rate >= 0.0, prefix,
-          "drift_return_rate", p.drift_return_rate, "must be >= 0");
-  require(std::isfinite(p.drift_return_speed_max) && p.drift_return_speed_max >= 0.0, prefix,
-          "drift_return_speed_max", p.drift_return_speed_max, "must be >= 0");
-  require(std::isfinite(p.drift_return_max_wrench) && p.drift_return_max_wrench >= 0.0, prefix,
-          "drift_return_max_wrench", p.drift_return_max_wrench, "must be >= 0");
+  PassivityParams named = p;  // the keys of its members, from the parameter list
+  const config::FieldPaths key = config::paths_of(prefix + ".", [&](auto& v) { fields(v, named); });
+  require(std::isfinite(p.min_norm) && p.min_norm > 0.0, prefix + ".min_norm", p.min_norm, "must be > 0");
+  for (const double* m : {&named.energy_reserve_J, &named.drift_return_rate, &named.drift_return_speed_max,
+                          &named.drift_return_max_wrench})
+    require(std::isfinite(*m) && *m >= 0.0, key.at(m), *m, "must be >= 0");
 }
 
 Wrench force_port_step(const PassivityParams& params, PortState& state, const Wrench& F_link_M,

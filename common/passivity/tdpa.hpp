@@ -86,9 +86,12 @@ struct PassivityParams {
 std::string to_string(Mode mode);
 // Throws std::invalid_argument "'<key>' = '<text>' must be one of off, observe, control".
 Mode mode_from_string(const std::string& text, const std::string& key = "passivity.mode");
-// Throws std::invalid_argument naming the key under `prefix` and the rule, e.g.
+// The section the parameters sit in, under each side's own (`station.passivity`).
+inline constexpr const char* kSectionKey = "passivity";
+// Throws std::invalid_argument naming the key under `prefix` (keys from the parameter list,
+// passivity/passivity_fields.hpp) and the rule, e.g.
 // "station.passivity.energy_reserve_J = -1 must be >= 0".
-void validate(const PassivityParams& params, const std::string& prefix = "passivity");
+void validate(const PassivityParams& params, const std::string& prefix = kSectionKey);
 
 // One port's energy book-keeping; what persists between steps. Zero-initialised = no energy.
 struct PortState {

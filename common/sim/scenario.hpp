@@ -1,7 +1,7 @@
 #pragma once
 // Scenario scripts for the simulated operator: what the human intends to do with the handle,
-// and when. Loaded strictly from YAML (deploy/scenarios/*.yaml); every error names the file,
-// the key, the value and the rule. The world the vehicle touches is not the operator's: it
+// and when. Loaded strictly from YAML (deploy/scenarios/*.yaml) through its parameter list
+// (sim/scenario_fields.hpp); every error names the file, the key, the value and the rule. The world the vehicle touches is not the operator's: it
 // lives in the vehicle's configuration (sim/world.hpp).
 //
 // Time: intents are scheduled in trial-local time [s]. Trial k (0-based) starts at global
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "config/yaml_map.hpp"
 #include "math/lie.hpp"
 #include "sim/contact.hpp"
 #include "sim/omav.hpp"
@@ -63,9 +64,12 @@ struct Scenario {
   std::vector<Intent> intents;  // sorted by start_s, non-overlapping
 };
 
-// Strict loaders. Throw std::runtime_error "<file>: '<key>' = <value> <rule>" on bad values,
-// "<file>: '<key>' = <value> is not a known key (...)" on unknown keys and
-// "<file>: '<key>' is missing (required)" on missing ones.
+// Strict loaders through the parameter list (sim/scenario_fields.hpp). Throw
+// config::ConfigError "<file>: '<key>' = <value> <rule>" on bad values, "<file>: unknown key
+// '<key>'" on unknown ones and "<file>: missing required key '<key>'" on missing ones;
+// load_scenario also "<path>: cannot open scenario file". `read_scenario` reads `m` (a whole
+// file or an inline mapping) and leaves its unknown keys to m.finish().
+Scenario read_scenario(const config::Map& m);
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name);
 

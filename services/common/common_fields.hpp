@@ -6,10 +6,10 @@
 #include <string>
 
 #include "config/fields.hpp"
-#include "link/impairment_config.hpp"
+#include "link/impairment_fields.hpp"
 #include "live/live_config.hpp"
 #include "log/recorder.hpp"
-#include "passivity/tdpa.hpp"
+#include "passivity/passivity_fields.hpp"
 #include "runtime/realtime_loop.hpp"
 #include "safety/validation.hpp"
 #include "link_config.hpp"
@@ -25,20 +25,6 @@ void fields(V& v, RunConfig& r) {
   v("vehicle_id", r.vehicle_id, "", rule::required(), "which station/vehicle pair (topics teleop/v<N>/...)");
   v("duration_s", r.duration_s, "s", rule::non_negative(), "stop after this long (0: when the device is finished)");
   v("log", r.log, "", rule::any(), "record the session to this MCAP file (\"\": no recording)");
-}
-
-// `<side>.passivity`: the time-domain passivity controller of that side (default off).
-template <class V>
-void fields(V& v, passivity::PassivityParams& p) {
-  using passivity::Mode;
-  v.choice("mode", p.mode, {{"off", Mode::kOff}, {"observe", Mode::kObserve}, {"control", Mode::kControl}},
-           "off, observe the energy only, or dissipate it");
-  v("energy_reserve_J", p.energy_reserve_J, "J", rule::non_negative(), "initial energy credit per port");
-  v("drift_return_rate", p.drift_return_rate, "1/s", rule::non_negative(), "vehicle: rate drift is returned at (0: never)");
-  v("drift_return_speed_max", p.drift_return_speed_max, "m/s; rad/s", rule::non_negative(),
-    "vehicle: fastest drift return per axis");
-  v("drift_return_max_wrench", p.drift_return_max_wrench, "N; N m", rule::non_negative(),
-    "vehicle: drift is returned only below this contact wrench norm");
 }
 
 // `validation.<stream>`: the motion limits of a received pose stream.
@@ -80,45 +66,6 @@ void fields(V& v, log::RecorderOptions& o) {
            "chunk compression (docs/logging.md)");
   v("chunk_size", o.chunk_size, "bytes", rule::in(4096.0, 64.0 * 1024 * 1024), "close a chunk at this size");
   v("flush_interval_ms", o.flush_interval, "ms", rule::in(1, 100), "close the open chunk at least this often");
-}
-
-// `link.impair.<stream>`: the impairment layer of an outgoing stream (link/impairment_config.hpp).
-template <class V>
-void fields(V& v, link::Outage& o) {
-  v("start_s", o.start_s, "s", rule::required(), "from the layer's start");
-  v("duration_s", o.duration_s, "s", rule::required(), "how long nothing passes");
-}
-
-template <class V>
-void fields(V& v, link::ImpairmentConfig& c) {
-  using link::JitterKind;
-  using link::LossKind;
-  v("enabled", c.enabled, "", rule::any(), "false: pass-through");
-  v("delay_s", c.delay_s, "s", rule::any(), "fixed one-way delay");
-  v.section("jitter", "added delay variation", [&](auto& j) {
-    j.choice("kind", c.jitter.kind,
-             {{"none", JitterKind::kNone}, {"uniform", JitterKind::kUniform}, {"normal", JitterKind::kNormal},
-              {"trace", JitterKind::kTrace}},
-             "distribution of the added delay");
-    j("a", c.jitter.a, "s", rule::any(), "uniform: half-width; normal: standard deviation");
-    j("trace_file", c.jitter.trace_file, "", rule::any(), "trace: one delay [s] per line, replayed cyclically");
-  });
-  v.section("loss", "dropped samples", [&](auto& l) {
-    l.choice("kind", c.loss.kind,
-             {{"none", LossKind::kNone}, {"bernoulli", LossKind::kBernoulli}, {"gilbert_elliott", LossKind::kGilbertElliott}},
-             "loss model");
-    l("p", c.loss.p, "", rule::any(), "bernoulli: drop probability per sample");
-    l("p_good_to_bad", c.loss.p_good_to_bad, "", rule::any(), "gilbert_elliott: transition probability");
-    l("p_bad_to_good", c.loss.p_bad_to_good, "", rule::any(), "gilbert_elliott: transition probability");
-    l("loss_in_good", c.loss.loss_in_good, "", rule::any(), "gilbert_elliott: loss probability in the good state");
-    l("loss_in_bad", c.loss.loss_in_bad, "", rule::any(), "gilbert_elliott: loss probability in the bad state");
-  });
-  v("duplicate_p", c.duplicate_p, "", rule::any(), "probability a sample is sent twice");
-  v("reorder_p", c.reorder_p, "", rule::any(), "probability a sample is held back");
-  v("reorder_extra_delay_s", c.reorder_extra_delay_s, "s", rule::any(), "how long a reordered sample is held back");
-  v.list("outages", c.outages, "windows in which nothing passes", [](auto& o, link::Outage& e) { fields(o, e); });
-  v("max_in_flight", c.max_in_flight, "", rule::any(), "samples held at most");
-  v("seed", c.seed, "", rule::any(), "random seed");
 }
 
 // `link`: the impairment of the outgoing `streams` (absent: perfect) and the release thread.
@@ -168,7 +115,7 @@ void common_fields(V& v, CommonConfig& c, const char* side, F&& side_extra) {
 
 template <class V>
 void passivity_section(V& v, passivity::PassivityParams& p) {
-  v.section("passivity", "time-domain passivity controller of this side (docs/control.md)",
+  v.section(passivity::kSectionKey, "time-domain passivity controller of this side (docs/control.md)",
             [&](auto& s) {
               fields(s, p);
               s.validate([&](const std::string& where) { passivity::validate(p, where); });

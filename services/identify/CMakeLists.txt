@@ -2,7 +2,8 @@
 # The logic is a small library so tests can run it in-process.
 add_library(teleop_identify_tool STATIC log_series.cpp tool.cpp)
 target_include_directories(teleop_identify_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(teleop_identify_tool PUBLIC teleop::identify teleop::log teleop::config teleop::stats PRIVATE CLI11::CLI11)
+target_link_libraries(teleop_identify_tool PUBLIC teleop::identify teleop::log teleop::config teleop::stats
+  PRIVATE teleop::control teleop::sim CLI11::CLI11)  # control, sim: the parameter lists --compare reads
 target_compile_options(teleop_identify_tool PRIVATE ${TELEOP_WARNINGS})
 # The figure script: from the source tree in a build tree, beside the binary once installed.
 target_compile_definitions(teleop_identify_tool PRIVATE

@@ -12,13 +12,17 @@
 #include <future>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "config/fields.hpp"
 #include "config/yaml_map.hpp"
+#include "control/impedance_fields.hpp"
 #include "identify/identify.hpp"
+#include "sim/haptic_arm_fields.hpp"
 #include "log_series.hpp"
 
 namespace teleop::identify_tool {
@@ -157,38 +161,59 @@ Cli parse(const std::vector<std::string>& args, bool& help) {
 }
 
 // Configured values to compare with, from station / vehicle configs (any file with the keys).
+// The configured values of one side under the keys of its parameter list (M, D, K).
+using Configured = std::map<std::string, identify::Vec6>;
 struct Reference {
-  std::optional<identify::Vec6> M_adm, D_adm, M_v, D_v, K_v;
+  Configured haptic, vehicle;
 };
 
-// Strict: within the sections read, every key must be one of M, D (, K); an unknown key is
-// reported as unknown (a config's other sections are the services' business).
+// The keys of a side's parameter list in list order (M, D[, K]), from its Collector.
+std::vector<std::string> parameter_keys(Side side) {
+  std::vector<std::pair<std::string, std::vector<double>>> rows;
+  config::Collector collect(rows);
+  if (side == Side::kImpedance) {
+    control::ImpedanceParams p;
+    control::impedance_fields(collect, p);
+  } else {
+    sim::AdmittanceParams p;
+    sim::fields(collect, p);
+  }
+  std::vector<std::string> keys;
+  for (const auto& r : rows) keys.push_back(r.first);
+  return keys;
+}
+
+const char* const* section_of(Side side) {
+  return side == Side::kImpedance ? control::kImpedanceSection : sim::kAdmittanceSection;
+}
+
+// The side's section of `root`, if there: its keys must be those of the side's list.
+bool read_configured(const config::Map& root, Side side, Configured& out) {
+  const char* const* section = section_of(side);
+  const auto outer = root.optional_child(section[0]);
+  const auto inner = outer ? outer->optional_child(section[1]) : std::nullopt;
+  if (!inner) return false;
+  for (const std::string& key : parameter_keys(side)) {
+    if (!inner->has(key)) continue;
+    const std::vector<double> v = inner->required_vector(key, 6);
+    out[key] = identify::Vec6(Eigen::Map<const identify::Vec6>(v.data()));
+  }
+  inner->finish();
+  return true;
+}
+
+// Strict: within the sections read, every key must be one of the side's list; an unknown
+// key is reported as unknown (a config's other sections are the services' business).
 void load_reference(const std::string& file, Reference& ref) {
   const config::Map root = config::Map::load_file(file);
-  auto vec6 = [](const config::Map& m, const char* key) {
-    const std::vector<double> v = m.required_vector(key, 6);
-    return identify::Vec6(Eigen::Map<const identify::Vec6>(v.data()));
-  };
-  bool any = false;
-  if (auto haptic = root.optional_child("haptic")) {
-    if (auto a = haptic->optional_child("admittance")) {
-      if (a->has("M")) ref.M_adm = vec6(*a, "M");
-      if (a->has("D")) ref.D_adm = vec6(*a, "D");
-      a->finish();
-      any = true;
-    }
+  const bool haptic = read_configured(root, Side::kAdmittance, ref.haptic);
+  const bool vehicle = read_configured(root, Side::kImpedance, ref.vehicle);
+  if (!haptic && !vehicle) {
+    const char* const* a = section_of(Side::kAdmittance);
+    const char* const* i = section_of(Side::kImpedance);
+    throw std::runtime_error(file + ": has neither '" + a[0] + "." + a[1] + "' nor '" + i[0] + "." + i[1] +
+                             "' to compare with");
   }
-  if (auto vehicle = root.optional_child("vehicle")) {
-    if (auto a = vehicle->optional_child("impedance")) {
-      if (a->has("M")) ref.M_v = vec6(*a, "M");
-      if (a->has("D")) ref.D_v = vec6(*a, "D");
-      if (a->has("K")) ref.K_v = vec6(*a, "K");
-      a->finish();
-      any = true;
-    }
-  }
-  if (!any)
-    throw std::runtime_error(file + ": has neither 'haptic.admittance' nor 'vehicle.impedance' to compare with");
 }
 
 // Progress on stderr: one updating line on a terminal, a line per axis otherwise.
@@ -243,6 +268,8 @@ int row_digits(const ParameterEstimate& e) {
 
 void print_table(std::ostream& out, const IdentificationResult& r, const Reference& ref) {
   const bool imp = r.side == Side::kImpedance;
+  const std::vector<std::string> keys = parameter_keys(r.side);  // the parameters' names: M, D[, K]
+  const Configured& configured = imp ? ref.vehicle : ref.haptic;
   out << (imp ? "vehicle impedance, eq. (3)  [M: kg | kg m^2, D: N s/m | N m s/rad, K: N/m | N m/rad]"
               : "haptic admittance, eq. (2)  [M: kg | kg m^2, D: N s/m | N m s/rad]")
       << "\n  95 % interval: " << (r.bootstrap_used ? "segment bootstrap" : "covariance")
@@ -254,18 +281,15 @@ void print_table(std::ostream& out, const IdentificationResult& r, const Referen
       out << "  " << std::left << std::setw(6) << kAxes[i] << std::right << " " << a.reason << "\n";
       continue;
     }
-    const char* names[3] = {"M", "D", "K"};
     const ParameterEstimate* est[3] = {&a.M, &a.D, &a.K};
-    const std::optional<identify::Vec6>* cfg[3] = {imp ? &ref.M_v : &ref.M_adm, imp ? &ref.D_v : &ref.D_adm,
-                                                   &ref.K_v};
-    for (int p = 0; p < (imp ? 3 : 2); ++p) {
+    for (std::size_t p = 0; p < keys.size(); ++p) {
       const ParameterEstimate& e = *est[p];
       const int d = row_digits(e);
-      out << "  " << std::left << std::setw(6) << (p == 0 ? kAxes[i] : "") << std::right << " " << names[p] << " "
+      out << "  " << std::left << std::setw(6) << (p == 0 ? kAxes[i] : "") << std::right << " " << keys[p] << " "
           << cell(e.value, d) << " " << cell(e.std_error, 3) << "  " << cell(e.ci95_low, d) << " "
           << cell(e.ci95_high, d);
-      if (cfg[p]->has_value()) {
-        const double c = (**cfg[p])(i);
+      if (const auto it = configured.find(keys[p]); it != configured.end()) {
+        const double c = it->second(i);
         const bool inside = c >= e.ci95_low && c <= e.ci95_high;
         out << "  " << cell(c, d) << "  " << std::setw(9) << std::fixed << std::setprecision(4)
             << 100.0 * (e.value - c) / c << std::defaultfloat << "  " << std::setw(6) << (inside ? "yes" : "NO");

@@ -36,6 +36,7 @@
 #include <thread>
 #include <vector>
 
+#include "common_fields.hpp"
 #include "config/dds_config.hpp"
 #include "link/impaired_publisher.hpp"
 #include "link_config.hpp"
@@ -111,7 +112,9 @@ void apply_configs(const std::vector<std::string>& paths, std::optional<std::uin
   if (station || vehicle) {
     config_role = station ? "ping" : "pong";
     const config::Map& side = station ? *station : *vehicle;
-    if (side.has("vehicle_id")) o.vehicle_id = side.required<std::uint32_t>("vehicle_id");
+    service::RunConfig run;  // the key of the pair's id, from the services' parameter list
+    const std::string id_key = config::paths_of("", [&](auto& v) { service::fields(v, run); }).at(&run.vehicle_id);
+    if (side.has(id_key)) o.vehicle_id = side.required<std::uint32_t>(id_key);
   }
   o.impair = service::load_link(root, {"ping", "pong"}).for_stream(config_role.empty() ? "ping" : config_role);
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "foxglove_scene.hpp"
+#include "log/message_sink.hpp"
 #include "transport/transport.hpp"
 
 namespace teleop::service {
@@ -46,7 +47,10 @@ struct VehicleNode::Channels {
     passivity = log.channel<log::signals::VehiclePassivity>("vehicle/passivity");
     tf = log.channel<log::foxglove::FrameTransforms>("vehicle/tf");
     arrow = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
-    structure = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");
+    // Latched: recorded once per session (again when it changes); the live view hands it to
+    // later subscribers.
+    structure = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure",
+                                                        {{log::kLatchingKey, log::kLatchingOn}});
     tool = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
   }
   void name_structure(std::size_t n) {
@@ -162,8 +166,8 @@ void VehicleNode::record(std::int64_t now, const vehicle::VehicleOutput& out, bo
   record_scene(now, out);
 }
 
-// The 3D view: frames at 100 Hz, the contact force at 50 Hz, the structure's shapes and the
-// tool at 1 Hz.
+// The 3D view: frames at 100 Hz, the contact force at 50 Hz, the tool at 1 Hz, the structure's
+// shapes once (structure_changed_: at the first cycle, and whenever the scene is replaced).
 void VehicleNode::record_scene(std::int64_t now, const vehicle::VehicleOutput& out) {
   const math::Vec3 r_ST_S = scene_ ? scene_->r_ST_S : math::Vec3::Zero();
   if (cycles_ % 10 == 0) {
@@ -186,11 +190,12 @@ void VehicleNode::record_scene(std::int64_t now, const vehicle::VehicleOutput& o
       for (int k = 0; k < std::min(ch_->rotor_count, a->arms); ++k)
         log_.record(ch_->rotors[k], scene::thrust_arrow(now, kRotorIds[k], a->p_S[k], a->thrust_S[k]), now, now);
   }
-  if (scene_ && cycles_ % 1000 == 0) {
+  if (scene_ && structure_changed_) {
     for (std::size_t k = 0; k < scene_->structure.size(); ++k)
       log_.record(ch_->structure, scene::structure_shape(now, ch_->structure_ids[k], scene_->structure[k]), now, now);
-    log_.record(ch_->tool, scene::tool_rod(now, r_ST_S), now, now);
+    structure_changed_ = false;
   }
+  if (scene_ && cycles_ % 1000 == 0) log_.record(ch_->tool, scene::tool_rod(now, r_ST_S), now, now);
 }
 
 bool VehicleNode::finished(std::int64_t now_ns) const {

@@ -61,6 +61,7 @@ class VehicleNode {
   struct Channels;
   std::unique_ptr<Channels> ch_;
   std::optional<devices::PlatformScene> scene_;  // what the 3D view draws
+  bool structure_changed_ = true;  // scene_'s structure is not recorded yet (it is latched)
 
   msgs::Reference latest_ref_;
   bool have_ref_ = false;

@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
   const auto ch_contact = slog.channel<log::signals::Wrench>("vehicle/contact_wrench_S", {{"frame", "S at CoM"}});
   const auto ch_tf = slog.channel<log::foxglove::FrameTransforms>("vehicle/tf");
   const auto ch_arrow = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/contact_force");
-  const auto ch_wall = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");
+  // Latched, as the vehicle node records it: once, before any client has subscribed.
+  const auto ch_wall = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure",
+                                                                {{log::kLatchingKey, log::kLatchingOn}});
   const auto ch_tool = slog.channel<log::foxglove::SceneUpdate>("vehicle/scene/tool");
   std::printf("port %u\n", static_cast<unsigned>(slog.live_server()->port()));
   std::fflush(stdout);
@@ -128,10 +130,8 @@ int main(int argc, char** argv) {
     }
     // The wall pushes back on the tip: -x in S.
     if (k % 20 == 0) slog.record(ch_arrow, service::scene::wrench_arrow(now, kTip_S, math::Vec3(-force_at(t), 0, 0)), now, now);
-    if (k % 1000 == 0) {
-      slog.record(ch_wall, service::scene::wall(now, kWallNormal_W, kWallPoint_W), now, now);
-      slog.record(ch_tool, service::scene::tool_rod(now, kTip_S), now, now);
-    }
+    if (k == 0) slog.record(ch_wall, service::scene::wall(now, kWallNormal_W, kWallPoint_W), now, now);
+    if (k % 1000 == 0) slog.record(ch_tool, service::scene::tool_rod(now, kTip_S), now, now);
   }
   slog.close();
   const double wall_s = 1e-9 * static_cast<double>(now_ns() - start);

@@ -179,7 +179,8 @@ TEST_F(LiveView, RealClientDecodesFeedbackPoseAnd3DChannels) {
     longest = std::max(longest, u["entities"][0]["arrows"][0]["shaft_length"].get<double>());
   }
   EXPECT_NEAR(longest, kPush_N * kArrow_m_per_N, 1e-12);  // 8 N * 0.05 m/N, one rounding
-  ASSERT_GE(rx[kWall]["count"].get<int>(), 1);  // 1 Hz over ~2.8 s
+  // Latched: recorded once at the start, handed over once whenever the client subscribed.
+  ASSERT_EQ(rx[kWall]["count"].get<int>(), 1);
   const json& wall = rx[kWall]["samples"][0]["entities"][0];
   EXPECT_EQ(wall["frame_id"], "W");
   EXPECT_EQ(wall["cubes"][0]["size"], json({{"x", 0.02}, {"y", 2.0}, {"z", 2.0}}));
@@ -209,7 +210,8 @@ TEST_F(LiveView, RunningVehicleServesFeedbackAnd3DChannels) {
   Process station(std::string(TELEOP_STATION) + " --config " + src + "/deploy/config/station.yaml" + common +
                   "--scenario " + src + "/tests/integration/scenarios/push_short.yaml --duration 10 > /dev/null 2>&1");
   // Approach from ~1 s (arming), contact after ~5 s of approach, then the 6 N push.
-  auto client = start_client(url, 9.0, std::string("--topics ") + kFeedback + "," + kPose + "," + kTf + "," + kArrow);
+  auto client = start_client(url, 9.0,
+                             std::string("--topics ") + kFeedback + "," + kPose + "," + kTf + "," + kArrow + "," + kWall);
   int code = -1;
   const json out = parse(client->rest(&code));
   ASSERT_EQ(code, 0) << out.dump();
@@ -233,6 +235,9 @@ TEST_F(LiveView, RunningVehicleServesFeedbackAnd3DChannels) {
   ASSERT_FALSE(tf.empty());
   EXPECT_EQ(tf[0]["transforms"][0]["child_frame_id"], "S");
   EXPECT_EQ(tf[0]["transforms"][1]["child_frame_id"], "Sref");
+  // The wall, recorded once at the vehicle's first cycle (latched), reaches the client anyway.
+  ASSERT_EQ(rx[kWall]["count"].get<int>(), 1) << out.dump();
+  EXPECT_EQ(rx[kWall]["samples"][0]["entities"][0]["frame_id"], "W");
   std::filesystem::remove_all(dir);
 }
 

@@ -99,10 +99,10 @@ void push_and_slide(bool on_mujoco) {
   const auto* rotor = on_mujoco ? &log.channel<log::foxglove::SceneUpdate>("vehicle/scene/rotor3") : nullptr;
   const auto& structure = log.channel<log::foxglove::SceneUpdate>("vehicle/scene/structure");
   log.read();
-  // The 3D view draws the structure (1 Hz): the whiteboard, as its MJCF box on MuJoCo
+  // The 3D view draws the structure (latched: once per session): the whiteboard, as its MJCF box on MuJoCo
   // (whiteboard.xml: half sizes 0.01 1.0 0.8 at [1.01, 0, 1.5]), as the analytic world's plane
   // (unbounded: a 2 m x 2 m x 2 cm cube) otherwise. 1e-12: the MJCF values through a doubling.
-  ASSERT_GT(structure.size(), 15u);  // > 15 s of the ~25 s run
+  ASSERT_EQ(structure.size(), 1u);  // one shape, recorded once
   const auto& board = structure.front().value.entities.items[0];
   EXPECT_EQ(board.id.view(), "structure0");
   EXPECT_EQ(board.frame_id.view(), "W");

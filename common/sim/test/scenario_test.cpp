@@ -1,9 +1,11 @@
 #include "sim/scenario.hpp"
+#include "sim/scenario_fields.hpp"
 #include "sim/world.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -52,56 +54,68 @@ TEST(Scenario, ParsesFields) {
 }
 
 TEST(Scenario, UnknownKeyIsNamed) {
-  EXPECT_EQ(error_of(replace(kBase, "axis: 2", "axes: 2")),
-            "omni.yaml: 'intents[0].axes' = 2 is not a known key (known: start_s, end_s, kind, "
-            "axis, direction, value, ramp_s)");
-  EXPECT_EQ(error_of(std::string(kBase) + "colour: red\n"),
-            "omni.yaml: 'colour' = red is not a known key (known: name, duration_s, trials, "
-            "rest_s, intents)");
+  EXPECT_EQ(error_of(replace(kBase, "ramp_s: 0.5", "ramp: 0.5")),
+            "omni.yaml: unknown key 'intents[0].ramp' (did you mean 'intents[0].ramp_s'?)");
+  EXPECT_EQ(error_of(std::string(kBase) + "colour: red\n"), "omni.yaml: unknown key 'colour'");
   // A key valid for another kind is still unknown for this one.
   EXPECT_EQ(error_of(replace(kBase, "kind: release", "kind: release, value: 1")),
-            "omni.yaml: 'intents[2].value' = 1 is not a known key (known: start_s, end_s, kind, "
-            "ramp_s)");
+            "omni.yaml: unknown key 'intents[2].value'");
 }
 
 TEST(Scenario, MissingKeyIsNamed) {
-  EXPECT_EQ(error_of(replace(kBase, "duration_s: 10\n", "")),
-            "omni.yaml: 'duration_s' is missing (required)");
-  EXPECT_EQ(error_of(replace(kBase, ", value: -2", "")),
-            "omni.yaml: 'intents[1].value' is missing (required)");
+  EXPECT_EQ(error_of(replace(kBase, "duration_s: 10\n", "")), "omni.yaml: missing required key 'duration_s'");
+  EXPECT_EQ(error_of(replace(kBase, ", value: -2", "")), "omni.yaml: missing required key 'intents[1].value'");
   EXPECT_EQ(error_of(replace(kBase, ", axis: 2", "")),
-            "omni.yaml: 'intents[0].axis' is missing (required: 'axis' or 'direction')");
+            "omni.yaml: missing required key 'intents[0].axis' (or 'intents[0].direction')");
+  EXPECT_EQ(error_of(replace(kBase, "axis: 2", "axes: 2")),
+            "omni.yaml: missing required key 'intents[0].axis' (or 'intents[0].direction')");
 }
 
 TEST(Scenario, BadValueIsNamed) {
-  EXPECT_EQ(error_of(replace(kBase, "axis: 2", "axis: 7")),
-            "omni.yaml: 'intents[0].axis' = 7 must be in 0..5");
+  EXPECT_EQ(error_of(replace(kBase, "axis: 2", "axis: 7")), "omni.yaml: 'intents[0].axis' = 7 must be in [0, 5]");
   EXPECT_EQ(error_of(replace(kBase, "axis: 2", "axis: 1.5")),
-            "omni.yaml: 'intents[0].axis' = 1.5 must be an integer");
+            "omni.yaml: 'intents[0].axis' = '1.5' must be an integer");
   EXPECT_EQ(error_of(replace(kBase, "duration_s: 10", "duration_s: abc")),
-            "omni.yaml: 'duration_s' = abc must be a number");
-  EXPECT_EQ(error_of(replace(kBase, "duration_s: 10", "duration_s: 0")),
-            "omni.yaml: 'duration_s' = 0 must be > 0");
-  EXPECT_EQ(error_of(replace(kBase, "trials: 2", "trials: 0")),
-            "omni.yaml: 'trials' = 0 must be in 1..100000");
+            "omni.yaml: 'duration_s' = 'abc' must be a number");
+  EXPECT_EQ(error_of(replace(kBase, "duration_s: 10", "duration_s: 0")), "omni.yaml: 'duration_s' = 0 must be > 0");
+  EXPECT_EQ(error_of(replace(kBase, "trials: 2", "trials: 0")), "omni.yaml: 'trials' = 0 must be in [1, 1e+05]");
   EXPECT_EQ(error_of(replace(kBase, "kind: push", "kind: shove")),
-            "omni.yaml: 'intents[1].kind' = shove must be one of: hold_displacement, push, "
-            "release, multisine");
+            "omni.yaml: 'intents[1].kind' = 'shove' must be one of hold_displacement | push | release | multisine");
   EXPECT_EQ(error_of(replace(kBase, "[1, 0, 0, 0, 0, 6]", "[1, 0, 0]")),
-            "omni.yaml: 'intents[1].direction' = [1, 0, 0] must be a list of 6 numbers");
+            "omni.yaml: 'intents[1].direction' = a list of 3 must have exactly 6 numbers");
   EXPECT_EQ(error_of(replace(kBase, "[1, 0, 0, 0, 0, 6]", "[0, 0, 0, 0, 0, 0]")),
             "omni.yaml: 'intents[1].direction' = [0, 0, 0, 0, 0, 0] must have a non-zero entry");
+  EXPECT_EQ(error_of(replace(kBase, "axis: 2", "axis: 2, direction: [1, 0, 0, 0, 0, 0]")),
+            "omni.yaml: 'intents[0].direction' = [1, 0, 0, 0, 0, 0] must not be given together with 'intents[0].axis'");
   EXPECT_EQ(error_of(replace(kBase, "value: 0.05", "value: 50")),
-            "omni.yaml: 'intents[0].value' = 50 must keep every axis within 1 m / 1 rad of the "
-            "idle pose");
+            "omni.yaml: 'intents[0].value' = 50 must keep every axis within 1 m / 1 rad of the idle pose");
   EXPECT_EQ(error_of(replace(kBase, "ramp_s: 0.5", "ramp_s: 1.5")),
             "omni.yaml: 'intents[0].ramp_s' = 1.5 must be <= half the intent length (1 s)");
   EXPECT_EQ(error_of(replace(kBase, "start_s: 3, end_s: 5", "start_s: 2, end_s: 5")),
-            "omni.yaml: 'intents[1].start_s' = 2 must be >= the end of the previous intent (3 s)");
+            "omni.yaml: 'intents[1].start_s' = 2 must be >= intents[0].end_s");
+  EXPECT_EQ(error_of(replace(kBase, "start_s: 3, end_s: 5", "start_s: 3, end_s: 3")),
+            "omni.yaml: 'intents[1].end_s' = 3 must be > intents[1].start_s");
   EXPECT_EQ(error_of(replace(kBase, "start_s: 6, end_s: 7", "start_s: 6, end_s: 11")),
-            "omni.yaml: 'intents[2].end_s' = 11 must be <= duration_s (10)");
+            "omni.yaml: 'intents[2].end_s' = 11 must be <= duration_s");
   EXPECT_EQ(error_of(replace(kBase, "value: -2", "value: .nan")),
-            "omni.yaml: 'intents[1].value' = .nan must be finite");
+            "omni.yaml: 'intents[1].value' = '.nan' must be a number");
+}
+
+// The key reference (docs/config.md) lists the keys the loader reads, from the same list:
+// every kind's keys, each marked with its kinds.
+TEST(Scenario, TheReferenceListsTheKeysTheLoaderReads) {
+  Scenario defaults;
+  std::map<std::string, std::string> doc;
+  for (const auto& r : config::document("", [&](auto& v) { fields(v, defaults); })) doc[r.path] = r.doc + " | " + r.rule;
+  for (const char* key : {"name", "duration_s", "trials", "rest_s", "intents", "intents[i].kind", "intents[i].start_s",
+                          "intents[i].end_s", "intents[i].ramp_s", "intents[i].axis", "intents[i].direction",
+                          "intents[i].value", "intents[i].signal", "intents[i].amplitudes", "intents[i].frequencies_hz"})
+    EXPECT_EQ(doc.count(key), 1u) << key;
+  EXPECT_EQ(doc.size(), 15u);
+  EXPECT_NE(doc["intents[i].axis"].find("(hold_displacement, push) | optional, in [0, 5]"), std::string::npos)
+      << doc["intents[i].axis"];
+  EXPECT_NE(doc["intents[i].end_s"].find("required, > intents[i].start_s and <= duration_s"), std::string::npos)
+      << doc["intents[i].end_s"];
 }
 
 TEST(Scenario, TheWorldIsNotTheOperatorsAnyMore) {
@@ -112,7 +126,7 @@ TEST(Scenario, TheWorldIsNotTheOperatorsAnyMore) {
 
 TEST(Scenario, SyntaxErrorNamesLine) {
   const std::string msg = error_of("name: x\nduration_s: [1, 2\n");
-  EXPECT_EQ(msg.rfind("omni.yaml: YAML syntax error at line ", 0), 0u) << msg;
+  EXPECT_EQ(msg.rfind("omni.yaml:3: YAML syntax error", 0), 0u) << msg;
 }
 
 TEST(Scenario, MissingFileIsNamed) {
@@ -197,8 +211,8 @@ intents:
   - {kind: multisine, start_s: 0, end_s: 20, amplitudes: [3, 0, 0, 0, 0, 0],
      frequencies_hz: [[], [], [], [], [], []]}
 )"),
-            "omni.yaml: 'intents[0].frequencies_hz[0]' = [] must not be empty when "
-            "amplitudes[0] > 0");
+            "omni.yaml: 'intents[0].frequencies_hz[0]' = [] must not be empty when 'intents[0].amplitudes' "
+            "entry 0 > 0");
   EXPECT_EQ(error_of(R"(
 name: ident
 duration_s: 20
