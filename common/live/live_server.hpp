@@ -40,7 +40,9 @@ class LiveServer final : public log::MessageSink {
  public:
   static constexpr std::size_t kMaxQueued = 4096;
   static constexpr std::size_t kMaxChannels = 1024;  // = the Recorder's channel limit
-  static constexpr std::size_t kMaxLatched = 64;      // samples kept per latched channel
+  // Samples kept per latched channel: one per shape of a structure (beyond it a late
+  // subscriber gets the last kMaxLatched), each at most Recorder::kSlotPayload (640 B).
+  static constexpr std::size_t kMaxLatched = 1024;
 
   // Listens on config.bind:config.port and starts the network thread. Throws
   // std::runtime_error naming the address and the reason ("... 127.0.0.1:8765: Address

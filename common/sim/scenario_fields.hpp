@@ -45,17 +45,17 @@ void fields(V& v, Intent& in, IntentKeys& k, const Scenario& s, const double* pr
   v("ramp_s", in.ramp_s, "s", rule::non_negative(), "raised-cosine onset and offset, at most half the intent (0: a step)");
   v.validate([&](const std::string&) { check_interval(in, v.paths()); });
   v.when(is_directed(in.kind), "hold_displacement, push", [&](auto& d) {
-    d("axis", config::Optional<int>{k.axis}, "", rule::in(0, 5), "the one axis [x y z roll pitch yaw] (or direction)");
+    d("axis", config::Optional<int>{k.axis}, "", rule::in(0, 5), "the one axis [x y z roll pitch yaw]; or direction");
     d("direction", config::Optional<Vec6>{k.direction}, "", rule::any(),
-      "a weight per axis, not normalised (or axis)");
-    d("value", in.value, "m | rad; N | N m", rule::required(),
+      "a weight per axis, not normalised; or axis");
+    d("value", in.value, "m; rad or N; N m", rule::required(),
       "hold_displacement: the displacement, push: the wrench, times the direction; within 1 m / 1 rad held");
     d.validate([&](const std::string&) { check_directed(in, k, d.paths()); });
   });
   v.when(in.kind == IntentKind::kMultisine, "multisine", [&](auto& m) {
     m.choice("signal", in.signal, {{"force", MultisineSignal::kForce}, {"displacement", MultisineSignal::kDisplacement}},
              "force: a feed-forward wrench; displacement: tracked by the operator's PD");
-    m("amplitudes", in.amplitudes, "N | N m, or m | rad", rule::required() & rule::non_negative(),
+    m("amplitudes", in.amplitudes, "N; N m or m; rad", rule::required() & rule::non_negative(),
       "bound on the peak of each axis' sum (displacement: within 1 m / 1 rad)");
     m("frequencies_hz", k.frequencies_hz, "Hz", rule::required(),
       "6 lists, one per axis, each frequency in (0, 50]; not empty where the amplitude is > 0");

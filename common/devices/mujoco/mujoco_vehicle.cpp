@@ -44,8 +44,11 @@ ModelPtr load(const std::string& path, const std::string& what) {
 // The vehicle and the structure in one model: a generated top-level file of two <include>s
 // in a private temporary directory (MuJoCo 2.2.2 loads models from files only).
 ModelPtr compose(const std::string& vehicle, const std::string& structure) {
-  load(vehicle, "vehicle_model");  // each alone first: an error names its own file
-  load(structure, "structure");
+  MujocoVehicleConfig named;  // the keys of the two files, from the parameter list
+  math::Vec4 q(1, 0, 0, 0);
+  const config::FieldPaths key = config::paths_of("", [&](auto& v) { fields(v, named, q); });
+  load(vehicle, key.at(&named.vehicle_model));  // each alone first: an error names its own file
+  load(structure, key.at(&named.structure));
   std::string dir = (fs::temp_directory_path() / "teleop-mujoco-XXXXXX").string();
   if (!mkdtemp(dir.data())) throw DeviceError("platform.mujoco: cannot create a temporary directory in " + dir);
   const std::string top = dir + "/model.xml";

@@ -229,6 +229,18 @@ std::string scenario_path(const std::string& file) {
          file;
 }
 
+// Every scenario in the tree (the shipped ones and those the suites run) loads strictly.
+TEST(ShippedScenarios, EveryScenarioInTheTreeLoads) {
+  for (const char* file : {"omnidirectional.yaml", "diagonal.yaml", "identification.yaml", "push_and_slide.yaml",
+                           "../../tests/arming/scenarios/deflect_at_arming.yaml",
+                           "../../tests/fault/scenarios/push_early.yaml",
+                           "../../tests/integration/scenarios/push_short.yaml",
+                           "../../tests/mujoco/scenarios/push_slide.yaml"}) {
+    SCOPED_TRACE(file);
+    EXPECT_NO_THROW(load_scenario(scenario_path(file)));
+  }
+}
+
 TEST(ShippedScenarios, OmnidirectionalCoversEveryAxisBothWays) {
   const Scenario s = load_scenario(scenario_path("omnidirectional.yaml"));
   EXPECT_EQ(s.trials, 5);
