@@ -164,9 +164,7 @@ log::RecorderOptions load_record(const config::Map& root) {
 void load_dds(const config::Map& root, const CommandLine& cli, CommonConfig& c) {
   const config::Map dds = root.child("dds");
   c.dds = config::load_participant(dds, cli.domain);  // the slot rule sees the final domain
-  c.qos.reference = load_stream_qos(dds, "reference", c.qos.reference);
-  c.qos.feedback = load_stream_qos(dds, "feedback", c.qos.feedback);
-  c.qos.state = load_stream_qos(dds, "state", c.qos.state);
+  for_each_stream(c.qos, [&](const char* key, transport::Qos& q) { q = load_stream_qos(dds, key, q); });
   if (cli.vendor) c.dds.vendor = transport::vendor_from_string(*cli.vendor);
 }
 

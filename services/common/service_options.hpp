@@ -68,6 +68,15 @@ struct StreamQos {
   transport::Qos state = transport::state_qos();
 };
 
+// Each stream's QoS with its key under `dds.qos` (the loader and the key reference read
+// these names from here).
+template <class Q, class F>
+void for_each_stream(Q& q, F&& f) {
+  f("reference", q.reference);
+  f("feedback", q.feedback);
+  f("state", q.state);
+}
+
 // Common sections, loaded strictly from the root map; CLI overrides applied after.
 struct CommonConfig {
   RunConfig run;

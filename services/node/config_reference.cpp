@@ -21,13 +21,11 @@ std::vector<config::FieldDoc> dds_keys() {
   transport::ParticipantConfig p;
   auto rows = config::document("dds.", [&](auto& v) { config::fields(v, p); });
   service::StreamQos q;
-  const std::pair<const char*, transport::Qos*> streams[] = {
-      {"reference", &q.reference}, {"feedback", &q.feedback}, {"state", &q.state}};
-  for (const auto& [name, qos] : streams) {
+  service::for_each_stream(q, [&](const char* name, transport::Qos& qos) {
     rows.push_back({std::string("dds.qos.") + name, "section", "", "", "", "QoS of this stream (defaults shown)"});
-    for (auto& r : config::document(std::string("dds.qos.") + name + ".", [&](auto& v) { config::fields(v, *qos); }))
+    for (auto& r : config::document(std::string("dds.qos.") + name + ".", [&](auto& v) { config::fields(v, qos); }))
       rows.push_back(r);
-  }
+  });
   return rows;
 }
 
