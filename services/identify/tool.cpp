@@ -68,6 +68,9 @@ CLI::Validator within(double lo, double hi, bool lo_open = false) {
       "in " + range);
 }
 
+// "haptic.admittance.{M,D}": where a side's values sit, from its parameter list.
+std::string config_keys_text(Side side);
+
 void add_options(CLI::App& app, Cli& c, std::string& side, bool& no_offsets) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // given twice: the last wins
   app.add_option("LOG.mcap", c.logs, "station and/or vehicle session logs")
@@ -77,9 +80,10 @@ void add_options(CLI::App& app, Cli& c, std::string& side, bool& no_offsets) {
       ->check(CLI::IsMember({"auto", "haptic", "vehicle", "both"}))
       ->capture_default_str();
   app.add_option("--out", c.out,
-                 "identified values under the config keys haptic.admittance.{M,D} and vehicle.impedance.{M,D,K} "
-                 "(only sides whose six axes are identified); each side also alone in FILE.station.yaml / "
-                 "FILE.vehicle.yaml (overlays)")
+                 "identified values under the config keys " + config_keys_text(Side::kAdmittance) + " and " +
+                     config_keys_text(Side::kImpedance) +
+                     " (only sides whose six axes are identified); each side also alone in FILE.station.yaml / "
+                     "FILE.vehicle.yaml (overlays)")
       ->type_name("FILE.yaml");
   app.add_option("--figure", c.figure, "measured vs simulated response per axis (python3 + matplotlib)")
       ->type_name("FILE.png");
@@ -185,6 +189,12 @@ std::vector<std::string> parameter_keys(Side side) {
 
 const char* const* section_of(Side side) {
   return side == Side::kImpedance ? control::kImpedanceSection : sim::kAdmittanceSection;
+}
+
+std::string config_keys_text(Side side) {
+  std::string keys;
+  for (const std::string& k : parameter_keys(side)) keys += (keys.empty() ? "" : ",") + k;
+  return std::string(section_of(side)[0]) + "." + section_of(side)[1] + ".{" + keys + "}";
 }
 
 // The side's section of `root`, if there: its keys must be those of the side's list.
