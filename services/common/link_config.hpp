@@ -23,13 +23,24 @@
 
 #include "config/yaml_map.hpp"
 #include "link/impairment_config.hpp"
+#include "msgs/messages.hpp"
 
 namespace teleop::service {
+
+// A stream's name: its key under link.impair and the last part of its topic.
+template <class T>
+std::string stream_name() {
+  return std::string(msgs::MessageTraits<T>::kShortName);
+}
 
 struct LinkConfig {
   std::map<std::string, link::ImpairmentConfig> impair;  // by stream name
   int release_priority = 0;
   const link::ImpairmentConfig& for_stream(const std::string& stream) const;
+  template <class T>
+  const link::ImpairmentConfig& for_stream() const {
+    return for_stream(stream_name<T>());
+  }
 };
 
 // Reads root.link (optional); only `streams` may appear under link.impair.

@@ -83,9 +83,9 @@ LockstepHost::LockstepHost(StationSetup station, VehicleSetup vehicle, bool keep
   const VehicleConfig& vc = vehicle.config;
   dt_ = 1.0 / sc.common.realtime.rate_hz;
   dt_ns_ = std::llround(dt_ * 1e9);
-  reference_link_ = std::make_unique<LockstepLink<msgs::Reference>>(sc.link.for_stream("reference"), now_ns_);
-  feedback_link_ = std::make_unique<LockstepLink<msgs::Feedback>>(vc.link.for_stream("feedback"), now_ns_);
-  state_link_ = std::make_unique<LockstepLink<msgs::VehicleState>>(vc.link.for_stream("vehicle_state"), now_ns_);
+  reference_link_ = std::make_unique<LockstepLink<msgs::Reference>>(sc.link.for_stream<msgs::Reference>(), now_ns_);
+  feedback_link_ = std::make_unique<LockstepLink<msgs::Feedback>>(vc.link.for_stream<msgs::Feedback>(), now_ns_);
+  state_link_ = std::make_unique<LockstepLink<msgs::VehicleState>>(vc.link.for_stream<msgs::VehicleState>(), now_ns_);
   reference_in_ = std::make_unique<runtime::ReceivePath<msgs::Reference, safety::ReferenceLimits>>(
       vc.common.run.vehicle_id, vc.reference_limits, vc.receive_timing);
   feedback_in_ = std::make_unique<runtime::ReceivePath<msgs::Feedback, safety::FeedbackLimits>>(

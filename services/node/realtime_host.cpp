@@ -10,11 +10,11 @@ namespace teleop::service {
 
 StationDds::StationDds(const StationConfig& c)
     : participant_(transport::make_participant(c.common.dds)),
-      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.common.qos.reference, bell_,
-                 c.link.for_stream("reference"), {c.link.release_priority}),
-      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.common.qos.feedback,
+      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, stream_name<msgs::Reference>()), c.common.qos.reference, bell_,
+                 c.link.for_stream<msgs::Reference>(), {c.link.release_priority}),
+      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, stream_name<msgs::Feedback>()), c.common.qos.feedback,
                 c.common.run.vehicle_id, c.feedback_limits, c.receive_timing),
-      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.common.qos.state,
+      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, stream_name<msgs::VehicleState>()), c.common.qos.state,
              c.common.run.vehicle_id, c.state_limits, c.receive_timing),
       publisher_(bell_) {
   publisher_.add(reference_);
@@ -22,11 +22,11 @@ StationDds::StationDds(const StationConfig& c)
 
 VehicleDds::VehicleDds(const VehicleConfig& c)
     : participant_(transport::make_participant(c.common.dds)),
-      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, "feedback"), c.common.qos.feedback, bell_,
-                c.link.for_stream("feedback"), {c.link.release_priority}),
-      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, "vehicle_state"), c.common.qos.state, bell_,
-             c.link.for_stream("vehicle_state"), {c.link.release_priority}),
-      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, "reference"), c.common.qos.reference,
+      feedback_(*participant_, transport::topic_name(c.common.run.vehicle_id, stream_name<msgs::Feedback>()), c.common.qos.feedback, bell_,
+                c.link.for_stream<msgs::Feedback>(), {c.link.release_priority}),
+      state_(*participant_, transport::topic_name(c.common.run.vehicle_id, stream_name<msgs::VehicleState>()), c.common.qos.state, bell_,
+             c.link.for_stream<msgs::VehicleState>(), {c.link.release_priority}),
+      reference_(*participant_, transport::topic_name(c.common.run.vehicle_id, stream_name<msgs::Reference>()), c.common.qos.reference,
                  c.common.run.vehicle_id, c.reference_limits, c.receive_timing),
       publisher_(bell_) {
   publisher_.add(feedback_);

@@ -89,7 +89,7 @@ void fields(V& v, StationConfig& c) {
     s.section("feedback", "wrench limits of received feedback", [&](auto& f) { fields(f, c.feedback_limits); });
     s.section("state", "motion limits of received vehicle state", [&](auto& f) { motion_limit_fields(f, c.state_limits); });
   });
-  link_section(v, c.link, {"reference"});
+  link_section(v, c.link, {stream_name<msgs::Reference>()});
 }
 
 }  // namespace teleop::service

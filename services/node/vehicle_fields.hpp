@@ -43,7 +43,7 @@ void fields(V& v, VehicleConfig& c) {
     s.section("reference", "motion limits of received references",
               [&](auto& f) { motion_limit_fields(f, c.reference_limits); });
   });
-  link_section(v, c.link, {"feedback", "vehicle_state"});
+  link_section(v, c.link, {stream_name<msgs::Feedback>(), stream_name<msgs::VehicleState>()});
 }
 
 }  // namespace teleop::service
